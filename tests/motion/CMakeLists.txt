@@ -4,7 +4,7 @@ foreach(source IN LISTS motion_tests)
   get_filename_component(stem ${source} NAME_WE)
   string(REGEX REPLACE "_test$" "" stem ${stem})
   set(environment)
-  if(stem STREQUAL "planner")
+  if(stem STREQUAL "planner" OR stem STREQUAL "benchmark_log")
     # Under ASan: full stacks through OMPL, so that tests/sanitizers/lsan_suppressions.txt
     # can name the OMPL functions whose leaks it suppresses.
     set(environment ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")

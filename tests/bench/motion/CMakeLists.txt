@@ -5,3 +5,5 @@ foreach(source IN LISTS motion_benches)
   string(REGEX REPLACE "_bench$" "" stem ${stem})
   cgrasp_add_bench(bench_motion_${stem} SOURCES ${source} LIBS cgrasp::motion)
 endforeach()
+# The plan bench draws Fig. 5's plots of the isolated comparison (benchmark_plots.hpp: cairo).
+target_link_libraries(bench_motion_plan PRIVATE PkgConfig::CAIRO)

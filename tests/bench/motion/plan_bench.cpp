@@ -11,7 +11,10 @@
 // Targets (issue 5): 100% solved, median <= 20 ms (narrow) and <= 5 ms (long).
 // `all` or a comma list of planner names: the paper's comparison through ompl::tools::Benchmark
 // (OMPL's log format, solve time only), every planner in a child process of its own, so that a
-// planner that crashes inside libompl is reported (signal) instead of ending the table.
+// planner that crashes inside libompl is reported (signal) instead of ending the table; each
+// child's OMPL log is in out_dir/<planner>/<scene>.log (the plain FCL baseline's in
+// out_dir/BiTRRT_plainFCL/<scene>_plainFCL.log), and Fig. 5's PNG plots of every scene, drawn
+// from those logs, in out_dir/<scene>_{solved,time,length}.png.
 // Usage: bench_motion_plan [runs=30] [bitrrt|all|NAMES] [out_dir=/tmp/cgrasp_plan_bench]
 //                          [time_limit_s=3] [scenes=narrow,long] [variants=all, e.g. BiTRRT]
 // CGRASP_BENCH_SEED=N fixes OMPL's random seed.
@@ -35,6 +38,8 @@
 #include <ompl/geometric/SimpleSetup.h>
 
 #include "cgrasp/lib/time.hpp"
+#include "cgrasp/motion/benchmark_log.hpp"
+#include "cgrasp/motion/benchmark_plots.hpp"
 #include "cgrasp/motion/mbm_benchmark.hpp"
 #include "cgrasp/motion/planner_benchmark.hpp"
 #include "cgrasp/motion/planner_registry.hpp"
@@ -162,7 +167,45 @@ int run_bitrrt(const RobotModel& robot, const CollisionModel& model, int runs, d
   return 0;
 }
 
-// One planner of the comparison in a child process: its rows come back through a pipe.
+// The OMPL log a child of the isolated comparison writes for planner index k of a scene (k ==
+// planners.size(): the plain FCL baseline, in a folder of its own so that it does not
+// overwrite the BiTRRT child's log; run_comparison writes its rows to <scene>_plainFCL.log).
+std::filesystem::path child_log(const std::filesystem::path& out, const std::string& scene,
+                                const std::vector<std::string>& planners, std::size_t k) {
+  if (k == planners.size()) return out / "BiTRRT_plainFCL" / (scene + "_plainFCL.log");
+  return out / planners[k] / (scene + ".log");
+}
+
+// Fig. 5's plots of one scene (<out>/<scene>_solved.png, _time.png, _length.png) from the logs
+// of its children, in the table's order; a planner without a readable log (its child crashed
+// or failed) is left out, and said so.
+void plot_scene(const std::filesystem::path& out, const std::string& scene, const std::vector<std::string>& planners) {
+  ComparisonResult merged;
+  merged.scene = scene;
+  for (std::size_t k = 0; k <= planners.size(); ++k) {
+    auto log = read_benchmark_log(child_log(out, scene, planners, k));
+    if (!log.ok()) {
+      std::printf("%-7s %-22s left out of the plots: %s\n", scene.c_str(),
+                  k == planners.size() ? "BiTRRT_plainFCL" : planners[k].c_str(), log.status().to_string().c_str());
+      continue;
+    }
+    for (PlannerRuns& p : log->planners) {
+      if (k == planners.size()) p.planner += "_plainFCL";  // the log names it BiTRRT
+      merged.planners.push_back(std::move(p));
+    }
+  }
+  const lib::Status plots = write_comparison_plots(merged, out);
+  if (!plots.ok()) {
+    std::printf("%-7s plots: %s\n", scene.c_str(), plots.to_string().c_str());
+    return;
+  }
+  for (const char* kind : {"solved", "time", "length"}) {
+    std::printf("%-7s plot: %s\n", scene.c_str(), (out / (scene + "_" + kind + ".png")).c_str());
+  }
+}
+
+// One planner of the comparison in a child process: its rows come back through a pipe, its
+// OMPL log stays in <out>/<planner>/; the plots of each scene are drawn from those logs.
 int run_comparison_isolated(const RobotModel& robot, const CollisionModel& model, int runs, double time_limit_s,
                             const std::vector<std::string>& planners, const std::vector<std::string>& scenes,
                             const std::filesystem::path& out) {
@@ -172,6 +215,9 @@ int run_comparison_isolated(const RobotModel& robot, const CollisionModel& model
     for (std::size_t k = 0; k <= planners.size(); ++k) {
       // k == planners.size(): the plain FCL baseline (BiTRRT), once per scene.
       const bool baseline = k == planners.size();
+      // A log left by an earlier run must not stand in for a child that crashes now.
+      std::error_code ignored;
+      std::filesystem::remove(child_log(out, scene_name, planners, k), ignored);
       int fds[2];
       if (pipe(fds) != 0) return 1;
       std::fflush(stdout);
@@ -191,8 +237,7 @@ int run_comparison_isolated(const RobotModel& robot, const CollisionModel& model
           // and reports only the plain FCL rows.
           config.planners = {baseline ? std::string("BiTRRT") : planners[k]};
           config.plain_fcl_baseline = baseline;
-          const std::string stem = baseline ? std::string("BiTRRT") : planners[k];
-          auto result = run_comparison(*scene, robot, config, out / stem);
+          auto result = run_comparison(*scene, robot, config, child_log(out, scene_name, planners, k).parent_path());
           if (!result.ok()) {
             text = "error: " + result.status().to_string() + "\n";
           } else {
@@ -234,6 +279,7 @@ int run_comparison_isolated(const RobotModel& robot, const CollisionModel& model
       }
       std::fflush(stdout);
     }
+    plot_scene(out, scene_name, planners);
   }
   return 0;
 }
