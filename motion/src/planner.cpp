@@ -2,7 +2,6 @@
 
 #include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <map>
 #include <vector>
@@ -213,11 +212,21 @@ class JointMotionValidator final : public ob::MotionValidator {
     const JointVector b = to_joints(s2);
     const JointVector delta = b - a;
     const double step = 1.0 / std::max(1, segments(s1, s2));
-    std::size_t calls = 2;
+    std::size_t calls = 1;
     const double floor = 0.5 * step;
     const double tau_b = free_stretch_(b, delta, 1.0, floor);
-    const double tau_a = tau_b < 0.0 ? -1.0 : free_stretch_(a, delta, 1.0, floor);
-    bool ok = tau_a >= 0.0 && tau_b >= 0.0;
+    if (tau_b < 0.0) {
+      stretch_checks_.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+    // s1 is valid by OMPL's contract: its own stretch is needed only for what b's leaves, and
+    // only that much of it.
+    double tau_a = 0.0;
+    if (tau_b < 1.0 - step) {
+      ++calls;
+      tau_a = free_stretch_(a, delta, 1.0 - tau_b, floor);
+    }
+    bool ok = tau_a >= 0.0;
     if (ok && tau_a + tau_b < 1.0 - step) {
       std::vector<std::pair<double, double>> queue;
       queue.reserve(64);

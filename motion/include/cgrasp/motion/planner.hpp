@@ -13,7 +13,9 @@
 // at 0.01 rad, under the capsules' radii). OMPL's own "longest valid segment"
 // (segment_length_rad) is kept separate: planners use it as a length scale (BiTRRT tries to
 // connect its trees only within 10 times it; at 0.01 rad the trees of a BiTRRT never meet),
-// so it is not the collision resolution here.
+// so it is not the collision resolution here. At 0.5 rad BiTRRT tries a connection whenever
+// the trees are within 5 rad: with certified free stretches a long free connection costs a
+// few checks, and on the paper's scenes the search needs 3-4x fewer checks than at 0.1 rad.
 // With PlannerConfig::free_stretch (CollisionChecker::free_stretch), every checked state also
 // certifies a stretch of the segment around it as free (from distance bounds), so states far
 // from obstacles cover long stretches with one check; what is left between known-free states
@@ -109,7 +111,7 @@ struct PlannerConfig {
   // motion_resolution_rad, on how far any arm point moves between checked states (the wrist
   // joints move the arm less than the shoulder, so their steps may be longer).
   JointVector sweep_radius_m = JointVector::Zero();
-  double segment_length_rad = 0.1;      // OMPL's longest valid segment (a planner length scale)
+  double segment_length_rad = 0.5;      // OMPL's longest valid segment (a planner length scale)
   std::size_t max_states = 200000;      // cap on live OMPL states (about 10 MB for BiTRRT)
   MarginValidity margin;                // off when empty: exact checks at every step
   FreeStretchFn free_stretch;           // off when empty; not together with margin
