@@ -57,6 +57,38 @@ void text(cairo_t* cr, double x, double y, const std::string& s, double size, do
   cairo_restore(cr);
 }
 
+// Axis ticks at round values within [lo, hi]: on a log axis the decades, and 2 and 5 times
+// them when fewer than four decades show; on a linear one steps of 1, 2 or 5 times a power of
+// ten, about five of them.
+std::vector<double> ticks(double lo, double hi, bool log_scale) {
+  std::vector<double> out;
+  if (log_scale) {
+    for (const bool fine : {false, true}) {
+      out.clear();
+      for (double decade = std::pow(10.0, std::floor(std::log10(lo))); decade <= hi; decade *= 10.0) {
+        for (const double m : {1.0, 2.0, 5.0}) {
+          if ((m == 1.0 || fine) && decade * m >= lo * (1 - 1e-9) && decade * m <= hi * (1 + 1e-9)) {
+            out.push_back(decade * m);
+          }
+        }
+      }
+      if (out.size() >= 4) break;
+    }
+    return out;
+  }
+  const double raw = (hi - lo) / 5.0;
+  const double power = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10.0 * power;
+  for (const double m : {1.0, 2.0, 5.0}) {
+    if (m * power >= raw) {
+      step = m * power;
+      break;
+    }
+  }
+  for (double v = std::ceil(lo / step) * step; v <= hi * (1 + 1e-9); v += step) out.push_back(v);
+  return out;
+}
+
 Chart begin(const std::string& title, const std::string& y_label, const std::vector<std::string>& labels, double y_min,
             double y_max, bool log_scale) {
   Chart c;
@@ -72,32 +104,42 @@ Chart begin(const std::string& title, const std::string& y_label, const std::vec
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_source_rgb(cr, 0, 0, 0);
   text(cr, kLeft, 30, title, 18);
-  text(cr, 22, kHeight - kBottom, y_label, 14, -M_PI / 2);
+  {
+    cairo_set_font_size(cr, 14);
+    cairo_text_extents_t ext;
+    cairo_text_extents(cr, y_label.c_str(), &ext);
+    text(cr, 22, (kTop + kHeight - kBottom + ext.width) / 2, y_label, 14, -M_PI / 2);  // centred on the axis
+  }
+  // Every other column shaded, so that a label can be followed up to its bar or box among
+  // the 37 of the full comparison.
+  cairo_set_source_rgb(cr, 0.95, 0.95, 0.97);
+  for (std::size_t i = 1; i < labels.size(); i += 2) {
+    cairo_rectangle(cr, c.x(i) - c.column_width() / 2, kTop, c.column_width(), kHeight - kBottom - kTop);
+  }
+  cairo_fill(cr);
   // Axis, ticks and grid.
   cairo_set_line_width(cr, 1);
-  const int ticks = 5;
-  for (int i = 0; i <= ticks; ++i) {
-    double v;
-    if (log_scale) {
-      v = std::pow(10.0, std::log10(y_min) + (std::log10(y_max) - std::log10(y_min)) * i / ticks);
-    } else {
-      v = y_min + (y_max - y_min) * i / ticks;
-    }
+  for (const double v : ticks(y_min, y_max, log_scale)) {
     const double yy = c.y(v);
-    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+    cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
     cairo_move_to(cr, kLeft, yy);
     cairo_line_to(cr, kWidth - kRight, yy);
     cairo_stroke(cr);
     cairo_set_source_rgb(cr, 0, 0, 0);
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3g", v);
+    std::snprintf(buf, sizeof buf, "%g", v);
     text(cr, kLeft - 6, yy + 4, buf, 11, 0, true);
   }
   cairo_move_to(cr, kLeft, kTop);
   cairo_line_to(cr, kLeft, kHeight - kBottom);
   cairo_line_to(cr, kWidth - kRight, kHeight - kBottom);
   cairo_stroke(cr);
-  for (std::size_t i = 0; i < labels.size(); ++i) text(cr, c.x(i) + 4, kHeight - kBottom + 10, labels[i], 12, M_PI / 2.6);
+  // Labels rotated, ending under their column's centre (so the last one stays inside the
+  // image); smaller where columns are narrow.
+  const double label_pt = c.column_width() < 16 ? 9 : 12;
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    text(cr, c.x(i) + 4, kHeight - kBottom + 12, labels[i], label_pt, -M_PI / 2.6, true);
+  }
   return c;
 }
 
@@ -113,11 +155,15 @@ lib::Status finish(Chart& c, const std::filesystem::path& file) {
 
 lib::Status box_plot(const ComparisonResult& r, bool time, const std::filesystem::path& file) {
   std::vector<std::string> labels;
+  std::vector<std::vector<double>> values;  // finite ones: a log read back may hold inf or nan
   double lo = 1e300;
   double hi = 0;
   for (const auto& p : r.planners) {
     labels.push_back(p.planner);
+    values.emplace_back();
     for (const double v : time ? p.time_s : p.length_rad) {
+      if (!std::isfinite(v)) continue;
+      values.back().push_back(v);
       lo = std::min(lo, v);
       hi = std::max(hi, v);
     }
@@ -126,7 +172,9 @@ lib::Status box_plot(const ComparisonResult& r, bool time, const std::filesystem
     lo = 1e-4;
     hi = 1;
   }
-  const bool log_scale = time;  // times span several decades
+  // Times span several decades; raw path lengths often more than one (one 240 rad outlier
+  // squeezes the 6 to 30 rad of most planners into the bottom of a linear axis).
+  const bool log_scale = time || (lo > 0 && hi > 10 * lo);
   if (log_scale) {
     lo = std::max(lo * 0.8, 1e-5);
     hi *= 1.25;
@@ -134,12 +182,20 @@ lib::Status box_plot(const ComparisonResult& r, bool time, const std::filesystem
     lo = 0;
     hi *= 1.1;
   }
-  Chart c = begin(r.scene + (time ? ": computing time (lower is better)" : ": path length of solved runs (lower is better)"),
-                  time ? "time [s]" : "length [rad]", labels, lo, hi, log_scale);
+  Chart c = begin(r.scene + (time ? ": computing time of all runs (lower is better)"
+                                  : ": path length of solved runs (lower is better)"),
+                  std::string(time ? "time [s]" : "length [rad]") + (log_scale ? ", log scale" : ""), labels, lo, hi,
+                  log_scale);
   cairo_t* cr = c.cr;
   for (std::size_t i = 0; i < r.planners.size(); ++i) {
-    const std::vector<double>& v = time ? r.planners[i].time_s : r.planners[i].length_rad;
-    if (v.empty()) continue;
+    const std::vector<double>& v = values[i];
+    if (v.empty()) {
+      // An empty column says why, instead of looking like a missing planner.
+      cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
+      text(cr, c.x(i) + 4, kHeight - kBottom - 8, time ? "no runs" : "no solved run", 11, -M_PI / 2);
+      cairo_set_source_rgb(cr, 0, 0, 0);
+      continue;
+    }
     const double q1 = percentile(v, 0.25);
     const double q2 = percentile(v, 0.5);
     const double q3 = percentile(v, 0.75);
@@ -193,6 +249,16 @@ lib::Status write_comparison_plots(const ComparisonResult& r, const std::filesys
     cairo_set_source_rgb(c.cr, 0.30, 0.60, 0.35);
     cairo_rectangle(c.cr, c.x(i) - w, c.y(pct), 2 * w, c.y(0) - c.y(pct));
     cairo_fill(c.cr);
+    // The value above the bar: 37 bars are hard to read off the axis.
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%.0f", pct);
+    cairo_set_source_rgb(c.cr, 0, 0, 0);
+    cairo_save(c.cr);
+    cairo_set_font_size(c.cr, 10);
+    cairo_text_extents_t ext;
+    cairo_text_extents(c.cr, buf, &ext);
+    cairo_restore(c.cr);
+    text(c.cr, c.x(i) - ext.width / 2 - ext.x_bearing, c.y(pct) - 4, buf, 10);
   }
   CGRASP_RETURN_IF_ERROR(finish(c, out_dir / (r.scene + "_solved.png")));
   CGRASP_RETURN_IF_ERROR(box_plot(r, true, out_dir / (r.scene + "_time.png")));

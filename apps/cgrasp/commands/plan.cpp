@@ -1,13 +1,16 @@
 // `cgrasp plan`: plan once (--from Q --to Q | --grasp POSE), plan MotionBenchMaker problems
-// (`plan mbm DIR`), or run the paper's planner comparison (`plan bench`).
+// (`plan mbm DIR`), run the paper's planner comparison (`plan bench`), or draw its plots from
+// OMPL benchmark logs (`plan plot LOG...`).
 #include <ompl/util/Console.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "cgrasp/motion/benchmark_log.hpp"
 #include "cgrasp/motion/benchmark_plots.hpp"
 #include "cgrasp/motion/grasp_motion.hpp"
 #include "cgrasp/motion/mbm_benchmark.hpp"
@@ -295,6 +298,42 @@ int plan_bench(const BenchOptions& o) {
   return 0;
 }
 
+struct PlotOptions {
+  std::vector<std::string> logs;
+  std::string out = ".";
+  bool json = false;
+};
+
+// Fig. 5's plots of OMPL benchmark logs (ours, or any other tool's, e.g. MoveIt's benchmark).
+int plan_plot(const PlotOptions& o) {
+  const char* cmd = "plan plot";
+  std::vector<ComparisonResult> logs;
+  for (const std::string& file : o.logs) {
+    auto log = read_benchmark_log(file);
+    if (!log.ok()) return app::report_error(cmd, log.status(), o.json);
+    logs.push_back(std::move(*log));
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(o.out, ec);
+  if (ec) return app::report_error(cmd, lib::make_error(lib::ErrorCode::kIoError, "%s: %s", o.out.c_str(),
+                                                        ec.message().c_str()), o.json);
+  json scenes = json::array();
+  for (const ComparisonResult& scene : merge_benchmark_logs(std::move(logs))) {
+    const lib::Status plots = write_comparison_plots(scene, o.out);
+    if (!plots.ok()) return app::report_error(cmd, plots, o.json);
+    json files = json::array();
+    if (!o.json) std::printf("%s: %zu planners ->", scene.scene.c_str(), scene.planners.size());
+    for (const char* kind : {"solved", "time", "length"}) {
+      files.push_back((std::filesystem::path(o.out) / (scene.scene + "_" + kind + ".png")).string());
+      if (!o.json) std::printf(" %s", files.back().get<std::string>().c_str());
+    }
+    if (!o.json) std::printf("\n");
+    scenes.push_back({{"scene", scene.scene}, {"planners", scene.planners.size()}, {"plots", files}});
+  }
+  if (o.json) app::print_json({{"status", "ok"}, {"scenes", scenes}});
+  return 0;
+}
+
 const cgrasp::app::CommandRegistration kPlan{"plan", [](CLI::App& root) {
   auto* cmd = root.add_subcommand("plan", "Plan arm motions with OMPL (BiTRRT by default) against the octree");
   auto once = std::make_shared<OnceOptions>();
@@ -335,8 +374,16 @@ const cgrasp::app::CommandRegistration kPlan{"plan", [](CLI::App& root) {
   bench->add_flag("--json", bo->json, "Print as JSON on stdout");
   bench->callback([bo] { cgrasp::app::set_exit_code(plan_bench(*bo)); });
 
-  cmd->callback([cmd, mbm, bench, once] {
-    if (mbm->parsed() || bench->parsed()) return;
+  auto* plot = cmd->add_subcommand("plot", "PNG plots like Fig. 5 from OMPL benchmark logs (ours or MoveIt's)");
+  auto po = std::make_shared<PlotOptions>();
+  plot->add_option("logs", po->logs, "OMPL benchmark logs; a <scene>_<suffix> experiment joins <scene>'s plots")
+      ->required();
+  plot->add_option("--out", po->out, "Output folder for <scene>_solved.png, _time.png, _length.png");
+  plot->add_flag("--json", po->json, "Print as JSON on stdout");
+  plot->callback([po] { cgrasp::app::set_exit_code(plan_plot(*po)); });
+
+  cmd->callback([cmd, mbm, bench, plot, once] {
+    if (mbm->parsed() || bench->parsed() || plot->parsed()) return;
     ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
     cgrasp::app::set_exit_code(plan_once(*once));
   });
