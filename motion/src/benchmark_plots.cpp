@@ -63,6 +63,7 @@ void text(cairo_t* cr, double x, double y, const std::string& s, double size, do
 std::vector<double> ticks(double lo, double hi, bool log_scale) {
   std::vector<double> out;
   if (log_scale) {
+    if (!(lo > 0) || !std::isfinite(hi)) return {lo, hi};
     for (const bool fine : {false, true}) {
       out.clear();
       for (double decade = std::pow(10.0, std::floor(std::log10(lo))); decade <= hi; decade *= 10.0) {
@@ -77,6 +78,7 @@ std::vector<double> ticks(double lo, double hi, bool log_scale) {
     return out;
   }
   const double raw = (hi - lo) / 5.0;
+  if (!(raw > 0) || !std::isfinite(raw)) return {lo, hi};
   const double power = std::pow(10.0, std::floor(std::log10(raw)));
   double step = 10.0 * power;
   for (const double m : {1.0, 2.0, 5.0}) {

@@ -1,6 +1,7 @@
 // Reading OMPL benchmark logs back: a round trip through run_comparison's own log, a log with
-// every section of the format (blocks, enums, progress data, approximate and unsolved runs),
-// MoveIt's property names, and typed errors naming the line of a malformed log.
+// every section of the format (blocks, enums, progress data, approximate and unsolved runs)
+// and its plots, MoveIt's property names, merging per scene, and typed errors naming the line
+// of a malformed log.
 #include "cgrasp/motion/benchmark_log.hpp"
 
 #include <gtest/gtest.h>
@@ -16,6 +17,13 @@
 #include <initializer_list>
 #include <string>
 #include <vector>
+
+#include "cgrasp/motion/benchmark_plots.hpp"
+
+// LeakSanitizer's built-in suppressions of this binary: fontconfig, which cairo asks for the
+// plots' font, keeps a few hundred bytes of its configuration until exit (Debian's library,
+// not cgrasp's code; tests/sanitizers/lsan_suppressions.txt covers OMPL's the same way).
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
 
 namespace cgrasp::motion {
 namespace {
@@ -136,6 +144,22 @@ TEST_F(BenchmarkLogTest, ReadsEverySectionOfTheFormat) {
   EXPECT_TRUE(std::isinf(sst.time_s[1]));  // OMPL prints inf; it stays a number
   EXPECT_EQ(sst.length_rad, std::vector<double>{12.5});
   EXPECT_TRUE(sst.simplified_length_rad.empty());  // no such property in its log
+}
+
+// The plots of a log read back, with its inf time and a planner without a simplified length.
+TEST_F(BenchmarkLogTest, PlotsALogReadBack) {
+  auto r = read_benchmark_log(write("every.log", kLog));
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  const lib::Status plots = write_comparison_plots(*r, dir_);
+  ASSERT_TRUE(plots.ok()) << plots.to_string();
+  for (const char* kind : {"solved", "time", "length"}) {
+    const fs::path png = dir_ / (std::string("narrow_") + kind + ".png");
+    std::ifstream in(png, std::ios::binary);
+    std::string magic(8, '\0');
+    in.read(magic.data(), 8);
+    EXPECT_EQ(magic, "\x89PNG\r\n\x1a\n") << png;
+    EXPECT_GT(fs::file_size(png), 1000u) << png;
+  }
 }
 
 TEST_F(BenchmarkLogTest, ReadsMoveItPropertyNamesAndBooleans) {
