@@ -10,9 +10,13 @@
 // MbmRunConfig::rrtconnect_range_rad. CGRASP_BENCH_RETRY_S=T plans every unsolved problem of the default variants
 // again with T seconds. Target: every valid problem solved, median plan + simplify <= 5 ms on the 2-core
 // machine. Reference (VAMP, RRT-Connect, SIMD spheres): 39 us / 111.5 us median on a Ryzen 9
-// 7950X. Usage: bench_motion_mbm [voxel_m=0.01] [time_limit_s=2] [simplify_limit_s=0.2]
+// 7950X. Usage: bench_motion_mbm [voxel_m=0.01] [time_limit_s=2] [simplify_limit_s=0.2] [repeats=1]
+// repeats > 1 plans every problem that many times (fresh random seeds): a family's median over
+// 59 or 38 single runs moves by up to 30% between runs of the bench; the counts then cover
+// every plan (valid = problems x repeats).
 #include <ompl/util/Console.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -38,6 +42,7 @@ int main(int argc, char** argv) {
   const double voxel_m = argc > 1 ? std::atof(argv[1]) : 0.01;
   const double time_limit_s = argc > 2 ? std::atof(argv[2]) : 2.0;
   const double simplify_limit_s = argc > 3 ? std::atof(argv[3]) : 0.2;
+  const int repeats = argc > 4 ? std::max(1, std::atoi(argv[4])) : 1;
   const auto urdf = test::data_file("mbm_ur5/ur5_robotiq85.urdf");
   if (!urdf) {
     std::printf("SKIP: mbm_ur5/ur5_robotiq85.urdf not found under %s (set CGRASP_DATA_DIR)\n", test::data_dir().c_str());
@@ -49,9 +54,9 @@ int main(int argc, char** argv) {
     std::printf("error: %s %s\n", robot.status().to_string().c_str(), model.status().to_string().c_str());
     return 1;
   }
-  std::printf("MotionBenchMaker UR5, voxel %.3f m, time limit %.1f s per problem, simplification on (cap %.3f s); "
-              "load average at start: %s\n",
-              voxel_m, time_limit_s, simplify_limit_s, load_average().c_str());
+  std::printf("MotionBenchMaker UR5, voxel %.3f m, time limit %.1f s per problem, simplification on (cap %.3f s), "
+              "%d run(s) per problem; load average at start: %s\n",
+              voxel_m, time_limit_s, simplify_limit_s, repeats, load_average().c_str());
   std::printf("joint: checks every 0.01 rad in joint space, search always (the baseline); stretch: steps scaled by\n"
               "the arm's motion (same bound on point motion), certified free stretches, straight segment first\n"
               "(direct = solved by it). Times over solved problems; plan/total = search / search + simplify (wall),\n"
@@ -92,14 +97,16 @@ int main(int argc, char** argv) {
       std::vector<MbmOutcome> outcomes;
       std::vector<double> build_ms;
       std::size_t direct = 0;
-      for (const MbmProblem& p : *problems) {
+      for (std::size_t k = 0; k < problems->size() * std::size_t(repeats); ++k) {
+        const MbmProblem& p = (*problems)[k % problems->size()];
+        const bool first_run = k < problems->size();
         auto o = (*runner)->run(p);
         if (!o.ok()) {
           std::printf("error: %s: %s\n", p.name.c_str(), o.status().to_string().c_str());
           return 1;
         }
         // Invalid for the robot model itself (not only for the voxels): always named, once per family.
-        if (!o->valid && ((o->invalid_exact && &v == &variants[0]) || std::getenv("CGRASP_BENCH_VERBOSE"))) {
+        if (!o->valid && first_run && ((o->invalid_exact && &v == &variants[0]) || std::getenv("CGRASP_BENCH_VERBOSE"))) {
           std::printf("  invalid %s: %s\n", o->name.c_str(), o->invalid_reason.c_str());
         }
         if (o->valid && !o->status.ok()) {
@@ -127,9 +134,10 @@ int main(int argc, char** argv) {
       if (&v == &variants[0]) {
         std::size_t exact = 0;
         for (const MbmOutcome& o : outcomes) exact += !o.valid && o.invalid_exact ? 1 : 0;
+        const std::size_t r = std::size_t(repeats);  // validity does not depend on the run
         std::printf("  %s: %zu of %zu invalid (start or goal collides, not counted): %zu only through the voxels' growth\n"
                     "  (free against the exact primitives), %zu against the exact primitives too (named above)\n",
-                    family, s.problems - s.valid, s.problems, s.problems - s.valid - exact, exact);
+                    family, (s.problems - s.valid) / r, s.problems / r, (s.problems - s.valid - exact) / r, exact / r);
       }
       std::printf("%-20s %-10s %-7s %5zu %6zu %5.1f%% %5zu %7.2f/%7.1f %7.2f/%7.1f %8.2fms %7.2f/%7.1f %7.0f %6.0f %6.2f %5.0fms\n",
                   family, planner, v.faster ? "stretch" : "joint", s.valid, s.solved,
