@@ -10,9 +10,10 @@
 namespace cgrasp::motion {
 namespace {
 
-double thread_cpu_s() {
+// The CPU of every thread: racing searches (PlannerConfig::parallel_searches) run on their own.
+double process_cpu_s() {
   timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
@@ -145,11 +146,11 @@ lib::Result<MbmOutcome> MbmRunner::run_with(const MbmProblem& problem, bool plai
   out.valid = true;
   current_ = &checker;
   plain_fcl_ = plain_fcl;
-  const double cpu0 = thread_cpu_s();
+  const double cpu0 = process_cpu_s();
   const lib::TimePoint w0 = lib::SteadyClock::now();
   auto result = planner_->plan(problem.request.start_rad, problem.request.goal_rad, config_.plan);
   out.call_wall_s = std::chrono::duration<double>(lib::SteadyClock::now() - w0).count();
-  out.call_cpu_s = thread_cpu_s() - cpu0;
+  out.call_cpu_s = process_cpu_s() - cpu0;
   current_ = nullptr;
   if (!result.ok()) {
     out.status = result.status();

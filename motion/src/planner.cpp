@@ -15,6 +15,7 @@
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
+#include <ompl/tools/multiplan/ParallelPlan.h>
 
 #include "cgrasp/lib/time.hpp"
 #include "cgrasp/motion/planner_registry.hpp"
@@ -98,23 +99,11 @@ class JointMotionValidator final : public ob::MotionValidator {
   }
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    if (free_stretch_) {
-      const bool ok = check_with_stretches(s1, s2);
-      if (ok) ++valid_; else ++invalid_;
-      return ok;
-    }
-    if (!si_->isValid(s2)) {
-      ++invalid_;
-      return false;
-    }
+    if (free_stretch_) return count(check_with_stretches(s1, s2));
+    if (!si_->isValid(s2)) return count(false);
     const int n = segments(s1, s2);
-    if (n < 2) {
-      ++valid_;
-      return true;
-    }
-    const bool ok = margin_.enabled() ? check_with_margins(s1, s2, n) : check_bisection(s1, s2, n);
-    if (ok) ++valid_; else ++invalid_;
-    return ok;
+    if (n < 2) return count(true);
+    return count(margin_.enabled() ? check_with_margins(s1, s2, n) : check_bisection(s1, s2, n));
   }
 
   std::size_t margin_checks() const noexcept { return margin_checks_.load(std::memory_order_relaxed); }
@@ -135,11 +124,17 @@ class JointMotionValidator final : public ob::MotionValidator {
       }
     }
     si_->freeState(test);
-    if (ok) ++valid_; else ++invalid_;
-    return ok;
+    return count(ok);
   }
 
  private:
+  // OMPL's plain counters of valid and invalid motions, updated atomically: racing searches
+  // (PlannerConfig::parallel_searches) share this validator.
+  bool count(bool ok) const noexcept {
+    std::atomic_ref<unsigned int>(ok ? valid_ : invalid_).fetch_add(1, std::memory_order_relaxed);
+    return ok;
+  }
+
   int segments(const ob::State* s1, const ob::State* s2) const {
     if (sweep_norm_m_ > 0.0) {
       const double moved_m = sweep_radius_m_.dot((to_joints(s2) - to_joints(s1)).cwiseAbs());
@@ -314,6 +309,34 @@ const char* joint_problem(const JointVector& q, const JointLimits& limits, int& 
   return nullptr;
 }
 
+// The BiTRRT parameters, then the named ones, each read back (set_checked).
+lib::Status configure_planner(ob::Planner& planner, const std::string& name, const BiTrrtParams& bitrrt,
+                              const std::vector<std::pair<std::string, std::string>>& params) {
+  if (name == "BiTRRT") {
+    const std::pair<const char*, double> values[] = {
+        {"range", bitrrt.range},
+        {"temp_change_factor", bitrrt.temp_change_factor},
+        {"init_temperature", bitrrt.init_temperature},
+        {"frontier_threshold", bitrrt.frontier_threshold},
+        {"frontier_node_ratio", bitrrt.frontier_node_ratio},
+        {"cost_threshold", bitrrt.cost_threshold},
+    };
+    for (const auto& [key, value] : values) {
+      if (std::isinf(value)) {  // OMPL cannot parse "inf": use the typed setter, then read back
+        auto* bitrrt_planner = static_cast<og::BiTRRT*>(&planner);
+        bitrrt_planner->setCostThreshold(value);
+        if (bitrrt_planner->getCostThreshold() != value) {
+          return make_error(ErrorCode::kInvalidArgument, "planner BiTRRT: %s did not take inf", key);
+        }
+        continue;
+      }
+      CGRASP_RETURN_IF_ERROR(set_checked(planner, key, number_text(value)));
+    }
+  }
+  for (const auto& [key, value] : params) CGRASP_RETURN_IF_ERROR(set_checked(planner, key, value));
+  return lib::Status::ok_status();
+}
+
 }  // namespace
 
 struct Planner::Impl {
@@ -323,6 +346,8 @@ struct Planner::Impl {
   std::shared_ptr<ValidityChecker> checker;
   std::shared_ptr<JointMotionValidator> motion_validator;
   std::unique_ptr<og::SimpleSetup> setup;
+  // Further instances of the planner that race the setup's own (parallel_searches - 1).
+  std::vector<ob::PlannerPtr> racers;
   std::string planner_name;
 };
 
@@ -339,6 +364,10 @@ lib::Result<std::unique_ptr<Planner>> Planner::create(const JointLimits& limits,
   }
   if (config.max_states < 16) {
     return make_error(ErrorCode::kInvalidArgument, "planner: max_states %zu is below 16", config.max_states);
+  }
+  if (config.parallel_searches < 1 || config.parallel_searches > kMaxParallelSearches) {
+    return make_error(ErrorCode::kInvalidArgument, "planner: parallel_searches %d must lie in 1..%d",
+                      config.parallel_searches, kMaxParallelSearches);
   }
   auto impl = std::make_unique<Impl>();
   impl->limits = limits;
@@ -380,34 +409,20 @@ lib::Result<std::unique_ptr<Planner>> Planner::create(const JointLimits& limits,
 
 lib::Status Planner::set_planner(const std::string& name, const BiTrrtParams& bitrrt,
                                  const std::vector<std::pair<std::string, std::string>>& params) {
-  CGRASP_ASSIGN_OR_RETURN(ob::PlannerPtr planner, make_planner(name, impl_->setup->getSpaceInformation()));
-  if (name == "BiTRRT") {
-    const std::pair<const char*, double> values[] = {
-        {"range", bitrrt.range},
-        {"temp_change_factor", bitrrt.temp_change_factor},
-        {"init_temperature", bitrrt.init_temperature},
-        {"frontier_threshold", bitrrt.frontier_threshold},
-        {"frontier_node_ratio", bitrrt.frontier_node_ratio},
-        {"cost_threshold", bitrrt.cost_threshold},
-    };
-    for (const auto& [key, value] : values) {
-      if (std::isinf(value)) {  // OMPL cannot parse "inf": use the typed setter, then read back
-        auto* bitrrt_planner = static_cast<og::BiTRRT*>(planner.get());
-        bitrrt_planner->setCostThreshold(value);
-        if (bitrrt_planner->getCostThreshold() != value) {
-          return make_error(ErrorCode::kInvalidArgument, "planner BiTRRT: %s did not take inf", key);
-        }
-        continue;
-      }
-      CGRASP_RETURN_IF_ERROR(set_checked(*planner, key, number_text(value)));
-    }
+  std::vector<ob::PlannerPtr> instances;
+  for (int k = 0; k < impl_->config.parallel_searches; ++k) {
+    CGRASP_ASSIGN_OR_RETURN(ob::PlannerPtr planner, make_planner(name, impl_->setup->getSpaceInformation()));
+    CGRASP_RETURN_IF_ERROR(configure_planner(*planner, name, bitrrt, params));
+    instances.push_back(std::move(planner));
   }
-  for (const auto& [key, value] : params) CGRASP_RETURN_IF_ERROR(set_checked(*planner, key, value));
-  impl_->setup->setPlanner(planner);
+  impl_->setup->setPlanner(instances.front());
+  impl_->racers.assign(instances.begin() + 1, instances.end());
   impl_->planner_name = name;
   impl_->config.planner = name;
   return lib::Status::ok_status();
 }
+
+
 
 const std::string& Planner::planner_name() const noexcept { return impl_->planner_name; }
 const JointLimits& Planner::limits() const noexcept { return impl_->limits; }
@@ -436,6 +451,21 @@ bool Planner::check_motion(const JointVector& a, const JointVector& b) const {
   from_joints(a, sa.get());
   from_joints(b, sb.get());
   return impl_->setup->getSpaceInformation()->checkMotion(sa.get(), sb.get());
+}
+
+ompl::base::PlannerStatus Planner::solve_racing(const ompl::base::PlannerTerminationCondition& ptc) {
+  og::SimpleSetup& ss = *impl_->setup;
+  ss.setup();
+  const ob::ProblemDefinitionPtr& pdef = ss.getProblemDefinition();
+  ompl::tools::ParallelPlan race(pdef);
+  race.addPlanner(ss.getPlanner());
+  for (const ob::PlannerPtr& racer : impl_->racers) {
+    racer->setProblemDefinition(pdef);
+    if (!racer->isSetup()) racer->setup();
+    race.addPlanner(racer);
+  }
+  // The first exact solution stops every search (no hybridisation).
+  return race.solve(ptc, 1, impl_->racers.size() + 1, false);
 }
 
 lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const JointVector> goals,
@@ -487,6 +517,7 @@ lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const 
   }
 
   ss.clear();  // frees the previous query's tree
+  for (const ob::PlannerPtr& racer : impl_->racers) racer->clear();
   impl_->space->reset_peak();
   const std::size_t checks_before = impl_->checker->calls();
   const std::size_t margin_before = impl_->motion_validator->margin_checks();
@@ -540,7 +571,7 @@ lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const 
     return deadline.expired();
   });
   const lib::TimePoint t0 = lib::SteadyClock::now();
-  const ob::PlannerStatus status = ss.solve(ptc);
+  const ob::PlannerStatus status = impl_->racers.empty() ? ss.solve(ptc) : solve_racing(ptc);
   PlanResult result;
   result.plan_time_s = std::chrono::duration<double>(lib::SteadyClock::now() - t0).count();
   result.peak_states = space->peak();

@@ -1,7 +1,7 @@
 // Planner: OMPL setup, BiTRRT parameters that really take, paths whose every segment is free,
 // typed errors for bad queries, the state cap, reuse across queries, every registered planner
 // on an easy query, the straight segment first, margin checks and certified free stretches of
-// motion validation.
+// motion validation, racing searches.
 // The UR5 against an octree (grasp motions, bad input) is in grasp_motion_test.cpp.
 #include "cgrasp/motion/planner.hpp"
 
@@ -14,7 +14,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <random>
+#include <set>
+#include <thread>
 
 #include "cgrasp/motion/planner_registry.hpp"
 #include "cgrasp/motion/time_parameterization.hpp"
@@ -158,6 +161,48 @@ TEST_F(PlannerTest, ReusedAcrossQueriesWithoutGrowingMemory) {
   // The tree of each query is freed by the next: after a direct query only a few states live.
   ASSERT_TRUE((*planner)->plan(at(-1.0), at(-1.0, 0.1)).ok());
   EXPECT_LE((*planner)->live_states(), 32u);
+}
+
+TEST_F(PlannerTest, RacingSearchesRunOnTheirOwnThreadsAndFindFreePaths) {
+  // Which threads the searches check states on, per query.
+  std::mutex mutex;
+  std::set<std::thread::id> threads;
+  const StateValidityFn valid = [&](const JointVector& q) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      threads.insert(std::this_thread::get_id());
+    }
+    return grown_wall_with_hole(q);
+  };
+  PlannerConfig config;
+  config.parallel_searches = 2;
+  auto planner = Planner::create(box_limits(), valid, config);
+  ASSERT_TRUE(planner.ok()) << planner.status().to_string();
+  for (int i = 0; i < 6; ++i) {
+    const double side = i % 2 == 0 ? 1.0 : -1.0;
+    const JointVector start = at(-side, 0.05 * i);
+    const JointVector goal = at(side, -0.05 * i);
+    threads.clear();
+    auto result = (*planner)->plan(start, goal, {.time_limit_s = 5.0});
+    ASSERT_TRUE(result.ok()) << i << ": " << result.status().to_string();
+    EXPECT_EQ(result->path.front(), start);
+    EXPECT_EQ(result->path.back(), goal);
+    expect_path_free(result->raw_path, wall_with_hole, 0.001);
+    expect_path_free(result->path, wall_with_hole, 0.001);
+    // The calling thread checks the start and goal; each search validates the start on its own
+    // thread before it grows a tree.
+    EXPECT_GE(threads.size(), 3u) << i;
+  }
+  // Both searches' trees are freed by the next query.
+  ASSERT_TRUE((*planner)->plan(at(-1.0), at(-1.0, 0.1)).ok());
+  EXPECT_LE((*planner)->live_states(), 32u);
+
+  for (const int bad : {0, kMaxParallelSearches + 1}) {
+    PlannerConfig wrong;
+    wrong.parallel_searches = bad;
+    EXPECT_EQ(Planner::create(box_limits(), wall_with_hole, wrong).status().code(), lib::ErrorCode::kInvalidArgument)
+        << bad;
+  }
 }
 
 TEST_F(PlannerTest, MultipleGoalsDropTheInvalidOnes) {

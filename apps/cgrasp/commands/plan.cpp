@@ -59,6 +59,7 @@ struct OnceOptions {
   std::string scene = "none";
   std::string planner = "BiTRRT";
   double time_limit_s = 1.0;
+  int searches = 1;
   double voxel_m = 0.01;
   double period_s = 0.008;
   double pre_grasp_m = 0.10;
@@ -96,6 +97,7 @@ int plan_once(const OnceOptions& o) {
   const CollisionChecker& checker = (*scene)->checker();
   PlannerConfig pc;
   pc.planner = o.planner;
+  pc.parallel_searches = o.searches;
   pc.sweep_radius_m = checker.sweep_radius_m();
   // Certified free stretches from the scene's clearance grid (PlanningScene builds it).
   const bool stretches = !o.no_free_stretches && checker.has_clearance();
@@ -178,6 +180,7 @@ struct MbmOptions {
   std::string planner = "BiTRRT";
   double voxel_m = 0.01;
   double time_limit_s = 2.0;
+  int searches = 1;
   bool json = false;
 };
 
@@ -195,6 +198,7 @@ int plan_mbm(const MbmOptions& o) {
   if (!problems.ok()) return app::report_error(cmd, problems.status(), o.json);
   MbmRunConfig config;
   config.planner.planner = o.planner;
+  config.planner.parallel_searches = o.searches;
   config.plan.time_limit_s = o.time_limit_s;
   config.scene.voxel_m = o.voxel_m;
   auto runner = MbmRunner::create(*robot, *model, config);
@@ -344,6 +348,7 @@ const cgrasp::app::CommandRegistration kPlan{"plan", [](CLI::App& root) {
   cmd->add_option("--scene", once->scene, "World: none, narrow, long, or an MBM sceneNNNN.yaml");
   cmd->add_option("--planner", once->planner, "OMPL planner name");
   cmd->add_option("--time-limit", once->time_limit_s, "Planning time limit (s)");
+  cmd->add_option("--searches", once->searches, "Searches racing on their own threads (the first path wins)");
   cmd->add_option("--voxel", once->voxel_m, "Octree voxel size (m)");
   cmd->add_option("--period", once->period_s, "Trajectory sample period (s): 0.008 = 125 Hz, 0.002 = 500 Hz");
   cmd->add_option("--pre-grasp", once->pre_grasp_m, "Pre-grasp distance along the approach (m)");
@@ -359,6 +364,7 @@ const cgrasp::app::CommandRegistration kPlan{"plan", [](CLI::App& root) {
   mbm->add_option("--planner", mo->planner, "OMPL planner name");
   mbm->add_option("--voxel", mo->voxel_m, "Octree voxel size (m)");
   mbm->add_option("--time-limit", mo->time_limit_s, "Planning time limit per problem (s)");
+  mbm->add_option("--searches", mo->searches, "Searches racing on their own threads (the first path wins)");
   mbm->add_flag("--json", mo->json, "Print as JSON on stdout");
   mbm->callback([mo] { cgrasp::app::set_exit_code(plan_mbm(*mo)); });
 

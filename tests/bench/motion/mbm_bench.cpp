@@ -1,9 +1,9 @@
 // MotionBenchMaker UR5 families (table_pick, bookshelf_small): valid problems under our
 // geometry, solved %, median and p95 of planning and of plan + simplify time (wall), the whole
-// plan() call in wall and thread-CPU time, exact checks and path length, for BiTRRT and
-// RRTConnect, each with the joint-step baseline (every 0.01 rad checked, search always) and the
+// plan() call in wall and CPU time (every thread), exact checks and path length, for BiTRRT and
+// RRTConnect, each with the joint-step baseline (every 0.01 rad checked, search always), the
 // default (sweep steps, certified free stretches on the scene's clearance grid, straight
-// segment first). The scene build (octree, clearance grid) is not planning time; its median
+// segment first) and the default with two searches racing on the two cores (race2). The scene build (octree, clearance grid) is not planning time; its median
 // is printed. Invalid problems (start or goal colliding under our geometry) are counted apart,
 // split into those free against the exact primitives (the voxels' growth) and those the robot
 // model itself refuses, which are named with their reason. RRTConnect runs with
@@ -59,9 +59,10 @@ int main(int argc, char** argv) {
               voxel_m, time_limit_s, simplify_limit_s, repeats, load_average().c_str());
   std::printf("joint: checks every 0.01 rad in joint space, search always (the baseline); stretch: steps scaled by\n"
               "the arm's motion (same bound on point motion), certified free stretches, straight segment first\n"
-              "(direct = solved by it). Times over solved problems; plan/total = search / search + simplify (wall),\n"
-              "call = the whole plan() call (wall and thread CPU); checks = median exact checks of a query, simpl =\n"
-              "median of those the simplification made.\n");
+              "(direct = solved by it); race2: the same with two searches racing on two threads, the first path\n"
+              "wins. Times over solved problems; plan/total = search / search + simplify (wall), call = the whole\n"
+              "plan() call (wall, and CPU of every thread); checks = median exact checks of a query (both searches'),\n"
+              "simpl = median of those the simplification made.\n");
   std::printf("%-20s %-10s %-7s %5s %6s %6s %5s %15s %15s %9s %15s %7s %6s %6s %7s\n", "family", "planner", "checks",
               "valid", "solved", "%", "direct", "plan med/p95", "total med/p95", "call wall", "call cpu med/p95",
               "checks", "simpl", "len", "build");
@@ -76,13 +77,16 @@ int main(int argc, char** argv) {
     struct Variant {
       const char* planner;
       bool faster;  // sweep steps + straight segment first; off = the joint-step baseline
+      int searches = 1;  // PlannerConfig::parallel_searches ("race2": two racing searches)
     };
-    const Variant variants[] = {Variant{"BiTRRT", false}, Variant{"BiTRRT", true}, Variant{"RRTConnect", false},
-                                Variant{"RRTConnect", true}};
+    const Variant variants[] = {Variant{"BiTRRT", false}, Variant{"BiTRRT", true}, Variant{"BiTRRT", true, 2},
+                                Variant{"RRTConnect", false}, Variant{"RRTConnect", true},
+                                Variant{"RRTConnect", true, 2}};
     for (const Variant& v : variants) {
       const char* planner = v.planner;
       MbmRunConfig config;
       config.planner.planner = planner;
+      config.planner.parallel_searches = v.searches;
       config.plan.time_limit_s = time_limit_s;
       config.plan.simplify_time_limit_s = simplify_limit_s;
       config.plan.try_direct = v.faster;
@@ -140,7 +144,7 @@ int main(int argc, char** argv) {
                     family, (s.problems - s.valid) / r, s.problems / r, (s.problems - s.valid - exact) / r, exact / r);
       }
       std::printf("%-20s %-10s %-7s %5zu %6zu %5.1f%% %5zu %7.2f/%7.1f %7.2f/%7.1f %8.2fms %7.2f/%7.1f %7.0f %6.0f %6.2f %5.0fms\n",
-                  family, planner, v.faster ? "stretch" : "joint", s.valid, s.solved,
+                  family, planner, v.searches > 1 ? "race2" : v.faster ? "stretch" : "joint", s.valid, s.solved,
                   s.valid ? 100.0 * s.solved / s.valid : 0.0, direct, s.plan_median_ms, s.plan_p95_ms,
                   s.total_median_ms, s.total_p95_ms, s.call_wall_median_ms, s.call_cpu_median_ms, s.call_cpu_p95_ms,
                   s.checks_median, s.simplify_checks_median, s.length_median_rad, percentile(build_ms, 0.5));

@@ -1,10 +1,11 @@
 // The paper's two planning scenes (narrow passage, long motion; planner_benchmark.hpp).
 //
 // Default (`bitrrt`): BiTRRT through Planner::plan (straight segment tried first, search,
-// simplification), runs per variant, wall and thread-CPU time of the whole call and wall time
+// simplification), runs per variant, wall and CPU time (every thread) of the whole call and wall time
 // of the search alone, exact checks, path length raw / simplified:
 //   BiTRRT           our checker, steps scaled by the arm's motion, certified free stretches
 //                    (CollisionChecker::free_stretch on the scene's clearance grid): the default
+//   BiTRRT_race2     the default with two searches racing on two threads (parallel_searches 2)
 //   BiTRRT_nostretch our checker and sweep steps, every step checked (the previous default)
 //   BiTRRT_plainFCL  plain FCL checks (every body against the whole fcl::OcTree), joint steps
 //                    of 0.01 rad: the baseline, same run
@@ -49,9 +50,10 @@ using namespace cgrasp::motion;
 
 namespace {
 
-double thread_cpu_s() {
+// The CPU of every thread: racing searches run on their own.
+double process_cpu_s() {
   timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
@@ -76,6 +78,7 @@ struct Variant {
   bool plain_fcl;
   bool sweep_steps;
   bool stretches;
+  int searches = 1;  // PlannerConfig::parallel_searches
 };
 
 struct Row {
@@ -86,6 +89,7 @@ struct Row {
 Row run_variant(const ComparisonScene& scene, const RobotModel& robot, const Variant& v, int runs, double time_limit_s) {
   const CollisionChecker& checker = scene.scene->checker();
   PlannerConfig pc;
+  pc.parallel_searches = v.searches;
   if (v.sweep_steps) pc.sweep_radius_m = checker.sweep_radius_m();
   if (v.stretches) {
     pc.free_stretch = [&checker](const JointVector& q, const JointVector& d, double cap, double floor) {
@@ -103,11 +107,11 @@ Row run_variant(const ComparisonScene& scene, const RobotModel& robot, const Var
   PlanOptions options;
   options.time_limit_s = time_limit_s;
   for (int r = 0; r < runs; ++r) {
-    const double c0 = thread_cpu_s();
+    const double c0 = process_cpu_s();
     const lib::TimePoint w0 = lib::SteadyClock::now();
     auto res = (*planner)->plan(scene.start, scene.goal, options);
     const double wall_ms = std::chrono::duration<double, std::milli>(lib::SteadyClock::now() - w0).count();
-    const double cpu_ms = (thread_cpu_s() - c0) * 1e3;
+    const double cpu_ms = (process_cpu_s() - c0) * 1e3;
     if (std::getenv("CGRASP_BENCH_VERBOSE")) {
       const auto& mv = (*planner)->simple_setup().getSpaceInformation()->getMotionValidator();
       std::printf("  run %d: %s, motions valid %u invalid %u, checks %zu, stretch checks %zu, search %.2f ms, "
@@ -132,6 +136,7 @@ Row run_variant(const ComparisonScene& scene, const RobotModel& robot, const Var
 int run_bitrrt(const RobotModel& robot, const CollisionModel& model, int runs, double time_limit_s,
                const std::vector<std::string>& scenes, const std::vector<std::string>& only) {
   const Variant variants[] = {{"BiTRRT", false, true, true},
+                              {"BiTRRT_race2", false, true, true, 2},
                               {"BiTRRT_nostretch", false, true, false},
                               {"BiTRRT_plainFCL", true, false, false}};
   std::printf("%-7s %-17s %6s %15s %15s %15s %8s %13s\n", "scene", "variant", "solved", "search_wall ms",
@@ -154,7 +159,7 @@ int run_bitrrt(const RobotModel& robot, const CollisionModel& model, int runs, d
                   100.0 * row.solved / runs, percentile(row.search_ms, 0.5), percentile(row.search_ms, 0.95), wall,
                   percentile(row.wall_ms, 0.95), cpu, percentile(row.cpu_ms, 0.95), percentile(row.checks, 0.5),
                   percentile(row.raw_len, 0.5), percentile(row.len, 0.5));
-      if (v.stretches) {
+      if (&v == &variants[0]) {
         ours_cpu = cpu;
         ours_wall = wall;
       } else if (ours_cpu > 0) {

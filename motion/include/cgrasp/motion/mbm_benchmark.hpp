@@ -67,7 +67,7 @@ struct MbmOutcome {
   double plan_time_s = 0.0;
   double simplify_time_s = 0.0;
   double call_wall_s = 0.0;         // the whole plan() call (straight segment, search, simplify)
-  double call_cpu_s = 0.0;          // its thread CPU time
+  double call_cpu_s = 0.0;          // its CPU time, every thread (racing searches included)
   std::size_t checks = 0;           // exact state checks of the query (PlanResult::validity_checks)
   std::size_t simplify_checks = 0;  // of which the simplification's
   double length_rad = 0.0;

@@ -56,6 +56,10 @@
 #include "cgrasp/motion/joint_types.hpp"
 #include "cgrasp/motion/trajectory.hpp"
 
+namespace ompl::base {
+class PlannerTerminationCondition;
+struct PlannerStatus;
+}  // namespace ompl::base
 namespace ompl::geometric {
 class SimpleSetup;
 }
@@ -101,6 +105,8 @@ struct MarginValidity {
 using FreeStretchFn =
     std::function<double(const JointVector& q, const JointVector& delta_rad, double cap, double floor)>;
 
+inline constexpr int kMaxParallelSearches = 8;
+
 struct PlannerConfig {
   std::string planner = "BiTRRT";       // any name of planner_registry.hpp
   double motion_resolution_rad = 0.01;  // longest unchecked step along a segment (rad)
@@ -113,6 +119,13 @@ struct PlannerConfig {
   JointVector sweep_radius_m = JointVector::Zero();
   double segment_length_rad = 0.5;      // OMPL's longest valid segment (a planner length scale)
   std::size_t max_states = 200000;      // cap on live OMPL states (about 10 MB for BiTRRT)
+  // Independent searches of the same planner racing on their own threads; the first exact
+  // solution stops the others (ompl::tools::ParallelPlan, no hybridisation). 1 = one search
+  // on the calling thread. The validity function, free stretches and margins must then be
+  // thread-safe (CollisionChecker's are). Run times are heavy-tailed, so the fastest of two
+  // searches has a far lower median; the CPU is that of every search. max_states caps them
+  // together. Per query it starts and joins the threads (tens of microseconds).
+  int parallel_searches = 1;
   MarginValidity margin;                // off when empty: exact checks at every step
   FreeStretchFn free_stretch;           // off when empty; not together with margin
   BiTrrtParams bitrrt;                  // applied when planner == "BiTRRT"
@@ -189,6 +202,7 @@ class Planner {
  private:
   struct Impl;
   explicit Planner(std::unique_ptr<Impl> impl);
+  ompl::base::PlannerStatus solve_racing(const ompl::base::PlannerTerminationCondition& ptc);
   std::unique_ptr<Impl> impl_;
 };
 
