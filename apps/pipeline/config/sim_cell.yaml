@@ -25,6 +25,9 @@ planner:
   name: BiTRRT
   motion_resolution_rad: 0.01
   max_states: 200000
+  # Searches racing on their own threads, the first path wins (motion/planner.hpp); 1 keeps the
+  # plan stage on one core.
+  parallel_searches: 1
 world:
   resolution_m: 0.02
   # The table's region up to just above the objects: unknown voxels inside it count as

@@ -98,7 +98,8 @@ lib::Result<SimCellConfig> load_sim_cell_config(const std::filesystem::path& fil
       .section("planner", [&](lib::ConfigReader& s) {
         s.optional("name", planner)
             .optional("motion_resolution_rad", c.planner.motion_resolution_rad)
-            .optional("max_states", c.planner.max_states);
+            .optional("max_states", c.planner.max_states)
+            .optional("parallel_searches", c.planner.parallel_searches);
       }, false)
       .section("world", [&](lib::ConfigReader& s) { nested = world::read_world_config(s, c.world); })
       .section("pick", [&](lib::ConfigReader& s) { if (nested.ok()) nested = read_pick_config(s, c.pick); });
