@@ -122,9 +122,10 @@ struct PlannerConfig {
   // Independent searches of the same planner racing on their own threads; the first exact
   // solution stops the others (ompl::tools::ParallelPlan, no hybridisation). 1 = one search
   // on the calling thread. The validity function, free stretches and margins must then be
-  // thread-safe (CollisionChecker's are). Run times are heavy-tailed, so the fastest of two
-  // searches has a far lower median; the CPU is that of every search. max_states caps them
-  // together. Per query it starts and joins the threads (tens of microseconds).
+  // thread-safe (CollisionChecker's are). Run times are heavy-tailed: on the 2-core VM two
+  // searches cut MotionBenchMaker's p95 by 30-40% but raise its median (each runs slower
+  // beside the other; docs/motion-planning.md). The CPU is that of every search. max_states
+  // caps them together. Per query it starts and joins the threads.
   int parallel_searches = 1;
   MarginValidity margin;                // off when empty: exact checks at every step
   FreeStretchFn free_stretch;           // off when empty; not together with margin
