@@ -422,8 +422,6 @@ lib::Status Planner::set_planner(const std::string& name, const BiTrrtParams& bi
   return lib::Status::ok_status();
 }
 
-
-
 const std::string& Planner::planner_name() const noexcept { return impl_->planner_name; }
 const JointLimits& Planner::limits() const noexcept { return impl_->limits; }
 const PlannerConfig& Planner::config() const noexcept { return impl_->config; }
