@@ -3,8 +3,8 @@
 // plan() call in wall and CPU time (every thread), exact checks and path length, for BiTRRT and
 // RRTConnect, each with the joint-step baseline (every 0.01 rad checked, search always), the
 // default (sweep steps, certified free stretches on the scene's clearance grid, straight
-// segment first) and the default with two searches racing on the two cores (race2). The scene build (octree, clearance grid) is not planning time; its median
-// is printed. Invalid problems (start or goal colliding under our geometry) are counted apart,
+// segment first) and the default with two searches racing on the two cores (race2). The scene
+// build (octree, clearance grid) is not planning time; its median is printed. Invalid problems (start or goal colliding under our geometry) are counted apart,
 // split into those free against the exact primitives (the voxels' growth) and those the robot
 // model itself refuses, which are named with their reason. RRTConnect runs with
 // MbmRunConfig::rrtconnect_range_rad. CGRASP_BENCH_RETRY_S=T plans every unsolved problem of the default variants

@@ -182,11 +182,11 @@ std::filesystem::path child_log(const std::filesystem::path& out, const std::str
 }
 
 // Fig. 5's plots of one scene (<out>/<scene>_solved.png, _time.png, _length.png) from the logs
-// of its children, in the table's order; a planner without a readable log (its child crashed
-// or failed) is left out, and said so.
+// of its children, in the table's order (merge_benchmark_logs names the baseline's planner
+// BiTRRT_plainFCL from its experiment, <scene>_plainFCL); a planner without a readable log (its
+// child crashed or failed) is left out, and said so.
 void plot_scene(const std::filesystem::path& out, const std::string& scene, const std::vector<std::string>& planners) {
-  ComparisonResult merged;
-  merged.scene = scene;
+  std::vector<ComparisonResult> logs;
   for (std::size_t k = 0; k <= planners.size(); ++k) {
     auto log = read_benchmark_log(child_log(out, scene, planners, k));
     if (!log.ok()) {
@@ -194,18 +194,17 @@ void plot_scene(const std::filesystem::path& out, const std::string& scene, cons
                   k == planners.size() ? "BiTRRT_plainFCL" : planners[k].c_str(), log.status().to_string().c_str());
       continue;
     }
-    for (PlannerRuns& p : log->planners) {
-      if (k == planners.size()) p.planner += "_plainFCL";  // the log names it BiTRRT
-      merged.planners.push_back(std::move(p));
+    logs.push_back(std::move(*log));
+  }
+  for (const ComparisonResult& merged : merge_benchmark_logs(std::move(logs))) {
+    const lib::Status plots = write_comparison_plots(merged, out);
+    if (!plots.ok()) {
+      std::printf("%-7s plots: %s\n", merged.scene.c_str(), plots.to_string().c_str());
+      continue;
     }
-  }
-  const lib::Status plots = write_comparison_plots(merged, out);
-  if (!plots.ok()) {
-    std::printf("%-7s plots: %s\n", scene.c_str(), plots.to_string().c_str());
-    return;
-  }
-  for (const char* kind : {"solved", "time", "length"}) {
-    std::printf("%-7s plot: %s\n", scene.c_str(), (out / (scene + "_" + kind + ".png")).c_str());
+    for (const char* kind : {"solved", "time", "length"}) {
+      std::printf("%-7s plot: %s\n", merged.scene.c_str(), (out / (merged.scene + "_" + kind + ".png")).c_str());
+    }
   }
 }
 
