@@ -20,24 +20,20 @@ include(GNUInstallDirs)
 include(CgraspDependencies)
 include(CgraspModule)
 
-# Dependencies run down this list and never back up (docs/ARCHITECTURE.md). The pipeline,
-# which joins the modules, lives beside the tool that runs it.
-set(CGRASP_MODULES lib hal world grasp motion firmware_bridge apps/pipeline)
-set(CGRASP_BUILT_MODULES "")
+# Dependencies run down this list and never back up (docs/ARCHITECTURE.md). Each module's
+# folder also holds its simulator or benchmark targets (optional package components).
+set(CGRASP_MODULES lib hal world grasp motion firmware_bridge pipeline)
 foreach(module IN LISTS CGRASP_MODULES)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-    get_filename_component(module_name ${module} NAME)
-    list(APPEND CGRASP_BUILT_MODULES ${module_name})
-  endif()
+  add_subdirectory(${module})
 endforeach()
 
+# What runs on the robot: every module's runtime library, no simulator, no benchmark.
 add_library(cgrasp INTERFACE)
 add_library(cgrasp::cgrasp ALIAS cgrasp)
-foreach(module IN LISTS CGRASP_BUILT_MODULES)
+foreach(module IN LISTS CGRASP_MODULES)
   target_link_libraries(cgrasp INTERFACE cgrasp_${module})
 endforeach()
-install(TARGETS cgrasp EXPORT cgraspTargets)
+install(TARGETS cgrasp EXPORT cgraspTargets COMPONENT runtime)
 
 if(CGRASP_BUILD_APPS)
   add_subdirectory(apps)

@@ -9,4 +9,4 @@ cgrasp_add_module(grasp
 # OpenMP runtime); sqrt without the errno side effect and selects without floating-point traps
 # (never enabled here), which otherwise keep GCC from vectorizing them. Values are unchanged.
 target_compile_options(cgrasp_grasp PRIVATE -fopenmp-simd -fno-math-errno -fno-trapping-math)
-install(DIRECTORY grippers config DESTINATION ${CMAKE_INSTALL_DATADIR}/cgrasp/grasp)
+install(DIRECTORY grippers config DESTINATION ${CMAKE_INSTALL_DATADIR}/cgrasp/grasp COMPONENT runtime)

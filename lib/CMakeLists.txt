@@ -10,4 +10,5 @@ add_library(cgrasp::alloc_probe ALIAS cgrasp_alloc_probe)
 set_target_properties(cgrasp_alloc_probe PROPERTIES EXPORT_NAME alloc_probe)
 target_link_libraries(cgrasp_alloc_probe PUBLIC cgrasp_lib)
 cgrasp_set_warnings(cgrasp_alloc_probe)
-install(TARGETS cgrasp_alloc_probe EXPORT cgraspTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS cgrasp_alloc_probe EXPORT cgraspTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        COMPONENT runtime)

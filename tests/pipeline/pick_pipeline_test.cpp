@@ -17,7 +17,7 @@ namespace cgrasp::pipeline {
 namespace {
 
 std::filesystem::path cell_file() {
-  return std::filesystem::path(CGRASP_SOURCE_DIR) / "apps/pipeline/config/sim_cell.yaml";
+  return std::filesystem::path(CGRASP_SOURCE_DIR) / "pipeline/config/sim_cell.yaml";
 }
 
 // The cell file with its compute budgets relaxed: these tests check behaviour, and the machines

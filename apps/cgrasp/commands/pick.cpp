@@ -1,4 +1,4 @@
-// `cgrasp pick`: the main job. One pick on the embedded default cell (apps/pipeline's
+// `cgrasp pick`: the main job. One pick on the embedded default cell (pipeline's
 // SimCell: simulated Xtion, simulated UR5 controller over loopback RTDE, the gripper's
 // firmware node over the virtual CAN bus), a progress line per stage on stderr, the budget
 // table at the end, and with --out the grasp picture, the joint trajectory plot, the octree,
@@ -38,9 +38,9 @@ struct Options {
 std::filesystem::path default_config() {
   // The installed copy beside the tool, else the source tree's.
   const std::filesystem::path installed =
-      std::filesystem::path(CGRASP_INSTALL_DATADIR) / "apps/pipeline/config/sim_cell.yaml";
+      std::filesystem::path(CGRASP_INSTALL_DATADIR) / "pipeline/config/sim_cell.yaml";
   if (std::filesystem::exists(installed)) return installed;
-  return std::filesystem::path(CGRASP_SOURCE_DATADIR) / "apps/pipeline/config/sim_cell.yaml";
+  return std::filesystem::path(CGRASP_SOURCE_DATADIR) / "pipeline/config/sim_cell.yaml";
 }
 
 int run(const Options& o) {
@@ -103,7 +103,7 @@ int run(const Options& o) {
 const cgrasp::app::CommandRegistration kPick{"pick", [](CLI::App& root) {
   auto o = std::make_shared<Options>();
   auto* cmd = root.add_subcommand("pick", "The main job: one pick on the simulated cell (no hardware)");
-  cmd->add_option("--config", o->config, "Cell file (default: apps/pipeline/config/sim_cell.yaml)");
+  cmd->add_option("--config", o->config, "Cell file (default: pipeline/config/sim_cell.yaml)");
   auto* scene = cmd->add_option("--scene", o->scene, "Named synthetic scene (cgrasp camera render --help lists them)");
   auto* kind = cmd->add_option("--kind", o->kind, "Random scene of this object kind (with --seed)");
   cmd->add_option("--seed", o->seed, "Seed of the random scene");

@@ -1,1 +1,1 @@
-cgrasp_add_bench(bench_firmware_bridge_latency SOURCES latency_bench.cpp LIBS cgrasp::firmware_bridge)
+cgrasp_add_bench(bench_firmware_bridge_latency SOURCES latency_bench.cpp LIBS cgrasp::gripper_sim)

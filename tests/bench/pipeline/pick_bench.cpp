@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   const int picks = argc > 1 ? std::atoi(argv[1]) : 56;
   const std::string cell_file =
-      argc > 2 ? argv[2] : std::string(CGRASP_SOURCE_DIR) + "/apps/pipeline/config/sim_cell.yaml";
+      argc > 2 ? argv[2] : std::string(CGRASP_SOURCE_DIR) + "/pipeline/config/sim_cell.yaml";
   auto config = pipeline::load_sim_cell_config(cell_file);
   if (!config.ok()) {
     std::fprintf(stderr, "bench_pipeline_pick: %s\n", config.status().to_string().c_str());

@@ -1,1 +1,1 @@
-cgrasp_add_bench(bench_world SOURCES world_bench.cpp LIBS cgrasp::world cgrasp::hal)
+cgrasp_add_bench(bench_world SOURCES world_bench.cpp LIBS cgrasp::world_bench cgrasp::camera_sim)

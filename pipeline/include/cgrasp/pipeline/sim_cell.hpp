@@ -6,7 +6,7 @@
 //   - the gripper's firmware node and its CANopen driver on the in-process virtual CAN bus
 //     (firmware_bridge's co-simulation), paced in real time, with a candump-style log;
 //   - the world model, the grasp planner and the robot model from their YAML files.
-// It builds a PickPipeline over them. The cell file (apps/pipeline/config/sim_cell.yaml) names
+// It builds a PickPipeline over them. The cell file (pipeline/config/sim_cell.yaml) names
 // the other files relative to its own folder.
 //
 // Frames: W is the cell (robot base at X_WB, table top z = 0 for the synthetic scenes). The

@@ -1,10 +1,10 @@
-# The embedded default pick cell (apps/pipeline/include/cgrasp/pipeline/sim_cell.hpp): a UR5
+# The embedded default pick cell (pipeline/include/cgrasp/pipeline/sim_cell.hpp): a UR5
 # on the table's edge at the origin of W, the object on the table in front of it (table top
 # z = 0), a fixed Xtion above the robot's side of the table, a Robotiq 2F-85-like gripper on
 # the firmware node over the virtual CAN bus. Files are relative to this folder.
-robot_file: ../../../motion/robots/ur5.yaml
-grasp_config_file: ../../../grasp/config/grasp_default.yaml
-gripper_file: ../../../grasp/grippers/robotiq_2f85.yaml
+robot_file: ../../motion/robots/ur5.yaml
+grasp_config_file: ../../grasp/config/grasp_default.yaml
+gripper_file: ../../grasp/grippers/robotiq_2f85.yaml
 robot_base_xyz_m: [0.0, 0.0, 0.0]
 robot_base_yaw_rad: 0.0
 # Tool above the table in front of the robot, pointing down.
