@@ -214,6 +214,18 @@ float read_coordinate(const std::uint8_t* p, int size) {
   return f;
 }
 
+std::uint32_t read_label(const std::uint8_t* p, int size) {
+  if (size == 1) return p[0];
+  if (size == 2) {
+    std::uint16_t v;
+    std::memcpy(&v, p, 2);
+    return v;
+  }
+  std::uint32_t v;
+  std::memcpy(&v, p, 4);
+  return v;
+}
+
 std::uint32_t read_colour(const std::uint8_t* p) {
   std::uint32_t c;
   std::memcpy(&c, p, 4);  // float-packed and integer colours share the same bits
@@ -223,6 +235,7 @@ std::uint32_t read_colour(const std::uint8_t* p) {
 struct Layout {
   const Field* xyz[3] = {nullptr, nullptr, nullptr};
   const Field* colour = nullptr;
+  const Field* label = nullptr;
 };
 
 lib::Status find_layout(const std::filesystem::path& file, const Header& h, Layout& layout) {
@@ -236,6 +249,10 @@ lib::Status find_layout(const std::filesystem::path& file, const Header& h, Layo
   if (layout.colour == nullptr) layout.colour = find_field(h, "rgba");
   if (layout.colour != nullptr && layout.colour->size != 4) {
     return parse_error(file, "colour field " + layout.colour->name + " is not 4 bytes");
+  }
+  layout.label = find_field(h, "label");
+  if (layout.label != nullptr && (layout.label->type == 'F' || layout.label->size > 4)) {
+    return parse_error(file, "label field is not an integer of 1, 2 or 4 bytes");
   }
   return lib::Status();
 }
@@ -255,6 +272,7 @@ void decode_fixed(const Header& h, const Layout& layout, const std::uint8_t* bas
                                       read_coordinate(locate(*layout.xyz[1], i), layout.xyz[1]->size),
                                       read_coordinate(locate(*layout.xyz[2], i), layout.xyz[2]->size));
     if (layout.colour != nullptr) cloud.rgb[i] = read_colour(locate(*layout.colour, i));
+    if (layout.label != nullptr) cloud.labels[i] = read_label(locate(*layout.label, i), layout.label->size);
   }
 }
 
@@ -311,6 +329,7 @@ lib::Status decode_ascii(const std::filesystem::path& file, const Header& h, con
           if (&f == layout.xyz[k]) xyz[k] = static_cast<float>(value);
         }
         if (&f == layout.colour) cloud.rgb[i] = bits & 0xFFFFFFu;
+        if (&f == layout.label) cloud.labels[i] = static_cast<std::uint32_t>(integer);
       }
     }
     cloud.points[i] = Eigen::Vector3f(xyz[0], xyz[1], xyz[2]);
@@ -379,6 +398,7 @@ lib::Result<PcdCloud> load_pcd(const std::filesystem::path& file) {
 
   cloud.points.resize(h.points);
   if (layout.colour != nullptr) cloud.rgb.assign(h.points, 0u);
+  if (layout.label != nullptr) cloud.labels.assign(h.points, 0u);
   switch (h.data) {
     case DataKind::kAscii:
       CGRASP_RETURN_IF_ERROR(decode_ascii(file, h, layout, text.substr(h.data_offset), cloud));

@@ -7,8 +7,9 @@
 // load_pcd parses the header itself and checks every size before touching the data, so a
 // garbage, truncated or inconsistent file is a kParseError naming the file and the fault, never
 // a crash or an out-of-bounds read. Supported: DATA ascii, binary and binary_compressed (LZF);
-// fields x y z of type F (4 or 8 bytes) plus optional rgb / rgba (float-packed F4 or U4/I4);
-// other fields are skipped. NaN points are kept, so organized clouds keep their holes.
+// fields x y z of type F (4 or 8 bytes) plus optional rgb / rgba (float-packed F4 or U4/I4)
+// and an optional integer label (U/I of 1, 2 or 4 bytes: per-point segment ids, as in
+// labelled datasets); other fields are skipped. NaN points are kept, so organized clouds keep their holes.
 //
 // Real-time safety: both functions allocate and do file I/O; call them at init or offline.
 #pragma once
@@ -27,6 +28,7 @@ namespace cgrasp::hal {
 struct PcdCloud {
   std::vector<Eigen::Vector3f> points;  // row-major for organized clouds, NaN for holes
   std::vector<std::uint32_t> rgb;       // 0xRRGGBB per point; empty if the file has no colour
+  std::vector<std::uint32_t> labels;    // per point; empty if the file has no label field
   int width = 0;
   int height = 0;  // 1 = unorganized
   lib::Isometry3 viewpoint = lib::Isometry3::Identity();  // sensor pose in the cloud frame
