@@ -32,7 +32,8 @@ lib::Status validate(const GraspConfig& c) noexcept {
       {"unseen_depth_m", c.unseen_depth_m}, {"unseen_step_m", c.unseen_step_m},
       {"boundary_pixel_scale", c.boundary_pixel_scale}, {"normal_radius_m", c.normal_radius_m},
       {"candidate_voxel_m", c.candidate_voxel_m}, {"delta_rad", c.delta_rad},
-      {"side_bin_m", c.side_bin_m}, {"max_side_variance_m", c.max_side_variance_m}};
+      {"side_bin_m", c.side_bin_m}, {"max_side_variance_m", c.max_side_variance_m},
+      {"estimated_camera_distance_m", c.estimated_camera_distance_m}, {"min_camera_height_m", c.min_camera_height_m}};
   for (const Positive& p : positives) {
     if (!(p.v > 0.0) || !std::isfinite(p.v)) return bad(p.name, "must be a finite number > 0");
   }
@@ -56,7 +57,7 @@ lib::Status validate(const GraspConfig& c) noexcept {
   }
   if (c.ranked_extra_normals < 0) return bad("ranked_extra_normals", "must be >= 0");
   if (c.max_input_points == 0 || c.max_scene_voxels == 0 || c.max_object_points == 0 || c.max_unseen_points == 0 ||
-      c.max_candidates == 0 || c.max_boundary_image_px < 8) {
+      c.max_candidates == 0 || c.max_clusters == 0 || c.max_neighbour_points == 0 || c.max_boundary_image_px < 8) {
     return bad("capacity", "every capacity must be > 0 (boundary image >= 8 px)");
   }
   return lib::Status();
@@ -70,7 +71,8 @@ lib::Result<GraspConfig> parse_grasp_config(std::string_view yaml, std::string_v
   std::string gripper_file;
   std::string preference = "largest";
   std::uint64_t max_input = c.max_input_points, max_scene = c.max_scene_voxels, max_object = c.max_object_points,
-                max_unseen = c.max_unseen_points, max_candidates = c.max_candidates;
+                max_unseen = c.max_unseen_points, max_candidates = c.max_candidates, max_clusters = c.max_clusters,
+                max_neighbours = c.max_neighbour_points;
   lib::ConfigReader& r = *reader;
   r.required("gripper_file", gripper_file)
       .section("workspace", [&](lib::ConfigReader& s) {
@@ -83,7 +85,9 @@ lib::Result<GraspConfig> parse_grasp_config(std::string_view yaml, std::string_v
             .optional("plane_min_extent_m", c.plane_min_extent_m)
             .optional("plane_min_inlier_fraction", c.plane_min_inlier_fraction)
             .optional("cluster_tolerance_m", c.cluster_tolerance_m)
-            .optional("min_cluster_points", c.min_cluster_points);
+            .optional("min_cluster_points", c.min_cluster_points)
+            .optional("estimated_camera_distance_m", c.estimated_camera_distance_m)
+            .optional("min_camera_height_m", c.min_camera_height_m);
       }, false)
       .section("unseen", [&](lib::ConfigReader& s) {
         s.optional("depth_m", c.unseen_depth_m).optional("step_m", c.unseen_step_m)
@@ -112,6 +116,7 @@ lib::Result<GraspConfig> parse_grasp_config(std::string_view yaml, std::string_v
       .section("capacity", [&](lib::ConfigReader& s) {
         s.optional("max_input_points", max_input).optional("max_scene_voxels", max_scene).optional("max_object_points", max_object)
             .optional("max_unseen_points", max_unseen).optional("max_candidates", max_candidates)
+            .optional("max_clusters", max_clusters).optional("max_neighbour_points", max_neighbours)
             .optional("max_boundary_image_px", c.max_boundary_image_px);
       }, false);
   CGRASP_RETURN_IF_ERROR(r.finish());
@@ -121,6 +126,8 @@ lib::Result<GraspConfig> parse_grasp_config(std::string_view yaml, std::string_v
   c.max_object_points = max_object;
   c.max_unseen_points = max_unseen;
   c.max_candidates = max_candidates;
+  c.max_clusters = max_clusters;
+  c.max_neighbour_points = max_neighbours;
   const std::filesystem::path gripper_path =
       std::filesystem::path(gripper_file).is_absolute() ? std::filesystem::path(gripper_file) : base_dir / gripper_file;
   CGRASP_ASSIGN_OR_RETURN(c.gripper, load_gripper(gripper_path));

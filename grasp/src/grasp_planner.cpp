@@ -101,6 +101,11 @@ lib::Result<std::unique_ptr<GraspPlanner>> GraspPlanner::create(const GraspConfi
 }
 
 namespace {
+// The obstacles: the object's points and unseen part, its neighbours' points and unseen part.
+std::size_t obstacle_capacity(const GraspConfig& c) noexcept {
+  return c.max_object_points + 2 * c.max_unseen_points + c.max_neighbour_points;
+}
+
 // The hand as the search sees it: grown by the clearance on every side.
 CShape inflated(const GraspConfig& c) noexcept {
   GripperDescription g = c.gripper;
@@ -125,16 +130,17 @@ GraspPlanner::GraspPlanner(const GraspConfig& c)
       shape_(inflated(c)),
       object_(c),
       unseen_(c),
+      neighbours_unseen_(c),
       normals_(c),
       object_grid_(c.max_object_points),
-      obstacle_x_(c.max_object_points + c.max_unseen_points),
-      obstacle_y_(c.max_object_points + c.max_unseen_points),
-      obstacle_z_(c.max_object_points + c.max_unseen_points),
-      obstacle_grid_(std::max(c.max_object_points, c.max_unseen_points)),
-      obstacle_cells_(c.max_object_points + c.max_unseen_points),
-      local_x_(c.max_object_points + c.max_unseen_points),
-      local_y_(c.max_object_points + c.max_unseen_points),
-      local_z_(c.max_object_points + c.max_unseen_points),
+      obstacle_x_(obstacle_capacity(c)),
+      obstacle_y_(obstacle_capacity(c)),
+      obstacle_z_(obstacle_capacity(c)),
+      obstacle_grid_(std::max({c.max_object_points, c.max_unseen_points, c.max_neighbour_points})),
+      obstacle_cells_(obstacle_capacity(c)),
+      local_x_(obstacle_capacity(c)),
+      local_y_(obstacle_capacity(c)),
+      local_z_(obstacle_capacity(c)),
       centre_x_(c.max_object_points + c.max_unseen_points),
       centre_y_(c.max_object_points + c.max_unseen_points),
       centre_z_(c.max_object_points + c.max_unseen_points),
@@ -143,7 +149,8 @@ GraspPlanner::GraspPlanner(const GraspConfig& c)
       enveloped_F_(c.max_object_points),
       order_(c.max_candidates),
       ranked_entries_(static_cast<std::size_t>(c.max_ranked_grasps)),
-      ranked_(static_cast<std::size_t>(c.max_ranked_grasps)) {
+      ranked_(static_cast<std::size_t>(c.max_ranked_grasps)),
+      objects_(c.max_clusters) {
   const CShape& g = shape_;
   // Every hand point lies within this distance of the approach point: the centre sits at most
   // r1 in front of or behind it (eq. 6 and the pull-back rule), the hand spans |x| <= half_x,
@@ -152,6 +159,7 @@ GraspPlanner::GraspPlanner(const GraspConfig& c)
   reach_xy_m_ = std::sqrt(half_x * half_x + half_y * half_y) + 1e-3f;
   reach_z_min_m_ = -(g.r1_m + g.back_m()) - 1e-3f;
   reach_z_max_m_ = g.r1_m + g.r2_m + 1e-3f;
+  hand_reach_m_ = std::sqrt(reach_xy_m_ * reach_xy_m_ + std::max(-reach_z_min_m_, reach_z_max_m_) * std::max(-reach_z_min_m_, reach_z_max_m_));
   // Eq. 6 uses a point only where |x| <= w/2 and |y| <= r1, so only where x^2 + y^2 =
   // x_N^2 + y_N^2 <= w^2/4 + r1^2 (a rotation keeps it; the margin covers float rounding).
   centre_reach_xy2_ = (0.25f * g.width_m * g.width_m + g.r1_m * g.r1_m) * 1.001f + 1e-8f;
@@ -195,16 +203,20 @@ GraspPlanner::GraspPlanner(const GraspConfig& c)
 }
 
 lib::Status GraspPlanner::index_obstacles(std::span<const Eigen::Vector3f> object, std::span<const Eigen::Vector3f> unseen,
+                                          std::span<const Eigen::Vector3f> neighbours,
+                                          std::span<const Eigen::Vector3f> neighbours_unseen,
                                           lib::Deadline deadline) noexcept {
-  // The obstacles as arrays of x, y and z (capacity = both maxima), grouped by cells of
-  // kObstacleCellM (the object's cells first), each cell with a sphere that holds its points.
-  const std::size_t count = object.size() + unseen.size();
+  // The obstacles as arrays of x, y and z (capacity = the parts' maxima), grouped by cells of
+  // kObstacleCellM (the object's cells first, then its unseen part's, then the neighbours'),
+  // each cell with a sphere that holds its points.
+  const std::size_t count = object.size() + unseen.size() + neighbours.size() + neighbours_unseen.size();
   (void)obstacle_x_.resize(count);
   (void)obstacle_y_.resize(count);
   (void)obstacle_z_.resize(count);
   obstacle_cells_.clear();
   std::size_t k = 0;
-  for (const std::span<const Eigen::Vector3f> part : {object, unseen}) {
+  int part_index = 0;
+  for (const std::span<const Eigen::Vector3f> part : {object, unseen, neighbours, neighbours_unseen}) {
     CGRASP_RETURN_IF_ERROR(obstacle_grid_.build(part, kObstacleCellM, deadline));
     for (std::uint32_t c = 0; c < obstacle_grid_.cell_count(); ++c) {
       detail::ObstacleCell cell;
@@ -228,7 +240,9 @@ lib::Status GraspPlanner::index_obstacles(std::span<const Eigen::Vector3f> objec
       cell.radius = std::sqrt(r2) + 1e-4f;  // + float rounding of the transforms that use it
       (void)obstacle_cells_.push_back(cell);  // cells <= points: capacity suffices
     }
-    if (part.data() == object.data()) object_cells_ = obstacle_cells_.size();
+    if (part_index == 0) object_cells_ = obstacle_cells_.size();
+    if (part_index == 1) target_cells_ = obstacle_cells_.size();
+    ++part_index;
   }
   return lib::Status();
 }
@@ -274,7 +288,7 @@ void GraspPlanner::load_local(std::uint32_t idx, Eigen::Matrix3f& R_NF) noexcept
   std::array<float, kBlock> tx, ty, tz;
   std::array<int, kBlock> keep, keep_centre;
   n = 0;
-  auto gather = [&](std::size_t from, std::size_t to) {
+  auto gather = [&](std::size_t from, std::size_t to, int centre_allowed) {
     for (std::size_t begin = from; begin < to; begin += kBlock) {
       const std::size_t count = std::min(kBlock, to - begin);
 #pragma omp simd
@@ -289,7 +303,7 @@ void GraspPlanner::load_local(std::uint32_t idx, Eigen::Matrix3f& R_NF) noexcept
         const float rho2 = qx * qx + qy * qy;
         const int in_z = qz >= z_min ? (qz <= z_max ? 1 : 0) : 0;
         keep[k] = rho2 <= reach_xy2 ? in_z : 0;
-        keep_centre[k] = rho2 <= centre_xy2 ? (qz <= r1 ? in_z : 0) : 0;  // a subset of keep
+        keep_centre[k] = rho2 <= centre_xy2 ? (qz <= r1 ? in_z & centre_allowed : 0) : 0;  // a subset of keep
       }
       for (std::size_t k = 0; k < count; ++k) {
         lx[n] = tx[k];
@@ -307,13 +321,15 @@ void GraspPlanner::load_local(std::uint32_t idx, Eigen::Matrix3f& R_NF) noexcept
   // tested one by one, so the points kept are the same as over every obstacle.
   for (std::size_t c = 0; c < obstacle_cells_.size(); ++c) {
     if (c == object_cells_) local_observed_ = n;
+    if (c == target_cells_) local_target_ = n;
     const detail::ObstacleCell& cell = obstacle_cells_[c];
     const Eigen::Vector3f q = R_NF * (cell.centre - p);
     const float reach = reach_xy_m_ + cell.radius;
     if (q.x() * q.x() + q.y() * q.y() > reach * reach || q.z() < z_min - cell.radius || q.z() > z_max + cell.radius) continue;
-    gather(cell.begin, cell.end);
+    gather(cell.begin, cell.end, c < target_cells_ ? 1 : 0);  // eq. 6 on the object alone
   }
   if (object_cells_ == obstacle_cells_.size()) local_observed_ = n;
+  if (target_cells_ == obstacle_cells_.size()) local_target_ = n;
   (void)local_x_.resize(n);
   (void)local_y_.resize(n);
   (void)local_z_.resize(n);
@@ -360,11 +376,12 @@ GraspPlanner::Rotation GraspPlanner::evaluate(float c, float s, std::span<const 
   // previous rotation of this normal (neighbouring points, often in the hand again), which
   // changes how soon a collision is found, not whether.
   constexpr std::size_t kBlock = 64;
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  const std::size_t n_target = local_target_;
+  const std::size_t blocks = (n_target + kBlock - 1) / kBlock;
   for (std::size_t b = 0; b < blocks; ++b) {
     const std::size_t block = (last_hit_block_ + b) % blocks;
     const std::size_t begin = block * kBlock;
-    const std::size_t end = std::min(n, begin + kBlock);
+    const std::size_t end = std::min(n_target, begin + kBlock);
     int hit = 0;
 #pragma omp simd reduction(| : hit)
     for (std::size_t i = begin; i < end; ++i) {
@@ -375,6 +392,21 @@ GraspPlanner::Rotation GraspPlanner::evaluate(float c, float s, std::span<const 
     if (hit != 0) {
       last_hit_block_ = block;
       ++last_.search.collisions;
+      return out;
+    }
+  }
+  // A neighbour's point may not even lie between the fingers: they would close on it too.
+  for (std::size_t begin = n_target; begin < n; begin += kBlock) {
+    const std::size_t end = std::min(n, begin + kBlock);
+    int hit = 0;
+#pragma omp simd reduction(| : hit)
+    for (std::size_t i = begin; i < end; ++i) {
+      const float x = c * lx[i] + s * ly[i];
+      const float y = -s * lx[i] + c * ly[i];
+      hit |= static_cast<int>(shape_.occupies_closed(x, y, lz[i] - zc));
+    }
+    if (hit != 0) {
+      ++last_.search.neighbour_hits;
       return out;
     }
   }
@@ -569,8 +601,8 @@ lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> can
     }
     // Why the rotations were rejected, for either error below.
     char rejects[192];
-    std::snprintf(rejects, sizeof rejects, "%zu collisions, %zu table, %zu too few points, %zu width, %zu variance",
-                  last_.search.collisions, last_.search.table_hits, last_.search.too_few_points,
+    std::snprintf(rejects, sizeof rejects, "%zu collisions, %zu neighbour, %zu table, %zu too few points, %zu width, %zu variance",
+                  last_.search.collisions, last_.search.neighbour_hits, last_.search.table_hits, last_.search.too_few_points,
                   last_.search.width_rejects, last_.search.variance_rejects);
     const Eigen::Vector3f e = principal_extents(object);
     if (e(1) > static_cast<float>(config_.gripper.max_opening_m)) {
@@ -648,45 +680,149 @@ lib::Result<GraspResult> GraspPlanner::plan(const GraspInput& in, lib::Deadline 
   if (!voxels.ok()) return voxels.status();
   last_.points.voxels = *voxels;
 
-  auto planes = object_.remove_planes(cam, deadline);
+  // A viewpoint from a file that the points surround cannot be the sensor (checked before the
+  // planes, which orient by it when it is measured).
+  const bool surrounded = !in.camera_is_measured && object_.view_cone_resultant(cam) < kMinViewConeResultant;
+  auto planes = object_.remove_planes(cam, in.camera_is_measured, deadline);
   clock.lap(last_.times.planes_ms, last_.cpu_times.planes_ms);
   last_.points.planes = static_cast<int>(object_.planes().size());
   if (!planes.ok()) return planes.status();
+  CGRASP_RETURN_IF_ERROR(resolve_viewpoint(in, surrounded));
+  const Eigen::Vector3f view = last_.viewpoint.p_camera_F.cast<float>();
 
-  std::optional<Eigen::Vector3f> target;
-  if (in.target_F) target = in.target_F->cast<float>();
-  auto object = object_.cluster(target, deadline);
+  auto objects = object_.cluster(deadline);
   clock.lap(last_.times.cluster_ms, last_.cpu_times.cluster_ms);
-  if (!object.ok()) return object.status();
-  last_.points.object = object->size();
-  last_.object_F = *object;
-  object_count_ = object->size();
+  if (!objects.ok()) return objects.status();
 
+  // The objects in the order searched: the one nearest to the target alone, or all of them.
+  objects_.clear();
+  const std::span<const Cluster> clusters = object_.clusters();
+  const std::size_t first = in.target_F ? object_.nearest_cluster(in.target_F->cast<float>()) : 0;
+  const std::size_t count = in.target_F ? 1 : clusters.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    ObjectOutcome o;
+    o.cluster = clusters[first + k];
+    CGRASP_RETURN_IF_ERROR(objects_.push_back(o));  // capacity max_clusters, as clusters()
+  }
+  last_.objects = objects_.span();
+  std::optional<std::size_t> chosen;
+  lib::Status first_failure;
+  for (std::size_t k = 0; k < count; ++k) {
+    if (chosen && !in.search_every_object) break;
+    auto result = search_object(first + k, view, deadline);
+    double wall_ms = 0.0, cpu_ms = 0.0;
+    clock.lap(wall_ms, cpu_ms);  // unseen, normals and search: split below
+    last_.times.search_ms += wall_ms;
+    last_.cpu_times.search_ms += cpu_ms;
+    ObjectOutcome& o = objects_[k];
+    o.searched = true;
+    o.status = result.status();
+    if (result.ok()) {
+      o.best = result->grasp;
+      o.ranked = result->ranked.size();
+      if (!chosen) chosen = k;
+    } else if (first_failure.ok()) {
+      first_failure = result.status();
+    }
+    if (o.status.code() == lib::ErrorCode::kTimeout || deadline.expired()) break;
+  }
+  // search_object() recorded its own stage times; the laps above hold them all once.
+  last_.times.search_ms = std::max(0.0, last_.times.search_ms - last_.times.unseen_ms - last_.times.normals_ms);
+  last_.cpu_times.search_ms = std::max(0.0, last_.cpu_times.search_ms - last_.cpu_times.unseen_ms - last_.cpu_times.normals_ms);
+  if (!chosen) {
+    if (count == 1) return first_failure;
+    return lib::make_error(first_failure.code(), "no grasp on any of %zu objects; the first: %.*s", count,
+                           static_cast<int>(first_failure.message().size()), first_failure.message().data());
+  }
+  last_.object_index = *chosen;
+  if (in.search_every_object && *chosen + 1 != count) {
+    // The views (object, unseen, enveloped, ranked) are the last object's: search the grasp's
+    // object again (the search is seeded, so the same grasp comes back).
+    auto again = search_object(first + *chosen, view, deadline);
+    if (!again.ok()) return again.status();
+  }
+  last_.grasp = objects_[*chosen].best;
+  total.stop();  // the copy returned is made before ~TotalTimer would run
+  return last_;
+}
+
+lib::Status GraspPlanner::resolve_viewpoint(const GraspInput& in, bool surrounded) noexcept {
+  ViewpointUsed& v = last_.viewpoint;
+  v = ViewpointUsed{};
+  v.p_camera_F = in.p_camera_F;
+  const Eigen::Vector3d& p = in.p_camera_F;
+  const std::span<const Plane> planes = object_.planes();
+  const double height = planes.empty() ? 0.0 : static_cast<double>(planes[0].signed_distance(p.cast<float>()));
+  if (in.camera_is_measured) {
+    if (!planes.empty() && height < config_.min_camera_height_m) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                             "camera position (%.3f, %.3f, %.3f) lies %.3f m from the support plane: no sensor sees the table from there",
+                             p.x(), p.y(), p.z(), height);
+    }
+    return lib::Status();
+  }
+  if (!planes.empty() && height < config_.min_camera_height_m) {
+    v.why_not_sensor = lib::make_error(lib::ErrorCode::kInvalidArgument,
+                                       "viewpoint (%.3f, %.3f, %.3f) lies %.3f m %s the support plane", p.x(), p.y(), p.z(),
+                                       std::fabs(height), height < 0.0 ? "below" : "from");
+  } else if (surrounded) {
+    v.why_not_sensor = lib::make_error(lib::ErrorCode::kInvalidArgument,
+                                       "viewpoint (%.3f, %.3f, %.3f) is surrounded by the points (view cone resultant %.2f < %.2f)",
+                                       p.x(), p.y(), p.z(), static_cast<double>(object_.view_cone_resultant(p.cast<float>())),
+                                       static_cast<double>(kMinViewConeResultant));
+  } else {
+    return lib::Status();
+  }
+  if (planes.empty()) {
+    return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                           "%.*s and no support plane tells up from down: give the sensor position",
+                           static_cast<int>(v.why_not_sensor.message().size()), v.why_not_sensor.message().data());
+  }
+  v.estimated = true;
+  v.p_camera_F = (object_.remaining_centroid() + planes[0].n_F * static_cast<float>(config_.estimated_camera_distance_m)).cast<double>();
+  return lib::Status();
+}
+
+lib::Result<GraspResult> GraspPlanner::search_object(std::size_t k, const Eigen::Vector3f& cam, lib::Deadline deadline) noexcept {
+  last_.search = SearchCounts{};
+  StageClock clock;
+  double wall_ms = 0.0, cpu_ms = 0.0;
+  CGRASP_ASSIGN_OR_RETURN(const std::span<const Eigen::Vector3f> object, object_.select(k));
+  last_.points.object = object.size();
+  last_.object_F = object;
+  object_count_ = object.size();
   if (deadline.expired()) return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired after clustering");
-  lib::Status unseen = unseen_.generate(*object, cam, deadline);
+
+  auto neighbours = object_.gather_neighbours(k, hand_reach_m_);
+  lib::Status unseen = neighbours.status();
+  if (unseen.ok()) unseen = unseen_.generate(object, cam, deadline);
+  std::span<const Eigen::Vector3f> neighbours_unseen;
+  if (unseen.ok() && !neighbours->empty()) {
+    unseen = neighbours_unseen_.generate(*neighbours, cam, deadline);
+    neighbours_unseen = neighbours_unseen_.points();
+  }
   if (unseen.ok()) {
     last_.points.unseen = unseen_.points().size();
     last_.points.boundary = unseen_.boundary().size();
     last_.unseen_F = unseen_.points();
-    unseen = index_obstacles(*object, last_.unseen_F, deadline);
+    unseen = index_obstacles(object, last_.unseen_F, *neighbours, neighbours_unseen, deadline);
   }
-  clock.lap(last_.times.unseen_ms, last_.cpu_times.unseen_ms);
+  clock.lap(wall_ms, cpu_ms);
+  last_.times.unseen_ms += wall_ms;
+  last_.cpu_times.unseen_ms += cpu_ms;
   if (!unseen.ok()) return unseen;
   if (deadline.expired()) return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired before the normals");
 
-  lib::Status grid = object_grid_.build(*object, static_cast<float>(config_.normal_radius_m), deadline);
+  lib::Status grid = object_grid_.build(object, static_cast<float>(config_.normal_radius_m), deadline);
   lib::Result<std::span<const std::uint32_t>> candidates = grid;
-  if (grid.ok()) candidates = normals_.candidates(*object, object_grid_, cam, deadline);
-  clock.lap(last_.times.normals_ms, last_.cpu_times.normals_ms);
+  if (grid.ok()) candidates = normals_.candidates(object, object_grid_, cam, deadline);
+  clock.lap(wall_ms, cpu_ms);
+  last_.times.normals_ms += wall_ms;
+  last_.cpu_times.normals_ms += cpu_ms;
   if (!candidates.ok()) return candidates.status();
   last_.points.candidates = candidates->size();
   if (deadline.expired()) return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired after the normals");
-
-  auto result = search(*candidates, deadline);
-  clock.lap(last_.times.search_ms, last_.cpu_times.search_ms);
-  if (!result.ok()) return result.status();
-  total.stop();  // the copy returned is made before ~TotalTimer would run
-  return last_;
+  return search(*candidates, deadline);
 }
 
 }  // namespace cgrasp::grasp

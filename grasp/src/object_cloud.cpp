@@ -30,6 +30,8 @@ ObjectCloud::ObjectCloud(const GraspConfig& config)
       cropped_(config.max_input_points),
       remaining_(config.max_scene_voxels),
       object_(config.max_object_points),
+      neighbours_(config.max_neighbour_points),
+      clusters_(config.max_clusters),
       labels_(config.max_scene_voxels),
       queue_(config.max_scene_voxels),
       free_in_cell_(config.max_scene_voxels),
@@ -89,7 +91,8 @@ lib::Result<std::size_t> ObjectCloud::downsample(lib::Deadline deadline) noexcep
   return *n;
 }
 
-bool ObjectCloud::find_plane(const Eigen::Vector3f& p_camera, lib::Deadline deadline, Plane& out) noexcept {
+bool ObjectCloud::find_plane(const Eigen::Vector3f& p_camera, bool orient_by_camera, lib::Deadline deadline,
+                             Plane& out) noexcept {
   const std::size_t n = remaining_.size();
   if (n < 3 || n < static_cast<std::size_t>(config_.min_cluster_points)) return false;
   const float band = static_cast<float>(config_.plane_distance_m);
@@ -167,21 +170,33 @@ bool ObjectCloud::find_plane(const Eigen::Vector3f& p_camera, lib::Deadline dead
   out.n_F = normal;
   out.d = d;
   out.inliers = inliers;
-  if (out.signed_distance(p_camera) < 0.f) {
+  bool flip = out.signed_distance(p_camera) < 0.f;
+  // A camera in the plane tells no side (the planner reports a measured one there).
+  if (!orient_by_camera || std::fabs(out.signed_distance(p_camera)) < static_cast<float>(config_.min_camera_height_m)) {
+    std::size_t above = 0, below = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const float dist = out.signed_distance(remaining_[i]);
+      above += static_cast<std::size_t>(dist > band);
+      below += static_cast<std::size_t>(dist < -band);
+    }
+    flip = below > above;
+  }
+  if (flip) {
     out.n_F = -out.n_F;
     out.d = -out.d;
   }
   return true;
 }
 
-lib::Result<int> ObjectCloud::remove_planes(const Eigen::Vector3f& p_camera, lib::Deadline deadline) noexcept {
+lib::Result<int> ObjectCloud::remove_planes(const Eigen::Vector3f& p_camera, bool orient_by_camera,
+                                            lib::Deadline deadline) noexcept {
   planes_.clear();
   rng_ = config_.seed * 0x9E3779B97F4A7C15ULL + 1;
   const float band = static_cast<float>(config_.plane_distance_m);
   for (int k = 0; k < std::min(config_.max_planes, kMaxPlanes); ++k) {
     if (deadline.expired()) return timeout("table removal");
     Plane plane;
-    const bool found = find_plane(p_camera, deadline, plane);
+    const bool found = find_plane(p_camera, orient_by_camera, deadline, plane);
     if (deadline.expired()) return timeout("table removal");  // also when the deadline cut the fit
     if (!found) break;
     (void)planes_.push_back(plane);
@@ -198,12 +213,92 @@ lib::Result<int> ObjectCloud::remove_planes(const Eigen::Vector3f& p_camera, lib
   return static_cast<int>(planes_.size());
 }
 
-lib::Result<std::span<const Eigen::Vector3f>> ObjectCloud::cluster(const std::optional<Eigen::Vector3f>& target,
-                                                                   lib::Deadline deadline) noexcept {
-  object_.clear();
+float ObjectCloud::view_cone_resultant(const Eigen::Vector3f& p) const noexcept {
   const std::size_t n = remaining_.size();
+  const std::size_t stride = std::max<std::size_t>(1, n / kScoreSample);
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n; i += stride) {
+    const Eigen::Vector3f d = remaining_[i] - p;
+    const float len = d.norm();
+    if (!(len > 1e-6f)) continue;
+    sum += d / len;
+    ++count;
+  }
+  return count == 0 ? 0.f : sum.norm() / static_cast<float>(count);
+}
+
+Eigen::Vector3f ObjectCloud::remaining_centroid() const noexcept {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& p : remaining_) sum += p.cast<double>();
+  return remaining_.empty() ? Eigen::Vector3f::Zero() : Eigen::Vector3f((sum / static_cast<double>(remaining_.size())).cast<float>());
+}
+
+std::size_t ObjectCloud::grow(std::uint32_t seed, std::int32_t label, lib::Deadline deadline) noexcept {
   const float tol = static_cast<float>(config_.cluster_tolerance_m);
-  CGRASP_RETURN_IF_ERROR(grid_.build(remaining_.span(), tol, deadline));
+  const float tol2 = tol * tol;
+  std::uint32_t* queue = queue_.data();  // each point enters once: capacity n suffices
+  std::size_t tail = 0;
+  queue[tail++] = seed;
+  labels_[seed] = label;
+  --free_in_cell_[grid_.cell_of(seed)];
+  // Checked every 64 points grown: a large cluster takes milliseconds.
+  for (std::size_t head = 0; head < tail; ++head) {
+    if ((head & 63) == 63 && deadline.expired()) return 0;
+    const Eigen::Vector3f q = remaining_[queue[head]];
+    grid_.for_each_cell_near(q, tol, [&](std::uint32_t cell) {
+      if (free_in_cell_[cell] == 0) return;
+      for (const std::uint32_t j : grid_.cell_points(cell)) {
+        if (labels_[j] >= 0 || !((remaining_[j] - q).squaredNorm() <= tol2)) continue;
+        labels_[j] = label;
+        queue[tail++] = j;
+        --free_in_cell_[cell];
+      }
+    });
+  }
+  return tail;
+}
+
+void ObjectCloud::summarize(Cluster& c) const noexcept {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
+  for (std::size_t i = 0; i < remaining_.size(); ++i) {
+    if (labels_[i] != c.label) continue;
+    sum += remaining_[i].cast<double>();
+    lo = lo.cwiseMin(remaining_[i]);
+    hi = hi.cwiseMax(remaining_[i]);
+  }
+  const Eigen::Vector3d mean = sum / static_cast<double>(c.points);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < remaining_.size(); ++i) {
+    if (labels_[i] != c.label) continue;
+    const Eigen::Vector3d d = remaining_[i].cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(cov);
+  const Eigen::Matrix3f axes = es.eigenvectors().cast<float>();
+  Eigen::Vector3f a_lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), a_hi = -a_lo;
+  for (std::size_t i = 0; i < remaining_.size(); ++i) {
+    if (labels_[i] != c.label) continue;
+    const Eigen::Vector3f s = axes.transpose() * remaining_[i];
+    a_lo = a_lo.cwiseMin(s);
+    a_hi = a_hi.cwiseMax(s);
+  }
+  const Eigen::Vector3f e = a_hi - a_lo;  // eigenvalues ascend: the largest extent is last
+  c.centroid_F = mean.cast<float>();
+  c.min_F = lo;
+  c.max_F = hi;
+  c.extents_m = Eigen::Vector3f(e(2), e(1), e(0));
+  c.fits_hand = c.extents_m(1) <= static_cast<float>(config_.gripper.max_opening_m);
+}
+
+lib::Result<std::size_t> ObjectCloud::cluster(lib::Deadline deadline) noexcept {
+  clusters_.clear();
+  object_.clear();
+  neighbours_.clear();
+  const std::size_t n = remaining_.size();
+  CGRASP_RETURN_IF_ERROR(grid_.build(remaining_.span(), static_cast<float>(config_.cluster_tolerance_m), deadline));
   CGRASP_RETURN_IF_ERROR(labels_.resize(n));
   std::fill(labels_.begin(), labels_.end(), -1);
   // Points of each grid cell not yet in a cluster: a cell whose points are all taken is
@@ -213,74 +308,101 @@ lib::Result<std::span<const Eigen::Vector3f>> ObjectCloud::cluster(const std::op
   for (std::size_t c = 0; c < grid_.cell_count(); ++c) {
     free_in_cell_[c] = static_cast<std::uint32_t>(grid_.cell_points(static_cast<std::uint32_t>(c)).size());
   }
-  // Grows the cluster of seed into queue_; returns its size, 0 once the deadline passed
-  // (checked every 64 points grown: a large cluster takes milliseconds).
-  std::uint32_t* queue = queue_.data();  // each point enters once: capacity n suffices
-  const float tol2 = tol * tol;
-  auto grow = [&](std::uint32_t seed, std::int32_t label) -> std::size_t {
-    std::size_t tail = 0;
-    queue[tail++] = seed;
-    labels_[seed] = label;
-    --free_in_cell_[grid_.cell_of(seed)];
-    for (std::size_t head = 0; head < tail; ++head) {
-      if ((head & 63) == 63 && deadline.expired()) return 0;
-      const Eigen::Vector3f q = remaining_[queue[head]];
-      grid_.for_each_cell_near(q, tol, [&](std::uint32_t cell) {
-        if (free_in_cell_[cell] == 0) return;
-        for (const std::uint32_t j : grid_.cell_points(cell)) {
-          if (labels_[j] >= 0 || !((remaining_[j] - q).squaredNorm() <= tol2)) continue;
-          labels_[j] = label;
-          queue[tail++] = j;
-          --free_in_cell_[cell];
-        }
-      });
-    }
-    return tail;
-  };
-  std::int32_t best_label = -1;
-  std::size_t best_size = 0;
-  if (target) {
-    float best_d2 = std::numeric_limits<float>::max();
-    std::uint32_t seed = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const float d2 = (remaining_[i] - *target).squaredNorm();
-      if (d2 < best_d2) {
-        best_d2 = d2;
-        seed = static_cast<std::uint32_t>(i);
-      }
-    }
-    best_size = grow(seed, 0);
-    if (best_size == 0) return timeout("clustering");
-    best_label = 0;
-  } else {
-    std::int32_t label = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (labels_[i] >= 0) continue;
-      if (deadline.expired()) return timeout("clustering");
-      const std::size_t size = grow(static_cast<std::uint32_t>(i), label);
-      if (size == 0) return timeout("clustering");
-      if (size > best_size) {
-        best_size = size;
-        best_label = label;
-      }
-      ++label;
-    }
-  }
-  if (best_size < static_cast<std::size_t>(config_.min_cluster_points)) {
-    return lib::make_error(lib::ErrorCode::kNotFound, "no object cluster of at least %d points (largest %zu of %zu left)",
-                           config_.min_cluster_points, best_size, n);
-  }
-  if (best_size > object_.capacity()) {
-    return lib::make_error(lib::ErrorCode::kCapacityExceeded, "object cluster of %zu points exceeds max_object_points %zu",
-                           best_size, object_.capacity());
-  }
-  std::size_t kept = 0;
-  Eigen::Vector3f* object = object_.data();
+  std::size_t largest = 0;
+  std::int32_t label = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (labels_[i] == best_label) object[kept++] = remaining_[i];
+    if (labels_[i] >= 0) continue;
+    if (deadline.expired()) return timeout("clustering");
+    const std::size_t size = grow(static_cast<std::uint32_t>(i), label, deadline);
+    if (size == 0) return timeout("clustering");
+    largest = std::max(largest, size);
+    if (size >= static_cast<std::size_t>(config_.min_cluster_points)) {
+      Cluster c;
+      c.label = label;
+      c.points = static_cast<std::uint32_t>(size);
+      if (!clusters_.push_back(c).ok()) {
+        return lib::make_error(lib::ErrorCode::kCapacityExceeded, "more than max_clusters %zu clusters of %d or more points",
+                               clusters_.capacity(), config_.min_cluster_points);
+      }
+    }
+    ++label;
   }
-  (void)object_.resize(kept);
+  if (clusters_.empty()) {
+    return lib::make_error(lib::ErrorCode::kNotFound, "no object cluster of at least %d points (largest %zu of %zu left)",
+                           config_.min_cluster_points, largest, n);
+  }
+  for (Cluster& c : clusters_) {
+    if (deadline.expired()) return timeout("clustering");
+    summarize(c);
+  }
+  // The order a search tries them in: those the hand can open around first, then the better
+  // observed; equal ones keep the order found (stable, so runs repeat).
+  // Insertion sort: stable and allocation-free (std::stable_sort takes a buffer) over at most
+  // max_clusters entries.
+  const auto before = [](const Cluster& a, const Cluster& b) {
+    if (a.fits_hand != b.fits_hand) return a.fits_hand;
+    return a.points > b.points;
+  };
+  for (std::size_t i = 1; i < clusters_.size(); ++i) {
+    const Cluster c = clusters_[i];
+    std::size_t j = i;
+    for (; j > 0 && before(c, clusters_[j - 1]); --j) clusters_[j] = clusters_[j - 1];
+    clusters_[j] = c;
+  }
+  return clusters_.size();
+}
+
+std::size_t ObjectCloud::nearest_cluster(const Eigen::Vector3f& target) const noexcept {
+  std::size_t best = 0;
+  float best_d2 = std::numeric_limits<float>::max();
+  for (std::size_t i = 0; i < remaining_.size(); ++i) {
+    const float d2 = (remaining_[i] - target).squaredNorm();
+    if (!(d2 < best_d2)) continue;
+    for (std::size_t k = 0; k < clusters_.size(); ++k) {
+      if (clusters_[k].label != labels_[i]) continue;
+      best_d2 = d2;
+      best = k;
+      break;
+    }
+  }
+  return best;
+}
+
+lib::Result<std::span<const Eigen::Vector3f>> ObjectCloud::select(std::size_t k) noexcept {
+  object_.clear();
+  if (k >= clusters_.size()) {
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "object %zu of %zu does not exist", k, clusters_.size());
+  }
+  const Cluster& c = clusters_[k];
+  if (c.points > object_.capacity()) {
+    return lib::make_error(lib::ErrorCode::kCapacityExceeded, "object cluster of %u points exceeds max_object_points %zu",
+                           c.points, object_.capacity());
+  }
+  CGRASP_RETURN_IF_ERROR(object_.resize(c.points));
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < remaining_.size(); ++i) {
+    if (labels_[i] == c.label) object_[kept++] = remaining_[i];
+  }
   return std::span<const Eigen::Vector3f>(object_.span());
+}
+
+lib::Result<std::span<const Eigen::Vector3f>> ObjectCloud::gather_neighbours(std::size_t k, float reach_m) noexcept {
+  neighbours_.clear();
+  if (k >= clusters_.size()) {
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "object %zu of %zu does not exist", k, clusters_.size());
+  }
+  const Cluster& c = clusters_[k];
+  const Eigen::Vector3f lo = c.min_F.array() - reach_m, hi = c.max_F.array() + reach_m;
+  for (std::size_t i = 0; i < remaining_.size(); ++i) {
+    const Eigen::Vector3f& p = remaining_[i];
+    if (labels_[i] == c.label || (p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
+    if (!neighbours_.push_back(p).ok()) {
+      return lib::make_error(lib::ErrorCode::kCapacityExceeded,
+                             "more than max_neighbour_points %zu points of other objects within %.3f m of object %zu",
+                             neighbours_.capacity(), static_cast<double>(reach_m), k);
+    }
+  }
+  return std::span<const Eigen::Vector3f>(neighbours_.span());
 }
 
 }  // namespace cgrasp::grasp

@@ -5,8 +5,10 @@
 #include <array>
 #include <chrono>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cgrasp/lib/alloc_probe.hpp"
@@ -31,7 +33,9 @@ std::unique_ptr<GraspPlanner> planner(const GraspConfig& config = {}) {
 }
 
 // The checks of the quality benchmark, on a cylinder whose whole surface is known.
-void expect_valid(const Grasp& g, const test::Cylinder& cyl, const GraspConfig& config) {
+// camera: nullopt for an estimated sensor, which says nothing of the side the hand may come from.
+void expect_valid(const Grasp& g, const test::Cylinder& cyl, const GraspConfig& config,
+                  const std::optional<Eigen::Vector3d>& camera = kCamera.cast<double>()) {
   const CShape shape = CShape::from(config.gripper);
   const Eigen::Isometry3f X_GF = g.X_FG.inverse().cast<float>();
   int enveloped = 0;
@@ -43,7 +47,9 @@ void expect_valid(const Grasp& g, const test::Cylinder& cyl, const GraspConfig& 
   }
   EXPECT_GT(enveloped, 20) << "the object is not between the fingers";
   // Reachable from the camera side: the hand approaches away from the camera.
-  EXPECT_GT(g.approach_F.dot(g.X_FG.translation() - kCamera.cast<double>()), 0.0);
+  if (camera) {
+    EXPECT_GT(g.approach_F.dot(g.X_FG.translation() - *camera), 0.0);
+  }
   EXPECT_NEAR(g.X_FG.linear().determinant(), 1.0, 1e-5);
 }
 
@@ -178,6 +184,108 @@ TEST(GraspPlanner, ObjectWiderThanTheHandIsOutOfRange) {
   auto r = p->plan(input_of(cloud), lib::Deadline::never());
   ASSERT_FALSE(r.ok()) << "grasp at " << r->grasp.X_FG.translation().transpose() << " width " << r->grasp.width_m;
   EXPECT_EQ(r.status().code(), lib::ErrorCode::kOutOfRange) << r.status().to_string();
+}
+
+TEST(GraspPlanner, AnObjectTheHandFitsIsTriedBeforeALargerOneItDoesNot) {
+  // The 200 mm ball of the test above, and a 60 mm cylinder 0.3 m away: the ball has more
+  // points, but only the cylinder can be held.
+  test::Cylinder cyl;
+  cyl.cx = 0.3f;
+  auto cloud = test::sphere_view({0.f, 0.f, 0.1f}, 0.1f, kCamera);
+  const auto second = test::cylinder_scene(cyl, kCamera, false);
+  cloud.insert(cloud.end(), second.begin(), second.end());
+  auto p = planner();
+  GraspInput in = input_of(cloud);
+  in.search_every_object = true;
+  auto r = p->plan(in, lib::Deadline::never());
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  ASSERT_EQ(r->objects.size(), 2u);
+  EXPECT_EQ(r->object_index, 0u);
+  EXPECT_TRUE(r->objects[0].searched);
+  EXPECT_TRUE(r->objects[0].status.ok());
+  EXPECT_NEAR(r->objects[0].cluster.centroid_F.x(), 0.3f, 0.03f);
+  EXPECT_TRUE(r->objects[1].searched);
+  EXPECT_EQ(r->objects[1].status.code(), lib::ErrorCode::kOutOfRange) << r->objects[1].status.to_string();
+  expect_valid(r->grasp, cyl, p->config());
+  // Without search_every_object the ball is not searched once the cylinder has a grasp.
+  in.search_every_object = false;
+  auto first = p->plan(in, lib::Deadline::never());
+  ASSERT_TRUE(first.ok());
+  EXPECT_FALSE(first->objects[1].searched);
+  EXPECT_TRUE(first->grasp.X_FG.isApprox(r->grasp.X_FG));
+}
+
+TEST(GraspPlanner, TheHandNeitherHitsNorClosesOnANeighbour) {
+  // A 40 mm cylinder 25 mm beside the 60 mm target: many approaches to the target would put a
+  // finger in it or close the fingers on both.
+  const test::Cylinder target;
+  test::Cylinder neighbour;
+  neighbour.cx = 0.075f;
+  neighbour.radius_m = 0.02f;
+  neighbour.height_m = 0.12f;
+  auto cloud = test::cylinder_scene(target, kCamera, false);
+  const auto second = test::cylinder_scene(neighbour, kCamera, false);
+  cloud.insert(cloud.end(), second.begin(), second.end());
+  auto p = planner();
+  GraspInput in = input_of(cloud);
+  in.target_F = lib::Vector3(0.0, 0.0, 0.1);
+  auto r = p->plan(in, lib::Deadline::never());
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_GT(r->search.neighbour_hits, 0u);  // the test ran
+  expect_valid(r->grasp, target, p->config());
+  const CShape hand = CShape::from(p->config().gripper);
+  const Eigen::Isometry3f X_GF = r->grasp.X_FG.inverse().cast<float>();
+  for (const Eigen::Vector3f& p_F : neighbour.surface(0.002f)) {
+    const Eigen::Vector3f q = X_GF * p_F;
+    EXPECT_FALSE(hand.occupies_closed(q.x(), q.y(), q.z())) << "neighbour point in the closed hand: " << p_F.transpose();
+  }
+  for (const Grasp& g : r->ranked) {
+    const Eigen::Isometry3f X = g.X_FG.inverse().cast<float>();
+    for (const Eigen::Vector3f& p_F : second) {
+      const Eigen::Vector3f q = X * p_F;
+      EXPECT_FALSE(hand.occupies_closed(q.x(), q.y(), q.z())) << "ranked grasp closes on the neighbour";
+    }
+  }
+}
+
+TEST(GraspPlanner, AViewpointInTheTablePlaneIsReplacedByAnEstimateAndSaysWhy) {
+  const test::Cylinder cyl;
+  const auto cloud = test::cylinder_scene(cyl, kCamera, true);
+  auto p = planner();
+  GraspInput in = input_of(cloud);
+  in.p_camera_F = lib::Vector3(0.4, 0.4, 0.0);  // a frame origin on the table, as a cell frame's
+  in.camera_is_measured = false;
+  auto r = p->plan(in, lib::Deadline::never());
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_TRUE(r->viewpoint.estimated);
+  EXPECT_NE(r->viewpoint.why_not_sensor.message().find("support plane"), std::string_view::npos);
+  EXPECT_NEAR(r->viewpoint.p_camera_F.z(), p->config().estimated_camera_distance_m + 0.07, 0.05);
+  expect_valid(r->grasp, cyl, p->config(), std::nullopt);
+  // A measured sensor there is the caller's error.
+  in.camera_is_measured = true;
+  auto measured = p->plan(in, lib::Deadline::never());
+  ASSERT_FALSE(measured.ok());
+  EXPECT_EQ(measured.status().code(), lib::ErrorCode::kInvalidArgument);
+  // A good viewpoint from a file is kept.
+  in = input_of(cloud);
+  in.camera_is_measured = false;
+  auto kept = p->plan(in, lib::Deadline::never());
+  ASSERT_TRUE(kept.ok());
+  EXPECT_FALSE(kept->viewpoint.estimated);
+  EXPECT_TRUE(kept->viewpoint.p_camera_F.isApprox(kCamera.cast<double>()));
+}
+
+TEST(GraspPlanner, AViewpointInsideAClosedCloudWithoutTableAsksForTheSensor) {
+  const test::Cylinder cyl;
+  const std::vector<Eigen::Vector3f> closed = cyl.surface(0.004f);  // every side, as a mesh sample
+  auto p = planner();
+  GraspInput in = input_of(closed);
+  in.p_camera_F = lib::Vector3(0.0, 0.0, 0.07);
+  in.camera_is_measured = false;
+  auto r = p->plan(in, lib::Deadline::never());
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), lib::ErrorCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("give the sensor position"), std::string_view::npos) << r.status().to_string();
 }
 
 TEST(GraspPlanner, ThinBoxCornerIsGraspable) {

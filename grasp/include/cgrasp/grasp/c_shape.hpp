@@ -73,6 +73,13 @@ struct CShape {
   [[nodiscard]] float back_m() const noexcept;
   // Inside the finger slab and the inner cylinder: enveloped by the closing fingers.
   [[nodiscard]] bool envelops(float x, float y, float z) const noexcept;
+  // collides() || envelops(), branch-free: what a closed hand holds or occupies (a point of
+  // another object there would be squeezed or hit).
+  [[nodiscard]] bool occupies_closed(float x, float y, float z) const noexcept {
+    const float r_in = r1_m + kContactToleranceM;
+    const bool inner = (std::fabs(x) <= 0.5f * width_m) & (y * y + z * z <= r_in * r_in);
+    return collides(x, y, z) | inner;
+  }
 };
 
 // Eq. 6 in G's z. The paper projects the enveloped points on YOZ, takes their convex hull, and

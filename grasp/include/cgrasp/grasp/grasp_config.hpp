@@ -36,7 +36,12 @@ struct GraspConfig {
                                            // is part of an object, not a table
   double plane_min_inlier_fraction = 0.15; // of the points left when the plane is searched
   double cluster_tolerance_m = 0.012;      // Euclidean clustering neighbour distance
-  int min_cluster_points = 30;
+  int min_cluster_points = 30;             // smaller clusters are not objects, but obstacles
+  // A viewpoint that cannot be the sensor (on or below the support plane, or surrounded by
+  // the points; GraspInput::camera_is_measured false) is replaced by a point this far above
+  // the centroid of the points left above the support plane, along its normal.
+  double estimated_camera_distance_m = 0.8;
+  double min_camera_height_m = 0.05;       // a sensor closer to the support plane is not one
 
   // III.C.2 unseen part.
   double unseen_depth_m = 0.12;     // length of each ray behind a boundary point
@@ -78,6 +83,8 @@ struct GraspConfig {
   std::size_t max_input_points = 640 * 480;
   std::size_t max_scene_voxels = 200000;   // occupied voxels after cropping (table included)
   std::size_t max_object_points = 30000;   // the object's cluster
+  std::size_t max_clusters = 64;           // object clusters above the support plane(s)
+  std::size_t max_neighbour_points = 60000; // other objects' points within the hand's reach
   std::size_t max_unseen_points = 120000;
   std::size_t max_candidates = 4096;       // down-sampled normals
   int max_boundary_image_px = 512;         // side of the boundary image

@@ -2,19 +2,32 @@
 // for unknown objects", IEEE AIM 2017 (sections III.A-III.I), on one single-view point cloud.
 //
 // plan() runs, in order: object cloud (III.B: crop, voxel grid, RANSAC table removal,
-// Euclidean cluster; object_cloud.hpp), unseen part (III.C.2; unseen_part.hpp), normals and
+// Euclidean clusters; object_cloud.hpp), then per object in ObjectCloud's order (or only the
+// object nearest to GraspInput::target_F) until one has a grasp: unseen part (III.C.2;
+// unseen_part.hpp) of the object and of its neighbours (the other points above the planes
+// within the hand's reach), normals and
 // their down-sampling (III.D; normals.hpp), then the search (III.C.1, III.E-I): down-sampled
 // normals in a seeded random order; for each, the C-shape approaches along -n (z_G = -n), its
 // axis x_G turned around z_G in steps of delta_rad starting at the local principal axis
 // (III.E), plus one axis along each removed plane's normal projected on the tangent plane (the
 // attitude that keeps the fingers parallel to a table; not in the paper); the centre from
 // the projected points (III.F, eq. 6: the same value as over their convex hull, see
-// c_shape.hpp); rejection when any observed or unseen point (or a removed table plane)
-// meets the hand (III.G, eq. 1;
-// c_shape.hpp); rejection when the grasp sides' variance exceeds the threshold (III.H); the
+// c_shape.hpp); rejection when any observed or unseen point of the object (or a removed table
+// plane) meets the hand, or a neighbour's observed or unseen point lies in the hand or between
+// its fingers (III.G, eq. 1; c_shape.hpp); rejection when the grasp sides' variance exceeds the threshold (III.H); the
 // force-balance sigma ranks the rest (III.I; grasp_sides.hpp). The search stops after
 // successful_normals_to_compare normals produced grasps (1 = the paper), then tries up to
 // ranked_extra_normals more to collect distinct alternatives (GraspResult::ranked).
+//
+// Viewpoint: the unseen part and the normals' orientation need the sensor position. A measured
+// one (GraspInput::camera_is_measured) is used as given, and one that lies within
+// min_camera_height_m of the support plane is a kInvalidArgument. One read from a file header
+// may be a frame origin instead: when it lies on or below the support plane (the plane's upper
+// side is the one holding more points) or the points surround it (view_cone_resultant below
+// kMinViewConeResultant), the planner puts an estimated sensor estimated_camera_distance_m
+// above the centroid of the points above the support plane, along its normal, and says so in
+// GraspResult::viewpoint; with no support plane to tell up from down that is a
+// kInvalidArgument asking for the sensor position.
 //
 // Frames (monogram notation, lib/frames.hpp): F is the frame of the input cloud (the camera's
 // own optical frame for a raw capture, or any frame the cloud was transformed to); G is the
@@ -65,8 +78,23 @@ struct GraspInput {
   int width = 0;   // 0: unorganized (points_F.size() x 1)
   int height = 1;
   lib::Vector3 p_camera_F = lib::Vector3::Zero();  // sensor position in F
-  std::optional<lib::Vector3> target_F;            // pick the cluster nearest to this point
+  // true: p_camera_F is the sensor (calibration, a user's value); false: it comes from a file
+  // header and may be a frame origin (see Viewpoint above).
+  bool camera_is_measured = true;
+  std::optional<lib::Vector3> target_F;  // search only the object nearest to this point
+  // Search every object (GraspResult::objects then holds each one's grasp or reason), not
+  // only up to the first that has a grasp.
+  bool search_every_object = false;
 };
+
+// The view the search used.
+struct ViewpointUsed {
+  lib::Vector3 p_camera_F = lib::Vector3::Zero();
+  bool estimated = false;
+  lib::Status why_not_sensor;  // when estimated: why the given position could not be the sensor
+};
+
+inline constexpr float kMinViewConeResultant = 0.5f;  // a 120 deg field of view gives about 0.75
 
 struct Grasp {
   lib::Isometry3 X_FG = lib::Isometry3::Identity();
@@ -99,9 +127,18 @@ struct PointCounts {
 };
 
 struct SearchCounts {
-  std::size_t normals_tried = 0, rotations = 0, collisions = 0, table_hits = 0, pulled_back = 0,
+  std::size_t normals_tried = 0, rotations = 0, collisions = 0, neighbour_hits = 0, table_hits = 0, pulled_back = 0,
               too_few_points = 0, width_rejects = 0, variance_rejects = 0, valid = 0,
               degenerate_normals = 0;  // candidates skipped: no normal (III.D.1 degenerate)
+};
+
+// One object of the scene and what the search made of it.
+struct ObjectOutcome {
+  Cluster cluster;
+  bool searched = false;  // false: an earlier object in the order had a grasp (or the deadline)
+  lib::Status status;     // ok: best is its best grasp; else why it has none
+  Grasp best;
+  std::size_t ranked = 0;  // distinct grasps found on it
 };
 
 struct GraspResult {
@@ -110,8 +147,13 @@ struct GraspResult {
   StageTimes times;      // wall (steady clock)
   StageTimes cpu_times;  // the calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID): what each
                          // stage cost while it held a core, whatever the machine's load
-  PointCounts points;
-  SearchCounts search;
+  PointCounts points;   // object, unseen, boundary, candidates: of the grasp's object
+  SearchCounts search;  // of the last object searched
+  ViewpointUsed viewpoint;
+  // Every object above the support plane(s), in the order searched; objects[object_index] is
+  // the grasp's. Valid until the next plan().
+  std::span<const ObjectOutcome> objects;
+  std::size_t object_index = 0;
   // Views into the planner's buffers, valid until the next plan(): the object cloud, the
   // unseen points and the points enveloped by the returned grasp, all in F.
   std::span<const Eigen::Vector3f> object_F;
@@ -163,9 +205,15 @@ class GraspPlanner {
   // normal frame N (origin at the point, z_N = -normal, x_N = local principal axis); R_NF
   // receives N's rotation.
   void load_local(std::uint32_t idx, Eigen::Matrix3f& R_NF) noexcept;
-  // Fills obstacle_x_/y_/z_ with the object's then the unseen points, grouped by cell.
+  // Fills obstacle_x_/y_/z_ with the object's points, its unseen points, then the
+  // neighbours' observed and unseen points, grouped by cell.
   lib::Status index_obstacles(std::span<const Eigen::Vector3f> object, std::span<const Eigen::Vector3f> unseen,
-                              lib::Deadline deadline) noexcept;
+                              std::span<const Eigen::Vector3f> neighbours,
+                              std::span<const Eigen::Vector3f> neighbours_unseen, lib::Deadline deadline) noexcept;
+  // The sensor position for the search (Viewpoint above) into last_.viewpoint.
+  lib::Status resolve_viewpoint(const GraspInput& in, bool surrounded) noexcept;
+  // Unseen parts, normals and search on object k of object_.clusters().
+  lib::Result<GraspResult> search_object(std::size_t k, const Eigen::Vector3f& cam, lib::Deadline deadline) noexcept;
   Rotation evaluate(float cos_t, float sin_t, std::span<const Plane> planes_N) noexcept;
   lib::Result<GraspResult> search(std::span<const std::uint32_t> candidates, lib::Deadline deadline) noexcept;
   // Inserts the best grasp of one normal into ranked_entries_ (sorted, pairwise distinct).
@@ -178,6 +226,7 @@ class GraspPlanner {
   const CShape shape_;
   ObjectCloud object_;
   UnseenPart unseen_;
+  UnseenPart neighbours_unseen_;
   Normals normals_;
   PointGrid object_grid_;
   // Structure of arrays, so that the loops over points vectorize: the obstacles (object then
@@ -187,9 +236,11 @@ class GraspPlanner {
   static constexpr float kObstacleCellM = 0.025f;
   PointGrid obstacle_grid_;
   lib::FixedVector<detail::ObstacleCell> obstacle_cells_;
-  std::size_t object_cells_ = 0;  // obstacle_cells_[0, object_cells_) hold object points
+  std::size_t object_cells_ = 0;  // obstacle_cells_[0, object_cells_) hold object points,
+  std::size_t target_cells_ = 0;  // [object_cells_, target_cells_) its unseen points, the rest neighbours
   lib::FixedVector<float> local_x_, local_y_, local_z_;
-  std::size_t local_observed_ = 0;               // local points [0, local_observed_) are observed
+  std::size_t local_observed_ = 0;               // local points [0, local_observed_) are observed,
+  std::size_t local_target_ = 0;                 // [0, local_target_) the object's, the rest neighbours
   lib::FixedVector<float> centre_x_, centre_y_, centre_z_;  // the local points eq. 6 can use
   std::size_t last_hit_block_ = 0;               // evaluate(): where the last collision was found
   lib::FixedVector<Eigen::Vector3f> near_;       // object points within r1 of the approach point
@@ -198,10 +249,12 @@ class GraspPlanner {
   lib::FixedVector<std::uint32_t> order_;
   lib::FixedVector<detail::RankedEntry> ranked_entries_;
   lib::FixedVector<Grasp> ranked_;
+  lib::FixedVector<ObjectOutcome> objects_;
   std::array<Eigen::Vector3f, 96> hand_samples_G_{};  // outline of the hand, for the table test
   std::size_t hand_sample_count_ = 0;
   std::size_t object_count_ = 0;
   float reach_xy_m_ = 0.f;
+  float hand_reach_m_ = 0.f;  // every hand point lies this close to the approach point
   float reach_z_min_m_ = 0.f;
   float reach_z_max_m_ = 0.f;
   float centre_reach_xy2_ = 0.f;

@@ -1,15 +1,23 @@
-// ObjectCloud: the point cloud of the target object (Lei, Meijer, Wisse 2017, III.B).
+// ObjectCloud: the point clouds of the objects on a table (Lei, Meijer, Wisse 2017, III.B).
 //
 // Stages, each callable (and timed) on its own, in this order:
 //   crop()          finite points inside the workspace box (frame F) and range from the camera;
 //   downsample()    voxel grid, one centroid per voxel;
 //   remove_planes() up to max_planes RANSAC planes, each accepted as a table (or wall) only if
 //                   wide enough (plane_min_extent_m in its short direction) and holding
-//                   enough points; then only points on the camera side of it, beyond the inlier
-//                   band, stay. No plane is not an error: the cloud is taken as already
-//                   segmented (a single-object capture);
-//   cluster()       Euclidean clusters; the target is the cluster of the point nearest to a
-//                   given target, or else the largest one.
+//                   enough points; then only points on its upper side, beyond the inlier band,
+//                   stay. "Upper" is the camera's side when the camera is measured, else the
+//                   side that holds more of the points beyond the band (objects stand on a
+//                   table). No plane is not an error: the cloud is taken as already segmented
+//                   (a single-object capture);
+//   cluster()       every Euclidean cluster of what is left; those of min_cluster_points or
+//                   more are the objects (clusters()), in the order a grasp search should try
+//                   them: objects narrower than the hand opens in some visible direction first,
+//                   then the better observed (more points) first. Smaller clusters stay
+//                   obstacles;
+//   select()        one object's points (object());
+//   gather_neighbours() every other point above the planes within a distance of the object
+//                   (other objects, their small fragments): what the hand must also avoid.
 // Frames: everything is in the cloud frame F; p_camera_F is the sensor position in F.
 // Real-time safety: all buffers are sized in the constructor from GraspConfig capacities;
 // the stages make no heap allocation. RANSAC is seeded from the config (repeatable).
@@ -18,7 +26,6 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <span>
 
 #include "cgrasp/grasp/grasp_config.hpp"
@@ -38,6 +45,17 @@ struct Plane {
 
 inline constexpr int kMaxPlanes = 4;
 
+// One object above the support plane(s): a Euclidean cluster of min_cluster_points or more.
+struct Cluster {
+  std::int32_t label = -1;  // ObjectCloud's label of its points
+  std::uint32_t points = 0;
+  Eigen::Vector3f centroid_F = Eigen::Vector3f::Zero();
+  Eigen::Vector3f min_F = Eigen::Vector3f::Zero();  // axis-aligned bounds in F
+  Eigen::Vector3f max_F = Eigen::Vector3f::Zero();
+  Eigen::Vector3f extents_m = Eigen::Vector3f::Zero();  // along its principal axes, largest first
+  bool fits_hand = false;  // extents_m(1) <= the gripper's max opening
+};
+
 class ObjectCloud {
  public:
   explicit ObjectCloud(const GraspConfig& config);
@@ -48,25 +66,46 @@ class ObjectCloud {
                                               const Eigen::Vector3f& p_camera_F, lib::Deadline deadline) noexcept;
   // kCapacityExceeded when more voxels are occupied than max_scene_voxels.
   [[nodiscard]] lib::Result<std::size_t> downsample(lib::Deadline deadline = lib::Deadline::never()) noexcept;
-  // The number of planes removed; kNotFound when nothing is left above them.
-  [[nodiscard]] lib::Result<int> remove_planes(const Eigen::Vector3f& p_camera_F, lib::Deadline deadline) noexcept;
-  // The object's points; kNotFound when no cluster has min_cluster_points, kCapacityExceeded
-  // when the chosen cluster holds more than max_object_points.
-  [[nodiscard]] lib::Result<std::span<const Eigen::Vector3f>> cluster(
-      const std::optional<Eigen::Vector3f>& target_F, lib::Deadline deadline) noexcept;
+  // The number of planes removed; kNotFound when nothing is left above them. orient_by_camera:
+  // each plane's upper side is p_camera_F's (a measured sensor), else the side holding more
+  // points.
+  [[nodiscard]] lib::Result<int> remove_planes(const Eigen::Vector3f& p_camera_F, bool orient_by_camera,
+                                               lib::Deadline deadline) noexcept;
+  // Mean of the unit directions from p_F to (a sample of) the points left: near 1 when they
+  // lie in one view cone, as a camera sees them; near 0 when p_F is surrounded by them.
+  [[nodiscard]] float view_cone_resultant(const Eigen::Vector3f& p_F) const noexcept;
+  // Centroid of the points left (after remove_planes: those above the planes).
+  [[nodiscard]] Eigen::Vector3f remaining_centroid() const noexcept;
+  // The number of objects (clusters()); kNotFound when no cluster has min_cluster_points,
+  // kCapacityExceeded past max_clusters.
+  [[nodiscard]] lib::Result<std::size_t> cluster(lib::Deadline deadline) noexcept;
+  // The index in clusters() of the object holding the point nearest to target_F.
+  [[nodiscard]] std::size_t nearest_cluster(const Eigen::Vector3f& target_F) const noexcept;
+  // Object k's points (object()); kCapacityExceeded past max_object_points.
+  [[nodiscard]] lib::Result<std::span<const Eigen::Vector3f>> select(std::size_t k) noexcept;
+  // The points not in object k within reach_m of its bounds (neighbours());
+  // kCapacityExceeded past max_neighbour_points.
+  [[nodiscard]] lib::Result<std::span<const Eigen::Vector3f>> gather_neighbours(std::size_t k, float reach_m) noexcept;
 
   [[nodiscard]] std::span<const Plane> planes() const noexcept { return {planes_.data(), planes_.size()}; }
+  [[nodiscard]] std::span<const Cluster> clusters() const noexcept { return clusters_.span(); }
   [[nodiscard]] std::span<const Eigen::Vector3f> object() const noexcept { return object_.span(); }
+  [[nodiscard]] std::span<const Eigen::Vector3f> neighbours() const noexcept { return neighbours_.span(); }
   [[nodiscard]] std::size_t finite_points() const noexcept { return finite_; }
 
  private:
   // One RANSAC plane over remaining_; false when none qualifies as a table.
-  bool find_plane(const Eigen::Vector3f& p_camera_F, lib::Deadline deadline, Plane& out) noexcept;
+  bool find_plane(const Eigen::Vector3f& p_camera_F, bool orient_by_camera, lib::Deadline deadline, Plane& out) noexcept;
+  // Grows the cluster of seed with label into queue_; its size, 0 once the deadline passed.
+  std::size_t grow(std::uint32_t seed, std::int32_t label, lib::Deadline deadline) noexcept;
+  void summarize(Cluster& c) const noexcept;
 
   const GraspConfig config_;
   lib::FixedVector<Eigen::Vector3f> cropped_;
   lib::FixedVector<Eigen::Vector3f> remaining_;
   lib::FixedVector<Eigen::Vector3f> object_;
+  lib::FixedVector<Eigen::Vector3f> neighbours_;
+  lib::FixedVector<Cluster> clusters_;
   lib::FixedVector<std::int32_t> labels_;
   lib::FixedVector<std::uint32_t> queue_;
   lib::FixedVector<std::uint32_t> free_in_cell_;  // clustering: points of a grid cell not yet labelled
