@@ -34,6 +34,17 @@ int report_error(std::string_view command, const lib::Status& status, bool json)
   return exit_code_for(status.code());
 }
 
+int report_error(std::string_view command, const lib::Status& status, bool json, const nlohmann::json& details) {
+  if (!json) return report_error(command, status, false);
+  nlohmann::json doc = details;
+  doc["status"] = std::string(lib::to_string(status.code()));
+  doc["error"] = std::string(status.message());
+  std::fprintf(stderr, "cgrasp %.*s: error: %s: %s\n", static_cast<int>(command.size()), command.data(),
+               std::string(lib::to_string(status.code())).c_str(), std::string(status.message()).c_str());
+  print_json(doc);
+  return exit_code_for(status.code());
+}
+
 void print_json(const nlohmann::json& document) { std::cout << document.dump(2) << std::endl; }
 
 }  // namespace cgrasp::app

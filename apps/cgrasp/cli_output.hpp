@@ -15,6 +15,8 @@ namespace cgrasp::app {
 // Prints an error to stderr ("cgrasp <command>: error: <code>: <message>") and, with json,
 // {"status": "<code>", "error": "<message>"} on stdout. Returns exit_code_for(status.code()).
 int report_error(std::string_view command, const lib::Status& status, bool json);
+// The same, with more fields (what was found before the error) in the JSON document.
+int report_error(std::string_view command, const lib::Status& status, bool json, const nlohmann::json& details);
 
 // Writes one JSON document and a newline to stdout.
 void print_json(const nlohmann::json& document);

@@ -1,9 +1,14 @@
 // `cgrasp grasp FILE.pcd`: find a C-shape grasp (Lei, Meijer, Wisse, AIM 2017) on one cloud.
 //
 //   cgrasp grasp FILE.pcd [--camera X Y Z] [--gripper FILE] [--config FILE] [--target X Y Z]
-//                [--budget-ms N] [--json] [--out DIR]
+//                [--budget-ms N] [--first-object-only] [--json] [--out DIR]
 //
-// The camera position defaults to the translation of the PCD's VIEWPOINT, in the cloud frame.
+// --camera is the sensor position in the cloud frame. Without it the PCD's VIEWPOINT is tried;
+// when that cannot be the sensor (on or below the table, or among the points: a cloud in a robot
+// or world frame), the planner estimates one above the table, and the tool prints it
+// (grasp_planner.hpp, Viewpoint). Every object on the table is searched and listed (--json:
+// "objects", with each one's grasp or the reason it has none); the grasp is the first in the
+// search order that has one.
 // --out DIR writes grasp.png (grasp_picture.hpp: the cloud seen from the camera position looking
 // at the grasp, the object in green, the enveloped points in red and the C-shape in blue) and
 // grasp.pcd (the same colours plus the unseen part in orange, for pcl_viewer or CloudCompare).
@@ -40,6 +45,7 @@ struct Options {
   std::string gripper;
   std::string config;
   double budget_ms = 200.0;
+  bool first_object_only = false;
   bool json = false;
   std::string out;
 };
@@ -109,7 +115,50 @@ Status write_outputs(const std::filesystem::path& dir, const cgrasp::hal::PcdClo
   return cgrasp::hal::save_pcd(dir / "grasp.pcd", pts, colours);
 }
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+template <typename Derived>
+nlohmann::json vec(const Eigen::MatrixBase<Derived>& v) {
+  return {double(v.x()), double(v.y()), double(v.z())};
+}
+
+nlohmann::json grasp_json(const cgrasp::grasp::Grasp& g) {
+  const Eigen::Quaterniond q(g.X_FG.linear());
+  return {{"position_m", vec(g.X_FG.translation())},
+          {"orientation_xyzw", {q.x(), q.y(), q.z(), q.w()}},
+          {"approach", vec(g.approach_F)},
+          {"width_m", g.width_m},
+          {"score", g.score_sigma}};
+}
+
+nlohmann::json viewpoint_json(const cgrasp::grasp::ViewpointUsed& v, const cgrasp::grasp::GraspInput& in) {
+  nlohmann::json j = {{"camera_m", vec(v.p_camera_F)},
+                      {"given_m", vec(in.p_camera_F)},
+                      {"source", in.camera_is_measured ? "--camera" : v.estimated ? "estimated" : "pcd viewpoint"}};
+  if (v.estimated) j["why_not_sensor"] = std::string(v.why_not_sensor.message());
+  return j;
+}
+
+// Every object above the table, in the order searched, with its grasp or why it has none.
+nlohmann::json objects_json(std::span<const cgrasp::grasp::ObjectOutcome> objects) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const cgrasp::grasp::ObjectOutcome& o : objects) {
+    nlohmann::json j = {{"centroid_m", vec(o.cluster.centroid_F)},
+                        {"extent_m", vec(o.cluster.extents_m)},
+                        {"bounds_m", {vec(o.cluster.min_F), vec(o.cluster.max_F)}},
+                        {"points", o.cluster.points},
+                        {"fits_hand", o.cluster.fits_hand}};
+    if (!o.searched) {
+      j["reason"] = "not searched: an object earlier in the order has a grasp, or the budget ran out";
+    } else if (o.status.ok()) {
+      j["grasp"] = grasp_json(o.best);
+      j["ranked"] = o.ranked;
+    } else {
+      j["reason"] = std::string(o.status.message());
+      j["error"] = std::string(cgrasp::lib::to_string(o.status.code()));
+    }
+    list.push_back(std::move(j));
+  }
+  return list;
+}
 
 // CPU of the whole process (all threads the search uses), to set beside the stages' wall times.
 double process_cpu_ms() {
@@ -144,30 +193,45 @@ int run(const Options& o) {
   in.points_F = cloud->points;
   in.width = cloud->organized() ? cloud->width : 0;
   in.height = cloud->organized() ? cloud->height : 1;
-  in.p_camera_F = o.camera.size() == 3 ? Eigen::Vector3d(o.camera[0], o.camera[1], o.camera[2])
-                                       : Eigen::Vector3d(cloud->viewpoint.translation());
+  // A --camera is the sensor; a VIEWPOINT may be a frame origin (the planner then estimates one).
+  in.camera_is_measured = o.camera.size() == 3;
+  in.p_camera_F = in.camera_is_measured ? Eigen::Vector3d(o.camera[0], o.camera[1], o.camera[2])
+                                        : Eigen::Vector3d(cloud->viewpoint.translation());
   if (o.target.size() == 3) in.target_F = Eigen::Vector3d(o.target[0], o.target[1], o.target[2]);
+  in.search_every_object = !o.first_object_only;
   const auto deadline = cgrasp::lib::Deadline::after(
       std::chrono::duration_cast<cgrasp::lib::Nanoseconds>(std::chrono::duration<double, std::milli>(o.budget_ms)));
   const double cpu_before_ms = process_cpu_ms();
   auto result = (*planner)->plan(in, deadline);
   const double cpu_ms = process_cpu_ms() - cpu_before_ms;
-  if (!result.ok()) return cgrasp::app::report_error(cmd, result.status(), o.json);
+  const cgrasp::grasp::GraspResult& seen = (*planner)->last();
+  const nlohmann::json scene = {{"viewpoint", viewpoint_json(seen.viewpoint, in)}, {"objects", objects_json(seen.objects)}};
+  if (seen.viewpoint.estimated) {
+    const Eigen::Vector3d& c = seen.viewpoint.p_camera_F;
+    std::fprintf(stderr, "cgrasp grasp: %.*s: not the sensor; using an estimated sensor at (%.3f, %.3f, %.3f), %.2f m above the points"
+                         " (--camera X Y Z gives the real one)\n",
+                 static_cast<int>(seen.viewpoint.why_not_sensor.message().size()), seen.viewpoint.why_not_sensor.message().data(),
+                 c.x(), c.y(), c.z(), config.estimated_camera_distance_m);
+  }
+  if (!result.ok()) {
+    Status st = result.status();
+    if (!in.camera_is_measured && seen.points.planes == 0 && st.code() == ErrorCode::kInvalidArgument &&
+        st.message().find("viewpoint") != std::string_view::npos) {
+      st = cgrasp::lib::make_error(st.code(), "%.*s (--camera X Y Z)", static_cast<int>(st.message().size()), st.message().data());
+    }
+    return cgrasp::app::report_error(cmd, st, o.json, scene);
+  }
   const auto& r = *result;
   const Eigen::Quaterniond q(r.grasp.X_FG.linear());
   nlohmann::json ranked = nlohmann::json::array();  // alternatives for a motion planner, best first
-  for (const cgrasp::grasp::Grasp& g : r.ranked) {
-    const Eigen::Quaterniond qg(g.X_FG.linear());
-    ranked.push_back({{"position_m", vec(g.X_FG.translation())},
-                      {"orientation_xyzw", {qg.x(), qg.y(), qg.z(), qg.w()}},
-                      {"approach", vec(g.approach_F)},
-                      {"width_m", g.width_m},
-                      {"score", g.score_sigma}});
-  }
+  for (const cgrasp::grasp::Grasp& g : r.ranked) ranked.push_back(grasp_json(g));
   nlohmann::json doc = {
       {"status", "ok"},
       {"gripper", config.gripper.name},
-      {"camera_m", vec(in.p_camera_F)},
+      {"camera_m", vec(r.viewpoint.p_camera_F)},
+      {"viewpoint", scene["viewpoint"]},
+      {"objects", scene["objects"]},
+      {"object_index", r.object_index},
       {"grasp",
        {{"position_m", vec(r.grasp.X_FG.translation())},
         {"orientation_xyzw", {q.x(), q.y(), q.z(), q.w()}},
@@ -188,10 +252,10 @@ int run(const Options& o) {
         {"unseen", r.points.unseen}, {"candidate_normals", r.points.candidates}}},
       {"search",
        {{"normals_tried", r.search.normals_tried}, {"rotations", r.search.rotations},
-        {"collisions", r.search.collisions}, {"valid", r.search.valid}}}};
+        {"collisions", r.search.collisions}, {"neighbour_hits", r.search.neighbour_hits}, {"valid", r.search.valid}}}};
   doc["ranked"] = std::move(ranked);
   if (!o.out.empty()) {
-    const Status st = write_outputs(o.out, *cloud, r, config.gripper, in.p_camera_F);
+    const Status st = write_outputs(o.out, *cloud, r, config.gripper, r.viewpoint.p_camera_F);
     if (!st.ok()) return cgrasp::app::report_error(cmd, st, o.json);
   }
   if (o.json) {
@@ -206,6 +270,15 @@ int run(const Options& o) {
   std::printf("  width_m           %.4f\n  score (sigma)     %.4f rad%s\n", r.grasp.width_m, r.grasp.score_sigma,
               r.budget_expired ? "  (budget expired: best so far)" : "");
   std::printf("  alternatives      %zu distinct grasps (--json lists them)\n", r.ranked.size());
+  std::printf("  objects           %zu above the table; the grasp is on object %zu (--json lists each one's grasp or why none)\n",
+              r.objects.size(), r.object_index);
+  for (std::size_t k = 0; k < r.objects.size(); ++k) {
+    const cgrasp::grasp::ObjectOutcome& ob = r.objects[k];
+    const Eigen::Vector3f& c = ob.cluster.centroid_F;
+    std::printf("    %2zu  centroid %7.3f %7.3f %7.3f  extent %.3f x %.3f x %.3f m  %5u points  %s\n", k, c.x(), c.y(), c.z(),
+                ob.cluster.extents_m(0), ob.cluster.extents_m(1), ob.cluster.extents_m(2), ob.cluster.points,
+                !ob.searched ? "not searched" : ob.status.ok() ? "grasp" : std::string(ob.status.message()).c_str());
+  }
   std::printf("  points            input %zu, cropped %zu, voxels %zu, object %zu, unseen %zu, normals %zu\n",
               r.points.input, r.points.cropped, r.points.voxels, r.points.object, r.points.unseen, r.points.candidates);
   std::printf("  timing_ms         crop %.2f voxel %.2f planes %.2f cluster %.2f unseen %.2f normals %.2f search %.2f total %.2f"
@@ -222,7 +295,10 @@ const cgrasp::app::CommandRegistration kGrasp{"grasp", [](CLI::App& root) {
   cmd->add_option("file", o->file, "PCD file (x y z, optional rgb)")->required();
   cmd->add_option("--camera", o->camera, "Camera position X Y Z in the cloud frame (default: the PCD VIEWPOINT)")
       ->expected(3);
-  cmd->add_option("--target", o->target, "Grasp the cluster nearest to X Y Z (default: the largest)")->expected(3);
+  cmd->add_option("--target", o->target, "Grasp the object nearest to X Y Z (default: the first in the search order with a grasp)")
+      ->expected(3);
+  cmd->add_flag("--first-object-only", o->first_object_only,
+                "Stop at the first object with a grasp (default: search every object, to list each one's grasp)");
   cmd->add_option("--gripper", o->gripper, "Gripper description YAML (default: built-in Lacquey Fetch estimate)");
   cmd->add_option("--config", o->config, "Grasp search config YAML (grasp/config/grasp_default.yaml)");
   cmd->add_option("--budget-ms", o->budget_ms, "Time budget for the whole search, ms (default 200)");
