@@ -1,0 +1,102 @@
+// bench_grasp_real_scenes [runs]: the grasp search on every real capture in the shared data
+// (clouds/*.pcd), as `cgrasp grasp` takes them (the PCD VIEWPOINT may be replaced by an
+// estimate), judged against the full-resolution points and their labels where the file has
+// them (tests/common/grasp_judge.hpp). Per scene: objects found, the verdict, and the median
+// and p99 wall time of plan() over the runs, stopping at the first object with a grasp (as a
+// pick does), beside the same plan() searching every object (as the tool lists them).
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cgrasp/grasp/grasp_planner.hpp"
+#include "cgrasp/hal/camera/pcd_file.hpp"
+#include "grasp_judge.hpp"
+#include "test_data.hpp"
+
+namespace {
+
+using namespace cgrasp;
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 20;
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(test::data_dir() / "clouds", ec)) {
+    if (e.path().extension() == ".pcd") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) {
+    std::printf("skip: no clouds/*.pcd under %s (set CGRASP_DATA_DIR)\n", test::data_dir().c_str());
+    return 0;
+  }
+  std::printf("%d runs per scene after 1 warm-up; default config, Lacquey Fetch estimate, budget unlimited\n", runs);
+  std::printf("%-42s %7s %5s %4s %-9s %9s %9s %10s %6s  %s\n", "scene", "points", "objs", "obj", "view", "med ms", "p99 ms",
+              "every ms", "ratio", "verdict");
+  std::size_t held = 0, labelled = 0, labelled_held = 0;
+  std::vector<double> medians;
+  for (const auto& file : files) {
+    auto cloud = hal::load_pcd(file);
+    if (!cloud.ok()) {
+      std::printf("%-42s load failed: %s\n", file.filename().c_str(), cloud.status().to_string().c_str());
+      continue;
+    }
+    grasp::GraspConfig config;
+    config.max_input_points = std::max(config.max_input_points, cloud->points.size());
+    auto planner = grasp::GraspPlanner::create(config);
+    if (!planner.ok()) return 1;
+    grasp::GraspInput in;
+    in.points_F = cloud->points;
+    in.width = cloud->organized() ? cloud->width : 0;
+    in.height = cloud->organized() ? cloud->height : 1;
+    in.p_camera_F = cloud->viewpoint.translation();
+    in.camera_is_measured = false;
+    std::vector<double> first_ms, every_ms;
+    bool first_found = false, every_found = false;
+    for (int run = 0; run <= runs; ++run) {
+      in.search_every_object = false;
+      first_found = (*planner)->plan(in, lib::Deadline::never()).ok();
+      if (run > 0) first_ms.push_back((*planner)->last().times.total_ms);
+      in.search_every_object = true;
+      every_found = (*planner)->plan(in, lib::Deadline::never()).ok();  // the same grasp when found (re-searched)
+      if (run > 0) every_ms.push_back((*planner)->last().times.total_ms);
+    }
+    in.search_every_object = false;
+    auto r = (*planner)->plan(in, lib::Deadline::never());
+    std::string verdict;
+    bool ok = false;
+    if (!r.ok()) {
+      verdict = "no grasp: " + std::string(r.status().message().substr(0, 90));
+    } else {
+      const test::GraspVerdict v = test::judge_grasp(r->grasp, config.gripper, cloud->points, cloud->labels);
+      ok = v.holds;
+      verdict = v.holds ? (v.object_id >= 2 ? "holds object " + std::to_string(v.object_id) : "holds") : "fails: " + v.reason;
+    }
+    if (every_found != r.ok() || first_found != r.ok()) verdict += " (searching every object disagrees)";
+    const grasp::GraspResult& last = (*planner)->last();
+    const bool has_labels = !cloud->labels.empty();
+    held += ok;
+    labelled += has_labels;
+    labelled_held += has_labels && ok;
+    const double med = quantile(first_ms, 0.5), every = quantile(every_ms, 0.5);
+    medians.push_back(med);
+    std::printf("%-42s %7zu %5zu %4s %-9s %9.2f %9.2f %10.2f %6.2f  %s%s\n", file.filename().c_str(), cloud->points.size(),
+                last.objects.size(), r.ok() ? std::to_string(last.object_index).c_str() : "-",
+                last.viewpoint.estimated ? "estimated" : "given", med, quantile(first_ms, 0.99), every,
+                med > 0 ? every / med : 0.0, has_labels ? "[labelled] " : "", verdict.c_str());
+  }
+  std::printf("held: %zu of %zu captures (%.0f%%), %zu of %zu labelled; median of the scene medians %.2f ms\n", held,
+              files.size(), 100.0 * static_cast<double>(held) / static_cast<double>(files.size()), labelled_held, labelled,
+              quantile(medians, 0.5));
+  return 0;
+}
