@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -118,22 +121,35 @@ struct Recipe {
   double next_due_s = 0.0;
 };
 
+// Recipes one client may hold of each kind; a setup past it is refused with a text message.
+constexpr std::size_t kMaxRecipesPerSession = 8;
+
+// One RTDE client slot; the buffers and recipe lists are allocated once, at start().
 struct RtdeSession {
   ur::UniqueFd fd;
-  int id = 0;
+  int id = 0;  // 0: a free slot
   std::vector<std::uint8_t> rx = std::vector<std::uint8_t>(kBufferBytes);
   std::size_t rx_bytes = 0;
   std::vector<std::uint8_t> tx = std::vector<std::uint8_t>(kBufferBytes);
   std::size_t tx_bytes = 0;
   bool negotiated = false;
   bool started = false;
+  double last_rx_s = 0.0;        // robot time of the last byte received
+  double last_tx_drain_s = 0.0;  // robot time the output queue was last empty or moving
   std::vector<Recipe> outputs;
   std::vector<Recipe> inputs;
+  RtdeSession() {
+    outputs.reserve(kMaxRecipesPerSession);
+    inputs.reserve(kMaxRecipesPerSession);
+  }
 };
 
+// One script connection slot; text holds max_script_bytes, allocated at start().
 struct ScriptSession {
   ur::UniqueFd fd;
-  std::string text;
+  std::vector<char> text;
+  std::size_t bytes = 0;
+  double last_rx_s = 0.0;
 };
 
 }  // namespace
@@ -144,8 +160,11 @@ struct UrSimController::Impl {
   ur::UniqueFd rtde_listener;
   ur::UniqueFd script_listener;
   ur::PeerFilter filter;
-  std::vector<std::unique_ptr<RtdeSession>> sessions;
-  std::vector<ScriptSession> scripts;
+  std::vector<RtdeSession> sessions;   // max_rtde_clients slots
+  std::vector<ScriptSession> scripts;  // max_script_clients slots
+  // Replies are built here: a setup reply may list up to 2049 types (about 20 kB).
+  std::vector<std::uint8_t> reply = std::vector<std::uint8_t>(ur::kRtdeMaxPackageBytes);
+  std::vector<char> types_csv = std::vector<char>(ur::kRtdeMaxPackageBytes);
   int next_session_id = 1;
   std::uint8_t next_recipe_id = 1;
 
@@ -188,11 +207,36 @@ Result<std::unique_ptr<UrSimController>> UrSimController::start(const UrSimConfi
                            config.control_rate_hz);
   }
   CGRASP_RETURN_IF_ERROR(validate(config.limits));
+  if (config.max_rtde_clients < 1 || config.max_rtde_clients > 64) {
+    return lib::make_error(ErrorCode::kInvalidArgument, "sim: max_rtde_clients %d outside [1, 64]",
+                           config.max_rtde_clients);
+  }
+  if (config.max_script_clients < 1 || config.max_script_clients > 64) {
+    return lib::make_error(ErrorCode::kInvalidArgument, "sim: max_script_clients %d outside [1, 64]",
+                           config.max_script_clients);
+  }
+  if (!(config.rtde_idle_timeout_s > 0.0) || !(config.script_idle_timeout_s > 0.0)) {
+    return Status(ErrorCode::kInvalidArgument, "sim: idle timeouts must be positive");
+  }
+  if (config.max_script_bytes < 4096 || config.max_script_bytes > (std::size_t{1} << 24)) {
+    return lib::make_error(ErrorCode::kInvalidArgument, "sim: max_script_bytes %zu outside [4096, 16 MiB]",
+                           config.max_script_bytes);
+  }
+  if (config.rtde_read_budget_bytes < 64 || config.rtde_read_budget_bytes > kBufferBytes ||
+      config.rtde_packages_per_tick < 1) {
+    return lib::make_error(ErrorCode::kInvalidArgument,
+                           "sim: rtde_read_budget_bytes %zu outside [64, %zu] or rtde_packages_per_tick %d < 1",
+                           config.rtde_read_budget_bytes, kBufferBytes, config.rtde_packages_per_tick);
+  }
   std::unique_ptr<UrSimController> sim(new UrSimController(config));
   Impl& impl = *sim->impl_;
   CGRASP_ASSIGN_OR_RETURN(impl.filter, ur::PeerFilter::only(config.allowed_peer));
-  CGRASP_ASSIGN_OR_RETURN(impl.rtde_listener, ur::tcp_listen(config.bind_address, config.rtde_port));
-  CGRASP_ASSIGN_OR_RETURN(impl.script_listener, ur::tcp_listen(config.bind_address, config.script_port));
+  CGRASP_ASSIGN_OR_RETURN(impl.rtde_listener, ur::tcp_listen(config.bind_address, config.rtde_port, 64));
+  CGRASP_ASSIGN_OR_RETURN(impl.script_listener, ur::tcp_listen(config.bind_address, config.script_port, 64));
+  impl.sessions = std::vector<RtdeSession>(static_cast<std::size_t>(config.max_rtde_clients));
+  impl.scripts = std::vector<ScriptSession>(static_cast<std::size_t>(config.max_script_clients));
+  for (auto& script : impl.scripts) script.text.resize(config.max_script_bytes);
+  impl.counters.script_buffer_bytes = impl.scripts.size() * config.max_script_bytes;
   sim->rtde_port_ = ur::local_port(impl.rtde_listener.get());
   sim->script_port_ = ur::local_port(impl.script_listener.get());
   impl.dt_s = 1.0 / config.control_rate_hz;
@@ -236,7 +280,10 @@ UrSimSnapshot UrSimController::snapshot() const {
   s.safety_mode = impl_->safety_mode;
   s.runtime_state = impl_->runtime_state;
   s.program_running = impl_->program_running;
-  s.rtde_clients = static_cast<int>(impl_->sessions.size());
+  s.rtde_clients = static_cast<int>(
+      std::count_if(impl_->sessions.begin(), impl_->sessions.end(), [](const RtdeSession& r) { return r.id != 0; }));
+  s.script_clients = static_cast<int>(
+      std::count_if(impl_->scripts.begin(), impl_->scripts.end(), [](const ScriptSession& r) { return r.fd.valid(); }));
   return s;
 }
 
@@ -276,7 +323,7 @@ void UrSimController::drop_rtde_connections() {
   std::lock_guard lock(mutex_);
   // Close now, not at the next tick, so a test knows when the link went; the server thread
   // erases the sessions at its next tick.
-  for (auto& s : impl_->sessions) s->fd.reset();
+  for (auto& s : impl_->sessions) s.fd.reset();
 }
 
 namespace {
@@ -293,17 +340,152 @@ void queue(RtdeSession& s, std::span<const std::uint8_t> package, std::uint64_t*
   s.tx_bytes += package.size();
 }
 
+// A v2 text message (level, "cgrasp-ursim" as source) queued on a session.
+void queue_message(UrSimController::Impl& impl, RtdeSession& s, ur::MessageLevel level, const char* format, ...)
+    __attribute__((format(printf, 4, 5)));
+void queue_message(UrSimController::Impl& impl, RtdeSession& s, ur::MessageLevel level, const char* format, ...) {
+  char text[256];
+  va_list args;
+  va_start(args, format);
+  const int n = std::vsnprintf(text, sizeof text, format, args);
+  va_end(args);
+  const std::string_view message(text, static_cast<std::size_t>(std::clamp(n, 0, 255)));
+  if (auto bytes = ur::encode_text_message(impl.reply, message, "cgrasp-ursim", level); bytes.ok()) {
+    queue(s, {impl.reply.data(), bytes.value()});
+  }
+}
+
+// Owner of the input variable v (0 = free).
+int& owner_of(UrSimController::Impl& impl, const VarRef& v) {
+  switch (v.var) {
+    case Var::kInputDoubleRegister: return impl.owner_double[v.index];
+    case Var::kInputIntRegister: return impl.owner_int[v.index];
+    case Var::kInputBitRegister: return impl.owner_bit[v.index];
+    default: return impl.owner_slider;
+  }
+}
+
 }  // namespace
+
+// A setup request ('O' or 'I'): the reply lists every name's type; the recipe gets an id only
+// when every name is known (and, for inputs, free) and the request is otherwise valid.
+static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config, RtdeSession& s,
+                         const ur::Package& p) {
+  const bool outputs = p.type == PackageType::kSetupOutputs;
+  const char* kind = outputs ? "output" : "input";
+  double frequency_hz = 0.0;
+  std::string_view names;
+  if (outputs) {
+    const auto r = ur::parse_setup_outputs_request(p.payload);
+    if (r.ok()) {
+      frequency_hz = r->frequency_hz;
+      names = r->names_csv;
+    }
+  } else {
+    names = {reinterpret_cast<const char*>(p.payload.data()), p.payload.size()};
+  }
+  auto refuse_empty = [&] {
+    if (auto n = ur::encode_setup_reply(impl.reply, p.type, 0, {}); n.ok()) queue(s, {impl.reply.data(), n.value()});
+  };
+  if (outputs && p.payload.size() < 8) {
+    queue_message(impl, s, ur::MessageLevel::kError, "setup outputs of %zu bytes: the frequency (8 bytes) is missing",
+                  p.payload.size());
+    return refuse_empty();
+  }
+  if (names.size() > ur::kRtdeMaxSetupNameBytes) {
+    queue_message(impl, s, ur::MessageLevel::kError, "%s recipe of %zu bytes of names: at most %zu are allowed", kind,
+                  names.size(), ur::kRtdeMaxSetupNameBytes);
+    return refuse_empty();
+  }
+  bool valid = true;
+  if (!s.negotiated) {
+    queue_message(impl, s, ur::MessageLevel::kError, "%s setup before the protocol version request ('V')", kind);
+    valid = false;
+  }
+  if (s.started) {
+    queue_message(impl, s, ur::MessageLevel::kError, "%s setup refused while synchronisation runs: pause first", kind);
+    valid = false;
+  }
+  std::vector<Recipe>& recipes = outputs ? s.outputs : s.inputs;
+  if (recipes.size() == kMaxRecipesPerSession) {
+    queue_message(impl, s, ur::MessageLevel::kError, "%s setup refused: this client already holds %zu %s recipes",
+                  kind, kMaxRecipesPerSession, kind);
+    valid = false;
+  }
+  if (outputs && !(frequency_hz > 0.0 && frequency_hz <= config.control_rate_hz)) {
+    queue_message(impl, s, ur::MessageLevel::kError, "output frequency %g Hz outside (0, %g]", frequency_hz,
+                  config.control_rate_hz);
+    valid = false;
+  }
+  // Names of at most 2048 bytes are at most 2049 items of at most 13 type characters and a comma.
+  Recipe recipe;
+  std::size_t csv_bytes = 0;
+  std::size_t unknown = 0;
+  std::size_t in_use = 0;
+  std::string_view first_unknown;
+  std::string_view first_in_use;
+  ur::for_each_csv_item(names, [&](std::string_view name) {
+    VarRef v = outputs ? find_output(name) : find_input(name);
+    if (!outputs && v.type != DataType::kNotFound) {
+      const int owner = owner_of(impl, v);
+      if (owner != 0 && owner != s.id) v.type = DataType::kInUse;
+    }
+    const std::string_view type = ur::to_string(v.type);
+    if (csv_bytes != 0) impl.types_csv[csv_bytes++] = ',';
+    std::memcpy(impl.types_csv.data() + csv_bytes, type.data(), type.size());
+    csv_bytes += type.size();
+    if (v.type == DataType::kNotFound) {
+      if (unknown++ == 0) first_unknown = name;
+      return;
+    }
+    if (v.type == DataType::kInUse) {
+      if (in_use++ == 0) first_in_use = name;
+      return;
+    }
+    if (recipe.setup.field_count < ur::kRtdeMaxRecipeFields) {
+      recipe.vars[recipe.setup.field_count] = v;
+      recipe.setup.types[recipe.setup.field_count] = v.type;
+    }
+    ++recipe.setup.field_count;
+  });
+  if (unknown > 0) {
+    queue_message(impl, s, ur::MessageLevel::kError, "%s recipe refused: %zu unknown name(s), the first '%.*s'", kind,
+                  unknown, static_cast<int>(std::min<std::size_t>(first_unknown.size(), 64)), first_unknown.data());
+    valid = false;
+  }
+  if (in_use > 0) {
+    queue_message(impl, s, ur::MessageLevel::kError, "input recipe refused: %zu input(s) held by another client, the "
+                  "first '%.*s'", in_use, static_cast<int>(std::min<std::size_t>(first_in_use.size(), 64)),
+                  first_in_use.data());
+    valid = false;
+  }
+  if (recipe.setup.field_count > ur::kRtdeMaxRecipeFields) {
+    queue_message(impl, s, ur::MessageLevel::kError, "%s recipe of %zu fields: at most %zu are allowed", kind,
+                  recipe.setup.field_count, ur::kRtdeMaxRecipeFields);
+    valid = false;
+  }
+  std::uint8_t id = 0;
+  if (valid) {
+    id = impl.next_recipe_id;
+    impl.next_recipe_id = impl.next_recipe_id == 255 ? 1 : impl.next_recipe_id + 1;
+    recipe.setup.recipe_id = id;
+    if (outputs) {
+      recipe.period_s = 1.0 / frequency_hz;
+    } else {
+      for (std::size_t i = 0; i < recipe.setup.field_count; ++i) owner_of(impl, recipe.vars[i]) = s.id;
+    }
+    recipes.push_back(recipe);
+  }
+  const auto n = ur::encode_setup_reply(impl.reply, p.type, id, {impl.types_csv.data(), csv_bytes});
+  if (n.ok()) queue(s, {impl.reply.data(), n.value()});
+}
 
 // The server side of one RTDE request. Returns false when the session must be closed.
 static bool handle_rtde(UrSimController::Impl& impl, const UrSimConfig& config, RtdeSession& s,
                         const ur::Package& p) {
-  std::array<std::uint8_t, 4096> out{};
+  std::span<std::uint8_t> out = impl.reply;
   auto send = [&](const Result<std::size_t>& n) {
     if (n.ok()) queue(s, {out.data(), n.value()});
-  };
-  auto message = [&](std::string_view text, ur::MessageLevel level) {
-    send(ur::encode_text_message(out, text.substr(0, 255), "cgrasp-ursim", level));
   };
   switch (p.type) {
     case PackageType::kRequestProtocolVersion: {
@@ -317,72 +499,16 @@ static bool handle_rtde(UrSimController::Impl& impl, const UrSimConfig& config, 
       send(ur::encode_urcontrol_version_reply(out, config.version));
       return true;
     case PackageType::kSetupOutputs:
-    case PackageType::kSetupInputs: {
-      const bool outputs = p.type == PackageType::kSetupOutputs;
-      double frequency_hz = 0.0;
-      std::string_view names;
-      if (outputs) {
-        const auto r = ur::parse_setup_outputs_request(p.payload);
-        if (!r.ok()) return false;
-        frequency_hz = r->frequency_hz;
-        names = r->names_csv;
-      } else {
-        names = {reinterpret_cast<const char*>(p.payload.data()), p.payload.size()};
-      }
-      Recipe recipe;
-      std::string types;
-      bool valid = !s.started && s.negotiated;
-      ur::for_each_csv_item(names, [&](std::string_view name) {
-        VarRef v = outputs ? find_output(name) : find_input(name);
-        if (!outputs && v.type != DataType::kNotFound) {
-          const int owner = v.var == Var::kInputDoubleRegister ? impl.owner_double[v.index]
-                            : v.var == Var::kInputIntRegister  ? impl.owner_int[v.index]
-                            : v.var == Var::kInputBitRegister  ? impl.owner_bit[v.index]
-                                                               : impl.owner_slider;
-          if (owner != 0 && owner != s.id) v.type = DataType::kInUse;
-        }
-        if (!types.empty()) types += ',';
-        types += ur::to_string(v.type);
-        if (recipe.setup.field_count == ur::kRtdeMaxRecipeFields || v.type == DataType::kNotFound ||
-            v.type == DataType::kInUse) {
-          valid = false;
-          return;
-        }
-        recipe.vars[recipe.setup.field_count] = v;
-        recipe.setup.types[recipe.setup.field_count++] = v.type;
-      });
-      if (outputs && !(frequency_hz > 0.0 && frequency_hz <= config.control_rate_hz)) {
-        char text[96];
-        std::snprintf(text, sizeof text, "output frequency %g Hz outside (0, %g]", frequency_hz,
-                      config.control_rate_hz);
-        message(text, ur::MessageLevel::kError);
-        valid = false;
-      }
-      if (s.started) message("setup refused while synchronisation runs: pause first", ur::MessageLevel::kError);
-      std::uint8_t id = 0;
-      if (valid) {
-        id = impl.next_recipe_id;
-        impl.next_recipe_id = impl.next_recipe_id == 255 ? 1 : impl.next_recipe_id + 1;
-        recipe.setup.recipe_id = id;
-        if (outputs) {
-          recipe.period_s = 1.0 / frequency_hz;
-          s.outputs.push_back(recipe);
-        } else {
-          for (std::size_t i = 0; i < recipe.setup.field_count; ++i) {
-            const VarRef& v = recipe.vars[i];
-            if (v.var == Var::kInputDoubleRegister) impl.owner_double[v.index] = s.id;
-            if (v.var == Var::kInputIntRegister) impl.owner_int[v.index] = s.id;
-            if (v.var == Var::kInputBitRegister) impl.owner_bit[v.index] = s.id;
-            if (v.var == Var::kSpeedSliderMask || v.var == Var::kSpeedSliderFraction) impl.owner_slider = s.id;
-          }
-          s.inputs.push_back(recipe);
-        }
-      }
-      send(ur::encode_setup_reply(out, p.type, id, types));
+    case PackageType::kSetupInputs:
+      handle_setup(impl, config, s, p);
       return true;
-    }
     case PackageType::kStart: {
       const bool ok = s.negotiated && (!s.outputs.empty() || !s.inputs.empty());
+      if (!s.negotiated) {
+        queue_message(impl, s, ur::MessageLevel::kError, "start before the protocol version request ('V')");
+      } else if (!ok) {
+        queue_message(impl, s, ur::MessageLevel::kError, "start refused: no output or input recipe is set up");
+      }
       if (ok && !s.started) {
         // The first package goes out at this tick's publish, after the robot steps.
         for (auto& r : s.outputs) r.next_due_s = impl.time_s + impl.dt_s;
@@ -479,6 +605,18 @@ void put_field(ur::DataPackageWriter& w, const UrSimController::Impl& impl, cons
   }
 }
 
+// A protective stop raised by the controller itself, as the robot does for a servo target it
+// cannot follow: the arm brakes, the program pauses, clients see PROTECTIVE_STOP.
+void protective_stop(UrSimController::Impl& impl, const char* why) {
+  impl.safety_mode = static_cast<std::int32_t>(ur::SafetyMode::kProtectiveStop);
+  impl.model.brake();
+  impl.program_running = false;
+  impl.program_stopping = false;
+  impl.runtime_state = static_cast<std::uint32_t>(ur::RuntimeState::kPaused);
+  ++impl.counters.protective_stops;
+  CGRASP_LOG_WARN("sim", "protective stop: %s", why);
+}
+
 // One period of the robot: the servo program's semantics, or standing / stopping.
 void step_robot(UrSimController::Impl& impl) {
   const bool safety_ok = impl.safety_mode == static_cast<std::int32_t>(ur::SafetyMode::kNormal) ||
@@ -507,6 +645,11 @@ void step_robot(UrSimController::Impl& impl) {
       if (impl.fresh && cmd == ur::kCommandServo) {
         lib::Vector6 q;
         for (int j = 0; j < kArmJoints; ++j) q[j] = impl.input_double[ur::kTargetDoubleRegister0 + j];
+        const JointLimits& limits = impl.model.limits();
+        if (!q.allFinite()) return protective_stop(impl, "servo target is not finite");
+        if ((q.array() < limits.position_min_rad.array()).any() || (q.array() > limits.position_max_rad.array()).any()) {
+          return protective_stop(impl, "servo target outside the joint position range");
+        }
         impl.model.step_servo(q, impl.dt_s);
         return;
       }
@@ -545,7 +688,25 @@ void run_script(UrSimController::Impl& impl, std::string_view text) {
                   impl.program.keepalive_cycles);
 }
 
-void accept_all(UrSimController::Impl& impl, const UrSimConfig& config) {
+void close_session(UrSimController::Impl& impl, RtdeSession& s) {
+  release_inputs(impl, s.id);
+  s.fd.reset();
+  s.id = 0;
+  s.rx_bytes = 0;
+  s.tx_bytes = 0;
+  s.negotiated = false;
+  s.started = false;
+  s.outputs.clear();  // keeps the reserved capacity
+  s.inputs.clear();
+}
+
+// Sends what the queue holds now, then closes (a goodbye text message, best effort).
+void flush_and_close(UrSimController::Impl& impl, RtdeSession& s) {
+  if (s.tx_bytes > 0) (void)ur::send_some(s.fd.get(), {s.tx.data(), s.tx_bytes});  // closing anyway
+  close_session(impl, s);
+}
+
+void accept_all(UrSimController::Impl& impl) {
   while (true) {
     auto c = ur::accept_filtered(impl.rtde_listener.get(), impl.filter);
     if (!c.ok()) {
@@ -554,14 +715,24 @@ void accept_all(UrSimController::Impl& impl, const UrSimConfig& config) {
       CGRASP_LOG_WARN("sim", "rtde: %s", std::string(c.status().message()).c_str());
       continue;
     }
-    if (static_cast<int>(impl.sessions.size()) >= config.max_rtde_clients) {
+    const auto slot = std::find_if(impl.sessions.begin(), impl.sessions.end(), [](const RtdeSession& s) { return s.id == 0; });
+    if (slot == impl.sessions.end()) {
       ++impl.counters.refused_connections;
+      char text[96];
+      const int n = std::snprintf(text, sizeof text, "connection refused: %zu RTDE clients are connected, the maximum",
+                                  impl.sessions.size());
+      std::array<std::uint8_t, 128> out{};
+      if (auto bytes = ur::encode_text_message(out, {text, static_cast<std::size_t>(std::clamp(n, 0, 95))},
+                                               "cgrasp-ursim", ur::MessageLevel::kError);
+          bytes.ok()) {
+        (void)ur::send_some(c.value().get(), {out.data(), bytes.value()});  // closing anyway
+      }
       continue;  // closing c refuses it
     }
-    auto s = std::make_unique<RtdeSession>();
-    s->fd = std::move(c).value();
-    s->id = impl.next_session_id++;
-    impl.sessions.push_back(std::move(s));
+    slot->fd = std::move(c).value();
+    slot->id = impl.next_session_id++;
+    slot->last_rx_s = impl.time_s;
+    slot->last_tx_drain_s = impl.time_s;
   }
   while (true) {
     auto c = ur::accept_filtered(impl.script_listener.get(), impl.filter);
@@ -571,89 +742,121 @@ void accept_all(UrSimController::Impl& impl, const UrSimConfig& config) {
       CGRASP_LOG_WARN("sim", "script: %s", std::string(c.status().message()).c_str());
       continue;
     }
-    impl.scripts.push_back(ScriptSession{std::move(c).value(), {}});
+    const auto slot = std::find_if(impl.scripts.begin(), impl.scripts.end(), [](const ScriptSession& s) { return !s.fd.valid(); });
+    if (slot == impl.scripts.end()) {
+      ++impl.counters.refused_connections;
+      continue;  // the secondary interface has no message for it: closing refuses it
+    }
+    slot->fd = std::move(c).value();
+    slot->bytes = 0;
+    slot->last_rx_s = impl.time_s;
   }
 }
 
-void serve_scripts(UrSimController::Impl& impl) {
-  for (auto it = impl.scripts.begin(); it != impl.scripts.end();) {
-    std::array<std::uint8_t, 4096> buffer{};
+void serve_scripts(UrSimController::Impl& impl, const UrSimConfig& config) {
+  for (ScriptSession& script : impl.scripts) {
+    if (!script.fd.valid()) continue;
     bool closed = false;
-    while (true) {
-      auto n = ur::receive_some(it->fd.get(), buffer);
-      if (!n.ok()) {
-        closed = true;
-        break;
-      }
-      if (n.value() == 0) break;
-      it->text.append(reinterpret_cast<const char*>(buffer.data()), n.value());
-      if (it->text.size() > 1 << 20) {
-        closed = true;
-        break;
+    bool oversized = false;
+    // One read per tick into the slot; once it is full, one probe byte tells an oversized script.
+    const std::size_t room = script.text.size() - script.bytes;
+    std::uint8_t probe = 0;
+    const std::span<std::uint8_t> into =
+        room > 0 ? std::span<std::uint8_t>(reinterpret_cast<std::uint8_t*>(script.text.data()) + script.bytes, room)
+                 : std::span<std::uint8_t>(&probe, 1);
+    auto n = ur::receive_some(script.fd.get(), into);
+    if (!n.ok()) {
+      closed = true;
+    } else if (n.value() > 0) {
+      script.last_rx_s = impl.time_s;
+      if (room > 0) {
+        script.bytes += n.value();
+      } else {
+        oversized = true;
       }
     }
+    const std::string_view text(script.text.data(), script.bytes);
     // A program is complete at its top-level "end" line or when the sender closes.
-    const bool complete = it->text.size() >= 4 && it->text.ends_with("\nend\n");
-    if (complete || closed) {
-      if (!it->text.empty()) run_script(impl, it->text);
-      it = impl.scripts.erase(it);
+    const bool complete = text.ends_with("\nend\n");
+    const bool idle = impl.time_s - script.last_rx_s > config.script_idle_timeout_s;
+    if (oversized) {
+      ++impl.counters.scripts_refused;
+      CGRASP_LOG_WARN("sim", "script refused: longer than %zu bytes", config.max_script_bytes);
+    } else if (idle && !complete) {
+      ++impl.counters.idle_closed;
+      if (!text.empty()) ++impl.counters.scripts_refused;
+      CGRASP_LOG_WARN("sim", "script connection closed: no byte for %.1f s", config.script_idle_timeout_s);
+    } else if (complete || closed) {
+      if (!text.empty()) run_script(impl, text);
     } else {
-      ++it;
+      continue;
     }
+    script.fd.reset();
+    script.bytes = 0;
   }
 }
 
 // Takes in every client's requests and input packages (before the robot steps, so a target
-// sent before a program starts is in the registers when it first reads them).
+// sent before a program starts is in the registers when it first reads them). Per client at
+// most rtde_read_budget_bytes are read and rtde_packages_per_tick handled: one client cannot
+// hold the tick, whatever it sends.
 void receive_rtde(UrSimController::Impl& impl, const UrSimConfig& config) {
-  for (auto it = impl.sessions.begin(); it != impl.sessions.end();) {
-    RtdeSession& s = **it;
+  for (RtdeSession& s : impl.sessions) {
+    if (s.id == 0) continue;
     bool keep = s.fd.valid();
-    while (keep) {
-      auto n = ur::receive_some(s.fd.get(), {s.rx.data() + s.rx_bytes, s.rx.size() - s.rx_bytes});
+    std::size_t budget = config.rtde_read_budget_bytes;
+    while (keep && budget > 0 && s.rx_bytes < s.rx.size()) {
+      const std::size_t want = std::min(budget, s.rx.size() - s.rx_bytes);
+      auto n = ur::receive_some(s.fd.get(), {s.rx.data() + s.rx_bytes, want});
       if (!n.ok()) {
         keep = false;
         break;
       }
       if (n.value() == 0) break;
       s.rx_bytes += n.value();
-      std::size_t at = 0;
-      while (keep) {
-        auto framed = ur::frame_package({s.rx.data() + at, s.rx_bytes - at});
-        if (!framed.ok()) {
-          keep = framed.status().code() == ErrorCode::kUnavailable;
-          break;
-        }
-        at += framed->total_bytes;
-        keep = handle_rtde(impl, config, s, framed.value());
+      budget -= n.value();
+      s.last_rx_s = impl.time_s;
+    }
+    std::size_t at = 0;
+    for (int handled = 0; keep && handled < config.rtde_packages_per_tick; ++handled) {
+      auto framed = ur::frame_package({s.rx.data() + at, s.rx_bytes - at});
+      if (!framed.ok()) {
+        keep = framed.status().code() == ErrorCode::kUnavailable;
+        break;
       }
+      at += framed->total_bytes;
+      keep = handle_rtde(impl, config, s, framed.value());
+    }
+    if (keep) {
       std::memmove(s.rx.data(), s.rx.data() + at, s.rx_bytes - at);
       s.rx_bytes -= at;
     }
-    if (!keep) {
-      release_inputs(impl, s.id);
-      it = impl.sessions.erase(it);
-    } else {
-      ++it;
+    if (keep && !s.started && impl.time_s - s.last_rx_s > config.rtde_idle_timeout_s) {
+      ++impl.counters.idle_closed;
+      queue_message(impl, s, ur::MessageLevel::kError, "closing: no request for %.1f s and no synchronisation running",
+                    config.rtde_idle_timeout_s);
+      CGRASP_LOG_WARN("sim", "rtde: client %d idle for %.1f s, closed", s.id, config.rtde_idle_timeout_s);
+      flush_and_close(impl, s);
+    } else if (!keep) {
+      close_session(impl, s);
     }
   }
 }
 
 // Queues the output packages due at this robot time and flushes every client's queue.
-void publish_rtde(UrSimController::Impl& impl) {
-  for (auto it = impl.sessions.begin(); it != impl.sessions.end();) {
-    RtdeSession& s = **it;
+void publish_rtde(UrSimController::Impl& impl, const UrSimConfig& config) {
+  for (RtdeSession& s : impl.sessions) {
+    if (s.id == 0) continue;
     bool keep = s.fd.valid();
     if (keep && s.started && !impl.silent) {
-      std::array<std::uint8_t, 4096> out{};
       for (auto& r : s.outputs) {
         if (impl.time_s + 1e-9 < r.next_due_s) continue;
         r.next_due_s += r.period_s;
         if (r.next_due_s < impl.time_s) r.next_due_s = impl.time_s + r.period_s;  // fell behind: skip
-        ur::DataPackageWriter w(out, r.setup);
+        ur::DataPackageWriter w(impl.reply, r.setup);
         for (std::size_t i = 0; i < r.setup.field_count; ++i) put_field(w, impl, r.vars[i]);
         if (const auto bytes = w.finish(); bytes.ok()) {
-          queue(s, {out.data(), bytes.value()}, &impl.counters.output_packages_dropped);
+          queue(s, {impl.reply.data(), bytes.value()}, &impl.counters.output_packages_dropped);
           ++impl.counters.data_packages_sent;
         }
       }
@@ -662,17 +865,19 @@ void publish_rtde(UrSimController::Impl& impl) {
       auto sent = ur::send_some(s.fd.get(), {s.tx.data(), s.tx_bytes});
       if (!sent.ok()) {
         keep = false;
-      } else {
+      } else if (sent.value() > 0) {
         std::memmove(s.tx.data(), s.tx.data() + sent.value(), s.tx_bytes - sent.value());
         s.tx_bytes -= sent.value();
+        s.last_tx_drain_s = impl.time_s;
       }
     }
-    if (!keep) {
-      release_inputs(impl, s.id);
-      it = impl.sessions.erase(it);
-    } else {
-      ++it;
+    if (s.tx_bytes == 0) s.last_tx_drain_s = impl.time_s;
+    if (keep && impl.time_s - s.last_tx_drain_s > config.rtde_idle_timeout_s) {
+      ++impl.counters.idle_closed;
+      CGRASP_LOG_WARN("sim", "rtde: client %d has not read for %.1f s, closed", s.id, config.rtde_idle_timeout_s);
+      keep = false;
     }
+    if (!keep) close_session(impl, s);
   }
 }
 
@@ -707,12 +912,12 @@ void UrSimController::run() noexcept {
       ++impl_->counters.late_ticks;
       if (late_ns > 10 * period_ns) next = now;  // a long stall: restart the schedule
     }
-    accept_all(*impl_, config_);
+    accept_all(*impl_);
     receive_rtde(*impl_, config_);
-    serve_scripts(*impl_);
+    serve_scripts(*impl_, config_);
     step_robot(*impl_);
     impl_->time_s += impl_->dt_s;
-    publish_rtde(*impl_);
+    publish_rtde(*impl_, config_);
   }
 }
 

@@ -410,6 +410,9 @@ Status UrRtdeArm::read(JointState& state) noexcept {
     sample_at_last_read_ = sample_.sample;
   }
   state = sample_;
+  if (!sample_.q_rad.allFinite() || !sample_.qd_rad_s.allFinite()) {
+    return fail(Status(ErrorCode::kDeviceFault, "ur: the robot reports non-finite joint positions or velocities"));
+  }
   if (!safety_allows_motion(sample_.safety)) {
     return fail(lib::make_error(ErrorCode::kDeviceFault, "ur: robot safety is %s (safety_mode %d)",
                                 std::string_view(to_string(sample_.safety)).data(), safety_mode_));

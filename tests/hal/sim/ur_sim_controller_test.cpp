@@ -9,11 +9,18 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <limits>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "cgrasp/hal/ur/servo_program.hpp"
 
 namespace cgrasp::hal::sim {
 namespace {
@@ -58,6 +65,20 @@ class RawClient {
     }
     return {};
   }
+  // True when the peer closed the connection within timeout_ms, whatever it sent first.
+  bool drained_until_closed(int timeout_ms) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    while (std::chrono::steady_clock::now() < end) {
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 50) <= 0) continue;
+      std::uint8_t b[4096];
+      if (::recv(fd_, b, sizeof b, 0) <= 0) return true;
+    }
+    return false;
+  }
+  void shutdown_write() { ::shutdown(fd_, SHUT_WR); }
+  // Sends without checking (a flooder ignores a peer that went away).
+  ssize_t send_raw(const Bytes& b) { return ::send(fd_, b.data(), b.size(), MSG_NOSIGNAL); }
   // True when the peer closed the connection within timeout_ms.
   bool closed_by_peer(int timeout_ms) {
     pollfd p{fd_, POLLIN, 0};
@@ -86,8 +107,11 @@ class RawClient {
 
 Bytes package(char type, const Bytes& payload) {
   const std::size_t size = payload.size() + 3;
-  Bytes b{static_cast<std::uint8_t>(size >> 8), static_cast<std::uint8_t>(size), static_cast<std::uint8_t>(type)};
-  b.insert(b.end(), payload.begin(), payload.end());
+  Bytes b(size);
+  b[0] = static_cast<std::uint8_t>(size >> 8);
+  b[1] = static_cast<std::uint8_t>(size);
+  b[2] = static_cast<std::uint8_t>(type);
+  std::copy(payload.begin(), payload.end(), b.begin() + 3);
   return b;
 }
 
@@ -305,6 +329,302 @@ TEST(UrSimScript, ForeignScriptsAreRefusedAndTheServoProgramRuns) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_FALSE(sim->snapshot().program_running);
+}
+
+// ---- The measured stalls: none of these may lock clients out or stop the control tick.
+
+std::string csv_of(const std::string& name, int count) {
+  std::string s;
+  for (int i = 0; i < count; ++i) s += (i == 0 ? "" : ",") + name;
+  return s;
+}
+
+void negotiate(RawClient& c) {
+  c.send({0x00, 0x05, 'V', 0x00, 0x02});
+  ASSERT_EQ(c.receive_type('V'), (Bytes{0x00, 0x04, 'V', 0x01}));
+}
+
+TEST(UrSimLimits, FourIdleClientsDoNotLockOutAFifth) {
+  {
+    auto sim = start_sim();  // the default cap leaves room beside four silent clients
+    ASSERT_NE(sim, nullptr);
+    std::vector<std::unique_ptr<RawClient>> idle;
+    for (int i = 0; i < 4; ++i) idle.push_back(std::make_unique<RawClient>(sim->rtde_port()));
+    RawClient fifth(sim->rtde_port());
+    negotiate(fifth);
+  }
+  UrSimConfig config;  // at the cap: refused with a message, served once the idle ones time out
+  config.max_rtde_clients = 4;
+  config.rtde_idle_timeout_s = 0.3;
+  auto sim = start_sim(config);
+  ASSERT_NE(sim, nullptr);
+  std::vector<std::unique_ptr<RawClient>> idle;
+  for (int i = 0; i < 4; ++i) idle.push_back(std::make_unique<RawClient>(sim->rtde_port()));
+  for (int i = 0; i < 200 && sim->snapshot().rtde_clients < 4; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(sim->snapshot().rtde_clients, 4);
+  {
+    RawClient refused(sim->rtde_port());
+    const Bytes m = refused.receive(2000);
+    ASSERT_GE(m.size(), 4u);
+    EXPECT_EQ(m[2], 'M');
+    const std::string text(m.begin() + 4, m.begin() + 4 + m[3]);
+    EXPECT_NE(text.find("maximum"), std::string::npos) << text;
+    EXPECT_TRUE(refused.drained_until_closed(2000));
+  }
+  for (auto& c : idle) EXPECT_TRUE(c->drained_until_closed(3000));
+  EXPECT_GE(sim->snapshot().idle_closed, 4u);
+  RawClient fifth(sim->rtde_port());
+  negotiate(fifth);
+}
+
+TEST(UrSimLimits, AClientStreamingWithoutPauseDoesNotStopRobotTimeOrOtherClientsData) {
+  auto sim = start_sim();
+  ASSERT_NE(sim, nullptr);
+  RawClient good(sim->rtde_port());
+  negotiate(good);
+  good.send(package('O', with_text(k125Hz, "timestamp")));
+  ASSERT_NE(good.receive_type('O')[3], 0);
+  good.send({0x00, 0x03, 'S'});
+  ASSERT_EQ(good.receive_type('S'), (Bytes{0x00, 0x04, 'S', 0x01}));
+
+  // The flooder sends version requests back to back and never reads a reply.
+  std::atomic<bool> flooding{true};
+  std::atomic<std::uint64_t> flood_bytes{0};
+  RawClient flooder(sim->rtde_port());
+  std::thread flood([&] {
+    Bytes burst;
+    for (int i = 0; i < 4096; ++i) burst.insert(burst.end(), {0x00, 0x03, 'v'});
+    while (flooding) {
+      const ssize_t n = flooder.send_raw(burst);
+      if (n <= 0) break;
+      flood_bytes += static_cast<std::uint64_t>(n);
+    }
+  });
+  const double t0 = sim->snapshot().robot_time_s;
+  std::vector<double> stamps;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  while (std::chrono::steady_clock::now() < end) {
+    const Bytes u = good.receive_type('U', 500);
+    if (u.size() != 12) break;
+    stamps.push_back(be_double(&u[4]));
+  }
+  const double t1 = sim->snapshot().robot_time_s;
+  flooding = false;
+  flooder.shutdown_write();
+  flood.join();
+  std::printf("flooder sent %.1f MB; robot time advanced %.3f s; the other client got %zu packages\n",
+              static_cast<double>(flood_bytes.load()) / 1e6, t1 - t0, stamps.size());
+  EXPECT_GT(flood_bytes.load(), 1'000'000u);  // it really flooded
+  // Liveness, not timing: a stalled tick gives ~0 s and no packages; the bounds leave room
+  // for a loaded machine.
+  EXPECT_GT(t1 - t0, 0.25);
+  EXPECT_GT(stamps.size(), 25u);
+  for (std::size_t i = 1; i < stamps.size(); ++i) EXPECT_GT(stamps[i], stamps[i - 1]);
+}
+
+TEST(UrSimLimits, ASixHundredNameSetupGetsItsFullReply) {
+  auto sim = start_sim();
+  ASSERT_NE(sim, nullptr);
+  RawClient c(sim->rtde_port());
+  negotiate(c);
+  // 600 unknown names in 1199 bytes: 600 NOT_FOUND, a 6003-byte reply (more than 4096).
+  c.send(package('O', with_text(k125Hz, csv_of("q", 600))));
+  const Bytes o = c.receive_type('O');
+  ASSERT_EQ(o.size(), 3u + 1u + 600u * 10u - 1u);
+  EXPECT_EQ(o[3], 0);
+  EXPECT_EQ(std::string(o.begin() + 4, o.end()), csv_of("NOT_FOUND", 600));
+  c.send(package('I', with_text({}, csv_of("q", 600))));
+  const Bytes i = c.receive_type('I');
+  ASSERT_EQ(i.size(), 3u + 1u + 600u * 10u - 1u);
+  EXPECT_EQ(i[3], 0);
+
+  // 200 real fields (1799 bytes of names): accepted, and its 9604-byte data packages arrive.
+  c.send(package('O', with_text(k125Hz, csv_of("actual_q", 200))));
+  const Bytes ok = c.receive_type('O');
+  ASSERT_EQ(ok.size(), 3u + 1u + 200u * 9u - 1u);
+  EXPECT_NE(ok[3], 0);
+  EXPECT_EQ(std::string(ok.begin() + 4, ok.end()), csv_of("VECTOR6D", 200));
+  c.send({0x00, 0x03, 'S'});
+  ASSERT_EQ(c.receive_type('S'), (Bytes{0x00, 0x04, 'S', 0x01}));
+  const Bytes u = c.receive_type('U');
+  ASSERT_EQ(u.size(), 3u + 1u + 200u * 48u);
+  EXPECT_NEAR(be_double(&u[4 + 48 * 199 + 8]), UrSimConfig{}.q0_rad[1], 1e-12);
+  c.send({0x00, 0x03, 'P'});
+  ASSERT_EQ(c.receive_type('P'), (Bytes{0x00, 0x04, 'P', 0x01}));
+
+  // Names past the guide's 2048 bytes: a text message saying so, and recipe id 0.
+  c.send(package('O', with_text(k125Hz, csv_of("actual_q", 600))));
+  const Bytes m = c.receive(2000);
+  ASSERT_GE(m.size(), 4u);
+  ASSERT_EQ(m[2], 'M');
+  const std::string text(m.begin() + 4, m.begin() + 4 + m[3]);
+  EXPECT_NE(text.find("2048"), std::string::npos) << text;
+  const Bytes refused = c.receive_type('O');
+  ASSERT_EQ(refused.size(), 4u);
+  EXPECT_EQ(refused[3], 0);
+}
+
+// Resident set of this process, bytes (sim and clients share it).
+std::size_t resident_bytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (f == nullptr) return 0;
+  unsigned long pages = 0, resident = 0;
+  const int n = std::fscanf(f, "%lu %lu", &pages, &resident);
+  std::fclose(f);
+  return n == 2 ? resident * static_cast<std::size_t>(sysconf(_SC_PAGESIZE)) : 0;
+}
+
+TEST(UrSimLimits, TwoHundredScriptSessionsStayUnderTheMemoryBound) {
+  auto sim = start_sim();
+  ASSERT_NE(sim, nullptr);
+  const UrSimConfig& config = sim->config();
+  // The documented bound: max_script_clients slots of max_script_bytes, allocated at start.
+  EXPECT_EQ(sim->snapshot().script_buffer_bytes, static_cast<std::size_t>(config.max_script_clients) * config.max_script_bytes);
+  const std::size_t before = resident_bytes();
+  std::vector<std::unique_ptr<RawClient>> clients;
+  const std::string chunk = "def p():\n" + std::string(60 * 1024, '#');  // never ends
+  for (int i = 0; i < 200; ++i) {
+    clients.push_back(std::make_unique<RawClient>(sim->script_port()));
+    ASSERT_TRUE(clients.back()->connected());
+    (void)clients.back()->send_raw(Bytes(chunk.begin(), chunk.end()));
+  }
+  for (int i = 0; i < 400 && sim->snapshot().refused_connections < 196; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const UrSimSnapshot s = sim->snapshot();
+  const std::size_t after = resident_bytes();
+  std::printf("200 script sessions: %d open, %llu refused, resident +%.1f MB\n", s.script_clients,
+              static_cast<unsigned long long>(s.refused_connections), static_cast<double>(after - before) / 1e6);
+  EXPECT_LE(s.script_clients, config.max_script_clients);
+  EXPECT_GE(s.refused_connections, 196u);
+  // Before the caps this took 217 MB; the slots are allocated at start, so growth is the test's
+  // own 200 client objects and scratch, far below 16 MB.
+  EXPECT_LT(after - before, std::size_t{16} << 20);
+}
+
+TEST(UrSimLimits, OversizedAndSilentScriptsAreRefusedAndClosed) {
+  UrSimConfig config;
+  config.max_script_bytes = 8192;
+  config.script_idle_timeout_s = 0.2;
+  auto sim = start_sim(config);
+  ASSERT_NE(sim, nullptr);
+  {
+    RawClient big(sim->script_port());
+    const std::string script = "def p():\n" + std::string(20000, '#') + "\nend\n";
+    (void)big.send_raw(Bytes(script.begin(), script.end()));
+    EXPECT_TRUE(big.drained_until_closed(3000));
+  }
+  RawClient silent(sim->script_port());
+  EXPECT_TRUE(silent.drained_until_closed(3000));
+  const UrSimSnapshot s = sim->snapshot();
+  EXPECT_EQ(s.scripts_refused, 1u);
+  EXPECT_EQ(s.scripts_accepted, 0u);
+  EXPECT_GE(s.idle_closed, 1u);
+}
+
+// A client playing the servo program's side over raw bytes: the program on the script port,
+// the targets in input registers 0..5, command and sequence in int registers 0 and 1.
+class ServoDriver {
+ public:
+  explicit ServoDriver(UrSimController& sim) : sim_(sim), c_(sim.rtde_port()) {
+    negotiate(c_);
+    c_.send(package('I', with_text({}, "input_double_register_0,input_double_register_1,input_double_register_2,"
+                                       "input_double_register_3,input_double_register_4,input_double_register_5,"
+                                       "input_int_register_0,input_int_register_1")));
+    const Bytes i = c_.receive_type('I');
+    recipe_ = i.size() >= 4 ? i[3] : 0;
+    c_.send(package('O', with_text(k125Hz, "actual_q,safety_mode,safety_status_bits,runtime_state")));
+    (void)c_.receive_type('O');
+    c_.send({0x00, 0x03, 'S'});
+    (void)c_.receive_type('S');
+    std::array<char, 4096> text{};
+    if (auto n = ur::write_servo_program(ur::ServoProgramParams{}, text); n.ok()) {
+      RawClient script(sim.script_port());
+      script.send(Bytes(text.data(), text.data() + n.value()));
+    }
+    for (int k = 0; k < 200 && !sim.snapshot().program_running; ++k) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+  [[nodiscard]] std::uint8_t recipe() const { return recipe_; }
+  void servo(const lib::Vector6& q) {
+    Bytes payload{recipe_};
+    for (int j = 0; j < 6; ++j) {
+      std::uint64_t v;
+      std::memcpy(&v, &q[j], sizeof v);
+      for (int b = 7; b >= 0; --b) payload.push_back(static_cast<std::uint8_t>(v >> (8 * b)));
+    }
+    for (std::int32_t x : {ur::kCommandServo, ++seq_}) {
+      for (int b = 3; b >= 0; --b) payload.push_back(static_cast<std::uint8_t>(static_cast<std::uint32_t>(x) >> (8 * b)));
+    }
+    c_.send(package('U', payload));
+  }
+  RawClient& client() { return c_; }
+
+ private:
+  UrSimController& sim_;
+  RawClient c_;
+  std::uint8_t recipe_ = 0;
+  std::int32_t seq_ = 0;
+};
+
+TEST(UrSimSafety, NanServoTargetsRaiseAProtectiveStopAndTheJointsStayFinite) {
+  auto sim = start_sim();
+  ASSERT_NE(sim, nullptr);
+  const lib::Vector6 q0 = sim->config().q0_rad;
+  {  // the first driver closes here and gives back its input registers
+    ServoDriver d(*sim);
+    ASSERT_NE(d.recipe(), 0);
+    ASSERT_TRUE(sim->snapshot().program_running);
+    for (int k = 0; k < 5; ++k) {
+      d.servo(q0);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    lib::Vector6 bad = q0;
+    bad[0] = std::numeric_limits<double>::quiet_NaN();
+    d.servo(bad);
+    UrSimSnapshot s;
+    for (int k = 0; k < 200; ++k) {
+      s = sim->snapshot();
+      if (s.protective_stops > 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    EXPECT_EQ(s.protective_stops, 1u);
+    EXPECT_EQ(s.safety_mode, 3);  // PROTECTIVE_STOP
+    EXPECT_FALSE(s.program_running);
+    EXPECT_TRUE(s.q_rad.allFinite());
+    EXPECT_NEAR((s.q_rad - q0).norm(), 0.0, 1e-9);
+    // Clients see it too: safety_mode 3 and the protective-stopped bit (2) of safety_status_bits.
+    bool seen = false;
+    for (int k = 0; k < 50 && !seen; ++k) {
+      const Bytes u = d.client().receive_type('U');
+      ASSERT_EQ(u.size(), 3u + 1u + 48u + 4u + 4u + 4u);
+      double q_first = be_double(&u[4]);
+      EXPECT_TRUE(std::isfinite(q_first));
+      seen = be32(&u[52]) == 3u && (be32(&u[56]) & (1u << 2)) != 0;
+    }
+    EXPECT_TRUE(seen);
+  }
+  for (int k = 0; k < 200 && sim->snapshot().rtde_clients > 0; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+
+  // Out of the position range is a protective stop as well, not a silent clamp.
+  sim->clear_safety_stop();
+  ServoDriver again(*sim);
+  ASSERT_TRUE(sim->snapshot().program_running);
+  for (int k = 0; k < 5; ++k) {
+    again.servo(q0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  lib::Vector6 far = q0;
+  far[2] = 7.0;  // beyond +2 pi
+  again.servo(far);
+  for (int k = 0; k < 200 && sim->snapshot().protective_stops < 2; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(sim->snapshot().protective_stops, 2u);
+  EXPECT_LT(std::abs(sim->snapshot().q_rad[2]), 2 * M_PI);
 }
 
 TEST(UrSim, PortsInUseAreReported) {

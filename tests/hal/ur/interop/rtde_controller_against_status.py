@@ -4,10 +4,12 @@
 The controller here behaves as real ones may and as our simulated controller does not: it
 sends unsolicited text messages (before the version reply and between data packages), gives
 recipe ids other than 1, and writes every package to TCP in two pieces split at an odd byte,
-some glued to the next package. Two scenarios:
-  normal  the client reports the served version, joints and modes exactly;
-  in_use  the input registers are owned by another client (IN_USE): the client refuses to
-          configure and names the register.
+some glued to the next package. Scenarios:
+  normal           the client reports the served version, joints and modes exactly;
+  in_use           the input registers are owned by another client (IN_USE): the client
+                   refuses to configure and names the register;
+  nan              joint 0 is NaN: status exits non-zero;
+  protective_stop  safety_mode 3: status exits non-zero.
 Usage: rtde_controller_against_status.py [LAUNCHER...] CGRASP_TOOL
 """
 
@@ -29,6 +31,7 @@ CONTROL_RATE_HZ = 500.0
 Q_RAD = [0.1, -1.2, 1.3, -0.4, 0.5, 0.6]
 ROBOT_MODE_RUNNING = 7
 SAFETY_MODE_NORMAL = 1
+SAFETY_MODE_PROTECTIVE_STOP = 3
 RUNTIME_STATE_STOPPED = 1
 OUTPUT_RECIPE_ID = 5
 INPUT_RECIPE_ID = 9
@@ -107,8 +110,10 @@ class Controller:
             conn.close()
 
     def value(self, name, robot_time_s):
-        return {"timestamp": robot_time_s, "actual_q": Q_RAD, "target_q": Q_RAD, "actual_qd": [0.0] * 6,
-                "robot_mode": ROBOT_MODE_RUNNING, "safety_mode": SAFETY_MODE_NORMAL,
+        q = [float("nan")] + Q_RAD[1:] if self.scenario == "nan" else Q_RAD
+        safety = SAFETY_MODE_PROTECTIVE_STOP if self.scenario == "protective_stop" else SAFETY_MODE_NORMAL
+        return {"timestamp": robot_time_s, "actual_q": q, "target_q": q, "actual_qd": [0.0] * 6,
+                "robot_mode": ROBOT_MODE_RUNNING, "safety_mode": safety,
                 "runtime_state": RUNTIME_STATE_STOPPED}.get(name, 0)
 
     def handle(self, package_type, payload):
@@ -177,6 +182,13 @@ def main():
     check(run.returncode != 0 and doc.get("status") not in (None, "ok"), "status refuses to configure")
     check("IN_USE" in message and "input_double_register_" in message, "the error names IN_USE and the register")
     check("S" not in controller.seen, "no synchronisation started with an input recipe refused")
+
+    for scenario, what in (("nan", "non-finite joints"), ("protective_stop", "a protective stop")):
+        controller = Controller(scenario)
+        run, doc = run_status(command, controller.port)
+        controller.thread.join(timeout=10)
+        print(f"{scenario}: exit {run.returncode}, stdout {run.stdout.strip()}")
+        check(run.returncode != 0 and doc.get("status") not in (None, "ok"), f"status exits non-zero on {what}")
 
     return exit_code()
 

@@ -18,10 +18,23 @@
 // Script port: it does not interpret URScript. A program that starts with the cgrasp servo
 // marker (ur/servo_program.hpp) runs with that program's semantics (servoj toward the target
 // registers, keepalive, stop command); any other script is refused and counted.
+// Limits (every client is untrusted; none can stall the control tick or exhaust memory):
+// at most max_rtde_clients RTDE and max_script_clients script connections (a connection past
+// the cap gets an RTDE error text message, or nothing on the script port, and is closed); an
+// RTDE client that is not synchronising and has sent nothing for rtde_idle_timeout_s, or whose
+// output queue has not drained for that long, is closed with a text message; a script
+// connection is closed after script_idle_timeout_s without bytes; a script is at most
+// max_script_bytes; per tick at most rtde_read_budget_bytes are read and
+// rtde_packages_per_tick packages handled per RTDE client, the rest waits for the next tick
+// (TCP flow control pushes back on the sender). Setup names are at most 2048 bytes, as the RTDE
+// guide says; setup replies of any size that allows are sent whole.
+// Protective stop: a servo target that is not finite or lies outside the joint position range
+// stops the arm (safety_mode PROTECTIVE_STOP, program paused) instead of being clamped.
 // Security: both listeners bind to config.bind_address only, and accept connections only from
 // config.allowed_peer (others are closed at once and counted in refused_connections).
 // Threading: one server thread runs the robot at control_rate_hz and all socket I/O; the
-// public methods are thread-safe. Not real-time safe itself (it allocates per connection).
+// public methods are thread-safe. Every session buffer is allocated at start(); a tick
+// allocates only while it handles a setup request.
 #pragma once
 
 #include <atomic>
@@ -47,7 +60,13 @@ struct UrSimConfig {
   ur::ControllerVersion version{5, 11, 0, 0};
   JointLimits limits = JointLimits::ur5();
   lib::Vector6 q0_rad = (lib::Vector6() << 0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0).finished();
-  int max_rtde_clients = 4;
+  int max_rtde_clients = 8;
+  int max_script_clients = 4;
+  double rtde_idle_timeout_s = 10.0;   // robot time; a synchronising client is never idle
+  double script_idle_timeout_s = 5.0;  // robot time without a byte on a script connection
+  std::size_t max_script_bytes = 64 * 1024;
+  std::size_t rtde_read_budget_bytes = 16 * 1024;  // per client per tick
+  int rtde_packages_per_tick = 32;                 // per client per tick
   // SCHED_FIFO priority for the server thread (a real controller is hard real-time); 0 = do not
   // ask. Benchmarks set it so a loaded machine does not starve the "robot".
   int realtime_priority = 0;
@@ -62,7 +81,11 @@ struct UrSimSnapshot {
   std::uint32_t runtime_state = 0;
   bool program_running = false;
   int rtde_clients = 0;
-  std::uint64_t refused_connections = 0;
+  std::uint64_t refused_connections = 0;  // other peers and connections past a cap
+  std::uint64_t idle_closed = 0;          // RTDE and script connections closed for silence
+  int script_clients = 0;
+  std::size_t script_buffer_bytes = 0;    // memory held for scripts: max_script_clients x max_script_bytes
+  std::uint64_t protective_stops = 0;     // raised by the controller (non-finite or out-of-range targets)
   std::uint64_t data_packages_sent = 0;
   std::uint64_t input_packages_applied = 0;
   std::uint64_t output_packages_dropped = 0;  // a client not reading: its queue was full

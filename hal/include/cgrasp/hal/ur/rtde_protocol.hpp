@@ -25,8 +25,10 @@ inline constexpr std::uint16_t kRtdeProtocolVersion = 2;
 inline constexpr std::uint16_t kRtdeDefaultPort = 30004;
 inline constexpr std::size_t kRtdeHeaderBytes = 3;
 inline constexpr std::size_t kRtdeMaxPackageBytes = 65535;  // the size field is a uint16
-// Fields in one recipe; the controller's own limit is lower than the 255 a uint8 id allows.
-inline constexpr std::size_t kRtdeMaxRecipeFields = 64;
+// The guide limits a setup's comma-separated names to 2048 bytes. The shortest field name
+// ("payload") has 7 characters, so no recipe of real names holds more than 2049 / 8 = 256 fields.
+inline constexpr std::size_t kRtdeMaxSetupNameBytes = 2048;
+inline constexpr std::size_t kRtdeMaxRecipeFields = 256;
 
 enum class PackageType : std::uint8_t {
   kRequestProtocolVersion = 'V',  // 86
