@@ -1,6 +1,7 @@
 // `cgrasp ur sim`: run the simulated UR controller (RTDE + script port, kinematic UR5) until
 // Ctrl-C or --duration; `cgrasp ur status`: connect to a controller over RTDE and print what it
 // reports (version, joint state, safety).
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -26,6 +27,7 @@ struct SimOptions {
   int script_port = 30002;
   double rate_hz = 500.0;
   double duration_s = 0.0;
+  bool cb3 = false;
   bool json = false;
 };
 
@@ -36,14 +38,21 @@ int run_sim(const SimOptions& o) {
   c.rtde_port = static_cast<std::uint16_t>(o.port);
   c.script_port = static_cast<std::uint16_t>(o.script_port);
   c.control_rate_hz = o.rate_hz;
-  if (o.rate_hz <= 125.0) c.version = {3, 15, 0, 0};  // a CB3 publishes at most 125 Hz
+  if (o.cb3) {
+    // A CB3: 125 Hz, its field set, a 3.x version (the backend refuses 500 Hz from it).
+    c.control_rate_hz = std::min(o.rate_hz, 125.0);
+    c.profile = hal::sim::RtdeProfile::kCb3;
+    c.version = {3, 15, 0, 0};
+  } else if (o.rate_hz <= 125.0) {
+    c.version = {3, 15, 0, 0};  // a CB3 publishes at most 125 Hz
+  }
   auto sim = hal::sim::UrSimController::start(c);
   if (!sim.ok()) return app::report_error("ur sim", sim.status(), o.json);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   if (!o.json) {
     std::printf("simulated UR controller: RTDE %s:%u, script %s:%u, %g Hz, accepting %s; Ctrl-C stops\n",
-                o.bind.c_str(), sim.value()->rtde_port(), o.bind.c_str(), sim.value()->script_port(), o.rate_hz,
+                o.bind.c_str(), sim.value()->rtde_port(), o.bind.c_str(), sim.value()->script_port(), c.control_rate_hz,
                 o.allow_peer.c_str());
     std::fflush(stdout);
   }
@@ -135,6 +144,7 @@ const app::CommandRegistration kUr{"ur", [](CLI::App& root) {
   s->add_option("--rate", sim->rate_hz, "Control and max output rate, Hz (500 e-Series, 125 CB3)")
       ->check(CLI::Range(1.0, 500.0));
   s->add_option("--duration", sim->duration_s, "Stop after this many seconds (0 = until Ctrl-C)");
+  s->add_flag("--cb3", sim->cb3, "A CB3 controller: 125 Hz, the CB3 field set, version 3.15");
   s->add_flag("--json", sim->json, "Print the final counters as JSON");
   s->callback([sim] { app::set_exit_code(run_sim(*sim)); });
 

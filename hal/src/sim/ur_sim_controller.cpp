@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "cgrasp/hal/sim/rtde_fields.hpp"
+#include "cgrasp/hal/sim/ur5_arm_model.hpp"
 #include "cgrasp/hal/sim/ur5_kinematic_model.hpp"
 #include "cgrasp/hal/ur/robot_status.hpp"
 #include "cgrasp/hal/ur/servo_program.hpp"
@@ -29,94 +31,47 @@ using lib::Status;
 using ur::DataType;
 using ur::PackageType;
 
-constexpr int kRegisters = 48;
 constexpr std::size_t kBufferBytes = 2 * ur::kRtdeMaxPackageBytes;
 
-// Every variable the simulated controller knows, as (kind, register index).
-enum class Var : std::uint8_t {
-  kTimestamp, kActualQ, kActualQd, kTargetQ, kTargetQd, kTargetQdd, kRobotMode, kSafetyMode, kRuntimeState,
-  kSpeedScaling, kTargetSpeedFraction, kRobotStatusBits, kSafetyStatusBits, kDigitalInputBits,
-  kDigitalOutputBits, kOutputIntRegister, kOutputDoubleRegister, kOutputBits0To31, kOutputBits32To63,
-  kInputIntRegister, kInputDoubleRegister, kInputBitRegister, kSpeedSliderMask, kSpeedSliderFraction,
-};
+using F = RtdeField;
 
-struct VarRef {
-  Var var{};
-  int index = 0;
-  DataType type = DataType::kNotFound;
-};
+// Owners of the inputs, for IN_USE: one slot per register, one per input group (a mask and
+// its values are one group).
+constexpr int kOwnerInt = 0;
+constexpr int kOwnerDouble = kOwnerInt + kRtdeRegisters;
+constexpr int kOwnerBit = kOwnerDouble + kRtdeRegisters;                                    // bits 64..127
+constexpr int kOwnerBitWords = kOwnerBit + (kRtdeBitRegisters - kRtdeFirstBitRegister);  // two words
+constexpr int kOwnerSlider = kOwnerBitWords + 2;
+constexpr int kOwnerStandardDigital = kOwnerSlider + 1;
+constexpr int kOwnerConfigurableDigital = kOwnerStandardDigital + 1;
+constexpr int kOwnerAnalog = kOwnerConfigurableDigital + 1;
+constexpr int kOwnerWrench = kOwnerAnalog + 1;
+constexpr int kOwners = kOwnerWrench + 1;
 
-// "prefix<N>" with first <= N <= last, or -1.
-int register_index(std::string_view name, std::string_view prefix, int first, int last) {
-  if (name.substr(0, prefix.size()) != prefix) return -1;
-  const std::string_view digits = name.substr(prefix.size());
-  int n = -1;
-  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
-  if (ec != std::errc() || end != digits.data() + digits.size() || digits.empty()) return -1;
-  return (n >= first && n <= last) ? n : -1;
-}
-
-VarRef find_output(std::string_view n) {
-  struct Named {
-    std::string_view name;
-    Var var;
-    DataType type;
-  };
-  static constexpr std::array<Named, 17> kFixed{{
-      {"timestamp", Var::kTimestamp, DataType::kDouble},
-      {"actual_q", Var::kActualQ, DataType::kVector6d},
-      {"actual_qd", Var::kActualQd, DataType::kVector6d},
-      {"target_q", Var::kTargetQ, DataType::kVector6d},
-      {"target_qd", Var::kTargetQd, DataType::kVector6d},
-      {"target_qdd", Var::kTargetQdd, DataType::kVector6d},
-      {"robot_mode", Var::kRobotMode, DataType::kInt32},
-      {"safety_mode", Var::kSafetyMode, DataType::kInt32},
-      {"runtime_state", Var::kRuntimeState, DataType::kUint32},
-      {"speed_scaling", Var::kSpeedScaling, DataType::kDouble},
-      {"target_speed_fraction", Var::kTargetSpeedFraction, DataType::kDouble},
-      {"robot_status_bits", Var::kRobotStatusBits, DataType::kUint32},
-      {"safety_status_bits", Var::kSafetyStatusBits, DataType::kUint32},
-      {"actual_digital_input_bits", Var::kDigitalInputBits, DataType::kUint64},
-      {"actual_digital_output_bits", Var::kDigitalOutputBits, DataType::kUint64},
-      {"output_bit_registers0_to_31", Var::kOutputBits0To31, DataType::kUint32},
-      {"output_bit_registers32_to_63", Var::kOutputBits32To63, DataType::kUint32},
-  }};
-  for (const auto& f : kFixed) {
-    if (f.name == n) return {f.var, 0, f.type};
+int owner_slot(const RtdeFieldRef& v) noexcept {
+  switch (v.field) {
+    case F::kInputIntRegister: return kOwnerInt + v.index;
+    case F::kInputDoubleRegister: return kOwnerDouble + v.index;
+    case F::kInputBitRegister: return kOwnerBit + v.index - kRtdeFirstBitRegister;
+    case F::kInputBitRegisters0To31: return kOwnerBitWords;
+    case F::kInputBitRegisters32To63: return kOwnerBitWords + 1;
+    case F::kSpeedSliderMask:
+    case F::kSpeedSliderFraction: return kOwnerSlider;
+    case F::kStandardDigitalOutputMask:
+    case F::kStandardDigitalOutput: return kOwnerStandardDigital;
+    case F::kConfigurableDigitalOutputMask:
+    case F::kConfigurableDigitalOutput: return kOwnerConfigurableDigital;
+    case F::kStandardAnalogOutputMask:
+    case F::kStandardAnalogOutputType:
+    case F::kStandardAnalogOutputRatio0:
+    case F::kStandardAnalogOutputRatio1: return kOwnerAnalog;
+    default: return kOwnerWrench;
   }
-  if (int i = register_index(n, "output_int_register_", 0, kRegisters - 1); i >= 0) {
-    return {Var::kOutputIntRegister, i, DataType::kInt32};
-  }
-  if (int i = register_index(n, "output_double_register_", 0, kRegisters - 1); i >= 0) {
-    return {Var::kOutputDoubleRegister, i, DataType::kDouble};
-  }
-  if (int i = register_index(n, "input_int_register_", 0, kRegisters - 1); i >= 0) {
-    return {Var::kInputIntRegister, i, DataType::kInt32};
-  }
-  if (int i = register_index(n, "input_double_register_", 0, kRegisters - 1); i >= 0) {
-    return {Var::kInputDoubleRegister, i, DataType::kDouble};
-  }
-  return {};
-}
-
-VarRef find_input(std::string_view n) {
-  if (int i = register_index(n, "input_int_register_", 0, kRegisters - 1); i >= 0) {
-    return {Var::kInputIntRegister, i, DataType::kInt32};
-  }
-  if (int i = register_index(n, "input_double_register_", 0, kRegisters - 1); i >= 0) {
-    return {Var::kInputDoubleRegister, i, DataType::kDouble};
-  }
-  if (int i = register_index(n, "input_bit_register_", 64, 127); i >= 0) {
-    return {Var::kInputBitRegister, i, DataType::kBool};
-  }
-  if (n == "speed_slider_mask") return {Var::kSpeedSliderMask, 0, DataType::kUint32};
-  if (n == "speed_slider_fraction") return {Var::kSpeedSliderFraction, 0, DataType::kDouble};
-  return {};
 }
 
 struct Recipe {
   ur::RecipeSetup setup;
-  std::array<VarRef, ur::kRtdeMaxRecipeFields> vars{};
+  std::array<RtdeFieldRef, ur::kRtdeMaxRecipeFields> vars{};
   double period_s = 0.0;
   double next_due_s = 0.0;
 };
@@ -133,6 +88,7 @@ struct RtdeSession {
   std::vector<std::uint8_t> tx = std::vector<std::uint8_t>(kBufferBytes);
   std::size_t tx_bytes = 0;
   bool negotiated = false;
+  std::uint16_t protocol = 0;  // the negotiated version, 1 or 2
   bool started = false;
   double last_rx_s = 0.0;        // robot time of the last byte received
   double last_tx_drain_s = 0.0;  // robot time the output queue was last empty or moving
@@ -184,19 +140,23 @@ struct UrSimController::Impl {
   int stale_cycles = 0;
   bool fresh = false;  // the sequence changed since the program started
 
-  std::array<double, kRegisters> input_double{};
-  std::array<std::int32_t, kRegisters> input_int{};
-  std::array<bool, 128> input_bit{};
-  std::array<std::int32_t, kRegisters> output_int{};
-  std::array<double, kRegisters> output_double{};
-  std::array<std::uint32_t, 2> output_bits{};
+  std::array<double, kRtdeRegisters> input_double{};
+  std::array<std::int32_t, kRtdeRegisters> input_int{};
+  std::array<bool, kRtdeBitRegisters> input_bit{};
+  std::array<std::int32_t, kRtdeRegisters> output_int{};
+  std::array<double, kRtdeRegisters> output_double{};
+  std::array<bool, kRtdeBitRegisters> output_bit{};
+  // Inputs as the controller keeps them (the guide's semantics: a mask selects what a value sets).
   std::uint32_t speed_slider_mask = 0;
-  double speed_slider_fraction = 1.0;
-  // Which session owns each input register (0 = free), for IN_USE.
-  std::array<int, kRegisters> owner_double{};
-  std::array<int, kRegisters> owner_int{};
-  std::array<int, 128> owner_bit{};
-  int owner_slider = 0;
+  double speed_slider_fraction = 1.0;  // the slider itself, [0, 1]
+  std::uint8_t standard_digital_out = 0;
+  std::uint8_t configurable_digital_out = 0;
+  std::uint8_t analog_output_voltage_bits = 0;  // bit i: output i is a voltage output (else current)
+  std::array<double, 2> analog_output_ratio{};
+  lib::Vector6 external_force_torque = lib::Vector6::Zero();
+  double execution_time_s = 0.0;  // the last tick's work, measured
+  // Which session owns each input (0 = free), for IN_USE.
+  std::array<int, kOwners> owner{};
 
   UrSimSnapshot counters;
 };
@@ -329,6 +289,7 @@ void UrSimController::drop_rtde_connections() {
 namespace {
 
 void release_inputs(UrSimController::Impl& impl, int id);
+void apply_inputs(UrSimController::Impl& impl, const Recipe& recipe, ur::DataPackageReader& r);
 
 // Queues one package on a session (dropped when the client does not read: UR skips too).
 void queue(RtdeSession& s, std::span<const std::uint8_t> package, std::uint64_t* dropped = nullptr) {
@@ -350,19 +311,10 @@ void queue_message(UrSimController::Impl& impl, RtdeSession& s, ur::MessageLevel
   const int n = std::vsnprintf(text, sizeof text, format, args);
   va_end(args);
   const std::string_view message(text, static_cast<std::size_t>(std::clamp(n, 0, 255)));
-  if (auto bytes = ur::encode_text_message(impl.reply, message, "cgrasp-ursim", level); bytes.ok()) {
-    queue(s, {impl.reply.data(), bytes.value()});
-  }
-}
-
-// Owner of the input variable v (0 = free).
-int& owner_of(UrSimController::Impl& impl, const VarRef& v) {
-  switch (v.var) {
-    case Var::kInputDoubleRegister: return impl.owner_double[v.index];
-    case Var::kInputIntRegister: return impl.owner_int[v.index];
-    case Var::kInputBitRegister: return impl.owner_bit[v.index];
-    default: return impl.owner_slider;
-  }
+  const auto bytes = s.protocol == ur::kRtdeProtocolVersion1
+                         ? ur::encode_text_message_v1(impl.reply, message, level)
+                         : ur::encode_text_message(impl.reply, message, "cgrasp-ursim", level);
+  if (bytes.ok()) queue(s, {impl.reply.data(), bytes.value()});
 }
 
 }  // namespace
@@ -375,7 +327,12 @@ static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config,
   const char* kind = outputs ? "output" : "input";
   double frequency_hz = 0.0;
   std::string_view names;
-  if (outputs) {
+  const bool v1 = s.protocol == ur::kRtdeProtocolVersion1;
+  if (outputs && v1) {
+    // Version 1 has no frequency: outputs at the CB3's 125 Hz (the control rate if lower).
+    frequency_hz = std::min(125.0, config.control_rate_hz);
+    names = {reinterpret_cast<const char*>(p.payload.data()), p.payload.size()};
+  } else if (outputs) {
     const auto r = ur::parse_setup_outputs_request(p.payload);
     if (r.ok()) {
       frequency_hz = r->frequency_hz;
@@ -384,10 +341,13 @@ static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config,
   } else {
     names = {reinterpret_cast<const char*>(p.payload.data()), p.payload.size()};
   }
-  auto refuse_empty = [&] {
-    if (auto n = ur::encode_setup_reply(impl.reply, p.type, 0, {}); n.ok()) queue(s, {impl.reply.data(), n.value()});
+  auto reply = [&](std::uint8_t id, std::string_view types) {
+    const auto n = outputs && v1 ? ur::encode_setup_outputs_reply_v1(impl.reply, types)
+                                 : ur::encode_setup_reply(impl.reply, p.type, id, types);
+    if (n.ok()) queue(s, {impl.reply.data(), n.value()});
   };
-  if (outputs && p.payload.size() < 8) {
+  auto refuse_empty = [&] { reply(0, {}); };
+  if (outputs && !v1 && p.payload.size() < 8) {
     queue_message(impl, s, ur::MessageLevel::kError, "setup outputs of %zu bytes: the frequency (8 bytes) is missing",
                   p.payload.size());
     return refuse_empty();
@@ -407,6 +367,7 @@ static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config,
     valid = false;
   }
   std::vector<Recipe>& recipes = outputs ? s.outputs : s.inputs;
+  if (outputs && v1 && valid) recipes.clear();  // version 1 has one output recipe: a setup replaces it
   if (recipes.size() == kMaxRecipesPerSession) {
     queue_message(impl, s, ur::MessageLevel::kError, "%s setup refused: this client already holds %zu %s recipes",
                   kind, kMaxRecipesPerSession, kind);
@@ -425,9 +386,9 @@ static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config,
   std::string_view first_unknown;
   std::string_view first_in_use;
   ur::for_each_csv_item(names, [&](std::string_view name) {
-    VarRef v = outputs ? find_output(name) : find_input(name);
-    if (!outputs && v.type != DataType::kNotFound) {
-      const int owner = owner_of(impl, v);
+    RtdeFieldRef v = outputs ? find_rtde_output(name, config.profile) : find_rtde_input(name, config.profile);
+    if (!outputs && v.found()) {
+      const int owner = impl.owner[owner_slot(v)];
       if (owner != 0 && owner != s.id) v.type = DataType::kInUse;
     }
     const std::string_view type = ur::to_string(v.type);
@@ -472,12 +433,11 @@ static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config,
     if (outputs) {
       recipe.period_s = 1.0 / frequency_hz;
     } else {
-      for (std::size_t i = 0; i < recipe.setup.field_count; ++i) owner_of(impl, recipe.vars[i]) = s.id;
+      for (std::size_t i = 0; i < recipe.setup.field_count; ++i) impl.owner[owner_slot(recipe.vars[i])] = s.id;
     }
     recipes.push_back(recipe);
   }
-  const auto n = ur::encode_setup_reply(impl.reply, p.type, id, {impl.types_csv.data(), csv_bytes});
-  if (n.ok()) queue(s, {impl.reply.data(), n.value()});
+  reply(id, {impl.types_csv.data(), csv_bytes});
 }
 
 // The server side of one RTDE request. Returns false when the session must be closed.
@@ -490,8 +450,17 @@ static bool handle_rtde(UrSimController::Impl& impl, const UrSimConfig& config, 
   switch (p.type) {
     case PackageType::kRequestProtocolVersion: {
       const auto v = ur::parse_request_protocol_version(p.payload);
-      const bool ok = v.ok() && v.value() == ur::kRtdeProtocolVersion;
-      s.negotiated = s.negotiated || ok;
+      const bool known = v.ok() && (v.value() == ur::kRtdeProtocolVersion || v.value() == ur::kRtdeProtocolVersion1);
+      const bool ok = known && !s.started;
+      if (!known) {
+        queue_message(impl, s, ur::MessageLevel::kError, "protocol version %d not supported: 1 or 2",
+                      v.ok() ? static_cast<int>(v.value()) : -1);
+      } else if (!ok) {
+        queue_message(impl, s, ur::MessageLevel::kError, "protocol version change refused while synchronisation runs");
+      } else {
+        s.protocol = v.value();
+        s.negotiated = true;
+      }
       send(ur::encode_protocol_version_reply(out, ok));
       return true;
     }
@@ -522,28 +491,33 @@ static bool handle_rtde(UrSimController::Impl& impl, const UrSimConfig& config, 
       send(ur::encode_accepted_reply(out, PackageType::kPause, true));
       return true;
     case PackageType::kDataPackage: {
-      if (!s.started || p.payload.empty()) return true;
-      const auto it = std::find_if(s.inputs.begin(), s.inputs.end(),
-                                   [&](const Recipe& r) { return r.setup.recipe_id == p.payload[0]; });
-      if (it == s.inputs.end()) return true;
-      ur::DataPackageReader r(p.payload, it->setup);
-      if (!r.status().ok()) return false;
-      for (std::size_t i = 0; i < it->setup.field_count; ++i) {
-        const VarRef& v = it->vars[i];
-        switch (v.var) {
-          case Var::kInputDoubleRegister: impl.input_double[v.index] = r.get_double(i); break;
-          case Var::kInputIntRegister: impl.input_int[v.index] = r.get_int32(i); break;
-          case Var::kInputBitRegister: impl.input_bit[v.index] = r.get_bool(i); break;
-          case Var::kSpeedSliderMask: impl.speed_slider_mask = r.get_uint32(i); break;
-          case Var::kSpeedSliderFraction: impl.speed_slider_fraction = r.get_double(i); break;
-          default: break;
-        }
+      if (!s.started) {
+        queue_message(impl, s, ur::MessageLevel::kWarning, "input data package while not synchronising: ignored");
+        return true;
       }
+      const auto it = p.payload.empty() ? s.inputs.end()
+                                        : std::find_if(s.inputs.begin(), s.inputs.end(), [&](const Recipe& r) {
+                                            return r.setup.recipe_id == p.payload[0];
+                                          });
+      if (it == s.inputs.end()) {
+        queue_message(impl, s, ur::MessageLevel::kWarning, "input data package for recipe %d, not one of this client's",
+                      p.payload.empty() ? -1 : p.payload[0]);
+        return true;
+      }
+      ur::DataPackageReader r(p.payload, it->setup);
+      if (!r.status().ok()) {
+        queue_message(impl, s, ur::MessageLevel::kError, "closing: input data package of %zu bytes for recipe %u, "
+                      "it needs %zu", p.payload.size(), it->setup.recipe_id, 1 + it->setup.payload_bytes());
+        return false;
+      }
+      apply_inputs(impl, *it, r);
       ++impl.counters.input_packages_applied;
       return true;
     }
     case PackageType::kTextMessage: {
-      if (auto m = ur::parse_text_message(p.payload); m.ok()) {
+      const auto m = s.protocol == ur::kRtdeProtocolVersion1 ? ur::parse_text_message_v1(p.payload)
+                                                              : ur::parse_text_message(p.payload);
+      if (m.ok()) {
         CGRASP_LOG_INFO("sim", "client %d says: %.*s", s.id, static_cast<int>(m->message.size()), m->message.data());
       }
       return true;
@@ -555,53 +529,243 @@ static bool handle_rtde(UrSimController::Impl& impl, const UrSimConfig& config, 
 namespace {
 
 void release_inputs(UrSimController::Impl& impl, int id) {
-  for (auto& o : impl.owner_double) o = o == id ? 0 : o;
-  for (auto& o : impl.owner_int) o = o == id ? 0 : o;
-  for (auto& o : impl.owner_bit) o = o == id ? 0 : o;
-  if (impl.owner_slider == id) impl.owner_slider = 0;
+  for (auto& o : impl.owner) o = o == id ? 0 : o;
 }
 
-void put_field(ur::DataPackageWriter& w, const UrSimController::Impl& impl, const VarRef& v) {
+// Bits of a 64-bit word from 64 bools.
+std::uint32_t word_of(const std::array<bool, kRtdeBitRegisters>& bits, int first) noexcept {
+  std::uint32_t w = 0;
+  for (int i = 0; i < 32; ++i) w |= bits[first + i] ? (1u << i) : 0u;
+  return w;
+}
+
+void set_word(std::array<bool, kRtdeBitRegisters>& bits, int first, std::uint32_t w) noexcept {
+  for (int i = 0; i < 32; ++i) bits[first + i] = ((w >> i) & 1u) != 0;
+}
+
+// One input data package applied the guide's way: registers take their values; a mask says
+// which outputs (or whether the slider) a value sets; a non-finite or out-of-range fraction or
+// ratio is ignored (counted), never stored.
+void apply_inputs(UrSimController::Impl& impl, const Recipe& recipe, ur::DataPackageReader& r) {
+  std::uint8_t std_mask = 0, std_value = 0, conf_mask = 0, conf_value = 0;
+  std::uint8_t analog_mask = 0, analog_type = impl.analog_output_voltage_bits;
+  std::array<double, 2> ratio = impl.analog_output_ratio;
+  std::uint32_t slider_mask = impl.speed_slider_mask;
+  double slider = impl.speed_slider_fraction;
+  bool slider_sent = false;
+  for (std::size_t i = 0; i < recipe.setup.field_count; ++i) {
+    const RtdeFieldRef& v = recipe.vars[i];
+    switch (v.field) {
+      case F::kInputDoubleRegister: impl.input_double[v.index] = r.get_double(i); break;
+      case F::kInputIntRegister: impl.input_int[v.index] = r.get_int32(i); break;
+      case F::kInputBitRegister: impl.input_bit[v.index] = r.get_bool(i); break;
+      case F::kInputBitRegisters0To31: set_word(impl.input_bit, 0, r.get_uint32(i)); break;
+      case F::kInputBitRegisters32To63: set_word(impl.input_bit, 32, r.get_uint32(i)); break;
+      case F::kSpeedSliderMask: slider_mask = r.get_uint32(i); break;
+      case F::kSpeedSliderFraction: slider = r.get_double(i); slider_sent = true; break;
+      case F::kStandardDigitalOutputMask: std_mask = r.get_uint8(i); break;
+      case F::kStandardDigitalOutput: std_value = r.get_uint8(i); break;
+      case F::kConfigurableDigitalOutputMask: conf_mask = r.get_uint8(i); break;
+      case F::kConfigurableDigitalOutput: conf_value = r.get_uint8(i); break;
+      case F::kStandardAnalogOutputMask: analog_mask = r.get_uint8(i); break;
+      case F::kStandardAnalogOutputType: analog_type = r.get_uint8(i); break;
+      case F::kStandardAnalogOutputRatio0: ratio[0] = r.get_double(i); break;
+      case F::kStandardAnalogOutputRatio1: ratio[1] = r.get_double(i); break;
+      case F::kExternalForceTorque: {
+        const lib::Vector6 w = r.get_vector6d(i);
+        if (w.allFinite()) {
+          impl.external_force_torque = w;
+        } else {
+          ++impl.counters.inputs_ignored;
+        }
+        break;
+      }
+      default: break;
+    }
+  }
+  impl.speed_slider_mask = slider_mask;
+  if ((slider_mask & 1u) != 0 && slider_sent) {
+    if (std::isfinite(slider) && slider >= 0.0 && slider <= 1.0) {
+      impl.speed_slider_fraction = slider;
+    } else {
+      ++impl.counters.inputs_ignored;
+    }
+  }
+  impl.standard_digital_out = static_cast<std::uint8_t>((impl.standard_digital_out & ~std_mask) | (std_value & std_mask));
+  impl.configurable_digital_out =
+      static_cast<std::uint8_t>((impl.configurable_digital_out & ~conf_mask) | (conf_value & conf_mask));
+  for (int k = 0; k < 2; ++k) {
+    if ((analog_mask & (1u << k)) == 0) continue;
+    const std::uint8_t bit = static_cast<std::uint8_t>(1u << k);
+    impl.analog_output_voltage_bits = static_cast<std::uint8_t>((impl.analog_output_voltage_bits & ~bit) | (analog_type & bit));
+    if (std::isfinite(ratio[k]) && ratio[k] >= 0.0 && ratio[k] <= 1.0) {
+      impl.analog_output_ratio[k] = ratio[k];
+    } else {
+      ++impl.counters.inputs_ignored;
+    }
+  }
+}
+
+// Constants and the simple models behind the fields the kinematic model does not give
+// (docs/ur-rtde.md lists them).
+constexpr std::array<double, 6> kTorqueConstantNm_A{13.5, 13.5, 13.5, 9.3, 9.3, 9.3};  // joint torque per motor ampere
+constexpr std::array<double, 6> kJointInertiaKgm2{2.0, 2.0, 0.6, 0.05, 0.05, 0.02};  // about each axis, typical pose
+constexpr double kJointTemperatureC = 35.0;
+constexpr double kToolTemperatureC = 32.0;
+constexpr double kMainVoltageV = 48.0;
+constexpr double kRobotVoltageV = 48.0;
+constexpr double kIdleRobotCurrentA = 0.7;  // electronics, brakes released
+constexpr double kArmMassKg = 18.4;          // UR5, for the momentum
+constexpr double kGravityM_s2 = 9.81;
+constexpr double kDeviationLimitRad = 0.1;   // the reference for joint_position_deviation_ratio
+constexpr std::int32_t kJointRunningMode = 253;
+constexpr std::int32_t kJointPowerOffMode = 239;
+
+lib::Vector6 moment_nm(const Ur5KinematicModel& m) noexcept {
+  lib::Vector6 tau = ur5_holding_torque_nm(m.q_rad());
+  for (int j = 0; j < 6; ++j) tau[j] += kJointInertiaKgm2[j] * m.qdd_rad_s2()[j];
+  return tau;
+}
+
+lib::Vector6 current_a(const Ur5KinematicModel& m, bool powered) noexcept {
+  lib::Vector6 i = moment_nm(m);
+  for (int j = 0; j < 6; ++j) i[j] = powered ? i[j] / kTorqueConstantNm_A[j] : 0.0;
+  return i;
+}
+
+std::uint32_t safety_status_bits(std::int32_t safety_mode) noexcept {
+  // bit 0 normal, 1 reduced, 2 protective stopped, 3 recovery, 4 safeguard stopped, 5 system
+  // emergency stopped, 6 robot emergency stopped, 7 emergency stopped, 8 violation, 9 fault,
+  // 10 stopped due to safety.
+  switch (static_cast<ur::SafetyMode>(safety_mode)) {
+    case ur::SafetyMode::kNormal: return 1u << 0;
+    case ur::SafetyMode::kReduced: return 1u << 1;
+    case ur::SafetyMode::kProtectiveStop: return (1u << 2) | (1u << 10);
+    case ur::SafetyMode::kRecovery: return 1u << 3;
+    case ur::SafetyMode::kSafeguardStop:
+    case ur::SafetyMode::kAutomaticModeSafeguardStop:
+    case ur::SafetyMode::kSystemThreePositionEnablingStop: return (1u << 4) | (1u << 10);
+    case ur::SafetyMode::kSystemEmergencyStop: return (1u << 5) | (1u << 7) | (1u << 10);
+    case ur::SafetyMode::kRobotEmergencyStop: return (1u << 6) | (1u << 7) | (1u << 10);
+    case ur::SafetyMode::kViolation: return (1u << 8) | (1u << 10);
+    case ur::SafetyMode::kFault: return (1u << 9) | (1u << 10);
+    default: return 0;
+  }
+}
+
+void put_field(ur::DataPackageWriter& w, const UrSimController::Impl& impl, const RtdeFieldRef& v) {
   const Ur5KinematicModel& m = impl.model;
-  const bool program = impl.program_running;
-  switch (v.var) {
-    case Var::kTimestamp: w.put_double(impl.time_s); break;
-    case Var::kActualQ: w.put_vector6d(m.q_rad()); break;
-    case Var::kActualQd: w.put_vector6d(m.qd_rad_s()); break;
-    case Var::kTargetQ: w.put_vector6d(m.q_target_rad()); break;
-    case Var::kTargetQd: w.put_vector6d(m.qd_rad_s()); break;
-    case Var::kTargetQdd: w.put_vector6d(m.qdd_rad_s2()); break;
-    case Var::kRobotMode: w.put_int32(impl.robot_mode); break;
-    case Var::kSafetyMode: w.put_int32(impl.safety_mode); break;
-    case Var::kRuntimeState: w.put_uint32(impl.runtime_state); break;
-    case Var::kSpeedScaling: w.put_double(1.0); break;
-    case Var::kTargetSpeedFraction: w.put_double(impl.speed_slider_fraction); break;
-    case Var::kRobotStatusBits: {
-      // bit 0 power on, bit 1 program running.
-      const bool powered = impl.robot_mode != static_cast<std::int32_t>(ur::RobotMode::kPowerOff);
-      w.put_uint32((powered ? 1u : 0u) | (program ? 2u : 0u));
+  const bool powered = impl.robot_mode != static_cast<std::int32_t>(ur::RobotMode::kPowerOff);
+  const double fraction = impl.speed_slider_fraction;
+  switch (v.field) {
+    case F::kTimestamp: w.put_double(impl.time_s); break;
+    case F::kTargetQ: w.put_vector6d(m.q_target_rad()); break;
+    case F::kTargetQd: w.put_vector6d(m.qd_rad_s()); break;
+    case F::kTargetQdd: w.put_vector6d(m.qdd_rad_s2()); break;
+    case F::kTargetCurrent:
+    case F::kActualCurrent:
+    case F::kJointControlOutput: w.put_vector6d(current_a(m, powered)); break;
+    case F::kTargetMoment: w.put_vector6d(powered ? moment_nm(m) : lib::Vector6::Zero()); break;
+    case F::kActualQ: w.put_vector6d(m.q_rad()); break;
+    case F::kActualQd: w.put_vector6d(m.qd_rad_s()); break;
+    case F::kActualTcpPose: w.put_vector6d(ur5_tcp_pose(m.q_rad())); break;
+    case F::kActualTcpSpeed: w.put_vector6d(ur5_tcp_speed(m.q_rad(), m.qd_rad_s())); break;
+    case F::kActualTcpForce:
+    case F::kFtRawWrench: w.put_vector6d(impl.external_force_torque); break;
+    case F::kTargetTcpPose: w.put_vector6d(ur5_tcp_pose(m.q_target_rad())); break;
+    case F::kTargetTcpSpeed: w.put_vector6d(ur5_tcp_speed(m.q_target_rad(), m.qd_rad_s())); break;
+    case F::kActualDigitalInputBits: w.put_uint64(0); break;
+    case F::kJointTemperatures: w.put_vector6d(lib::Vector6::Constant(kJointTemperatureC)); break;
+    case F::kActualExecutionTime: w.put_double(impl.execution_time_s * 1e3); break;  // ms, as UR reports
+    case F::kRobotMode: w.put_int32(impl.robot_mode); break;
+    case F::kJointMode: {
+      std::array<std::int32_t, 6> modes{};
+      modes.fill(powered ? kJointRunningMode : kJointPowerOffMode);
+      w.put_vector6_int32(modes);
       break;
     }
-    case Var::kSafetyStatusBits: {
-      // bit 0 normal, bit 2 protective stopped, bit 6 robot emergency stopped.
-      const auto mode = static_cast<ur::SafetyMode>(impl.safety_mode);
-      w.put_uint32(mode == ur::SafetyMode::kNormal            ? 1u
-                   : mode == ur::SafetyMode::kProtectiveStop  ? 4u
-                   : mode == ur::SafetyMode::kRobotEmergencyStop ? 64u
-                                                                 : 0u);
+    case F::kSafetyMode:
+    case F::kSafetyStatus: w.put_int32(impl.safety_mode); break;
+    case F::kActualToolAccelerometer:
+      // A still tool's accelerometer reads the reaction to gravity, in the tool frame.
+      w.put_vector3d(ur5_tcp_rotation(m.q_rad()).transpose() * lib::Vector3(0.0, 0.0, kGravityM_s2));
+      break;
+    case F::kSpeedScaling:
+    case F::kTargetSpeedFraction: w.put_double(fraction); break;
+    case F::kActualMomentum: w.put_double(kArmMassKg * 0.5 * ur5_tcp_speed(m.q_rad(), m.qd_rad_s()).head<3>().norm()); break;
+    case F::kActualMainVoltage: w.put_double(kMainVoltageV); break;
+    case F::kActualRobotVoltage: w.put_double(powered ? kRobotVoltageV : 0.0); break;
+    case F::kActualRobotCurrent: {
+      const lib::Vector6 i = current_a(m, powered);
+      w.put_double(powered ? kIdleRobotCurrentA + 0.1 * i.cwiseAbs().sum() : 0.0);
       break;
     }
-    case Var::kDigitalInputBits:
-    case Var::kDigitalOutputBits: w.put_uint64(0); break;
-    case Var::kOutputIntRegister: w.put_int32(impl.output_int[v.index]); break;
-    case Var::kOutputDoubleRegister: w.put_double(impl.output_double[v.index]); break;
-    case Var::kOutputBits0To31: w.put_uint32(impl.output_bits[0]); break;
-    case Var::kOutputBits32To63: w.put_uint32(impl.output_bits[1]); break;
-    case Var::kInputIntRegister: w.put_int32(impl.input_int[v.index]); break;
-    case Var::kInputDoubleRegister: w.put_double(impl.input_double[v.index]); break;
-    case Var::kInputBitRegister: w.put_bool(impl.input_bit[v.index]); break;
-    case Var::kSpeedSliderMask: w.put_uint32(impl.speed_slider_mask); break;
-    case Var::kSpeedSliderFraction: w.put_double(impl.speed_slider_fraction); break;
+    case F::kActualJointVoltage: w.put_vector6d(lib::Vector6::Constant(powered ? kRobotVoltageV : 0.0)); break;
+    case F::kActualDigitalOutputBits:
+      w.put_uint64(static_cast<std::uint64_t>(impl.standard_digital_out) |
+                   (static_cast<std::uint64_t>(impl.configurable_digital_out) << 8));
+      break;
+    case F::kRuntimeState: w.put_uint32(impl.runtime_state); break;
+    case F::kElbowPosition: w.put_vector3d(ur5_elbow_position(m.q_rad())); break;
+    case F::kElbowVelocity: w.put_vector3d(ur5_elbow_velocity(m.q_rad(), m.qd_rad_s())); break;
+    case F::kRobotStatusBits: w.put_uint32((powered ? 1u : 0u) | (impl.program_running ? 2u : 0u)); break;
+    case F::kSafetyStatusBits: w.put_uint32(safety_status_bits(impl.safety_mode)); break;
+    case F::kAnalogIoTypes: w.put_uint32(static_cast<std::uint32_t>(impl.analog_output_voltage_bits & 3u) << 2); break;
+    case F::kStandardAnalogInput0:
+    case F::kStandardAnalogInput1: w.put_double(0.0); break;
+    case F::kStandardAnalogOutput0:
+    case F::kStandardAnalogOutput1: {
+      // A ratio of the range: 0..10 V for a voltage output, 4..20 mA for a current output.
+      const int k = v.field == F::kStandardAnalogOutput0 ? 0 : 1;
+      const double r = impl.analog_output_ratio[k];
+      w.put_double((impl.analog_output_voltage_bits & (1u << k)) != 0 ? 10.0 * r : 0.004 + 0.016 * r);
+      break;
+    }
+    case F::kIoCurrent: w.put_double(0.0); break;
+    case F::kEuromap67InputBits:
+    case F::kEuromap67OutputBits: w.put_uint32(0); break;
+    case F::kEuromap6724VVoltage:
+    case F::kEuromap6724VCurrent: w.put_double(0.0); break;
+    case F::kToolMode: w.put_uint32(0); break;
+    case F::kToolAnalogInputTypes: w.put_uint32(0); break;
+    case F::kToolAnalogInput0:
+    case F::kToolAnalogInput1: w.put_double(0.0); break;
+    case F::kToolOutputVoltage: w.put_int32(0); break;
+    case F::kToolOutputCurrent: w.put_double(0.0); break;
+    case F::kToolTemperature: w.put_double(kToolTemperatureC); break;
+    case F::kTcpForceScalar: w.put_double(impl.external_force_torque.head<3>().norm()); break;
+    case F::kToolOutputMode:
+    case F::kToolDigitalOutput0Mode:
+    case F::kToolDigitalOutput1Mode: w.put_uint8(0); break;
+    case F::kPayload: w.put_double(0.0); break;
+    case F::kPayloadCog: w.put_vector3d(lib::Vector3::Zero()); break;
+    case F::kPayloadInertia: w.put_vector6d(lib::Vector6::Zero()); break;
+    case F::kScriptControlLine: w.put_uint32(0); break;
+    case F::kJointPositionDeviationRatio:
+      w.put_double((m.q_target_rad() - m.q_rad()).cwiseAbs().maxCoeff() / kDeviationLimitRad);
+      break;
+    case F::kCollisionDetectionRatio: w.put_double(0.0); break;
+    case F::kOutputBitRegisters0To31: w.put_uint32(word_of(impl.output_bit, 0)); break;
+    case F::kOutputBitRegisters32To63: w.put_uint32(word_of(impl.output_bit, 32)); break;
+    case F::kOutputBitRegister: w.put_bool(impl.output_bit[v.index]); break;
+    case F::kOutputIntRegister: w.put_int32(impl.output_int[v.index]); break;
+    case F::kOutputDoubleRegister: w.put_double(impl.output_double[v.index]); break;
+    case F::kInputBitRegisters0To31: w.put_uint32(word_of(impl.input_bit, 0)); break;
+    case F::kInputBitRegisters32To63: w.put_uint32(word_of(impl.input_bit, 32)); break;
+    case F::kInputBitRegister: w.put_bool(impl.input_bit[v.index]); break;
+    case F::kInputIntRegister: w.put_int32(impl.input_int[v.index]); break;
+    case F::kInputDoubleRegister: w.put_double(impl.input_double[v.index]); break;
+    case F::kSpeedSliderMask:
+    case F::kSpeedSliderFraction:
+    case F::kStandardDigitalOutputMask:
+    case F::kStandardDigitalOutput:
+    case F::kConfigurableDigitalOutputMask:
+    case F::kConfigurableDigitalOutput:
+    case F::kStandardAnalogOutputMask:
+    case F::kStandardAnalogOutputType:
+    case F::kStandardAnalogOutputRatio0:
+    case F::kStandardAnalogOutputRatio1:
+    case F::kExternalForceTorque: break;  // inputs only: find_rtde_output never returns them
   }
 }
 
@@ -695,6 +859,7 @@ void close_session(UrSimController::Impl& impl, RtdeSession& s) {
   s.rx_bytes = 0;
   s.tx_bytes = 0;
   s.negotiated = false;
+  s.protocol = 0;
   s.started = false;
   s.outputs.clear();  // keeps the reserved capacity
   s.inputs.clear();
@@ -856,7 +1021,16 @@ void publish_rtde(UrSimController::Impl& impl, const UrSimConfig& config) {
         ur::DataPackageWriter w(impl.reply, r.setup);
         for (std::size_t i = 0; i < r.setup.field_count; ++i) put_field(w, impl, r.vars[i]);
         if (const auto bytes = w.finish(); bytes.ok()) {
-          queue(s, {impl.reply.data(), bytes.value()}, &impl.counters.output_packages_dropped);
+          std::span<const std::uint8_t> package(impl.reply.data(), bytes.value());
+          if (s.protocol == ur::kRtdeProtocolVersion1) {
+            // Version 1 data packages carry no recipe id: header, then the fields.
+            const std::size_t size = bytes.value() - 1;
+            std::memmove(impl.reply.data() + 3, impl.reply.data() + 4, size - 3);
+            impl.reply[0] = static_cast<std::uint8_t>(size >> 8);
+            impl.reply[1] = static_cast<std::uint8_t>(size);
+            package = package.first(size);
+          }
+          queue(s, package, &impl.counters.output_packages_dropped);
           ++impl.counters.data_packages_sent;
         }
       }
@@ -918,6 +1092,9 @@ void UrSimController::run() noexcept {
     step_robot(*impl_);
     impl_->time_s += impl_->dt_s;
     publish_rtde(*impl_, config_);
+    timespec done{};
+    clock_gettime(CLOCK_MONOTONIC, &done);
+    impl_->execution_time_s = static_cast<double>(done.tv_sec - now.tv_sec) + 1e-9 * static_cast<double>(done.tv_nsec - now.tv_nsec);
   }
 }
 

@@ -187,6 +187,18 @@ Result<std::size_t> encode_text_message(std::span<std::uint8_t> out, std::string
   return total;
 }
 
+Result<std::size_t> encode_text_message_v1(std::span<std::uint8_t> out, std::string_view message,
+                                           MessageLevel level) noexcept {
+  CGRASP_ASSIGN_OR_RETURN(const std::size_t total, begin_package(out, PackageType::kTextMessage, 1 + message.size()));
+  out[3] = static_cast<std::uint8_t>(level);
+  if (!message.empty()) std::memcpy(out.data() + 4, message.data(), message.size());
+  return total;
+}
+
+Result<std::size_t> encode_setup_outputs_reply_v1(std::span<std::uint8_t> out, std::string_view types_csv) noexcept {
+  return encode_text(out, PackageType::kSetupOutputs, types_csv);
+}
+
 Result<std::size_t> encode_protocol_version_reply(std::span<std::uint8_t> out, bool accepted) noexcept {
   return encode_accepted_reply(out, PackageType::kRequestProtocolVersion, accepted);
 }
@@ -252,6 +264,17 @@ Result<TextMessage> parse_text_message(std::span<const std::uint8_t> p) noexcept
     return lib::make_error(ErrorCode::kParseError, "rtde: 'M' level %u unknown", level);
   }
   m.level = static_cast<MessageLevel>(level);
+  return m;
+}
+
+Result<TextMessage> parse_text_message_v1(std::span<const std::uint8_t> p) noexcept {
+  if (p.empty()) return Status(ErrorCode::kParseError, "rtde: empty v1 'M' package");
+  if (p[0] > static_cast<std::uint8_t>(MessageLevel::kInfo)) {
+    return lib::make_error(ErrorCode::kParseError, "rtde: v1 'M' level %u unknown", p[0]);
+  }
+  TextMessage m;
+  m.level = static_cast<MessageLevel>(p[0]);
+  m.message = as_chars(p.subspan(1));
   return m;
 }
 

@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "cgrasp/hal/sim/ur5_arm_model.hpp"
 #include "cgrasp/hal/ur/servo_program.hpp"
 
 namespace cgrasp::hal::sim {
@@ -179,12 +180,17 @@ TEST(UrSimRtde, StandardClientNegotiatesSetsUpOutputsAndReceivesData) {
   EXPECT_EQ(c.receive_type('P'), (Bytes{0x00, 0x04, 'P', 0x01}));
 }
 
-TEST(UrSimRtde, OnlyProtocolVersion2IsAccepted) {
+TEST(UrSimRtde, ProtocolVersions1And2AreAcceptedOthersNot) {
   auto sim = start_sim();
   ASSERT_NE(sim, nullptr);
+  for (std::uint8_t version : {1, 2}) {
+    RawClient c(sim->rtde_port());
+    c.send({0x00, 0x05, 'V', 0x00, version});
+    EXPECT_EQ(c.receive(), (Bytes{0x00, 0x04, 'V', 0x01}));
+  }
   RawClient c(sim->rtde_port());
-  c.send({0x00, 0x05, 'V', 0x00, 0x01});
-  EXPECT_EQ(c.receive(), (Bytes{0x00, 0x04, 'V', 0x00}));
+  c.send({0x00, 0x05, 'V', 0x00, 0x03});
+  EXPECT_EQ(c.receive_type('V'), (Bytes{0x00, 0x04, 'V', 0x00}));
 }
 
 TEST(UrSimRtde, UnknownNamesAreNotFoundAndTakenRegistersInUse) {
@@ -625,6 +631,273 @@ TEST(UrSimSafety, NanServoTargetsRaiseAProtectiveStopAndTheJointsStayFinite) {
   }
   EXPECT_EQ(sim->snapshot().protective_stops, 2u);
   EXPECT_LT(std::abs(sim->snapshot().q_rad[2]), 2 * M_PI);
+}
+
+// ---- Protocol details as UR's guide has them.
+
+// Reads a data package's fields in order (big-endian), after the header and any recipe id.
+class FieldReader {
+ public:
+  FieldReader(const Bytes& u, std::size_t at) : u_(u), at_(at) {}
+  double d() { at_ += 8; return be_double(&u_[at_ - 8]); }
+  std::uint32_t u32() { at_ += 4; return be32(&u_[at_ - 4]); }
+  std::int32_t i32() { return static_cast<std::int32_t>(u32()); }
+  std::uint64_t u64() { const std::uint64_t hi = u32(); return (hi << 32) | u32(); }
+  std::uint8_t u8() { return u_[at_++]; }
+  lib::Vector6 v6() { lib::Vector6 v; for (int i = 0; i < 6; ++i) v[i] = d(); return v; }
+  lib::Vector3 v3() { lib::Vector3 v; for (int i = 0; i < 3; ++i) v[i] = d(); return v; }
+  [[nodiscard]] std::size_t at() const { return at_; }
+
+ private:
+  const Bytes& u_;
+  std::size_t at_;
+};
+
+std::string text_of(const Bytes& m) { return m.size() >= 4 ? std::string(m.begin() + 4, m.begin() + 4 + m[3]) : ""; }
+
+TEST(UrSimProtocol, Version1HasNoFrequencyNoOutputRecipeIdAndItsOwnTextMessages) {
+  auto sim = start_sim();
+  ASSERT_NE(sim, nullptr);
+  RawClient c(sim->rtde_port());
+  c.send({0x00, 0x05, 'V', 0x00, 0x01});
+  ASSERT_EQ(c.receive(), (Bytes{0x00, 0x04, 'V', 0x01}));
+  // v1 'O': names only; the reply is the types only.
+  c.send(package('O', with_text({}, "timestamp,actual_q")));
+  EXPECT_EQ(c.receive_type('O'), package('O', with_text({}, "DOUBLE,VECTOR6D")));
+  c.send({0x00, 0x03, 'S'});
+  ASSERT_EQ(c.receive_type('S'), (Bytes{0x00, 0x04, 'S', 0x01}));
+  std::vector<double> stamps;
+  for (int i = 0; i < 10; ++i) {
+    const Bytes u = c.receive_type('U');
+    ASSERT_EQ(u.size(), 3u + 8u + 48u);  // no recipe id
+    stamps.push_back(be_double(&u[3]));
+    EXPECT_NEAR(be_double(&u[3 + 8 + 8]), UrSimConfig{}.q0_rad[1], 1e-12);
+  }
+  for (std::size_t i = 1; i < stamps.size(); ++i) EXPECT_NEAR(stamps[i] - stamps[i - 1], 0.008, 1e-9);  // 125 Hz
+  c.send({0x00, 0x03, 'P'});
+  ASSERT_EQ(c.receive_type('P'), (Bytes{0x00, 0x04, 'P', 0x01}));
+  // A refusal in the v1 layout: uint8 level (1 = error), then the text.
+  c.send(package('O', with_text({}, "timestamp,no_such_field")));
+  const Bytes m = c.receive();
+  ASSERT_GE(m.size(), 5u);
+  ASSERT_EQ(m[2], 'M');
+  EXPECT_EQ(m[3], 1);
+  const std::string text(m.begin() + 4, m.end());
+  EXPECT_NE(text.find("no_such_field"), std::string::npos) << text;
+  EXPECT_EQ(c.receive_type('O'), package('O', with_text({}, "DOUBLE,NOT_FOUND")));
+}
+
+TEST(UrSimProtocol, EveryRefusalComesWithATextMessage) {
+  auto sim = start_sim();
+  ASSERT_NE(sim, nullptr);
+  RawClient c(sim->rtde_port());
+  auto refused_with = [&](const Bytes& request, char reply, const char* words) {
+    c.send(request);
+    const Bytes m = c.receive();
+    ASSERT_GE(m.size(), 4u) << words;
+    ASSERT_EQ(m[2], 'M') << words;
+    EXPECT_NE(text_of(m).find(words), std::string::npos) << text_of(m);
+    const Bytes r = c.receive_type(reply);
+    ASSERT_GE(r.size(), 4u);
+    EXPECT_EQ(r[3], 0) << words;
+  };
+  refused_with(package('O', with_text(k125Hz, "timestamp")), 'O', "before the protocol version");
+  refused_with(package('I', with_text({}, "input_int_register_0")), 'I', "before the protocol version");
+  refused_with({0x00, 0x03, 'S'}, 'S', "before the protocol version");
+  refused_with({0x00, 0x05, 'V', 0x00, 0x03}, 'V', "version 3 not supported");
+  negotiate(c);
+  refused_with({0x00, 0x03, 'S'}, 'S', "no output or input recipe");
+  refused_with(package('O', with_text(k125Hz, "timestamp,actual_tcp_pose")), 'O', "'actual_tcp_pose'");
+  refused_with(package('O', with_text(k125Hz, csv_of("timestamp", 210))), 'O', "2048");
+}
+
+TEST(UrSimProtocol, InputsAnotherClientHoldsAreInUseWithAMessage) {
+  auto sim = start_sim();
+  ASSERT_NE(sim, nullptr);
+  RawClient a(sim->rtde_port());
+  RawClient b(sim->rtde_port());
+  negotiate(a);
+  negotiate(b);
+  a.send(package('I', with_text({}, "standard_digital_output_mask,standard_digital_output,speed_slider_mask,"
+                                    "speed_slider_fraction,input_bit_register_70")));
+  const Bytes ia = a.receive_type('I');
+  ASSERT_GE(ia.size(), 4u);
+  EXPECT_NE(ia[3], 0);
+  b.send(package('I', with_text({}, "standard_digital_output,input_bit_register_71,speed_slider_fraction")));
+  const Bytes m = b.receive();
+  EXPECT_NE(text_of(m).find("held by another client"), std::string::npos) << text_of(m);
+  const Bytes ib = b.receive_type('I');
+  ASSERT_GE(ib.size(), 4u);
+  EXPECT_EQ(ib[3], 0);
+  EXPECT_EQ(std::string(ib.begin() + 4, ib.end()), "IN_USE,BOOL,IN_USE");
+}
+
+// ---- The guide's field set: a typical recording recipe, and inputs that act.
+
+const char* const kRecordingRecipe =
+    "timestamp,target_q,target_qd,target_qdd,target_current,target_moment,actual_q,actual_qd,actual_current,"
+    "joint_control_output,actual_TCP_pose,actual_TCP_speed,actual_TCP_force,target_TCP_pose,target_TCP_speed,"
+    "joint_temperatures,actual_execution_time,robot_mode,joint_mode,safety_mode,safety_status,"
+    "actual_tool_accelerometer,speed_scaling,actual_momentum,actual_main_voltage,actual_robot_voltage,"
+    "actual_robot_current,actual_joint_voltage,runtime_state,joint_position_deviation_ratio,"
+    "output_int_register_0,actual_digital_output_bits";
+
+TEST(UrSimFields, TheThirtyTwoOutputsOfARecordingRecipeHaveTheGuidesTypesAndPlausibleValues) {
+  auto sim = start_sim();
+  ASSERT_NE(sim, nullptr);
+  RawClient c(sim->rtde_port());
+  negotiate(c);
+  c.send(package('O', with_text(k125Hz, kRecordingRecipe)));
+  const Bytes o = c.receive_type('O');
+  ASSERT_GE(o.size(), 4u);
+  ASSERT_NE(o[3], 0) << std::string(o.begin() + 4, o.end());
+  EXPECT_EQ(std::string(o.begin() + 4, o.end()),
+            "DOUBLE,VECTOR6D,VECTOR6D,VECTOR6D,VECTOR6D,VECTOR6D,VECTOR6D,VECTOR6D,VECTOR6D,VECTOR6D,VECTOR6D,"
+            "VECTOR6D,VECTOR6D,VECTOR6D,VECTOR6D,VECTOR6D,DOUBLE,INT32,VECTOR6INT32,INT32,INT32,VECTOR3D,DOUBLE,"
+            "DOUBLE,DOUBLE,DOUBLE,DOUBLE,VECTOR6D,UINT32,DOUBLE,INT32,UINT64");
+  c.send({0x00, 0x03, 'S'});
+  ASSERT_EQ(c.receive_type('S'), (Bytes{0x00, 0x04, 'S', 0x01}));
+  const Bytes u = c.receive_type('U');
+  ASSERT_EQ(u.size(), 4u + 8 + 15 * 48 + 8 + 4 + 24 + 4 + 4 + 24 + 5 * 8 + 48 + 4 + 8 + 4 + 8);
+  FieldReader f(u, 4);
+  const lib::Vector6 q0 = sim->config().q0_rad;
+  EXPECT_GT(f.d(), 0.0);                              // timestamp
+  EXPECT_LT((f.v6() - q0).norm(), 1e-12);             // target_q
+  EXPECT_EQ(f.v6().norm(), 0.0);                      // target_qd: standing
+  EXPECT_EQ(f.v6().norm(), 0.0);                      // target_qdd
+  const lib::Vector6 current = f.v6();                // target_current: holding against gravity
+  EXPECT_TRUE(current.allFinite());
+  EXPECT_LT(current.cwiseAbs().maxCoeff(), 15.0);
+  EXPECT_GT(current.cwiseAbs().maxCoeff(), 0.01);
+  const lib::Vector6 moment = f.v6();                 // target_moment [N m]
+  EXPECT_LT(moment.cwiseAbs().maxCoeff(), 150.0);
+  EXPECT_LT((f.v6() - q0).norm(), 1e-12);             // actual_q
+  EXPECT_EQ(f.v6().norm(), 0.0);                      // actual_qd
+  EXPECT_EQ(f.v6(), current);                         // actual_current
+  EXPECT_EQ(f.v6(), current);                         // joint_control_output
+  const lib::Vector6 pose = f.v6();                   // actual_TCP_pose: the UR5's FK at q0
+  EXPECT_LT((pose - ur5_tcp_pose(q0)).norm(), 1e-12);
+  EXPECT_LT(pose.head<3>().norm(), 0.95);             // within reach
+  EXPECT_LE(pose.tail<3>().norm(), M_PI + 1e-12);
+  EXPECT_LT(f.v6().norm(), 1e-12);                    // actual_TCP_speed
+  EXPECT_EQ(f.v6().norm(), 0.0);                      // actual_TCP_force
+  EXPECT_LT((f.v6() - pose).norm(), 1e-12);           // target_TCP_pose
+  EXPECT_LT(f.v6().norm(), 1e-12);                    // target_TCP_speed
+  const lib::Vector6 temperatures = f.v6();
+  EXPECT_GT(temperatures.minCoeff(), 20.0);
+  EXPECT_LT(temperatures.maxCoeff(), 60.0);
+  const double execution_ms = f.d();
+  EXPECT_TRUE(std::isfinite(execution_ms));
+  EXPECT_GE(execution_ms, 0.0);
+  EXPECT_EQ(f.i32(), 7);                              // robot_mode RUNNING
+  for (int j = 0; j < 6; ++j) EXPECT_EQ(f.i32(), 253);  // joint_mode RUNNING
+  EXPECT_EQ(f.i32(), 1);                              // safety_mode NORMAL
+  EXPECT_EQ(f.i32(), 1);                              // safety_status NORMAL
+  EXPECT_NEAR(f.v3().norm(), 9.81, 1e-9);             // actual_tool_accelerometer: gravity
+  EXPECT_EQ(f.d(), 1.0);                              // speed_scaling
+  EXPECT_EQ(f.d(), 0.0);                              // actual_momentum
+  EXPECT_NEAR(f.d(), 48.0, 1.0);                      // actual_main_voltage
+  EXPECT_NEAR(f.d(), 48.0, 1.0);                      // actual_robot_voltage
+  const double robot_current = f.d();
+  EXPECT_GT(robot_current, 0.0);
+  EXPECT_LT(robot_current, 10.0);
+  EXPECT_NEAR(f.v6().minCoeff(), 48.0, 1.0);          // actual_joint_voltage
+  EXPECT_EQ(f.u32(), 1u);                             // runtime_state STOPPED
+  EXPECT_EQ(f.d(), 0.0);                              // joint_position_deviation_ratio
+  EXPECT_EQ(f.i32(), 0);                              // output_int_register_0
+  EXPECT_EQ(f.u64(), 0u);                             // actual_digital_output_bits
+  EXPECT_EQ(f.at(), u.size());
+}
+
+TEST(UrSimFields, InputsActOnTheControllerAndShowInTheOutputs) {
+  auto sim = start_sim();
+  ASSERT_NE(sim, nullptr);
+  RawClient writer(sim->rtde_port());
+  RawClient reader(sim->rtde_port());
+  negotiate(writer);
+  negotiate(reader);
+  writer.send(package('I', with_text({}, "standard_digital_output_mask,standard_digital_output,"
+                                         "configurable_digital_output_mask,configurable_digital_output,"
+                                         "speed_slider_mask,speed_slider_fraction,input_bit_registers0_to_31,"
+                                         "input_bit_register_64,standard_analog_output_mask,"
+                                         "standard_analog_output_type,standard_analog_output_0")));
+  const Bytes in = writer.receive_type('I');
+  ASSERT_GE(in.size(), 4u);
+  ASSERT_NE(in[3], 0) << std::string(in.begin() + 4, in.end());
+  writer.send({0x00, 0x03, 'S'});
+  ASSERT_EQ(writer.receive_type('S'), (Bytes{0x00, 0x04, 'S', 0x01}));
+  reader.send(package('O', with_text(k125Hz, "actual_digital_output_bits,target_speed_fraction,speed_scaling,"
+                                             "input_bit_registers0_to_31,input_bit_register_64,"
+                                             "standard_analog_output0,analog_io_types")));
+  ASSERT_NE(reader.receive_type('O')[3], 0);
+  reader.send({0x00, 0x03, 'S'});
+  ASSERT_EQ(reader.receive_type('S'), (Bytes{0x00, 0x04, 'S', 0x01}));
+  auto write = [&](std::uint8_t std_mask, std::uint8_t std_value, std::uint8_t conf_mask, std::uint8_t conf_value,
+                   std::uint32_t slider_mask, double slider, std::uint32_t bits, bool bit64, double ratio) {
+    Bytes p{in[3], std_mask, std_value, conf_mask, conf_value};
+    for (int b = 3; b >= 0; --b) p.push_back(static_cast<std::uint8_t>(slider_mask >> (8 * b)));
+    std::uint64_t v;
+    std::memcpy(&v, &slider, 8);
+    for (int b = 7; b >= 0; --b) p.push_back(static_cast<std::uint8_t>(v >> (8 * b)));
+    for (int b = 3; b >= 0; --b) p.push_back(static_cast<std::uint8_t>(bits >> (8 * b)));
+    p.push_back(bit64 ? 1 : 0);
+    p.push_back(0x01);  // analog mask: output 0
+    p.push_back(0x01);  // analog type: output 0 is a voltage output
+    std::memcpy(&v, &ratio, 8);
+    for (int b = 7; b >= 0; --b) p.push_back(static_cast<std::uint8_t>(v >> (8 * b)));
+    writer.send(package('U', p));
+  };
+  struct Seen { std::uint64_t digital; double fraction, scaling; std::uint32_t bits; bool bit64; double analog; std::uint32_t types; };
+  auto settle = [&](auto done) {
+    Seen s{};
+    for (int i = 0; i < 100; ++i) {
+      const Bytes u = reader.receive_type('U');
+      if (u.size() != 4u + 8 + 8 + 8 + 4 + 1 + 8 + 4) return s;
+      FieldReader f(u, 4);
+      s = {f.u64(), f.d(), f.d(), f.u32(), f.u8() != 0, f.d(), f.u32()};
+      if (done(s)) break;
+    }
+    return s;
+  };
+  write(0x05, 0xFF, 0x01, 0x01, 1, 0.5, 0x80000001u, true, 0.25);
+  Seen s = settle([](const Seen& x) { return x.digital != 0; });
+  EXPECT_EQ(s.digital, 0x0105u);   // standard bits 0 and 2 (the mask), configurable bit 0 -> bit 8
+  EXPECT_EQ(s.fraction, 0.5);
+  EXPECT_EQ(s.scaling, 0.5);
+  EXPECT_EQ(s.bits, 0x80000001u);
+  EXPECT_TRUE(s.bit64);
+  EXPECT_NEAR(s.analog, 2.5, 1e-12);  // 0.25 of 10 V
+  EXPECT_EQ(s.types, 1u << 2);        // analog output 0 is a voltage output
+  // A zero mask changes nothing, whatever the value; a slider mask of 0 leaves the slider.
+  write(0x02, 0x00, 0x00, 0x00, 0, 0.2, 0x80000001u, true, 0.25);
+  write(0x01, 0x00, 0x00, 0x00, 0, 0.2, 0x80000001u, true, 0.25);
+  s = settle([](const Seen& x) { return x.digital == 0x0104u; });
+  EXPECT_EQ(s.digital, 0x0104u);   // only bit 0 cleared, by the second package's mask
+  EXPECT_EQ(s.fraction, 0.5);
+  // A non-finite fraction is ignored and counted, never stored.
+  const std::uint64_t ignored = sim->snapshot().inputs_ignored;
+  write(0x00, 0x00, 0x00, 0x00, 1, std::numeric_limits<double>::quiet_NaN(), 0, false, 0.25);
+  s = settle([](const Seen& x) { return x.bits == 0; });
+  EXPECT_EQ(s.fraction, 0.5);
+  EXPECT_EQ(sim->snapshot().inputs_ignored, ignored + 1);
+}
+
+TEST(UrSimFields, TheCb3ProfileServesTheCb3FieldSetAt125Hz) {
+  UrSimConfig config;
+  config.profile = RtdeProfile::kCb3;
+  config.control_rate_hz = 125.0;
+  config.version = {3, 15, 0, 0};
+  auto sim = start_sim(config);
+  ASSERT_NE(sim, nullptr);
+  RawClient c(sim->rtde_port());
+  negotiate(c);
+  c.send(package('O', with_text(k125Hz, "actual_TCP_pose,ft_raw_wrench,payload")));
+  const Bytes o = c.receive_type('O');
+  ASSERT_GE(o.size(), 4u);
+  EXPECT_EQ(std::string(o.begin() + 4, o.end()), "VECTOR6D,NOT_FOUND,NOT_FOUND");
+  c.send(package('O', with_text({0x40, 0x7F, 0x40, 0, 0, 0, 0, 0}, "actual_TCP_pose")));  // 500 Hz
+  const Bytes m = c.receive();
+  EXPECT_NE(text_of(m).find("outside (0, 125]"), std::string::npos) << text_of(m);
 }
 
 TEST(UrSim, PortsInUseAreReported) {

@@ -73,6 +73,21 @@ TEST(RtdeGolden, TextMessageVersion2Layout) {
   EXPECT_FALSE(parse_text_message(Bytes{0x00, 0x00, 0x03, 0x00}).ok()); // trailing byte
 }
 
+TEST(RtdeGolden, Version1TextMessageAndSetupOutputsReply) {
+  std::array<std::uint8_t, 512> b{};
+  // v1 'M': uint8 level (1 = error), then the message.
+  EXPECT_EQ(encoded(encode_text_message_v1(b, "hi", MessageLevel::kError), b), (Bytes{0x00, 0x06, 0x4D, 0x01, 'h', 'i'}));
+  const Bytes in{0x02, 'o', 'k'};
+  auto m = parse_text_message_v1(in);
+  ASSERT_TRUE(m.ok()) << m.status().to_string();
+  EXPECT_EQ(m->message, "ok");
+  EXPECT_EQ(m->level, MessageLevel::kWarning);
+  EXPECT_FALSE(parse_text_message_v1(Bytes{}).ok());
+  EXPECT_FALSE(parse_text_message_v1(Bytes{0x04, 'x'}).ok());  // no such level
+  // v1 'O' reply: the types, no recipe id.
+  EXPECT_EQ(encoded(encode_setup_outputs_reply_v1(b, "DOUBLE"), b), concat({{0x00, 0x09, 0x4F}, text_bytes("DOUBLE")}));
+}
+
 TEST(RtdeGolden, ControllerReplies) {
   std::array<std::uint8_t, 512> b{};
   EXPECT_EQ(encoded(encode_protocol_version_reply(b, true), b), (Bytes{0x00, 0x04, 0x56, 0x01}));

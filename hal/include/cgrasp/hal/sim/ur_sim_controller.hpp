@@ -1,4 +1,4 @@
-// Simulated UR controller: serves RTDE (protocol version 2) and a script port on loopback,
+// Simulated UR controller: serves RTDE (protocol versions 1 and 2) and a script port on loopback,
 // backed by a kinematic UR5, so that the UR backend (ur/ur_rtde_arm.hpp) and any standard
 // RTDE client run against it unchanged. `cgrasp ur sim` runs one; tests and the pipeline start
 // one in-process on ephemeral ports:
@@ -7,14 +7,15 @@
 //   ur::UrRtdeArm arm(sim.value()->backend_config());    // aimed at it
 //   arm.configure(); arm.activate(); ...
 //
-// RTDE: negotiation ('V', only version 2 is accepted), 'v' (reports config.version), output
-// recipes at any frequency in (0, control_rate_hz], input recipes over the registers and the
-// speed slider (IN_USE when another client owns a register), 'S' / 'P', text messages. Output
-// variables: timestamp, actual_q, actual_qd, target_q, target_qd, target_qdd, robot_mode,
-// safety_mode, runtime_state, speed_scaling, target_speed_fraction, robot_status_bits,
-// safety_status_bits, actual_digital_input_bits, actual_digital_output_bits,
-// output_{int,double}_register_0..47, output_bit_registers0_to_31 / 32_to_63 and the input
-// registers; anything else is NOT_FOUND.
+// RTDE as UR's guide has it: protocol versions 1 and 2 ('V'), 'v' (reports config.version),
+// output recipes at any frequency in (0, control_rate_hz] (version 1: one recipe at 125 Hz),
+// input recipes (IN_USE when another client holds an input), 'S' / 'P', text messages both
+// ways, and an error text message for every refusal. The field set is the guide's for the
+// profile (sim/rtde_fields.hpp): values from the kinematic model (joints, TCP pose and speed,
+// elbow, modes, status bits), simple models (currents and moments from a point-mass statics,
+// momentum) and documented constants (temperatures, voltages); inputs act on the controller
+// (registers, speed slider, standard and configurable digital outputs with their masks,
+// analog outputs, external wrench) and show in the outputs that report them.
 // Script port: it does not interpret URScript. A program that starts with the cgrasp servo
 // marker (ur/servo_program.hpp) runs with that program's semantics (servoj toward the target
 // registers, keepalive, stop command); any other script is refused and counted.
@@ -45,6 +46,7 @@
 #include <thread>
 
 #include "cgrasp/hal/arm.hpp"
+#include "cgrasp/hal/sim/rtde_fields.hpp"
 #include "cgrasp/hal/ur/rtde_protocol.hpp"
 #include "cgrasp/hal/ur/ur_rtde_arm.hpp"
 #include "cgrasp/lib/result.hpp"
@@ -58,6 +60,7 @@ struct UrSimConfig {
   std::string allowed_peer = "127.0.0.1";  // the controller PC's address; "0.0.0.0" = anyone
   double control_rate_hz = 500.0;          // 500 e-Series, 125 CB3
   ur::ControllerVersion version{5, 11, 0, 0};
+  RtdeProfile profile = RtdeProfile::kESeries;  // the field set served
   JointLimits limits = JointLimits::ur5();
   lib::Vector6 q0_rad = (lib::Vector6() << 0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0).finished();
   int max_rtde_clients = 8;
@@ -88,6 +91,7 @@ struct UrSimSnapshot {
   std::uint64_t protective_stops = 0;     // raised by the controller (non-finite or out-of-range targets)
   std::uint64_t data_packages_sent = 0;
   std::uint64_t input_packages_applied = 0;
+  std::uint64_t inputs_ignored = 0;  // a non-finite or out-of-range slider fraction, ratio or wrench
   std::uint64_t output_packages_dropped = 0;  // a client not reading: its queue was full
   std::uint64_t scripts_accepted = 0;
   std::uint64_t scripts_refused = 0;

@@ -1,4 +1,7 @@
-// RTDE wire format, protocol version 2, after Universal Robots' published RTDE guide.
+// RTDE wire format, protocol versions 2 and 1, after Universal Robots' published RTDE guide.
+// Version 1 differs in three packages: 'O' carries only the names (no frequency) and its reply
+// only the types (no recipe id); output data packages carry no recipe id; text messages are
+// uint8 level then the message (no lengths, no source).
 //
 // Every package is: uint16 size (big-endian, counting the 3 header bytes), uint8 type, payload.
 // All multi-byte fields are big-endian. This file holds the pure encoders and parsers both
@@ -22,6 +25,7 @@
 namespace cgrasp::hal::ur {
 
 inline constexpr std::uint16_t kRtdeProtocolVersion = 2;
+inline constexpr std::uint16_t kRtdeProtocolVersion1 = 1;
 inline constexpr std::uint16_t kRtdeDefaultPort = 30004;
 inline constexpr std::size_t kRtdeHeaderBytes = 3;
 inline constexpr std::size_t kRtdeMaxPackageBytes = 65535;  // the size field is a uint16
@@ -112,6 +116,10 @@ struct Package {
 [[nodiscard]] lib::Result<std::size_t> encode_text_message(std::span<std::uint8_t> out, std::string_view message,
                                                            std::string_view source, MessageLevel level) noexcept;
 
+// Version 1 text message: uint8 level, then the message (at most 65531 bytes).
+[[nodiscard]] lib::Result<std::size_t> encode_text_message_v1(std::span<std::uint8_t> out, std::string_view message,
+                                                              MessageLevel level) noexcept;
+
 // Controller -> client replies.
 [[nodiscard]] lib::Result<std::size_t> encode_protocol_version_reply(std::span<std::uint8_t> out,
                                                                      bool accepted) noexcept;
@@ -120,6 +128,9 @@ struct Package {
 // type is kSetupOutputs or kSetupInputs; types_csv e.g. "DOUBLE,VECTOR6D,NOT_FOUND".
 [[nodiscard]] lib::Result<std::size_t> encode_setup_reply(std::span<std::uint8_t> out, PackageType type,
                                                           std::uint8_t recipe_id, std::string_view types_csv) noexcept;
+// Version 1 reply to 'O': the types only.
+[[nodiscard]] lib::Result<std::size_t> encode_setup_outputs_reply_v1(std::span<std::uint8_t> out,
+                                                                     std::string_view types_csv) noexcept;
 // type is kStart or kPause.
 [[nodiscard]] lib::Result<std::size_t> encode_accepted_reply(std::span<std::uint8_t> out, PackageType type,
                                                              bool accepted) noexcept;
@@ -132,6 +143,8 @@ struct Package {
 [[nodiscard]] lib::Result<ControllerVersion> parse_urcontrol_version(std::span<const std::uint8_t> p) noexcept;
 // v2 layout: uint8 length, message, uint8 length, source, uint8 level.
 [[nodiscard]] lib::Result<TextMessage> parse_text_message(std::span<const std::uint8_t> p) noexcept;
+// Version 1 layout: uint8 level, message (source empty).
+[[nodiscard]] lib::Result<TextMessage> parse_text_message_v1(std::span<const std::uint8_t> p) noexcept;
 // Reply to 'O' or 'I': recipe id then comma-separated type names.
 [[nodiscard]] lib::Result<RecipeSetup> parse_setup_reply(std::span<const std::uint8_t> p) noexcept;
 
