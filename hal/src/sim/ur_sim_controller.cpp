@@ -367,8 +367,8 @@ static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config,
     valid = false;
   }
   std::vector<Recipe>& recipes = outputs ? s.outputs : s.inputs;
-  if (outputs && v1 && valid) recipes.clear();  // version 1 has one output recipe: a setup replaces it
-  if (recipes.size() == kMaxRecipesPerSession) {
+  const bool replaces = outputs && v1;  // version 1 has one output recipe: a setup replaces it
+  if (!replaces && recipes.size() == kMaxRecipesPerSession) {
     queue_message(impl, s, ur::MessageLevel::kError, "%s setup refused: this client already holds %zu %s recipes",
                   kind, kMaxRecipesPerSession, kind);
     valid = false;
@@ -430,6 +430,7 @@ static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config,
     id = impl.next_recipe_id;
     impl.next_recipe_id = impl.next_recipe_id == 255 ? 1 : impl.next_recipe_id + 1;
     recipe.setup.recipe_id = id;
+    if (replaces) recipes.clear();
     if (outputs) {
       recipe.period_s = 1.0 / frequency_hz;
     } else {

@@ -34,8 +34,8 @@
 // Security: both listeners bind to config.bind_address only, and accept connections only from
 // config.allowed_peer (others are closed at once and counted in refused_connections).
 // Threading: one server thread runs the robot at control_rate_hz and all socket I/O; the
-// public methods are thread-safe. Every session buffer is allocated at start(); a tick
-// allocates only while it handles a setup request.
+// public methods are thread-safe. Every session buffer and recipe list is allocated at
+// start(); a tick allocates only to log a refused connection or script.
 #pragma once
 
 #include <atomic>
