@@ -1,7 +1,10 @@
-// Control loop jitter: the CyclicExecutor at 500 Hz for >= 10k cycles, twice in one run:
+// Control loop jitter: the CyclicExecutor at 500 Hz for >= 10k cycles, three times in one run:
 //   baseline  an in-memory arm (the loop and the sleep alone),
 //   rtde      the UR backend over loopback RTDE to the simulated controller (in-process,
-//             its own 500 Hz server thread), the configuration `cgrasp pick` uses.
+//             its own 500 Hz server thread), the configuration `cgrasp pick` uses,
+//   hostile   the same while four hostile clients share the controller: one silent, one
+//             streaming version requests without reading, one sending 65 kB setups over and
+//             over, one connecting and sending random bytes (none of them may delay the arm).
 // Prints period p50 / p99 / max, |period - 2000 us| jitter p50 / p99 / max, wake-up latency,
 // cycle work, overruns, allocations per cycle (AllocationProbe on the control thread) and the
 // rtde / baseline ratios. SCHED_FIFO is requested; the table says whether it was granted.
@@ -9,12 +12,22 @@
 // Usage: bench_control_loop_jitter [cycles=10000] [rate_hz=500] [connection_timeout_cycles=2]
 // (a larger timeout, also used as the robot-side keepalive, keeps a stalled machine from ending
 // the rtde row early; the table says which was used)
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cgrasp/hal/control/cyclic_executor.hpp"
@@ -111,6 +124,72 @@ void print(const Row& r) {
               r.report.status.ok() ? "ok" : std::string(r.report.status.message()).c_str());
 }
 
+int connect_to(std::uint16_t port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// Four clients that misbehave on the RTDE port until stop is set; buffers made up front.
+class HostileClients {
+ public:
+  explicit HostileClients(std::uint16_t port) : port_(port), idle_(connect_to(port)) {
+    for (int i = 0; i < 4096; ++i) flood_.insert(flood_.end(), {0x00, 0x03, 'v'});
+    const std::string names = [] {
+      std::string n;
+      while (n.size() + 9 < 65000) n += n.empty() ? "actual_q" : ",actual_q";
+      return n;
+    }();
+    const std::size_t size = 3 + 8 + names.size();
+    oversized_ = {0x00, 0x05, 'V', 0x00, 0x02, static_cast<std::uint8_t>(size >> 8), static_cast<std::uint8_t>(size),
+                  'O', 0x40, 0x7F, 0x40, 0, 0, 0, 0, 0};
+    oversized_.insert(oversized_.end(), names.begin(), names.end());
+    std::mt19937 rng(15);
+    garbage_.resize(4096);
+    for (auto& b : garbage_) b = static_cast<std::uint8_t>(rng());
+    threads_.emplace_back([this] { send_loop(flood_, false, 0); });
+    threads_.emplace_back([this] { send_loop(oversized_, false, 10); });
+    threads_.emplace_back([this] { send_loop(garbage_, true, 20); });
+  }
+  ~HostileClients() {
+    stop_ = true;
+    for (auto& t : threads_) t.join();
+    if (idle_ >= 0) ::close(idle_);
+  }
+  [[nodiscard]] std::uint64_t bytes() const { return bytes_.load(); }
+
+ private:
+  void send_loop(const std::vector<std::uint8_t>& data, bool reconnect, int pause_ms) {
+    int fd = -1;
+    while (!stop_) {
+      if (fd < 0) fd = connect_to(port_);
+      if (fd < 0) break;
+      const ssize_t n = ::send(fd, data.data(), data.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (n > 0) bytes_ += static_cast<std::uint64_t>(n);
+      if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK) reconnect = true;
+      if (reconnect) {
+        ::close(fd);
+        fd = -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(n < 0 && !reconnect ? 1 : pause_ms));
+    }
+    if (fd >= 0) ::close(fd);
+  }
+  std::uint16_t port_;
+  int idle_;
+  std::vector<std::uint8_t> flood_, oversized_, garbage_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> bytes_{0};
+  std::vector<std::thread> threads_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -149,6 +228,24 @@ int main(int argc, char** argv) {
   const Row rtde = run("rtde", arm, st.q_rad, cycles, rate_hz);
   const auto sim_stats = sim.value()->snapshot();
 
+  // The same again beside the hostile clients (the arm re-activated: the run ended its program).
+  Row hostile{"hostile", {}, 0};
+  std::uint64_t hostile_bytes = 0;
+  hal::sim::UrSimSnapshot hostile_stats;
+  {
+    HostileClients clients(sim.value()->rtde_port());
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    (void)arm.deactivate();
+    if (lib::Status s = arm.activate(); !s.ok()) {
+      std::fprintf(stderr, "activate beside the hostile clients: %s\n", s.to_string().c_str());
+      return 1;
+    }
+    (void)arm.read(st);
+    hostile = run("hostile", arm, st.q_rad, cycles, rate_hz);
+    hostile_stats = sim.value()->snapshot();
+    hostile_bytes = clients.bytes();
+  }
+
   std::printf("control loop at %.0f Hz (nominal period %.1f us), %zu cycles per row, rtde connection timeout %d cycles, us\n",
               rate_hz, nominal_us, cycles, timeout_cycles);
   std::printf("%-9s %7s %8s %8s %8s | %7s %7s %8s | %7s %8s | %6s %7s | %5s | %6s | %-3s | %s\n", "arm", "cycles",
@@ -156,12 +253,21 @@ int main(int argc, char** argv) {
               "work99", "overr", "alloc/c", "rt", "status");
   print(baseline);
   print(rtde);
+  print(hostile);
   auto ratio = [](double a, double b) { return b > 0.0 ? a / b : 0.0; };
   std::printf("ratio rtde/baseline: jitter p50 %.2f, p99 %.2f, max %.2f; cycle work p50 %.2f\n",
               ratio(rtde.report.period_jitter.median_us, baseline.report.period_jitter.median_us),
               ratio(rtde.report.period_jitter.p99_us, baseline.report.period_jitter.p99_us),
               ratio(rtde.report.period_jitter.max_us, baseline.report.period_jitter.max_us),
               ratio(rtde.report.cycle_work.median_us, baseline.report.cycle_work.median_us));
+  std::printf("ratio hostile/rtde: jitter p50 %.2f, p99 %.2f, max %.2f; %.1f MB from the hostile clients, "
+              "controller late ticks %llu -> %llu, connections refused or idle-closed %llu\n",
+              ratio(hostile.report.period_jitter.median_us, rtde.report.period_jitter.median_us),
+              ratio(hostile.report.period_jitter.p99_us, rtde.report.period_jitter.p99_us),
+              ratio(hostile.report.period_jitter.max_us, rtde.report.period_jitter.max_us),
+              static_cast<double>(hostile_bytes) / 1e6, static_cast<unsigned long long>(sim_stats.late_ticks),
+              static_cast<unsigned long long>(hostile_stats.late_ticks),
+              static_cast<unsigned long long>(hostile_stats.refused_connections + hostile_stats.idle_closed));
   std::printf("rtde backend: %llu samples, %llu missed reads, %llu watchdog holds; simulated controller: %llu late ticks, SCHED_FIFO %s\n",
               static_cast<unsigned long long>(arm.counters().samples),
               static_cast<unsigned long long>(arm.counters().missed_samples),
@@ -170,7 +276,7 @@ int main(int argc, char** argv) {
   if (!baseline.report.realtime) {
     std::printf("SCHED_FIFO was not granted (no CAP_SYS_NICE / RLIMIT_RTPRIO here): times are under SCHED_OTHER\n");
   }
-  const bool ok = baseline.report.status.ok() && rtde.report.status.ok() && baseline.allocations == 0 &&
-                  rtde.allocations == 0;
+  const bool ok = baseline.report.status.ok() && rtde.report.status.ok() && hostile.report.status.ok() &&
+                  baseline.allocations == 0 && rtde.allocations == 0 && hostile.allocations == 0;
   return ok ? 0 : 2;
 }
