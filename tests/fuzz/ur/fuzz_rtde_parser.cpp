@@ -47,6 +47,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       volatile std::size_t n = m->message.size() + m->source.size();
       (void)n;
     }
+    if (auto m = parse_text_message_v1(p.payload); m.ok()) {
+      volatile std::size_t n = m->message.size();
+      (void)n;
+    }
     if (auto o = parse_setup_outputs_request(p.payload); o.ok()) {
       for_each_csv_item(o->names_csv, [](std::string_view item) { (void)data_type_from_string(item); });
     }

@@ -486,13 +486,15 @@ TEST(UrSimLimits, TwoHundredScriptSessionsStayUnderTheMemoryBound) {
   const UrSimConfig& config = sim->config();
   // The documented bound: max_script_clients slots of max_script_bytes, allocated at start.
   EXPECT_EQ(sim->snapshot().script_buffer_bytes, static_cast<std::size_t>(config.max_script_clients) * config.max_script_bytes);
-  const std::size_t before = resident_bytes();
   std::vector<std::unique_ptr<RawClient>> clients;
+  const std::size_t before = resident_bytes();
   const std::string chunk = "def p():\n" + std::string(60 * 1024, '#');  // never ends
+  const Bytes script(chunk.begin(), chunk.end());  // one buffer: the test itself must not grow
+  clients.reserve(200);
   for (int i = 0; i < 200; ++i) {
     clients.push_back(std::make_unique<RawClient>(sim->script_port()));
     ASSERT_TRUE(clients.back()->connected());
-    (void)clients.back()->send_raw(Bytes(chunk.begin(), chunk.end()));
+    (void)clients.back()->send_raw(script);
   }
   for (int i = 0; i < 400 && sim->snapshot().refused_connections < 196; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
