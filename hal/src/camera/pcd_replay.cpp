@@ -17,6 +17,9 @@ lib::Status PcdReplay::configure() {
     auto rigid = lib::rigid_transform_from_matrix(config_.X_WC->matrix());
     if (!rigid.ok()) return lib::Status(lib::ErrorCode::kInvalidArgument, "pcd_replay: X_WC is not a rigid transform");
   }
+  if (config_.X_CF && !lib::rigid_transform_from_matrix(config_.X_CF->matrix()).ok()) {
+    return lib::Status(lib::ErrorCode::kInvalidArgument, "pcd_replay: X_CF is not a rigid transform");
+  }
   clouds_.reserve(config_.files.size());
   for (const auto& file : config_.files) {
     auto cloud = load_pcd(file);
@@ -46,12 +49,16 @@ lib::Status PcdReplay::read(CameraFrame& frame) {
                            frame.capacity(), next_, cloud.points.size());
   }
   frame.points_C.assign(cloud.points.begin(), cloud.points.end());  // within capacity: no allocation
+  if (config_.X_CF) {
+    const Eigen::Isometry3f X_CF = config_.X_CF->cast<float>();
+    for (Eigen::Vector3f& p : frame.points_C) p = X_CF * p;  // NaN holes stay NaN
+  }
   frame.width = cloud.width;
   frame.height = cloud.height;
   frame.sequence = sequence_++;
   frame.timestamp_ns =
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  frame.p_CV = cloud.viewpoint.translation();
+  frame.p_CV = config_.X_CF ? lib::Vector3::Zero() : lib::Vector3(cloud.viewpoint.translation());
   frame.X_WC = config_.X_WC;
   ++next_;
   return lib::Status();

@@ -3,7 +3,9 @@
 // Frames: points are given as the files store them (the capture's own frame, which for a
 // single-view capture is the camera's); frame.p_CV is the translation of the file's VIEWPOINT
 // (the sensor origin in that frame) and frame.X_WC is config.X_WC when set (a calibrated fixed
-// mount), else empty. Organized files give organized frames (NaN holes kept).
+// mount), else empty. With config.X_CF (the file's frame F is not the sensor's: a cloud in a
+// robot's frame, or one whose VIEWPOINT is not its sensor) the points are given in C, X_CF * p,
+// and p_CV is C's origin. Organized files give organized frames (NaN holes kept).
 // Real-time safety: every file is decoded at configure(); read() copies into the caller's
 // frame without allocation.
 #pragma once
@@ -23,6 +25,7 @@ struct PcdReplayConfig {
   std::vector<std::filesystem::path> files;  // played in this order
   bool loop = false;                         // false: read() after the last file is kUnavailable
   std::optional<lib::Isometry3> X_WC;        // camera pose in W for every frame, when known
+  std::optional<lib::Isometry3> X_CF;        // the files' frame in the camera's, when not the same
   CameraIntrinsics intrinsics;               // reported by intrinsics(); width/height from the first file
 };
 
