@@ -121,6 +121,22 @@ nlohmann::json pick_report_json(const pipeline::PickReport& r, const pipeline::S
       {"lift_execution", execution_json(r.lift_execution)},
   };
   if (!r.outcome.ok()) doc["error"] = std::string(r.outcome.message());
+  {
+    const Eigen::Quaterniond q_WC(cell.X_WC().linear());
+    doc["camera"] = {{"position_W_m", vec(cell.X_WC().translation())},
+                     {"orientation_W_xyzw", {q_WC.x(), q_WC.y(), q_WC.z(), q_WC.w()}}};
+  }
+  if (const auto& placed = cell.capture_placement()) {
+    const Eigen::Quaterniond q_WF(placed->X_WF.linear());
+    doc["capture_placement"] = {{"X_WF_position_m", vec(placed->X_WF.translation())},
+                                {"X_WF_orientation_xyzw", {q_WF.x(), q_WF.y(), q_WF.z(), q_WF.w()}},
+                                {"sensor_F_m", vec(placed->p_sensor_F)},
+                                {"sensor_estimated", placed->sensor_estimated},
+                                {"why_not_sensor", placed->why_not_sensor},
+                                {"table", placed->has_table},
+                                {"objects", placed->objects},
+                                {"object_centroid_F_m", vec(placed->object_centroid_F)}};
+  }
   if (r.grasp) {
     const Eigen::Quaterniond q(r.X_WG.linear());
     doc["grasp"] = {{"position_W_m", vec(r.X_WG.translation())},

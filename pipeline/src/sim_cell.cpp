@@ -16,6 +16,7 @@
 #include "cgrasp/hal/ur/ur_rtde_arm.hpp"
 #include "cgrasp/lib/log.hpp"
 #include "cgrasp/pipeline/arm_limits.hpp"
+#include "cgrasp/pipeline/capture_placement.hpp"
 
 namespace cgrasp::pipeline {
 namespace {
@@ -26,24 +27,6 @@ using lib::Status;
 std::filesystem::path resolve(const std::filesystem::path& base_dir, const std::string& relative) {
   const std::filesystem::path p(relative);
   return p.is_absolute() ? p : (base_dir / p).lexically_normal();
-}
-
-lib::Result<lib::Isometry3> X_WC_for_cloud(const hal::PcdCloud& cloud, const lib::Vector3& target_W) {
-  // The cloud's centroid lands on target_W, seen along the default camera's direction.
-  lib::Vector3 sum = lib::Vector3::Zero();
-  std::size_t n = 0;
-  for (const Eigen::Vector3f& p : cloud.points) {
-    if (!p.allFinite()) continue;
-    sum += p.cast<double>();
-    ++n;
-  }
-  if (n == 0) return Status(ErrorCode::kInvalidArgument, "the cloud has no finite point");
-  const lib::Vector3 centroid_C = sum / static_cast<double>(n);
-  auto view = hal::orbit_camera(target_W, centroid_C.norm(), M_PI / 4.0, M_PI);
-  if (!view.ok()) return view.status();
-  lib::Isometry3 X_WC = *view;
-  X_WC.translation() = target_W - X_WC.linear() * centroid_C;
-  return X_WC;
 }
 
 }  // namespace
@@ -120,6 +103,7 @@ struct SimCell::Impl {
   std::unique_ptr<hal::DepthCamera> camera;
   hal::CameraFrame frame{640 * 480};
   lib::Isometry3 X_WC = lib::Isometry3::Identity();
+  std::optional<CapturePlacement> placement;  // a replayed capture's place in the cell
   std::unique_ptr<world::WorldModel> world;
   grasp::GraspConfig grasp_config;
   std::unique_ptr<grasp::GraspPlanner> grasp;
@@ -150,12 +134,20 @@ struct SimCell::Impl {
     if (input.cloud_file) {
       auto cloud = hal::load_pcd(*input.cloud_file);
       if (!cloud.ok()) return cloud.status();
-      auto X = X_WC_for_cloud(*cloud, config.cloud_target_W);
-      if (!X.ok()) return X.status();
-      X_WC = *X;
+      const double azimuth_rad = config.camera_mount ? config.camera_mount->azimuth_rad : M_PI;
+      auto placed = place_capture(*cloud, grasp_config, config.cloud_target_W, azimuth_rad);
+      if (!placed.ok()) return placed.status();
+      placement = *placed;
+      X_WC = placement->X_WC();
+      if (placement->sensor_estimated) {
+        const lib::Vector3& p = placement->p_sensor_F;
+        CGRASP_LOG_WARN("sim_cell", "%s: %s, not its sensor; using an estimated sensor at (%.3f, %.3f, %.3f) in the file's frame",
+                        input.cloud_file->c_str(), placement->why_not_sensor.c_str(), p.x(), p.y(), p.z());
+      }
       hal::PcdReplayConfig replay;
       replay.files = {*input.cloud_file};
       replay.X_WC = X_WC;
+      replay.X_CF = placement->X_CF();
       camera = std::make_unique<hal::PcdReplay>(replay);
     } else {
       auto s = input.kind ? hal::sim::make_scene(*input.kind, input.seed) : hal::sim::make_named_scene(input.scene_name);
@@ -246,8 +238,8 @@ lib::Result<std::unique_ptr<SimCell>> SimCell::create(const SimCellConfig& confi
   auto impl = std::make_unique<Impl>();
   impl->config = config;
   impl->candump_path = candump_file.string();
+  CGRASP_RETURN_IF_ERROR(impl->build_modules());  // the camera places a capture with the grasp config
   CGRASP_RETURN_IF_ERROR(impl->build_camera(input));
-  CGRASP_RETURN_IF_ERROR(impl->build_modules());
   CGRASP_RETURN_IF_ERROR(impl->build_devices());
 
   Impl* m = impl.get();
@@ -293,6 +285,7 @@ const world::WorldModel& SimCell::world() const noexcept { return *impl_->world;
 const grasp::GraspPlanner& SimCell::grasp_planner() const noexcept { return *impl_->grasp; }
 const hal::CameraFrame& SimCell::frame() const noexcept { return impl_->frame; }
 const lib::Isometry3& SimCell::X_WC() const noexcept { return impl_->X_WC; }
+const std::optional<CapturePlacement>& SimCell::capture_placement() const noexcept { return impl_->placement; }
 const grasp::GripperDescription& SimCell::gripper() const noexcept { return impl_->grasp_config.gripper; }
 double SimCell::simulated_object_width_m() const noexcept { return impl_->object_width_m; }
 void SimCell::cut_gripper_power_at_grasp() noexcept { impl_->cut_gripper_power = true; }

@@ -11,8 +11,9 @@
 //
 // Frames: W is the cell (robot base at X_WB, table top z = 0 for the synthetic scenes). The
 // simulated camera sits on the cell's fixed mount (camera_mount), or per scene without one.
-// For a replayed cloud (in its camera's frame) the camera is placed so that the cloud's
-// centroid lands at cloud_target_W, looking along the default camera's direction.
+// A replayed capture is placed by its own table (capture_placement.hpp): its support plane
+// becomes the table top z = 0, its first object lands at cloud_target_W's x and y, and the
+// camera follows, looking from the camera mount's azimuth (pi without a mount).
 // Not real-time: building a cell starts threads and sockets.
 #pragma once
 
@@ -23,6 +24,7 @@
 #include <string>
 
 #include "cgrasp/hal/camera/sim_scene.hpp"
+#include "cgrasp/pipeline/capture_placement.hpp"
 #include "cgrasp/pipeline/pick_config.hpp"
 #include "cgrasp/pipeline/pick_pipeline.hpp"
 #include "cgrasp/world/world_config.hpp"
@@ -86,6 +88,8 @@ class SimCell {
   [[nodiscard]] const grasp::GraspPlanner& grasp_planner() const noexcept;
   [[nodiscard]] const hal::CameraFrame& frame() const noexcept;
   [[nodiscard]] const lib::Isometry3& X_WC() const noexcept;
+  // How a replayed capture was placed (empty for a simulated scene).
+  [[nodiscard]] const std::optional<CapturePlacement>& capture_placement() const noexcept;
   [[nodiscard]] const grasp::GripperDescription& gripper() const noexcept;
   // The width the simulated fingers meet: the true object's extent along the closing axis
   // between the fingers (synthetic scenes) or the grasp's own estimate (replayed clouds).
