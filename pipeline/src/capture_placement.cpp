@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "cgrasp/grasp/grasp_planner.hpp"
 #include "cgrasp/grasp/object_cloud.hpp"
@@ -57,8 +58,19 @@ lib::Result<CapturePlacement> place_capture(const hal::PcdCloud& cloud, const gr
   const Eigen::Vector3f above_centroid = oc.remaining_centroid();
   CGRASP_RETURN_IF_ERROR(oc.cluster(never).status());
 
+  // The object placed at the target is the one the grasp search takes (the first in its order
+  // with a grasp), else the first in its order.
+  grasp::Cluster object = oc.clusters()[0];
+  CGRASP_ASSIGN_OR_RETURN(std::unique_ptr<grasp::GraspPlanner> planner, grasp::GraspPlanner::create(c));
+  grasp::GraspInput in;
+  in.points_F = cloud.points;
+  in.width = cloud.organized() ? cloud.width : 0;
+  in.height = cloud.organized() ? cloud.height : 1;
+  in.p_camera_F = viewpoint.cast<double>();
+  in.camera_is_measured = false;
+  if (planner->plan(in, never).ok()) object = planner->last().objects[planner->last().object_index].cluster;
+
   CapturePlacement out;
-  const grasp::Cluster& object = oc.clusters()[0];
   out.objects = oc.clusters().size();
   out.object_centroid_F = object.centroid_F.cast<double>();
   out.p_sensor_F = viewpoint.cast<double>();

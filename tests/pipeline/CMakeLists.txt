@@ -2,3 +2,4 @@ cgrasp_add_test(test_pipeline_stage_runner SOURCES stage_runner_test.cpp
   LIBS cgrasp::pipeline cgrasp::alloc_probe)
 cgrasp_add_test(test_pipeline_pick SERIAL SOURCES pick_pipeline_test.cpp LIBS cgrasp::sim_cell)
 cgrasp_add_test(test_pipeline_arm_limits SOURCES arm_limits_test.cpp LIBS cgrasp::pipeline)
+cgrasp_add_test(test_pipeline_capture_placement SOURCES capture_placement_test.cpp LIBS cgrasp::pipeline)

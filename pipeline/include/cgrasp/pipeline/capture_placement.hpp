@@ -2,8 +2,9 @@
 // frame or a robot's) becomes the cell's view of its table.
 //
 // The capture's support plane (the largest table-wide RANSAC plane, ObjectCloud) becomes the
-// cell's table top, z = 0 in W, its upper side (the side holding more points) up; the first
-// object in the grasp search's order (object_cloud.hpp) lands with the foot of its centroid at
+// cell's table top, z = 0 in W, its upper side (the side holding more points) up; the object
+// the grasp search takes (grasp_planner.hpp: the first in its order with a grasp, else the
+// first in its order) lands with the foot of its centroid at
 // (target_W.x, target_W.y); the sensor keeps its view of the scene, turned about z so that it
 // looks from view_azimuth_rad (as hal::orbit_camera's azimuth: from -x for pi). A capture
 // without a table (an object already segmented) is taken as seen by a camera 45 deg above
@@ -13,7 +14,8 @@
 // (grasp_planner.hpp, Viewpoint) and reported.
 // Frames: F is the file's frame, C the sensor's: C has F's axes and its origin at the sensor,
 // so the cell's camera pose is X_WC = X_WF * Translation(p_sensor_F).
-// Not real-time: allocates the object-cloud buffers; call at cell set-up.
+// Not real-time: allocates the object cloud's and a grasp planner's buffers and runs a grasp
+// search; call at cell set-up.
 #pragma once
 
 #include <string>
