@@ -130,20 +130,47 @@ struct SimCell::Impl {
     if (ur_sim) ur_sim->stop();
   }
 
+  // A replayed capture's place in the cell (capture_placement.hpp); unknown space counts as
+  // occupied only over the part of the workspace box the capture looked at (its points' x-y
+  // bounds): beyond them the capture tells nothing, and the cell holds nothing else.
+  Status place_replayed_capture(const CellInput& input) {
+    if (!input.cloud_file) return Status();
+    auto cloud = hal::load_pcd(*input.cloud_file);
+    if (!cloud.ok()) return cloud.status();
+    const double azimuth_rad = config.camera_mount ? config.camera_mount->azimuth_rad : M_PI;
+    auto placed = place_capture(*cloud, grasp_config, config.cloud_target_W, azimuth_rad);
+    if (!placed.ok()) return placed.status();
+    placement = *placed;
+    if (placement->sensor_estimated) {
+      const lib::Vector3& p = placement->p_sensor_F;
+      CGRASP_LOG_WARN("sim_cell", "%s: %s, not its sensor; using an estimated sensor at (%.3f, %.3f, %.3f) in the file's frame",
+                      input.cloud_file->c_str(), placement->why_not_sensor.c_str(), p.x(), p.y(), p.z());
+    }
+    lib::Vector3 lo = lib::Vector3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const Eigen::Vector3f& p : cloud->points) {
+      if (!p.allFinite()) continue;
+      const lib::Vector3 p_W = placement->X_WF * p.cast<double>();
+      lo = lo.cwiseMin(p_W);
+      hi = hi.cwiseMax(p_W);
+    }
+    world::WorldConfig& w = config.world;
+    for (int axis = 0; axis < 2; ++axis) {
+      w.workspace_min_W(axis) = std::max(w.workspace_min_W(axis), lo(axis));
+      w.workspace_max_W(axis) = std::min(w.workspace_max_W(axis), hi(axis));
+    }
+    if ((w.workspace_min_W.array() >= w.workspace_max_W.array()).any()) {
+      return lib::make_error(ErrorCode::kInvalidArgument, "sim_cell: %s, placed, lies outside the cell's workspace box",
+                             input.cloud_file->c_str());
+    }
+    CGRASP_LOG_INFO("sim_cell", "%s: unknown space counts as occupied over x %.2f..%.2f, y %.2f..%.2f m (what it saw)",
+                    input.cloud_file->c_str(), w.workspace_min_W.x(), w.workspace_max_W.x(), w.workspace_min_W.y(),
+                    w.workspace_max_W.y());
+    return Status();
+  }
+
   Status build_camera(const CellInput& input) {
     if (input.cloud_file) {
-      auto cloud = hal::load_pcd(*input.cloud_file);
-      if (!cloud.ok()) return cloud.status();
-      const double azimuth_rad = config.camera_mount ? config.camera_mount->azimuth_rad : M_PI;
-      auto placed = place_capture(*cloud, grasp_config, config.cloud_target_W, azimuth_rad);
-      if (!placed.ok()) return placed.status();
-      placement = *placed;
       X_WC = placement->X_WC();
-      if (placement->sensor_estimated) {
-        const lib::Vector3& p = placement->p_sensor_F;
-        CGRASP_LOG_WARN("sim_cell", "%s: %s, not its sensor; using an estimated sensor at (%.3f, %.3f, %.3f) in the file's frame",
-                        input.cloud_file->c_str(), placement->why_not_sensor.c_str(), p.x(), p.y(), p.z());
-      }
       hal::PcdReplayConfig replay;
       replay.files = {*input.cloud_file};
       replay.X_WC = X_WC;
@@ -169,10 +196,7 @@ struct SimCell::Impl {
     return camera->configure();
   }
 
-  Status build_modules() {
-    auto w = world::WorldModel::create(config.world);
-    if (!w.ok()) return w.status();
-    world = std::move(w).value();
+  Status build_modules(const CellInput& input) {
     auto gc = grasp::load_grasp_config(config.grasp_config_file);
     if (!gc.ok()) return gc.status();
     grasp_config = *gc;
@@ -182,6 +206,10 @@ struct SimCell::Impl {
     auto g = grasp::GraspPlanner::create(grasp_config);
     if (!g.ok()) return g.status();
     grasp = std::move(g).value();
+    CGRASP_RETURN_IF_ERROR(place_replayed_capture(input));
+    auto w = world::WorldModel::create(config.world);
+    if (!w.ok()) return w.status();
+    world = std::move(w).value();
     auto r = motion::RobotModel::from_yaml(config.robot_file);
     if (!r.ok()) return r.status();
     robot.emplace(std::move(r).value());
@@ -238,7 +266,7 @@ lib::Result<std::unique_ptr<SimCell>> SimCell::create(const SimCellConfig& confi
   auto impl = std::make_unique<Impl>();
   impl->config = config;
   impl->candump_path = candump_file.string();
-  CGRASP_RETURN_IF_ERROR(impl->build_modules());  // the camera places a capture with the grasp config
+  CGRASP_RETURN_IF_ERROR(impl->build_modules(input));  // places a replayed capture
   CGRASP_RETURN_IF_ERROR(impl->build_camera(input));
   CGRASP_RETURN_IF_ERROR(impl->build_devices());
 

@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 
@@ -126,13 +129,38 @@ TEST(PickPipeline, OtherSyntheticScenesArePicked) {
   }
 }
 
-TEST(PickPipeline, RealCloudIsPicked) {
-  CGRASP_REQUIRE_DATA(cloud, "clouds/pcl__milk_cartoon_all_small_clorox.pcd");
+// Every shared real capture, placed by its own table (capture_placement.hpp). The floor is
+// below what the pick reaches now (7 of the 18 on an idle machine; a loaded one loses the odd
+// RTDE sample): a regression fails it. The target is 80% (docs/pipeline.md lists the failures).
+constexpr double kMinPickedFraction = 0.3;
+
+TEST(PickPipeline, RealCapturesArePlacedByTheirTableAndPicked) {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(test::data_dir() / "clouds", ec)) {
+    if (e.path().extension() == ".pcd") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) GTEST_SKIP() << "no clouds/*.pcd under " << test::data_dir() << " (set CGRASP_DATA_DIR)";
   auto config = test_config();
   ASSERT_TRUE(config.ok()) << config.status().to_string();
-  CellInput input;
-  input.cloud_file = cloud;
-  expect_picked(*config, input, cloud.filename().string());
+  std::size_t picked = 0;
+  for (const auto& file : files) {
+    CellInput input;
+    input.cloud_file = file;
+    auto cell = SimCell::create(*config, input);
+    if (!cell.ok()) {
+      std::printf("%-42s not placed: %s\n", file.filename().c_str(), cell.status().to_string().c_str());
+      continue;
+    }
+    ASSERT_TRUE((*cell)->capture_placement().has_value());
+    const PickReport r = (*cell)->pipeline().run();
+    const bool ok = r.outcome.ok() && r.gripper.object_detected;
+    picked += ok;
+    std::printf("%-42s %s\n", file.filename().c_str(), ok ? "picked" : r.outcome.to_string().substr(0, 150).c_str());
+  }
+  std::printf("%zu of %zu captures picked\n", picked, files.size());
+  EXPECT_GE(static_cast<double>(picked), kMinPickedFraction * static_cast<double>(files.size()));
 }
 
 // A dry run: the transit (start to pre-grasp) is free with the object and its shadow as
