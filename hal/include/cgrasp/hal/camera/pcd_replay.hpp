@@ -25,8 +25,8 @@ struct PcdReplayConfig {
   std::vector<std::filesystem::path> files;  // played in this order
   bool loop = false;                         // false: read() after the last file is kUnavailable
   std::optional<lib::Isometry3> X_WC;        // camera pose in W for every frame, when known
-  std::optional<lib::Isometry3> X_CF;        // the files' frame in the camera's, when not the same
   CameraIntrinsics intrinsics;               // reported by intrinsics(); width/height from the first file
+  std::optional<lib::Isometry3> X_CF;        // the files' frame in the camera's, when not the same
 };
 
 class PcdReplay final : public DepthCamera {
