@@ -37,7 +37,7 @@ class PcdReplayTest : public ::testing::Test {
 };
 
 TEST_F(PcdReplayTest, PlaysFilesInOrderThenEnds) {
-  PcdReplay replay({files_, false, std::nullopt, {}});
+  PcdReplay replay({files_, false, std::nullopt, {}, std::nullopt});
   ASSERT_TRUE(replay.configure().ok());
   EXPECT_EQ(replay.frame_count(), 3u);
   EXPECT_EQ(replay.intrinsics().width, 4);
@@ -61,7 +61,7 @@ TEST_F(PcdReplayTest, PlaysFilesInOrderThenEnds) {
 TEST_F(PcdReplayTest, LoopsWhenAskedAndSetsTheMountPose) {
   lib::Isometry3 X_WC = lib::Isometry3::Identity();
   X_WC.translation() = lib::Vector3(1, 2, 3);
-  PcdReplay replay({files_, true, X_WC, {}});
+  PcdReplay replay({files_, true, X_WC, {}, std::nullopt});
   ASSERT_TRUE(replay.configure().ok());
   CameraFrame frame(8);
   for (int i = 0; i < 7; ++i) {
@@ -73,7 +73,7 @@ TEST_F(PcdReplayTest, LoopsWhenAskedAndSetsTheMountPose) {
 }
 
 TEST_F(PcdReplayTest, ReadAllocatesNothing) {
-  PcdReplay replay({files_, true, std::nullopt, {}});
+  PcdReplay replay({files_, true, std::nullopt, {}, std::nullopt});
   ASSERT_TRUE(replay.configure().ok());
   CameraFrame frame(replay.max_points());
   ASSERT_TRUE(replay.read(frame).ok());
@@ -84,18 +84,18 @@ TEST_F(PcdReplayTest, ReadAllocatesNothing) {
 
 TEST_F(PcdReplayTest, ErrorsAreTyped) {
   CameraFrame frame(8);
-  PcdReplay none({{}, false, std::nullopt, {}});
+  PcdReplay none({{}, false, std::nullopt, {}, std::nullopt});
   EXPECT_EQ(none.read(frame).code(), ErrorCode::kFailedPrecondition);
   EXPECT_EQ(none.configure().code(), ErrorCode::kInvalidArgument);
   EXPECT_EQ(none.state(), LifecycleState::kError);
-  PcdReplay missing({{files_[0], dir_ / "absent.pcd"}, false, std::nullopt, {}});
+  PcdReplay missing({{files_[0], dir_ / "absent.pcd"}, false, std::nullopt, {}, std::nullopt});
   const lib::Status s = missing.configure();
   EXPECT_EQ(s.code(), ErrorCode::kNotFound);
   EXPECT_NE(s.message().find("absent.pcd"), std::string_view::npos);
   std::ofstream(dir_ / "bad.pcd") << "not a cloud\n";
-  PcdReplay bad({{dir_ / "bad.pcd"}, false, std::nullopt, {}});
+  PcdReplay bad({{dir_ / "bad.pcd"}, false, std::nullopt, {}, std::nullopt});
   EXPECT_EQ(bad.configure().code(), ErrorCode::kParseError);
-  PcdReplay small({files_, false, std::nullopt, {}});
+  PcdReplay small({files_, false, std::nullopt, {}, std::nullopt});
   ASSERT_TRUE(small.configure().ok());
   CameraFrame tiny(3);
   EXPECT_EQ(small.read(tiny).code(), ErrorCode::kCapacityExceeded);
@@ -103,10 +103,27 @@ TEST_F(PcdReplayTest, ErrorsAreTyped) {
   EXPECT_FLOAT_EQ(frame.points_C[0].x(), 0.0f);
 }
 
+TEST_F(PcdReplayTest, ACaptureNotInItsSensorsFrameIsReExpressedInIt) {
+  lib::Isometry3 X_CF = lib::Isometry3::Identity();
+  X_CF.translation() = lib::Vector3(0.5, -0.25, 2.0);
+  PcdReplay replay({files_, false, std::nullopt, {}, X_CF});
+  ASSERT_TRUE(replay.configure().ok());
+  CameraFrame frame;
+  ASSERT_TRUE(replay.read(frame).ok());
+  ASSERT_TRUE(replay.read(frame).ok());  // f1: points at (0.1, 0, 1), viewpoint (0, 0, 0.01)
+  EXPECT_TRUE(frame.points_C[0].isApprox(Eigen::Vector3f(0.6f, -0.25f, 3.0f)));
+  EXPECT_FALSE(frame.points_C[1].allFinite());  // the hole stays a hole
+  EXPECT_TRUE(frame.p_CV.isZero());              // the sensor is C's origin
+  lib::Isometry3 sheared = lib::Isometry3::Identity();
+  sheared.linear()(0, 1) = 0.5;
+  PcdReplay bad({files_, false, std::nullopt, {}, sheared});
+  EXPECT_EQ(bad.configure().code(), ErrorCode::kInvalidArgument);
+}
+
 TEST(PcdReplayRealClouds, ReplaysTheOrganizedRealCaptures) {
   CGRASP_REQUIRE_DATA(mug, "clouds/pcl__table_scene_mug_stereo_textured.pcd");
   CGRASP_REQUIRE_DATA(milk, "clouds/pcl__milk_cartoon_all_small_clorox.pcd");
-  PcdReplay replay({{mug, milk}, false, std::nullopt, {}});
+  PcdReplay replay({{mug, milk}, false, std::nullopt, {}, std::nullopt});
   ASSERT_TRUE(replay.configure().ok());
   CameraFrame frame;  // 640 x 480 by default
   for (int i = 0; i < 2; ++i) {
