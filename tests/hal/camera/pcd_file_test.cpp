@@ -127,6 +127,37 @@ TEST_F(PcdFileTest, AsciiWithPaddingFieldsNanAndFloatPackedRgb) {
   EXPECT_EQ(loaded->viewpoint.translation(), lib::Vector3(1, 2, 3));
 }
 
+TEST_F(PcdFileTest, IntegerLabelsAreReadInAsciiAndBinaryAndAFloatLabelIsRefused) {
+  const fs::path ascii = write("labels.pcd",
+                               "VERSION 0.7\nFIELDS label x y z\nSIZE 4 4 4 4\nTYPE U F F F\nCOUNT 1 1 1 1\nWIDTH 2\n"
+                               "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n21 0 0 1\n3 1 0 1\n");
+  auto a = load_pcd(ascii);
+  ASSERT_TRUE(a.ok()) << a.status().to_string();
+  ASSERT_EQ(a->labels.size(), 2u);
+  EXPECT_EQ(a->labels[0], 21u);
+  EXPECT_EQ(a->labels[1], 3u);
+  EXPECT_EQ(a->points[1], Eigen::Vector3f(1.f, 0.f, 1.f));
+  // binary, a 2-byte label after x y z
+  std::string bin = "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 2\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+                    "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA binary\n";
+  const float xyz[3] = {0.25f, 0.5f, 0.75f};
+  const std::uint16_t label = 34;
+  bin.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  bin.append(reinterpret_cast<const char*>(&label), sizeof label);
+  auto b = load_pcd(write("labels_bin.pcd", bin));
+  ASSERT_TRUE(b.ok()) << b.status().to_string();
+  ASSERT_EQ(b->labels.size(), 1u);
+  EXPECT_EQ(b->labels[0], 34u);
+  EXPECT_TRUE(load_pcd(write("plain.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
+                                          "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n0 0 1\n"))
+                  ->labels.empty());
+  auto f = load_pcd(write("float_label.pcd", "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+                                             "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n0 0 1 2\n"));
+  ASSERT_FALSE(f.ok());
+  EXPECT_EQ(f.status().code(), ErrorCode::kParseError);
+  EXPECT_NE(f.status().message().find("label"), std::string_view::npos);
+}
+
 TEST_F(PcdFileTest, MissingFileIsNotFound) {
   auto r = load_pcd(dir_ / "absent.pcd");
   EXPECT_EQ(r.status().code(), ErrorCode::kNotFound);
