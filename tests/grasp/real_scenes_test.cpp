@@ -31,7 +31,8 @@ std::vector<std::filesystem::path> real_clouds() {
 
 // The floor is what the search reaches now (12 of the 18 shared captures, 7 of the 12
 // labelled): a regression fails it. The target is 90% (docs/grasp.md lists the failures: lying
-// cylinders behind their unseen curtain, stacked boxes taken as one object).
+// cylinders and boxes the rigid C cannot enclose above the table, stacked boxes taken as one
+// object, a closed cloud without a sensor).
 constexpr double kMinHeldFraction = 0.6;
 constexpr double kMinLabelledHeldFraction = 0.55;
 
