@@ -148,6 +148,36 @@ TEST_F(CgraspCli, GraspOnARealCloudPrintsTheGraspAndItsTimes) {
   EXPECT_GT(t.value("total_cpu", 0.0), 0.0);
 }
 
+TEST_F(CgraspCli, GraspListsEveryObjectAndReplacesAViewpointThatIsNoSensor) {
+  CGRASP_REQUIRE_DATA(table, "clouds/rosi__table.pcd");  // a work-cell frame: the origin lies among the boxes
+  const ToolRun r = run("grasp '" + table.string() + "' --budget-ms 20000 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out, nullptr, /*allow_exceptions=*/false);
+  ASSERT_FALSE(doc.is_discarded()) << r.out;
+  EXPECT_EQ(doc["viewpoint"].value("source", ""), "estimated");
+  EXPECT_FALSE(doc["viewpoint"].value("why_not_sensor", "").empty());
+  EXPECT_NE(r.err.find("estimated sensor"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--camera"), std::string::npos) << r.err;
+  const auto& objects = doc["objects"];
+  ASSERT_GE(objects.size(), 2u);
+  ASSERT_LT(doc.value("object_index", 999u), objects.size());
+  EXPECT_TRUE(objects[doc.value("object_index", 0u)].contains("grasp"));
+  for (const auto& o : objects) {
+    EXPECT_EQ(o["centroid_m"].size(), 3u);
+    EXPECT_GT(o.value("points", 0), 0);
+    EXPECT_TRUE(o.contains("grasp") || !o.value("reason", "").empty()) << o.dump();
+  }
+}
+
+TEST_F(CgraspCli, AClosedCloudWithoutTableOrSensorNamesTheCameraFlag) {
+  CGRASP_REQUIRE_DATA(can, "clouds/gpd__krylon.pcd");  // a closed surface sample, VIEWPOINT inside it
+  const ToolRun r = run("grasp '" + can.string() + "' --json");
+  expect_json_error(r, "invalid_argument");
+  EXPECT_NE(nlohmann::json::parse(r.out, nullptr, false).value("error", "").find("--camera"), std::string::npos) << r.out;
+  const ToolRun given = run("grasp '" + can.string() + "' --camera 0 0 -0.5 --budget-ms 20000 --json");
+  EXPECT_EQ(given.exit_code, 0) << given.err;
+}
+
 TEST_F(CgraspCli, GrabWithoutAnXtionSaysSoQuickly) {
   const ToolRun r = run("camera grab --json");
   EXPECT_EQ(r.exit_code, 10) << r.err;  // unavailable: no device, or a build without OpenNI2
