@@ -1,6 +1,8 @@
-// PickPipeline: one pick, as the user runs it: perceive, integrate, grasp, plan,
-// parameterise, execute, close, lift; every stage timed against its budget (StageRunner),
-// the run stopped safely at the first failure (the arm is left holding, the gripper open).
+// PickPipeline: one pick, as the user runs it: an ordered list of stages (pick_stage.hpp; by
+// default perceive, integrate, grasp, plan, parameterise, execute, close, lift, pick_stages.hpp),
+// every stage timed against its budget (StageRunner), the run stopped safely at the first
+// failure (the arm is left holding, the gripper open). A controller replaces a stage (its own
+// camera path for perceive), inserts one, or gives its own list to create().
 //
 // Data flow (frames in monogram notation): the camera frame's points p_C and X_WC go into
 // the world model; the grasp planner works in C and returns X_CG; X_WG = X_WC X_CG, and the
@@ -30,6 +32,8 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "cgrasp/grasp/grasp_planner.hpp"
@@ -42,6 +46,7 @@
 #include "cgrasp/motion/robot_model.hpp"
 #include "cgrasp/motion/trajectory.hpp"
 #include "cgrasp/pipeline/pick_config.hpp"
+#include "cgrasp/pipeline/pick_stage.hpp"
 #include "cgrasp/pipeline/stage_runner.hpp"
 #include "cgrasp/world/world_model.hpp"
 
@@ -108,13 +113,25 @@ struct PickReport {
 
 // kPlanOnly (a dry run) stops after parameterise: the arm and the gripper do not move, the
 // report holds the trajectories and the execute, close and lift stages are not recorded.
+// The stage kPlanOnly stops at is the first whose moves_hardware() is true.
 enum class RunMode { kFull, kPlanOnly };
+
+// A stage as the pipeline lists it.
+struct PickStageInfo {
+  std::string name;
+  double budget_ms = 0.0;
+  bool moves_hardware = false;
+};
 
 class PickPipeline {
  public:
   // kInvalidArgument for a missing part, an invalid config or an arm whose limit guard does
   // not hold the robot description's limits (arm_limits.hpp); builds the planner once.
+  // The default stages (default_pick_stages(config)).
   static lib::Result<std::unique_ptr<PickPipeline>> create(const PickConfig& config, PickParts parts);
+  // The given stages, in order; kInvalidArgument for an empty slot or a budget not > 0.
+  static lib::Result<std::unique_ptr<PickPipeline>> create(const PickConfig& config, PickParts parts,
+                                                           std::vector<PickStageSlot> stages);
   ~PickPipeline();
   PickPipeline(const PickPipeline&) = delete;
   PickPipeline& operator=(const PickPipeline&) = delete;
@@ -122,6 +139,13 @@ class PickPipeline {
   // Runs one pick. The report says how far it got; report.outcome is the first error.
   PickReport run(const StageRunner::ProgressCallback& on_stage_done = {},
                  const StageRunner::AllocationCounter& allocation_counter = {}, RunMode mode = RunMode::kFull);
+
+  [[nodiscard]] std::vector<PickStageInfo> stages() const;
+  // The stage named name gives way to stage, with the same budget; kNotFound without one.
+  lib::Status replace_stage(std::string_view name, std::unique_ptr<PickStage> stage);
+  // slot goes before the stage named before; kNotFound without one, kInvalidArgument for an
+  // empty slot or a budget not > 0.
+  lib::Status insert_stage(std::string_view before, PickStageSlot slot);
 
  private:
   PickPipeline(const PickConfig& config, PickParts parts);

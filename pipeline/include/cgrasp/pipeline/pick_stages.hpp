@@ -1,0 +1,39 @@
+// The default stages of a pick, in the order default_pick_stages() gives them. Each says what
+// it reads from and writes to the PickContext (pick_stage.hpp); a replacement keeps that.
+//
+//   perceive      parts.camera -> parts.frame; context.X_WC (the frame's, else parts.X_WC);
+//                 context.arm_state (the arm's joints at the frame)
+//   integrate     the frame into parts.world, self-filtered by the arm's capsules at
+//                 arm_state; report.integration, report.octree_bytes
+//   grasp         parts.grasp on the frame (cropped to the workspace box): context.candidates
+//                 (ranked, best first); the object and its shadow set as the world's target;
+//                 report.grasp, report.ranked_X_WG, report.X_WG/X_WT of the best
+//   plan          the ranked grasps in order until one is reachable (plan_stage.cpp):
+//                 report.path, context.q_grasp, context.q_lift, report.grasp_rank, ...
+//   parameterise  report.approach and report.lift from the path, at context.period_s
+//   execute       opens the gripper, streams report.approach            (moves hardware)
+//   close         closes the gripper until it reports the object         (moves hardware)
+//   lift          streams the lift from the measured joints, checks the hold (moves hardware)
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "cgrasp/pipeline/pick_config.hpp"
+#include "cgrasp/pipeline/pick_stage.hpp"
+
+namespace cgrasp::pipeline {
+
+[[nodiscard]] std::unique_ptr<PickStage> make_perceive_stage();
+[[nodiscard]] std::unique_ptr<PickStage> make_integrate_stage();
+[[nodiscard]] std::unique_ptr<PickStage> make_grasp_stage();
+[[nodiscard]] std::unique_ptr<PickStage> make_plan_stage();
+[[nodiscard]] std::unique_ptr<PickStage> make_parameterise_stage();
+[[nodiscard]] std::unique_ptr<PickStage> make_execute_stage();
+[[nodiscard]] std::unique_ptr<PickStage> make_close_stage();
+[[nodiscard]] std::unique_ptr<PickStage> make_lift_stage();
+
+// The eight stages above with their budgets from config.budgets_ms.
+[[nodiscard]] std::vector<PickStageSlot> default_pick_stages(const PickConfig& config);
+
+}  // namespace cgrasp::pipeline

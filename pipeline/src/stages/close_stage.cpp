@@ -1,0 +1,37 @@
+#include "cgrasp/pipeline/pick_pipeline.hpp"
+#include "cgrasp/pipeline/pick_stages.hpp"
+
+namespace cgrasp::pipeline {
+namespace {
+
+using lib::ErrorCode;
+using lib::Status;
+
+class CloseStage final : public PickStage {
+ public:
+  [[nodiscard]] std::string_view name() const noexcept override { return "close"; }
+  [[nodiscard]] bool moves_hardware() const noexcept override { return true; }
+  Status run(PickContext& context, const lib::Budget& budget) override {
+    const PickConfig& c = context.config;
+    PickParts& parts = context.parts;
+    CGRASP_RETURN_IF_ERROR(parts.gripper->close(c.close_force_n));
+    while (!budget.expired()) {
+      CGRASP_RETURN_IF_ERROR(parts.step_gripper(c.gripper_step_us));
+      const hal::GripperStatus s = parts.gripper->status();
+      if (s.fault) return Status(ErrorCode::kDeviceFault, "gripper fault while closing");
+      if (s.motion_done) {
+        if (s.feedback_available && !s.object_detected) {
+          return Status(ErrorCode::kNoSolution, "the gripper closed without detecting the object");
+        }
+        return Status();
+      }
+    }
+    return Status(ErrorCode::kTimeout, "the gripper did not finish closing within its budget");
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<PickStage> make_close_stage() { return std::make_unique<CloseStage>(); }
+
+}  // namespace cgrasp::pipeline

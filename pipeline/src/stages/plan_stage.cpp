@@ -1,0 +1,125 @@
+// The plan stage: the grasp stage's ranked grasps in rank order, each planned to with
+// motion::plan_to_grasp over two views of the map, until one is reachable.
+#include <algorithm>
+#include <memory>
+
+#include "cgrasp/motion/collision_checker.hpp"
+#include "cgrasp/motion/grasp_motion.hpp"
+#include "cgrasp/pipeline/pick_pipeline.hpp"
+#include "cgrasp/pipeline/pick_stages.hpp"
+#include "map_contact.hpp"
+
+namespace cgrasp::pipeline {
+namespace {
+
+using lib::ErrorCode;
+using lib::Status;
+
+double ms_to_s(double ms) { return ms / 1000.0; }
+
+using ViewPtr = std::shared_ptr<const world::OctreeCollisionView>;
+
+// Two views of the map (grasp_motion.hpp): the transit treats the object and its shadow as
+// obstacles, the approach, grasp and lift leave them out; a checker over each, kept in the
+// planning state (the planner reads the transit one).
+Status build_checkers(PickContext& context, ViewPtr& transit_view, ViewPtr& approach_view) {
+  const PickConfig& c = context.config;
+  PickParts& parts = context.parts;
+  PickPlanningState& m = context.planning;
+  transit_view =
+      std::make_shared<const world::OctreeCollisionView>(parts.world->collision_view(world::TargetInView::kObstacle));
+  approach_view =
+      std::make_shared<const world::OctreeCollisionView>(parts.world->collision_view(world::TargetInView::kLeftOut));
+  auto transit = motion::CollisionChecker::create(*parts.robot, *parts.collision_model, transit_view);
+  if (!transit.ok()) return transit.status();
+  auto approach = motion::CollisionChecker::create(*parts.robot, *parts.collision_model, approach_view);
+  if (!approach.ok()) return approach.status();
+  m.checker.emplace(std::move(transit).value());
+  m.approach_checker.emplace(std::move(approach).value());
+  if (c.free_stretches) {
+    // Only the planner's view: its motion validation is where the checks are (the approach
+    // and lift are a few short segments).
+    const lib::Budget clearance(lib::Nanoseconds::max());
+    context.report.clearance_built = m.checker->build_clearance(c.clearance_cell_m, c.clearance_margin_m);
+    context.report.clearance_ms = lib::to_ms(clearance.elapsed());
+  }
+  return Status();
+}
+
+class PlanStage final : public PickStage {
+ public:
+  [[nodiscard]] std::string_view name() const noexcept override { return "plan"; }
+  Status run(PickContext& context, const lib::Budget& budget) override {
+    const PickConfig& c = context.config;
+    PickParts& parts = context.parts;
+    PickPlanningState& m = context.planning;
+    PickReport& report = context.report;
+    const std::vector<grasp::Grasp>& candidates = context.candidates;
+    ViewPtr transit_view;
+    ViewPtr approach_view;
+    CGRASP_RETURN_IF_ERROR(build_checkers(context, transit_view, approach_view));
+    const motion::JointVector q_start = context.arm_state.q_rad;
+    if (!m.checker->is_valid(q_start)) {
+      return Status(ErrorCode::kFailedPrecondition, "the arm's measured joints are in collision with the map");
+    }
+    // Failure reasons say what a colliding body meets in that view's map (map_contact.hpp).
+    const auto contact_in = [&](const world::OctreeCollisionView& view) {
+      return [&parts, &view](const motion::JointVector& q, const motion::CheckResult& why) {
+        return detail::describe(detail::map_contact(
+            *parts.robot, parts.collision_model->bodies[static_cast<std::size_t>(why.body)], q, *parts.world, view));
+      };
+    };
+    motion::GraspMotionViews views;
+    views.transit = {&*m.checker, contact_in(*transit_view)};
+    views.approach = {&*m.approach_checker, contact_in(*approach_view)};
+    views.segment_step_m = m.segment_step_m;
+    motion::GraspApproach approach_request;
+    approach_request.pre_grasp_distances_m = c.pregrasp_distances_m;
+    approach_request.lift_height_m = c.lift_height_m;
+    // Ranks in order; each query may use half of what is left (the last one 80 %), so a
+    // planner timeout on one grasp still leaves time for the next.
+    Status first_failure;
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      if (k > 0 && budget.expired()) break;
+      const double share = k + 1 == candidates.size() ? 0.8 : 0.5;
+      const lib::Isometry3 X_WG = context.X_WC * candidates[k].X_FG;
+      const lib::Isometry3 X_WT = X_WG * c.X_GT;
+      motion::PlanOptions options;
+      options.time_limit_s = std::max(1e-3, share * ms_to_s(lib::to_ms(budget.remaining())));
+      options.simplify_time_limit_s = c.simplify_time_limit_s;
+      auto motion_to_grasp =
+          motion::plan_to_grasp(*m.planner, *parts.robot, views, q_start, X_WT, approach_request, options);
+      ++report.grasps_tried;
+      if (!motion_to_grasp.ok()) {
+        report.grasp_failures.push_back(motion_to_grasp.status());
+        if (first_failure.ok()) first_failure = motion_to_grasp.status();
+        continue;
+      }
+      report.grasp_rank = static_cast<int>(k);
+      report.grasp->grasp = candidates[k];
+      report.X_WG = X_WG;
+      report.X_WT = X_WT;
+      report.pregrasp_distance_m = motion_to_grasp->pre_grasp_distance_m;
+      context.q_grasp = motion_to_grasp->grasp;
+      context.q_lift = motion_to_grasp->lift;
+      report.path = motion_to_grasp->path;
+      report.path_length_rad = motion::path_length_rad(report.path);
+      report.plan_time_s = motion_to_grasp->transit.plan_time_s + motion_to_grasp->transit.simplify_time_s;
+      report.validity_checks = motion_to_grasp->transit.validity_checks;
+      report.stretch_checks = motion_to_grasp->transit.stretch_checks;
+      if (parts.on_grasp_chosen) parts.on_grasp_chosen(report.X_WG, candidates[k]);
+      return Status();
+    }
+    if (first_failure.ok()) return Status(ErrorCode::kFailedPrecondition, "plan: the grasp stage gave no grasp");
+    if (candidates.size() == 1) return first_failure;
+    return lib::make_error(first_failure.code(), "none of %zu ranked grasps is reachable (%zu tried); best: %.*s",
+                           candidates.size(), report.grasps_tried, static_cast<int>(first_failure.message().size()),
+                           first_failure.message().data());
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<PickStage> make_plan_stage() { return std::make_unique<PlanStage>(); }
+
+}  // namespace cgrasp::pipeline

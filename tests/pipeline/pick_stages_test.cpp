@@ -1,0 +1,200 @@
+// The pick as a list of stages: one stage alone against fake parts, and the default cell's
+// pipeline with its perceive stage replaced and a stage inserted.
+#include "cgrasp/pipeline/pick_stages.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cgrasp/pipeline/pick_pipeline.hpp"
+#include "cgrasp/pipeline/sim_cell.hpp"
+
+namespace cgrasp::pipeline {
+namespace {
+
+using namespace std::chrono_literals;
+
+// A gripper that finishes closing after closing_steps steps of step_gripper, then reports
+// what the test sets: an object between the fingers, none, or a fault.
+class FakeGripper final : public hal::Gripper {
+ public:
+  int closing_steps = 3;
+  bool object_present = true;
+  bool fault_while_closing = false;
+  int steps = 0;
+  bool closed = false;
+
+  lib::Status configure() override { return lib::Status(); }
+  lib::Status activate() override { return lib::Status(); }
+  lib::Status deactivate() override { return lib::Status(); }
+  [[nodiscard]] hal::LifecycleState state() const noexcept override { return hal::LifecycleState::kActive; }
+  lib::Status open() noexcept override { return lib::Status(); }
+  lib::Status close(double) noexcept override {
+    closed = true;
+    return lib::Status();
+  }
+  lib::Status move(double) noexcept override { return lib::Status(); }
+  lib::Status process(std::uint32_t) noexcept override {
+    ++steps;
+    return lib::Status();
+  }
+  [[nodiscard]] hal::GripperStatus status() const noexcept override {
+    hal::GripperStatus s;
+    s.feedback_available = true;
+    s.ready = true;
+    s.fault = closed && fault_while_closing;
+    s.motion_done = closed && steps >= closing_steps;
+    s.object_detected = s.motion_done && object_present;
+    return s;
+  }
+};
+
+// The close stage alone, on a context that holds only what it reads (the config, the gripper
+// and its step function).
+struct CloseStageFixture {
+  PickConfig config;
+  FakeGripper gripper;
+  PickParts parts;
+  PickPlanningState planning;
+  PickReport report;
+  PickContext context{config, parts, planning, report};
+
+  CloseStageFixture() {
+    parts.gripper = &gripper;
+    parts.step_gripper = [this](std::uint32_t dt_us) { return gripper.process(dt_us); };
+  }
+  lib::Status run_close(lib::Nanoseconds budget) {
+    return make_close_stage()->run(context, lib::Budget(budget));
+  }
+};
+
+TEST(PickStages, CloseStageSucceedsWhenTheGripperHoldsTheObject) {
+  CloseStageFixture f;
+  const lib::Status s = f.run_close(1s);
+  EXPECT_TRUE(s.ok()) << s.to_string();
+  EXPECT_TRUE(f.gripper.closed);
+  EXPECT_EQ(f.gripper.steps, f.gripper.closing_steps);
+}
+
+TEST(PickStages, CloseStageFailsWhenTheGripperClosesOnNothing) {
+  CloseStageFixture f;
+  f.gripper.object_present = false;
+  EXPECT_EQ(f.run_close(1s).code(), lib::ErrorCode::kNoSolution);
+}
+
+TEST(PickStages, CloseStageStopsOnAGripperFault) {
+  CloseStageFixture f;
+  f.gripper.fault_while_closing = true;
+  EXPECT_EQ(f.run_close(1s).code(), lib::ErrorCode::kDeviceFault);
+  EXPECT_EQ(f.gripper.steps, 1);
+}
+
+TEST(PickStages, CloseStageTimesOutWhenTheGripperNeverFinishes) {
+  CloseStageFixture f;
+  f.gripper.closing_steps = 1 << 30;
+  EXPECT_EQ(f.run_close(20ms).code(), lib::ErrorCode::kTimeout);
+  EXPECT_GT(f.gripper.steps, 0);
+}
+
+TEST(PickStages, DefaultListIsTheEightStagesWithTheConfiguredBudgets) {
+  PickConfig config;
+  config.budgets_ms.plan = 123.0;
+  const std::vector<PickStageSlot> stages = default_pick_stages(config);
+  const std::vector<std::string> expected = {"perceive", "integrate", "grasp", "plan",
+                                             "parameterise", "execute", "close", "lift"};
+  ASSERT_EQ(stages.size(), expected.size());
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    EXPECT_EQ(stages[i].stage->name(), expected[i]);
+    // Only execute, close and lift move the arm or the gripper (a plan-only run stops before them).
+    EXPECT_EQ(stages[i].stage->moves_hardware(), i >= 5) << expected[i];
+  }
+  EXPECT_EQ(stages[3].budget_ms, 123.0);
+}
+
+lib::Result<SimCellConfig> plan_only_config() {
+  auto config = load_sim_cell_config(std::filesystem::path(CGRASP_SOURCE_DIR) / "pipeline/config/sim_cell.yaml");
+  if (!config.ok()) return config;
+  StageBudgetsMs& b = config->pick.budgets_ms;
+  // Behaviour, not speed, on a shared machine (tests/bench/pipeline measures the budgets).
+  for (double* budget : {&b.perceive, &b.integrate, &b.grasp, &b.plan, &b.parameterise}) *budget *= 20.0;
+  config->rtde_timeout_cycles = 25;
+  return config;
+}
+
+// A controller's own camera path in place of perceive (here: the cell's camera read by the
+// user's code, its pose from the cell's mount), and a check of its own inserted before plan.
+TEST(PickStages, ReplacedPerceiveAndAnInsertedStageRunInOrder) {
+  auto config = plan_only_config();
+  ASSERT_TRUE(config.ok()) << config.status().to_string();
+  auto cell = SimCell::create(*config, CellInput{});
+  ASSERT_TRUE(cell.ok()) << cell.status().to_string();
+  PickPipeline& pipeline = (*cell)->pipeline();
+
+  int own_perceive_runs = 0;
+  ASSERT_TRUE(pipeline
+                  .replace_stage("perceive", make_stage("perceive",
+                                                        [&](PickContext& c, const lib::Budget&) -> lib::Status {
+                                                          ++own_perceive_runs;
+                                                          CGRASP_RETURN_IF_ERROR(c.parts.camera->read(*c.parts.frame));
+                                                          c.report.frame_points = c.parts.frame->points_C.size();
+                                                          c.X_WC = c.parts.frame->X_WC ? *c.parts.frame->X_WC
+                                                                                       : *c.parts.X_WC;
+                                                          return c.parts.arm->read(c.arm_state);
+                                                        }))
+                  .ok());
+  std::size_t candidates_seen = 0;
+  ASSERT_TRUE(pipeline
+                  .insert_stage("plan", {make_stage("check_candidates",
+                                                    [&](PickContext& c, const lib::Budget&) -> lib::Status {
+                                                      candidates_seen = c.candidates.size();
+                                                      if (c.candidates.empty()) {
+                                                        return lib::Status(lib::ErrorCode::kNoSolution, "no grasp");
+                                                      }
+                                                      return lib::Status();
+                                                    }),
+                                         50.0})
+                  .ok());
+  EXPECT_EQ(pipeline.replace_stage("no_such_stage", make_stage("x", {})).code(), lib::ErrorCode::kNotFound);
+
+  const PickReport report = pipeline.run({}, {}, RunMode::kPlanOnly);
+  ASSERT_TRUE(report.outcome.ok()) << report.outcome.to_string();
+  EXPECT_EQ(own_perceive_runs, 1);
+  EXPECT_GT(report.frame_points, 0u);
+  EXPECT_GT(candidates_seen, 0u);
+  EXPECT_EQ(candidates_seen, report.grasps_ranked);
+  std::vector<std::string> names;
+  for (const StageRecord& r : report.stages) names.push_back(r.name);
+  const std::vector<std::string> expected = {"perceive", "integrate", "grasp", "check_candidates", "plan",
+                                             "parameterise"};
+  EXPECT_EQ(names, expected);
+  EXPECT_FALSE(report.approach.empty());
+}
+
+// A stage that fails stops the pick: the stages after it are recorded as skipped and the
+// report's outcome is its Status.
+TEST(PickStages, AFailingReplacementStopsTheLaterStages) {
+  auto config = plan_only_config();
+  ASSERT_TRUE(config.ok()) << config.status().to_string();
+  auto cell = SimCell::create(*config, CellInput{});
+  ASSERT_TRUE(cell.ok()) << cell.status().to_string();
+  PickPipeline& pipeline = (*cell)->pipeline();
+  ASSERT_TRUE(pipeline
+                  .replace_stage("perceive", make_stage("perceive",
+                                                        [](PickContext&, const lib::Budget&) {
+                                                          return lib::Status(lib::ErrorCode::kUnavailable,
+                                                                             "no camera on this cell");
+                                                        }))
+                  .ok());
+  const PickReport report = pipeline.run({}, {}, RunMode::kPlanOnly);
+  EXPECT_EQ(report.outcome.code(), lib::ErrorCode::kUnavailable);
+  ASSERT_EQ(report.stages.size(), 5u);
+  EXPECT_EQ(report.stages[0].outcome, StageOutcome::kFailed);
+  for (std::size_t i = 1; i < report.stages.size(); ++i) {
+    EXPECT_EQ(report.stages[i].outcome, StageOutcome::kSkipped) << report.stages[i].name;
+  }
+}
+
+}  // namespace
+}  // namespace cgrasp::pipeline
