@@ -3,19 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 
+#include "cgrasp/lib/cpu_time.hpp"
 #include "cgrasp/lib/time.hpp"
 
 namespace cgrasp::motion {
 namespace {
-
-// The CPU of every thread: racing searches (PlannerConfig::parallel_searches) run on their own.
-double process_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
 
 // "start: in self-collision (forearm - wrist_2)", for the first of start and goal that is not free.
 std::string describe(const CollisionModel& model, const CheckResult& start, const CheckResult& goal) {
@@ -146,11 +139,12 @@ lib::Result<MbmOutcome> MbmRunner::run_with(const MbmProblem& problem, bool plai
   out.valid = true;
   current_ = &checker;
   plain_fcl_ = plain_fcl;
-  const double cpu0 = process_cpu_s();
+  // The CPU of every thread: racing searches (PlannerConfig::parallel_searches) run on their own.
+  const double cpu0_ms = lib::process_cpu_ms();
   const lib::TimePoint w0 = lib::SteadyClock::now();
   auto result = planner_->plan(problem.request.start_rad, problem.request.goal_rad, config_.plan);
   out.call_wall_s = std::chrono::duration<double>(lib::SteadyClock::now() - w0).count();
-  out.call_cpu_s = process_cpu_s() - cpu0;
+  out.call_cpu_s = 1e-3 * (lib::process_cpu_ms() - cpu0_ms);
   current_ = nullptr;
   if (!result.ok()) {
     out.status = result.status();

@@ -1,18 +1,10 @@
 #include "cgrasp/pipeline/stage_runner.hpp"
 
 #include <chrono>
-#include <ctime>
+
+#include "cgrasp/lib/cpu_time.hpp"
 
 namespace cgrasp::pipeline {
-namespace {
-
-double cpu_ms(clockid_t clock) noexcept {
-  timespec t{};
-  if (clock_gettime(clock, &t) != 0) return 0.0;
-  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
-}
-
-}  // namespace
 
 std::string_view to_string(StageOutcome outcome) noexcept {
   switch (outcome) {
@@ -43,13 +35,13 @@ lib::Status StageRunner::run(std::string_view name, double budget_ms, const Stag
   const auto budget_ns = std::chrono::duration_cast<lib::Nanoseconds>(
       std::chrono::duration<double, std::milli>(budget_ms));
   const std::uint64_t allocations_before = allocation_counter_ ? allocation_counter_() : 0;
-  const double process_before = cpu_ms(CLOCK_PROCESS_CPUTIME_ID);
-  const double thread_before = cpu_ms(CLOCK_THREAD_CPUTIME_ID);
+  const double process_before = lib::process_cpu_ms();
+  const double thread_before = lib::thread_cpu_ms();
   const lib::Budget budget(budget_ns);
   record.status = stage(budget);
   record.elapsed_ms = lib::to_ms(budget.elapsed());
-  record.process_cpu_ms = cpu_ms(CLOCK_PROCESS_CPUTIME_ID) - process_before;
-  record.thread_cpu_ms = cpu_ms(CLOCK_THREAD_CPUTIME_ID) - thread_before;
+  record.process_cpu_ms = lib::process_cpu_ms() - process_before;
+  record.thread_cpu_ms = lib::thread_cpu_ms() - thread_before;
   record.allocations = allocation_counter_ ? allocation_counter_() - allocations_before : 0;
   if (!record.status.ok()) {
     record.outcome = StageOutcome::kFailed;

@@ -6,21 +6,13 @@
 #include <memory>
 
 #include <octomap/OcTree.h>
-#include <time.h>
 
+#include "cgrasp/lib/cpu_time.hpp"
 #include "cgrasp/lib/time.hpp"
 #include "cgrasp/world/world_model.hpp"
 
 namespace cgrasp::world {
 namespace {
-
-double cpu_ms_of(clockid_t clock) {
-  timespec t{};
-  clock_gettime(clock, &t);
-  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
-}
-double process_cpu_ms() { return cpu_ms_of(CLOCK_PROCESS_CPUTIME_ID); }
-double thread_cpu_ms() { return cpu_ms_of(CLOCK_THREAD_CPUTIME_ID); }
 
 double median_of(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -119,12 +111,12 @@ StockRun run_stock(const BenchFrame& frame, const WorldConfig& config, bool disc
   tree.setBBXMax(bmax);
   tree.useBBXLimit(true);
   const Eigen::Vector3d o = frame.X_WC.translation();
-  const double cpu_start = process_cpu_ms();
+  const double cpu_start = lib::process_cpu_ms();
   const lib::TimePoint start = lib::SteadyClock::now();
   tree.insertPointCloud(cloud, octomap::point3d(float(o.x()), float(o.y()), float(o.z())), config.max_range_m,
                         /*lazy_eval=*/false, discretize);
   run.ms = lib::to_ms(lib::SteadyClock::now() - start);
-  run.cpu_ms = process_cpu_ms() - cpu_start;
+  run.cpu_ms = lib::process_cpu_ms() - cpu_start;
   return run;
 }
 
@@ -172,11 +164,11 @@ lib::Result<std::vector<BenchRow>> run_integration_bench(const std::vector<Bench
       std::vector<double> stock_cpu, stock_discrete_cpu, first_cpu, single_cpu, steady_cpu;
       std::vector<double> first_caller, single_caller, steady_caller;
       const auto timed = [](WorldModel& m, const BenchFrame& f, std::vector<double>& cpu, std::vector<double>& caller) {
-        const double c0 = process_cpu_ms();
-        const double t0 = thread_cpu_ms();
+        const double c0 = lib::process_cpu_ms();
+        const double t0 = lib::thread_cpu_ms();
         const lib::Status st = m.integrate(f.points_C, f.X_WC);
-        caller.push_back(thread_cpu_ms() - t0);
-        cpu.push_back(process_cpu_ms() - c0);
+        caller.push_back(lib::thread_cpu_ms() - t0);
+        cpu.push_back(lib::process_cpu_ms() - c0);
         return st;
       };
       std::unique_ptr<octomap::OcTree> stock_tree, stock_discrete_tree;

@@ -10,10 +10,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <string>
 #include <vector>
 
+#include "cgrasp/lib/cpu_time.hpp"
 #include "cgrasp/hal/camera/simulated_xtion.hpp"
 
 namespace {
@@ -24,14 +24,6 @@ using Clock = std::chrono::steady_clock;
 struct Stats {
   double median_ms = 0, p99_ms = 0;
 };
-
-// CPU time of the whole process (all threads): unlike wall time, not inflated by other jobs
-// waiting for the same cores.
-double process_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-}
 
 Stats summarise(std::vector<double> ms) {
   std::sort(ms.begin(), ms.end());
@@ -87,9 +79,9 @@ int main(int argc, char** argv) {
     std::vector<double> ms, cpu;
     for (int i = 0; i < std::max(3, frames / 5); ++i) {  // the baseline is slow: fewer frames
       const auto t0 = Clock::now();
-      const double c0 = process_cpu_ms();
+      const double c0 = cgrasp::lib::process_cpu_ms();
       render_naive(*scene, X_WC, out);
-      cpu.push_back(process_cpu_ms() - c0);
+      cpu.push_back(cgrasp::lib::process_cpu_ms() - c0);
       ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
     const Stats base = summarise(ms);
@@ -110,9 +102,9 @@ int main(int argc, char** argv) {
         cpu.clear();
         for (int i = 0; i < frames; ++i) {
           const auto t0 = Clock::now();
-          const double c0 = process_cpu_ms();
+          const double c0 = cgrasp::lib::process_cpu_ms();
           if (!cam.read(frame).ok()) return 1;
-          cpu.push_back(process_cpu_ms() - c0);
+          cpu.push_back(cgrasp::lib::process_cpu_ms() - c0);
           ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         }
         const Stats s = summarise(ms);

@@ -7,24 +7,17 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <random>
 #include <vector>
 
 #include "../../motion/cluttered_scene.hpp"
+#include "cgrasp/lib/cpu_time.hpp"
 #include "cgrasp/motion/collision_checker.hpp"
 
 namespace {
 
 using namespace cgrasp;
 using Clock = std::chrono::steady_clock;
-
-// CPU time of this thread: the machine is shared, so throughput counts the cycles we got.
-double thread_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
 
 struct Row {
   double checks_per_s;
@@ -37,13 +30,14 @@ template <typename F>
 Row measure(const std::vector<motion::JointVector>& states, F&& is_valid) {
   std::vector<double> us(states.size());
   int free_count = 0;
-  const double start_s = thread_cpu_s();
+  // CPU time of this thread: the machine is shared, so throughput counts the cycles we got.
+  const double start_ms = cgrasp::lib::thread_cpu_ms();
   for (std::size_t i = 0; i < states.size(); ++i) {
     const auto t0 = Clock::now();
     free_count += is_valid(states[i]) ? 1 : 0;
     us[i] = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
   }
-  const double total_s = thread_cpu_s() - start_s;
+  const double total_s = 1e-3 * (cgrasp::lib::thread_cpu_ms() - start_ms);
   std::sort(us.begin(), us.end());
   return {double(states.size()) / total_s, us[us.size() / 2], us[us.size() * 99 / 100], free_count};
 }

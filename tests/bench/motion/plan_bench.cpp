@@ -28,7 +28,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -38,6 +37,7 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/geometric/SimpleSetup.h>
 
+#include "cgrasp/lib/cpu_time.hpp"
 #include "cgrasp/lib/time.hpp"
 #include "cgrasp/motion/benchmark_log.hpp"
 #include "cgrasp/motion/benchmark_plots.hpp"
@@ -49,13 +49,6 @@ using namespace cgrasp;
 using namespace cgrasp::motion;
 
 namespace {
-
-// The CPU of every thread: racing searches run on their own.
-double process_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
 
 std::string load_average() {
   std::ifstream f("/proc/loadavg");
@@ -107,11 +100,11 @@ Row run_variant(const ComparisonScene& scene, const RobotModel& robot, const Var
   PlanOptions options;
   options.time_limit_s = time_limit_s;
   for (int r = 0; r < runs; ++r) {
-    const double c0 = process_cpu_s();
+    const double c0 = cgrasp::lib::process_cpu_ms();  // every thread: racing searches run on their own
     const lib::TimePoint w0 = lib::SteadyClock::now();
     auto res = (*planner)->plan(scene.start, scene.goal, options);
     const double wall_ms = std::chrono::duration<double, std::milli>(lib::SteadyClock::now() - w0).count();
-    const double cpu_ms = (process_cpu_s() - c0) * 1e3;
+    const double cpu_ms = cgrasp::lib::process_cpu_ms() - c0;
     if (std::getenv("CGRASP_BENCH_VERBOSE")) {
       const auto& mv = (*planner)->simple_setup().getSpaceInformation()->getMotionValidator();
       std::printf("  run %d: %s, motions valid %u invalid %u, checks %zu, stretch checks %zu, search %.2f ms, "

@@ -10,10 +10,10 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <string>
 #include <vector>
 
+#include "cgrasp/lib/cpu_time.hpp"
 #include "cgrasp/motion/margin_validity.hpp"
 #include "cgrasp/motion/mbm_benchmark.hpp"
 #include "cgrasp/motion/planner_benchmark.hpp"
@@ -22,12 +22,6 @@ using namespace cgrasp;
 using namespace cgrasp::motion;
 
 namespace {
-
-double thread_cpu_s() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
 
 struct Variant {
   std::string name;
@@ -94,10 +88,10 @@ int main(int argc, char** argv) {
       std::vector<double> wall, cpu, swall, scpu, checks, margins, len;
       int solved = 0;
       for (int r = 0; r < runs; ++r) {
-        const double c0 = thread_cpu_s();
+        const double c0 = 1e-3 * cgrasp::lib::thread_cpu_ms();
         auto res = (*planner)->plan(scene->start, scene->goal,
                                     {.time_limit_s = time_limit_s, .simplify_time_limit_s = v.simplify_s, .simplify_passes = v.passes});
-        const double c1 = thread_cpu_s();
+        const double c1 = 1e-3 * cgrasp::lib::thread_cpu_ms();
         if (!res.ok()) continue;
         ++solved;
         wall.push_back(res->plan_time_s * 1e3);
