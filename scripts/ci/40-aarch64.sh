@@ -56,11 +56,13 @@ aarch64 ctest: excluded, with the reason:
   label vcan (tests/vcan, real SocketCAN on vcan0): run in an x86_64 guest kernel by
     scripts/ci/20-vcan.sh, which cannot execute aarch64 code; not built here (CGRASP_BUILD_VCAN=OFF)
   tests/bench: not built (CGRASP_BUILD_BENCHES=OFF): timings under an emulator are not the board's
-  two tests whose verdict is a wall-clock race, meaningless under an emulator that runs the
+  three tests whose verdict is a wall-clock race, meaningless under an emulator that runs the
   code 5-10x slower (they run natively in the release and ASan stages):
     PlannerTest.EveryRegisteredPlannerRunsAndMoveItsSolve: each planner must solve in 0.5 s
     PickPipeline.RtdeDropDuringTheApproachStopsThePick (SERIAL): the link drops 300 ms after the
       grasp, which must land during the approach; emulated planning takes longer than that
+    PickPipeline.RealCapturesArePlacedByTheirTableAndPicked (SERIAL): 18 picks whose count has a
+      floor; each streams to the arm in real time, and the emulated RTDE client misses samples
 EOF
 ctest --preset aarch64 -j"$jobs" "$@"
 step "ctest under qemu"
