@@ -2,9 +2,10 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
 #include <limits>
-#include <sstream>
+#include <utility>
+#include <vector>
 
 namespace cgrasp::lib {
 namespace config_detail {
@@ -48,6 +49,10 @@ bool convert_scalar(const YAML::Node& node, double& out, std::string& reason) {
   double value = 0.0;
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec == std::errc::result_out_of_range && ptr == end) {
+    reason = "'" + text + "' is out of a double's range";
+    return false;
+  }
   if (ec != std::errc() || ptr != end) {
     reason = "expected a number, got '" + text + "'";
     return false;
@@ -110,7 +115,65 @@ bool convert_scalar(const YAML::Node& node, std::string& out, std::string& reaso
   return scalar_text(node, out, reason, "a string");
 }
 
+std::string outside(const YAML::Node& node, double lo, double hi) {
+  char range[80];
+  std::snprintf(range, sizeof range, " is outside [%.9g, %.9g]", lo, hi);
+  return (node.IsScalar() ? node.Scalar() : std::string("the value")) + range;
+}
+std::string outside(const YAML::Node& node, std::int64_t lo, std::int64_t hi) {
+  return (node.IsScalar() ? node.Scalar() : std::string("the value")) + " is outside [" + std::to_string(lo) +
+         ", " + std::to_string(hi) + "]";
+}
+std::string outside(const YAML::Node& node, std::uint64_t lo, std::uint64_t hi) {
+  return (node.IsScalar() ? node.Scalar() : std::string("the value")) + " is outside [" + std::to_string(lo) +
+         ", " + std::to_string(hi) + "]";
+}
+
 }  // namespace config_detail
+
+namespace {
+
+// Nodes visited when looking for duplicate keys: aliases can make a small file a huge tree.
+constexpr std::size_t kMaxYamlNodes = 1'000'000;
+
+Status find_duplicate_key(const YAML::Node& node, std::string_view source, const std::string& prefix,
+                          std::size_t& visited) {
+  if (++visited > kMaxYamlNodes) {
+    return make_error(ErrorCode::kCapacityExceeded, "%.*s: more than %zu YAML nodes (aliases?)",
+                      static_cast<int>(source.size()), source.data(), kMaxYamlNodes);
+  }
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      CGRASP_RETURN_IF_ERROR(
+          find_duplicate_key(node[i], source, prefix + "[" + std::to_string(i) + "]", visited));
+    }
+  } else if (node.IsMap()) {
+    std::vector<std::pair<std::string, int>> keys;  // key, line (1-based)
+    for (const auto& entry : node) {
+      if (!entry.first.IsScalar()) continue;
+      const std::string& key = entry.first.Scalar();
+      const int line = entry.first.Mark().line + 1;
+      const std::string full = prefix.empty() ? key : prefix + "." + key;
+      for (const auto& [seen, seen_line] : keys) {
+        if (seen == key) {
+          return make_error(ErrorCode::kParseError, "%.*s:%d:%d: key '%s': given twice (lines %d and %d)",
+                            static_cast<int>(source.size()), source.data(), line, entry.first.Mark().column + 1,
+                            full.c_str(), seen_line, line);
+        }
+      }
+      keys.emplace_back(key, line);
+      CGRASP_RETURN_IF_ERROR(find_duplicate_key(entry.second, source, full, visited));
+    }
+  }
+  return Status::ok_status();
+}
+
+}  // namespace
+
+Status check_unique_keys(const YAML::Node& root, std::string_view source_name) {
+  std::size_t visited = 0;
+  return find_duplicate_key(root, source_name, "", visited);
+}
 
 ConfigReader::ConfigReader(YAML::Node node, std::string source, std::string prefix)
     : node_(std::move(node)), source_(std::move(source)), prefix_(std::move(prefix)) {}
@@ -122,6 +185,7 @@ Result<ConfigReader> ConfigReader::from_string(std::string_view yaml, std::strin
       return make_error(ErrorCode::kParseError, "%.*s: expected a map of keys at the top level",
                         static_cast<int>(source_name.size()), source_name.data());
     }
+    CGRASP_RETURN_IF_ERROR(check_unique_keys(root, source_name));
     return ConfigReader(root, std::string(source_name), "");
   } catch (const YAML::Exception& e) {
     return make_error(ErrorCode::kParseError, "%.*s:%d:%d: %s", static_cast<int>(source_name.size()),
@@ -129,13 +193,9 @@ Result<ConfigReader> ConfigReader::from_string(std::string_view yaml, std::strin
   }
 }
 
-Result<ConfigReader> ConfigReader::from_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return make_error(ErrorCode::kNotFound, "%s: cannot open file", file.c_str());
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return make_error(ErrorCode::kIoError, "%s: read failed", file.c_str());
-  return from_string(text.str(), file.string());
+Result<ConfigReader> ConfigReader::from_file(const std::filesystem::path& file, std::uintmax_t max_bytes) {
+  CGRASP_ASSIGN_OR_RETURN(const std::string text, read_input_file(file, max_bytes, "YAML config"));
+  return from_string(text, file.string());
 }
 
 std::string ConfigReader::full_key(std::string_view key) const {

@@ -157,5 +157,93 @@ TEST(Config, ListOfMaps) {
       << s.to_string();
 }
 
+TEST(Config, NumberOutsideItsRangeNamesFileLineKeyValueAndRange) {
+  auto r = ConfigReader::from_string("r1_m: 2e19\n", "gripper.yaml");
+  ASSERT_TRUE(r.ok());
+  double r1_m = 0.05;
+  r->required_in("r1_m", r1_m, 0.001, 1.0);
+  EXPECT_EQ(r->finish().message(), "gripper.yaml:1:7: key 'r1_m': 2e19 is outside [0.001, 1]");
+  EXPECT_DOUBLE_EQ(r1_m, 0.05);  // out is untouched on an error
+}
+
+TEST(Config, IntegerNear2To64IsOutsideItsRangeNotAnAllocation) {
+  auto r = ConfigReader::from_string("max_points_per_frame: 18446744073709551615\n", "world.yaml");
+  ASSERT_TRUE(r.ok());
+  std::uint64_t max_points = 1;
+  r->optional_in("max_points_per_frame", max_points, std::uint64_t{1}, std::uint64_t{10'000'000});
+  EXPECT_EQ(r->finish().message(),
+            "world.yaml:1:23: key 'max_points_per_frame': 18446744073709551615 is outside [1, 10000000]");
+}
+
+TEST(Config, ListElementOutsideItsRangeIsNamedByIndex) {
+  auto r = ConfigReader::from_string("home_q_rad: [0, 1e300, 0]\n", "cell.yaml");
+  ASSERT_TRUE(r.ok());
+  std::array<double, 3> q{};
+  r->required_in("home_q_rad", q, -6.3, 6.3);
+  EXPECT_EQ(r->finish().message(), "cell.yaml:1:13: key 'home_q_rad': element 1: 1e300 is outside [-6.3, 6.3]");
+  std::vector<double> v;
+  auto r2 = ConfigReader::from_string("d: [0.1, -1]\n", "cell.yaml");
+  r2->required_in("d", v, 0.0, 1.0);
+  EXPECT_EQ(r2->finish().message(), "cell.yaml:1:4: key 'd': element 1: -1 is outside [0, 1]");
+}
+
+TEST(Config, NumberInsideItsRangeIsRead) {
+  auto r = ConfigReader::from_string("n: 7\nx: 0.5\n", "a.yaml");
+  int n = 0;
+  double x = 0.0;
+  r->required_in("n", n, 1, 10).required_in("x", x, 0.0, 1.0);
+  ASSERT_TRUE(r->finish().ok());
+  EXPECT_EQ(n, 7);
+  EXPECT_DOUBLE_EQ(x, 0.5);
+}
+
+TEST(Config, DuplicateKeyNamesBothLines) {
+  auto r = ConfigReader::from_string("name: a\nlimits:\n  w: 1\n  w: 2\n", "gripper.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::kParseError);
+  EXPECT_EQ(r.status().message(), "gripper.yaml:4:3: key 'limits.w': given twice (lines 3 and 4)");
+  auto top = ConfigReader::from_string("a: 1\nb: 2\na: 3\n", "x.yaml");
+  ASSERT_FALSE(top.ok());
+  EXPECT_EQ(top.status().message(), "x.yaml:3:1: key 'a': given twice (lines 1 and 3)");
+}
+
+TEST(Config, AliasBombIsRefusedByItsNodeCount) {
+  // Ten levels of ten aliases each: 10^10 nodes once expanded.
+  std::string text = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int i = 1; i <= 10; ++i) {
+    const std::string prev = "*a" + std::to_string(i - 1);
+    text += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) text += prev + (k < 9 ? ", " : "]\n");
+  }
+  auto r = ConfigReader::from_string(text, "bomb.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::kCapacityExceeded);
+  EXPECT_NE(std::string(r.status().message()).find("bomb.yaml: more than"), std::string::npos) << r.status().to_string();
+}
+
+TEST(Config, DevZeroIsNotARegularFile) {
+  auto r = ConfigReader::from_file("/dev/zero");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::kIoError);
+  EXPECT_EQ(r.status().message(), "/dev/zero: not a regular file (YAML config)");
+  auto dir = ConfigReader::from_file(std::filesystem::temp_directory_path());
+  EXPECT_EQ(dir.status().code(), ErrorCode::kIoError);
+}
+
+TEST(Config, FileOverTheYamlCapIsRefusedBeforeItIsRead) {
+  const auto path = std::filesystem::temp_directory_path() / "cgrasp_config_test_big.yaml";
+  {
+    std::ofstream out(path);
+    out << "name: x\n";
+    out << "# " << std::string(kMaxYamlBytes, 'x') << "\n";
+  }
+  auto r = ConfigReader::from_file(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::kCapacityExceeded);
+  EXPECT_NE(std::string(r.status().message()).find("exceed the 1048576-byte limit (YAML config)"),
+            std::string::npos) << r.status().to_string();
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace cgrasp::lib

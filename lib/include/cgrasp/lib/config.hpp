@@ -5,10 +5,16 @@
 //   gripper.yaml:4:7: key 'r1_m': expected a number, got 'wide'
 //   gripper.yaml: key 'w_m': required key is missing
 //   gripper.yaml:9:1: key 'r3_m': unknown key (known here: r1_m, r2_m, w_m)
+//   gripper.yaml:4:7: key 'r1_m': 2e19 is outside [0.001, 1]
+//   gripper.yaml:6:1: key 'r1_m': given twice (lines 4 and 6)
+// Numbers are the boundary's main hazard: a reader gives each number its documented range
+// with required_in()/optional_in(), so no allocation or arithmetic sees a value outside it
+// (integers are also checked against their type; reals are always finite). Files are capped
+// at kMaxYamlBytes (input_file.hpp); a key given twice in one map is an error.
 // Usage:
 //   auto reader = ConfigReader::from_file(path);            // Result<ConfigReader>
 //   GripperConfig c;
-//   reader->required("r1_m", c.r1_m).check(c.r1_m > 0, "r1_m", "must be > 0")
+//   reader->required_in("r1_m", c.r1_m, 0.001, 1.0).check(c.r1_m < c.r2_m, "r1_m", "must be < r2_m")
 //          .section("limits", [&](ConfigReader& s) { s.required("max_width_m", c.max_w); });
 //   Status st = reader->finish();  // first error, including unknown keys
 // Loading configuration is an init-time activity: it allocates and is not real-time safe.
@@ -21,20 +27,26 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
 
+#include "cgrasp/lib/input_file.hpp"
 #include "cgrasp/lib/result.hpp"
 
 namespace cgrasp::lib {
 
 class ConfigReader {
  public:
-  // Parses a file; a missing file is kNotFound, bad YAML kParseError with line and column.
-  static Result<ConfigReader> from_file(const std::filesystem::path& file);
-  // Parses text; source_name stands in for the file name in messages.
+  // Parses a file; a missing file is kNotFound, bad YAML kParseError with line and column,
+  // a file that is not regular or larger than max_bytes an error naming it.
+  static Result<ConfigReader> from_file(const std::filesystem::path& file,
+                                        std::uintmax_t max_bytes = kMaxYamlBytes);
+  // Parses text; source_name stands in for the file name in messages. A key given twice in
+  // one map is kParseError naming both lines.
   static Result<ConfigReader> from_string(std::string_view yaml, std::string_view source_name);
 
   // Reads key into out (double, float, int, int64, uint32, uint64, bool, string,
@@ -44,6 +56,17 @@ class ConfigReader {
   // As required(), but a missing key keeps out's current value (the default).
   template <typename T>
   ConfigReader& optional(std::string_view key, T& out) { return read(key, out, false); }
+
+  // As required()/optional(), and the number (or every element of a list) must lie in
+  // [lo, hi]; the error names the value as written and the range.
+  template <typename T, typename B>
+  ConfigReader& required_in(std::string_view key, T& out, B lo, B hi) {
+    return read(key, out, true, Bounds<B>{lo, hi});
+  }
+  template <typename T, typename B>
+  ConfigReader& optional_in(std::string_view key, T& out, B lo, B hi) {
+    return read(key, out, false, Bounds<B>{lo, hi});
+  }
 
   // Records "key 'k': reason" unless condition holds (only the first error is kept).
   ConfigReader& check(bool condition, std::string_view key, std::string_view reason);
@@ -66,8 +89,18 @@ class ConfigReader {
  private:
   ConfigReader(YAML::Node node, std::string source, std::string prefix);
 
-  template <typename T>
-  ConfigReader& read(std::string_view key, T& out, bool is_required);
+  template <typename B>
+  struct Bounds {
+    B lo;
+    B hi;
+  };
+  struct NoBounds {};
+
+  template <typename T, typename R = NoBounds>
+  ConfigReader& read(std::string_view key, T& out, bool is_required, R range = {});
+  // Checks value (each element of a list) against range; returns the reason on failure.
+  template <typename T, typename R>
+  static bool within(const YAML::Node& node, const T& value, const R& range, std::string& reason);
   // Converts a scalar or sequence node; returns the reason on failure.
   template <typename T>
   static bool convert(const YAML::Node& node, T& out, std::string& reason);
@@ -83,6 +116,11 @@ class ConfigReader {
   Status first_error_;
 };
 
+// kParseError for the first key given twice in one map anywhere in root ("file:L:C: key 'k':
+// given twice (lines A and B)"); kCapacityExceeded past a million nodes (aliases repeat a
+// node wherever they point). For readers of YAML that do not use ConfigReader.
+[[nodiscard]] Status check_unique_keys(const YAML::Node& root, std::string_view source_name);
+
 // Implementation details for the header-only conversions.
 namespace config_detail {
 bool convert_scalar(const YAML::Node& node, double& out, std::string& reason);
@@ -93,7 +131,60 @@ bool convert_scalar(const YAML::Node& node, std::uint32_t& out, std::string& rea
 bool convert_scalar(const YAML::Node& node, std::uint64_t& out, std::string& reason);
 bool convert_scalar(const YAML::Node& node, bool& out, std::string& reason);
 bool convert_scalar(const YAML::Node& node, std::string& out, std::string& reason);
+// "<text> is outside [lo, hi]".
+std::string outside(const YAML::Node& node, double lo, double hi);
+std::string outside(const YAML::Node& node, std::int64_t lo, std::int64_t hi);
+std::string outside(const YAML::Node& node, std::uint64_t lo, std::uint64_t hi);
+
+template <typename V, typename B>
+bool in_bounds(V value, B lo, B hi) {
+  if constexpr (std::is_floating_point_v<V> || std::is_floating_point_v<B>) {
+    return static_cast<double>(value) >= static_cast<double>(lo) &&
+           static_cast<double>(value) <= static_cast<double>(hi);
+  } else {
+    return std::cmp_greater_equal(value, lo) && std::cmp_less_equal(value, hi);
+  }
+}
+template <typename B>
+auto widen(B bound) {
+  if constexpr (std::is_floating_point_v<B>) {
+    return static_cast<double>(bound);
+  } else if constexpr (std::is_signed_v<B>) {
+    return static_cast<std::int64_t>(bound);
+  } else {
+    return static_cast<std::uint64_t>(bound);
+  }
+}
 }  // namespace config_detail
+
+template <typename T, typename R>
+bool ConfigReader::within(const YAML::Node& node, const T& value, const R& range, std::string& reason) {
+  if constexpr (std::is_same_v<R, NoBounds>) {
+    return true;
+  } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+    for (int i = 0; i < 3; ++i) {
+      if (!config_detail::in_bounds(value[i], range.lo, range.hi)) {
+        reason = "element " + std::to_string(i) + ": " +
+                 config_detail::outside(node[i], config_detail::widen(range.lo), config_detail::widen(range.hi));
+        return false;
+      }
+    }
+    return true;
+  } else if constexpr (requires { value.size(); value[0]; } && !std::is_same_v<T, std::string>) {
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      if (!config_detail::in_bounds(value[i], range.lo, range.hi)) {
+        reason = "element " + std::to_string(i) + ": " +
+                 config_detail::outside(node[i], config_detail::widen(range.lo), config_detail::widen(range.hi));
+        return false;
+      }
+    }
+    return true;
+  } else {
+    if (config_detail::in_bounds(value, range.lo, range.hi)) return true;
+    reason = config_detail::outside(node, config_detail::widen(range.lo), config_detail::widen(range.hi));
+    return false;
+  }
+}
 
 template <typename T>
 bool ConfigReader::convert(const YAML::Node& node, T& out, std::string& reason) {
@@ -134,8 +225,8 @@ bool ConfigReader::convert(const YAML::Node& node, T& out, std::string& reason) 
   }
 }
 
-template <typename T>
-ConfigReader& ConfigReader::read(std::string_view key, T& out, bool is_required) {
+template <typename T, typename R>
+ConfigReader& ConfigReader::read(std::string_view key, T& out, bool is_required, R range) {
   seen_keys_.emplace(key);
   if (failed()) return *this;
   const YAML::Node child = node_[std::string(key)];
@@ -145,7 +236,7 @@ ConfigReader& ConfigReader::read(std::string_view key, T& out, bool is_required)
   }
   std::string reason;
   T value = out;
-  if (!convert(child, value, reason)) {
+  if (!convert(child, value, reason) || !within(child, value, range, reason)) {
     fail(&child, key, reason);
     return *this;
   }
