@@ -1,16 +1,24 @@
 #include "cgrasp/grasp/grasp_config.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
+#include <cstdint>
 #include <numbers>
 #include <string>
 
 #include "cgrasp/lib/config.hpp"
+#include "cgrasp/lib/input_file.hpp"
 
 namespace cgrasp::grasp {
 
 namespace {
+// Smallest voxel, grid cell or step in metres: 0.1 mm, far below a depth camera's noise.
+constexpr double kMinCellM = 1e-4;
+// Largest capacity of a buffer in points or voxels: 2^24, 55 full 640x480 frames.
+constexpr std::uint64_t kMaxCapacity = std::uint64_t{1} << 24;
+// Grid cells per axis a point may lie from the origin (point_grid.hpp's voxel_of, 2^20 keys).
+constexpr double kMaxCellsPerAxis = 1048000.0;
+
 lib::Status bad(const char* field, const char* reason) {
   return lib::make_error(lib::ErrorCode::kInvalidArgument, "grasp config: %s %s", field, reason);
 }
@@ -36,6 +44,20 @@ lib::Status validate(const GraspConfig& c) noexcept {
       {"estimated_camera_distance_m", c.estimated_camera_distance_m}, {"min_camera_height_m", c.min_camera_height_m}};
   for (const Positive& p : positives) {
     if (!(p.v > 0.0) || !std::isfinite(p.v)) return bad(p.name, "must be a finite number > 0");
+  }
+  // The voxel filter and the point grids key a cell by 20 bits per axis: the farthest point the
+  // search accepts (max_range_m from the camera, or the workspace's farthest corner) must lie
+  // within 2^20 cells of the smallest cell.
+  const double reach_m = std::max({c.max_range_m, c.workspace_min_F.cwiseAbs().maxCoeff(),
+                                   c.workspace_max_F.cwiseAbs().maxCoeff()});
+  const Positive cells[] = {{"voxel_m", c.voxel_m}, {"candidate_voxel_m", c.candidate_voxel_m},
+                            {"normal_radius_m", c.normal_radius_m}, {"cluster_tolerance_m", c.cluster_tolerance_m}};
+  for (const Positive& cell : cells) {
+    if (reach_m / cell.v >= kMaxCellsPerAxis) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                             "grasp config: %s %g is too small for points up to %g m away (at least %g)", cell.name,
+                             cell.v, reach_m, reach_m / kMaxCellsPerAxis);
+    }
   }
   if (c.delta_rad > std::numbers::pi) return bad("delta_rad", "must be <= pi");
   if (!(c.plane_min_inlier_fraction > 0.0 && c.plane_min_inlier_fraction <= 1.0)) {
@@ -76,48 +98,52 @@ lib::Result<GraspConfig> parse_grasp_config(std::string_view yaml, std::string_v
   lib::ConfigReader& r = *reader;
   r.required("gripper_file", gripper_file)
       .section("workspace", [&](lib::ConfigReader& s) {
-        s.optional("min_F", c.workspace_min_F).optional("max_F", c.workspace_max_F)
-            .optional("min_range_m", c.min_range_m).optional("max_range_m", c.max_range_m);
+        s.optional_in("min_F", c.workspace_min_F, -100.0, 100.0).optional_in("max_F", c.workspace_max_F, -100.0, 100.0)
+            .optional_in("min_range_m", c.min_range_m, 0.0, 100.0).optional_in("max_range_m", c.max_range_m, 0.01, 100.0);
       }, false)
       .section("object_cloud", [&](lib::ConfigReader& s) {
-        s.optional("voxel_m", c.voxel_m).optional("max_planes", c.max_planes)
-            .optional("plane_iterations", c.plane_iterations).optional("plane_distance_m", c.plane_distance_m)
-            .optional("plane_min_extent_m", c.plane_min_extent_m)
-            .optional("plane_min_inlier_fraction", c.plane_min_inlier_fraction)
-            .optional("cluster_tolerance_m", c.cluster_tolerance_m)
-            .optional("min_cluster_points", c.min_cluster_points)
-            .optional("estimated_camera_distance_m", c.estimated_camera_distance_m)
-            .optional("min_camera_height_m", c.min_camera_height_m);
+        s.optional_in("voxel_m", c.voxel_m, kMinCellM, 0.1).optional_in("max_planes", c.max_planes, 0, 8)
+            .optional_in("plane_iterations", c.plane_iterations, 1, 100000).optional_in("plane_distance_m", c.plane_distance_m, kMinCellM, 1.0)
+            .optional_in("plane_min_extent_m", c.plane_min_extent_m, kMinCellM, 10.0)
+            .optional_in("plane_min_inlier_fraction", c.plane_min_inlier_fraction, 1e-6, 1.0)
+            .optional_in("cluster_tolerance_m", c.cluster_tolerance_m, kMinCellM, 1.0)
+            .optional_in("min_cluster_points", c.min_cluster_points, 1, 1 << 24)
+            .optional_in("estimated_camera_distance_m", c.estimated_camera_distance_m, 0.01, 100.0)
+            .optional_in("min_camera_height_m", c.min_camera_height_m, kMinCellM, 100.0);
       }, false)
       .section("unseen", [&](lib::ConfigReader& s) {
-        s.optional("depth_m", c.unseen_depth_m).optional("step_m", c.unseen_step_m)
-            .optional("boundary_pixel_scale", c.boundary_pixel_scale);
+        s.optional_in("depth_m", c.unseen_depth_m, kMinCellM, 2.0).optional_in("step_m", c.unseen_step_m, kMinCellM, 1.0)
+            .optional_in("boundary_pixel_scale", c.boundary_pixel_scale, 0.1, 100.0);
       }, false)
       .section("normals", [&](lib::ConfigReader& s) {
-        s.optional("k", c.normal_k).optional("radius_m", c.normal_radius_m)
-            .optional("candidate_voxel_m", c.candidate_voxel_m).optional("seed", c.seed);
+        s.optional_in("k", c.normal_k, 3, kMaxNormalK).optional_in("radius_m", c.normal_radius_m, kMinCellM, 1.0)
+            .optional_in("candidate_voxel_m", c.candidate_voxel_m, kMinCellM, 0.5).optional("seed", c.seed);
       }, false)
       .section("search", [&](lib::ConfigReader& s) {
-        s.optional("delta_rad", c.delta_rad).optional("min_enveloped_points", c.min_enveloped_points)
-            .optional("side_bin_m", c.side_bin_m).optional("min_side_bins", c.min_side_bins)
-            .optional("max_side_variance_m", c.max_side_variance_m)
+        s.optional_in("delta_rad", c.delta_rad, 1e-3, std::numbers::pi).optional_in("min_enveloped_points", c.min_enveloped_points, 1, 1 << 24)
+            .optional_in("side_bin_m", c.side_bin_m, kMinCellM, 0.1).optional_in("min_side_bins", c.min_side_bins, 2, 10000)
+            .optional_in("max_side_variance_m", c.max_side_variance_m, 1e-6, 100.0)
             .optional("sigma_preference", preference)
             .check(preference == "largest" || preference == "smallest", "sigma_preference",
                    "must be 'largest' (the paper) or 'smallest'")
-            .optional("successful_normals_to_compare", c.successful_normals_to_compare)
+            .optional_in("successful_normals_to_compare", c.successful_normals_to_compare, 1, 1 << 24)
             .optional("avoid_planes", c.avoid_planes)
-            .optional("table_clearance_m", c.table_clearance_m)
-            .optional("clearance_m", c.clearance_m)
-            .optional("max_ranked_grasps", c.max_ranked_grasps)
-            .optional("ranked_min_angle_rad", c.ranked_min_angle_rad)
-            .optional("ranked_min_separation_m", c.ranked_min_separation_m)
-            .optional("ranked_extra_normals", c.ranked_extra_normals);
+            .optional_in("table_clearance_m", c.table_clearance_m, 0.0, 1.0)
+            .optional_in("clearance_m", c.clearance_m, 0.0, 0.5)
+            .optional_in("max_ranked_grasps", c.max_ranked_grasps, 1, kMaxRankedGrasps)
+            .optional_in("ranked_min_angle_rad", c.ranked_min_angle_rad, 0.0, std::numbers::pi)
+            .optional_in("ranked_min_separation_m", c.ranked_min_separation_m, 0.0, 10.0)
+            .optional_in("ranked_extra_normals", c.ranked_extra_normals, 0, 1 << 24);
       }, false)
       .section("capacity", [&](lib::ConfigReader& s) {
-        s.optional("max_input_points", max_input).optional("max_scene_voxels", max_scene).optional("max_object_points", max_object)
-            .optional("max_unseen_points", max_unseen).optional("max_candidates", max_candidates)
-            .optional("max_clusters", max_clusters).optional("max_neighbour_points", max_neighbours)
-            .optional("max_boundary_image_px", c.max_boundary_image_px);
+        s.optional_in("max_input_points", max_input, std::uint64_t{1}, kMaxCapacity)
+            .optional_in("max_scene_voxels", max_scene, std::uint64_t{1}, kMaxCapacity)
+            .optional_in("max_object_points", max_object, std::uint64_t{1}, kMaxCapacity)
+            .optional_in("max_unseen_points", max_unseen, std::uint64_t{1}, kMaxCapacity)
+            .optional_in("max_candidates", max_candidates, std::uint64_t{1}, kMaxCapacity)
+            .optional_in("max_clusters", max_clusters, std::uint64_t{1}, std::uint64_t{1} << 16)
+            .optional_in("max_neighbour_points", max_neighbours, std::uint64_t{1}, kMaxCapacity)
+            .optional_in("max_boundary_image_px", c.max_boundary_image_px, 8, 4096);
       }, false);
   CGRASP_RETURN_IF_ERROR(r.finish());
   c.sigma_preference = preference == "smallest" ? SigmaPreference::kSmallest : SigmaPreference::kLargest;
@@ -140,14 +166,8 @@ lib::Result<GraspConfig> parse_grasp_config(std::string_view yaml, std::string_v
 }
 
 lib::Result<GraspConfig> load_grasp_config(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    return lib::make_error(std::filesystem::exists(file) ? lib::ErrorCode::kIoError : lib::ErrorCode::kNotFound,
-                           "%s: cannot open grasp config", file.c_str());
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_grasp_config(text.str(), file.string(), file.parent_path());
+  CGRASP_ASSIGN_OR_RETURN(const std::string text, lib::read_input_file(file, lib::kMaxYamlBytes, "grasp config"));
+  return parse_grasp_config(text, file.string(), file.parent_path());
 }
 
 }  // namespace cgrasp::grasp

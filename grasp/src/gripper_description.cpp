@@ -45,19 +45,19 @@ lib::Status read_gripper(lib::ConfigReader& r, GripperDescription& g) {
   r.required("name", g.name)
       .optional("source", g.source)
       .section("c_shape", [&](lib::ConfigReader& s) {
-        s.required("r1_m", g.r1_m).required("r2_m", g.r2_m).required("width_m", g.width_m);
+        s.required_in("r1_m", g.r1_m, 0.001, 1.0).required_in("r2_m", g.r2_m, 0.001, 2.0).required_in("width_m", g.width_m, 0.001, 1.0);
       })
       .section("limits", [&](lib::ConfigReader& s) {
-        s.required("max_opening_m", g.max_opening_m).optional("min_object_width_m", g.min_object_width_m);
+        s.required_in("max_opening_m", g.max_opening_m, 0.001, 2.0).optional_in("min_object_width_m", g.min_object_width_m, 1e-4, 2.0);
       })
       .section("body", [&](lib::ConfigReader& s) {
-        s.required("length_m", g.body_length_m)
-            .required("half_width_m", g.body_half_width_m)
-            .optional("half_depth_m", g.body_half_depth_m)
-            .optional("front_m", g.body_front_m);
+        s.required_in("length_m", g.body_length_m, 0.0, 2.0)
+            .required_in("half_width_m", g.body_half_width_m, 0.0, 1.0)
+            .optional_in("half_depth_m", g.body_half_depth_m, 0.0, 1.0)
+            .optional_in("front_m", g.body_front_m, 0.0, 2.0);
       }, /*is_required=*/false)
       .section("wrist", [&](lib::ConfigReader& s) {
-        s.required("radius_m", g.wrist_radius_m).required("front_m", g.wrist_front_m).required("back_m", g.wrist_back_m);
+        s.required_in("radius_m", g.wrist_radius_m, 0.0, 1.0).required_in("front_m", g.wrist_front_m, 0.0, 2.0).required_in("back_m", g.wrist_back_m, 0.0, 2.0);
       }, /*is_required=*/false);
   CGRASP_RETURN_IF_ERROR(r.finish());
   if (g.body_half_depth_m == -1.0) g.body_half_depth_m = 0.5 * g.width_m;

@@ -36,21 +36,21 @@ bool JointLimits::wrap_into(int joint, double angle_rad, double near_rad,
 
 lib::Status JointLimits::validate() const noexcept {
   for (int i = 0; i < kNumJoints; ++i) {
-    if (!std::isfinite(position_min_rad[i]) || !std::isfinite(position_max_rad[i]) ||
+    if (!(position_min_rad[i] >= -kMaxJointPositionRad && position_max_rad[i] <= kMaxJointPositionRad) ||
         !(position_min_rad[i] < position_max_rad[i])) {
       return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "joint %d: position range [%g, %g] rad is empty or not finite", i,
-                             position_min_rad[i], position_max_rad[i]);
+                             "joint %d: position range [%g, %g] rad is empty or outside [%g, %g]", i,
+                             position_min_rad[i], position_max_rad[i], -kMaxJointPositionRad, kMaxJointPositionRad);
     }
-    if (!(velocity_max_rad_s[i] > 0.0) || !std::isfinite(velocity_max_rad_s[i])) {
+    if (!(velocity_max_rad_s[i] > 0.0 && velocity_max_rad_s[i] <= kMaxJointVelocityRadS)) {
       return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "joint %d: velocity limit %g rad/s must be > 0", i,
-                             velocity_max_rad_s[i]);
+                             "joint %d: velocity limit %g rad/s must lie in (0, %g]", i,
+                             velocity_max_rad_s[i], kMaxJointVelocityRadS);
     }
-    if (!(acceleration_max_rad_s2[i] > 0.0) || !std::isfinite(acceleration_max_rad_s2[i])) {
+    if (!(acceleration_max_rad_s2[i] > 0.0 && acceleration_max_rad_s2[i] <= kMaxJointAccelerationRadS2)) {
       return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "joint %d: acceleration limit %g rad/s^2 must be > 0", i,
-                             acceleration_max_rad_s2[i]);
+                             "joint %d: acceleration limit %g rad/s^2 must lie in (0, %g]", i,
+                             acceleration_max_rad_s2[i], kMaxJointAccelerationRadS2);
     }
   }
   return lib::Status::ok_status();

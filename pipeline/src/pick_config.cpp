@@ -4,6 +4,11 @@
 #include <string>
 
 namespace cgrasp::pipeline {
+namespace {
+// A stage budget: 1 us to one hour (a Deadline holds it in nanoseconds).
+constexpr double kMinBudgetMs = 1e-3;
+constexpr double kMaxBudgetMs = 3.6e6;
+}  // namespace
 
 lib::Isometry3 PickConfig::default_X_GT() noexcept {
   lib::Isometry3 X = lib::Isometry3::Identity();
@@ -56,33 +61,33 @@ lib::Status read_pick_config(lib::ConfigReader& r, PickConfig& c) {
   r.section(
        "budgets_ms",
        [&](lib::ConfigReader& s) {
-         s.optional("perceive", c.budgets_ms.perceive)
-             .optional("integrate", c.budgets_ms.integrate)
-             .optional("grasp", c.budgets_ms.grasp)
-             .optional("plan", c.budgets_ms.plan)
-             .optional("parameterise", c.budgets_ms.parameterise)
-             .optional("execute", c.budgets_ms.execute)
-             .optional("close", c.budgets_ms.close)
-             .optional("lift", c.budgets_ms.lift);
+         s.optional_in("perceive", c.budgets_ms.perceive, kMinBudgetMs, kMaxBudgetMs)
+             .optional_in("integrate", c.budgets_ms.integrate, kMinBudgetMs, kMaxBudgetMs)
+             .optional_in("grasp", c.budgets_ms.grasp, kMinBudgetMs, kMaxBudgetMs)
+             .optional_in("plan", c.budgets_ms.plan, kMinBudgetMs, kMaxBudgetMs)
+             .optional_in("parameterise", c.budgets_ms.parameterise, kMinBudgetMs, kMaxBudgetMs)
+             .optional_in("execute", c.budgets_ms.execute, kMinBudgetMs, kMaxBudgetMs)
+             .optional_in("close", c.budgets_ms.close, kMinBudgetMs, kMaxBudgetMs)
+             .optional_in("lift", c.budgets_ms.lift, kMinBudgetMs, kMaxBudgetMs);
        },
        false)
       .optional("overrun_policy", policy)
       .check(policy == "abort" || policy == "keep_best_so_far", "overrun_policy",
              "must be abort or keep_best_so_far")
-      .optional("pregrasp_distances_m", c.pregrasp_distances_m)
-      .optional("lift_height_m", c.lift_height_m)
-      .optional("close_force_n", c.close_force_n)
-      .optional("target_margin_m", c.target_margin_m)
+      .optional_in("pregrasp_distances_m", c.pregrasp_distances_m, 1e-3, 1.0)
+      .optional_in("lift_height_m", c.lift_height_m, 0.0, 2.0)
+      .optional_in("close_force_n", c.close_force_n, 0.1, 1000.0)
+      .optional_in("target_margin_m", c.target_margin_m, 0.0, 1.0)
       .optional("target_shadow", c.target_shadow)
       .optional("grasp_crop_to_workspace", c.grasp_crop_to_workspace)
-      .optional("grasp_crop_margin_m", c.grasp_crop_margin_m)
-      .optional("simplify_time_limit_s", c.simplify_time_limit_s)
+      .optional_in("grasp_crop_margin_m", c.grasp_crop_margin_m, 0.0, 1.0)
+      .optional_in("simplify_time_limit_s", c.simplify_time_limit_s, 0.0, 60.0)
       .optional("free_stretches", c.free_stretches)
-      .optional("clearance_cell_m", c.clearance_cell_m)
-      .optional("clearance_margin_m", c.clearance_margin_m)
-      .optional("velocity_scaling", c.velocity_scaling)
-      .optional("acceleration_scaling", c.acceleration_scaling)
-      .optional("gripper_step_us", c.gripper_step_us);
+      .optional_in("clearance_cell_m", c.clearance_cell_m, 1e-3, 1.0)
+      .optional_in("clearance_margin_m", c.clearance_margin_m, 0.0, 1.0)
+      .optional_in("velocity_scaling", c.velocity_scaling, 1e-3, 1.0)
+      .optional_in("acceleration_scaling", c.acceleration_scaling, 1e-3, 1.0)
+      .optional_in("gripper_step_us", c.gripper_step_us, 100u, 1'000'000u);
   c.overrun_policy = policy == "abort" ? OverrunPolicy::kAbort : OverrunPolicy::kKeepBestSoFar;
   CGRASP_RETURN_IF_ERROR(r.finish());
   const lib::Status valid = validate(c);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <thread>
 #include <vector>
 
@@ -21,12 +22,36 @@
 namespace cgrasp::pipeline {
 namespace {
 
+// A UR joint turns +-2 pi; angles of the cell lie within one turn either way.
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
 using lib::ErrorCode;
 using lib::Status;
 
 std::filesystem::path resolve(const std::filesystem::path& base_dir, const std::string& relative) {
   const std::filesystem::path p(relative);
   return p.is_absolute() ? p : (base_dir / p).lexically_normal();
+}
+
+// Farthest a replayed cloud's centroid may lie from its sensor: a depth camera sees a few metres.
+constexpr double kMaxCloudCentroidRangeM = 100.0;
+
+// A capture whose points lie far beyond any depth camera's range (1e30 m) is named by its file
+// and coordinates before anything places or integrates it.
+Status check_capture_range(const hal::PcdCloud& cloud, const std::filesystem::path& file) {
+  lib::Vector3 sum = lib::Vector3::Zero();
+  std::size_t n = 0;
+  for (const Eigen::Vector3f& p : cloud.points) {
+    if (!p.allFinite()) continue;
+    sum += p.cast<double>();
+    ++n;
+  }
+  if (n == 0) return Status();  // the placement names an empty capture
+  const lib::Vector3 centroid = sum / static_cast<double>(n);
+  if (centroid.norm() <= kMaxCloudCentroidRangeM) return Status();
+  return lib::make_error(ErrorCode::kInvalidArgument,
+                         "%s: the cloud's centroid (%g, %g, %g) m lies beyond %g m of its camera (not a depth image?)",
+                         file.c_str(), centroid.x(), centroid.y(), centroid.z(), kMaxCloudCentroidRangeM);
 }
 
 }  // namespace
@@ -60,29 +85,27 @@ lib::Result<SimCellConfig> load_sim_cell_config(const std::filesystem::path& fil
   reader->required("robot_file", robot_file)
       .required("grasp_config_file", grasp_file)
       .required("gripper_file", gripper_file)
-      .optional("robot_base_xyz_m", base_xyz)
-      .optional("robot_base_yaw_rad", base_yaw_rad)
-      .required("home_q_rad", home)
+      .optional_in("robot_base_xyz_m", base_xyz, -100.0, 100.0)
+      .optional_in("robot_base_yaw_rad", base_yaw_rad, -kTwoPi, kTwoPi)
+      .required_in("home_q_rad", home, -kTwoPi, kTwoPi)
       .optional("control_rate_hz", c.control_rate_hz)
       .check(c.control_rate_hz == 125.0 || c.control_rate_hz == 500.0, "control_rate_hz", "must be 125 or 500")
-      .optional("rtde_timeout_cycles", c.rtde_timeout_cycles)
-      .check(c.rtde_timeout_cycles >= 1, "rtde_timeout_cycles", "must be >= 1")
-      .optional("cloud_target_W", c.cloud_target_W)
+      .optional_in("rtde_timeout_cycles", c.rtde_timeout_cycles, 1, 1000)
+      .optional_in("cloud_target_W", c.cloud_target_W, -100.0, 100.0)
       .section("camera_mount", [&](lib::ConfigReader& s) {
         SimCellConfig::CameraMount mount;
-        s.required("target_W", mount.target_W)
-            .optional("distance_m", mount.distance_m)
-            .check(mount.distance_m > 0.0, "distance_m", "must be > 0")
-            .optional("elevation_rad", mount.elevation_rad)
-            .optional("azimuth_rad", mount.azimuth_rad);
+        s.required_in("target_W", mount.target_W, -100.0, 100.0)
+            .optional_in("distance_m", mount.distance_m, 0.05, 20.0)
+            .optional_in("elevation_rad", mount.elevation_rad, -kTwoPi, kTwoPi)
+            .optional_in("azimuth_rad", mount.azimuth_rad, -kTwoPi, kTwoPi);
         c.camera_mount = mount;
       }, false)
       .optional("camera_seed", c.camera_seed)
       .section("planner", [&](lib::ConfigReader& s) {
         s.optional("name", planner)
-            .optional("motion_resolution_rad", c.planner.motion_resolution_rad)
-            .optional("max_states", c.planner.max_states)
-            .optional("parallel_searches", c.planner.parallel_searches);
+            .optional_in("motion_resolution_rad", c.planner.motion_resolution_rad, 1e-4, 1.0)
+            .optional_in("max_states", c.planner.max_states, std::size_t{1}, std::size_t{1} << 26)
+            .optional_in("parallel_searches", c.planner.parallel_searches, 1, motion::kMaxParallelSearches);
       }, false)
       .section("world", [&](lib::ConfigReader& s) { nested = world::read_world_config(s, c.world); })
       .section("pick", [&](lib::ConfigReader& s) { if (nested.ok()) nested = read_pick_config(s, c.pick); });
@@ -137,6 +160,7 @@ struct SimCell::Impl {
     if (!input.cloud_file) return Status();
     auto cloud = hal::load_pcd(*input.cloud_file);
     if (!cloud.ok()) return cloud.status();
+    CGRASP_RETURN_IF_ERROR(check_capture_range(*cloud, *input.cloud_file));
     const double azimuth_rad = config.camera_mount ? config.camera_mount->azimuth_rad : M_PI;
     auto placed = place_capture(*cloud, grasp_config, config.cloud_target_W, azimuth_rad);
     if (!placed.ok()) return placed.status();
@@ -214,6 +238,14 @@ struct SimCell::Impl {
     if (!r.ok()) return r.status();
     robot.emplace(std::move(r).value());
     robot->set_base_mount(config.X_WB);
+    const motion::JointLimits& limits = robot->limits();
+    for (int i = 0; i < motion::kNumJoints; ++i) {
+      if (!(config.home_q_rad[i] >= limits.position_min_rad[i] && config.home_q_rad[i] <= limits.position_max_rad[i])) {
+        return lib::make_error(ErrorCode::kOutOfRange, "cell: home_q_rad[%d] %g rad lies outside %s's limits [%g, %g]", i,
+                               config.home_q_rad[i], config.robot_file.filename().c_str(), limits.position_min_rad[i],
+                               limits.position_max_rad[i]);
+      }
+    }
     auto cm = motion::CollisionModel::from_yaml(config.robot_file);
     if (!cm.ok()) return cm.status();
     collision_model.emplace(std::move(cm).value());

@@ -66,7 +66,9 @@ TEST(GripperDescription, BodyAndWristKeys) {
   auto partial = parse_gripper(std::string(base) + "wrist: {radius_m: 0.04}\n", "g.yaml");
   EXPECT_NE(partial.status().message().find("front_m"), std::string_view::npos);
   auto negative = parse_gripper(std::string(base) + "body: {length_m: 0.1, half_width_m: 0.04, half_depth_m: -0.01}\n", "g.yaml");
-  EXPECT_EQ(negative.status().code(), lib::ErrorCode::kInvalidArgument);
+  EXPECT_EQ(negative.status().code(), lib::ErrorCode::kParseError);  // refused where it is read, with its range
+  EXPECT_NE(negative.status().message().find("key 'body.half_depth_m': -0.01 is outside [0, 1]"), std::string_view::npos)
+      << negative.status().message();
 }
 
 TEST(GripperDescription, ErrorsNameTheProblem) {

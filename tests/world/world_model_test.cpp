@@ -172,7 +172,8 @@ TEST(WorldModel, BadPointsAreSkippedAndCounted) {
       {nan, 0, 1}, {0, inf, 1}, {0, 0, -inf}, {0.1f, 0, -0.5f}, {0, 0, 0}, {0, 0.1f, 0.8f}, {0, 0, 50.0f}};
   ASSERT_TRUE(model->integrate(points, lib::Isometry3::Identity()).ok());
   const IntegrationStats& s = model->last_stats();
-  EXPECT_EQ(s.non_finite, 3u);
+  EXPECT_EQ(s.nan, 1u);
+  EXPECT_EQ(s.infinite, 2u);
   EXPECT_EQ(s.behind_camera, 2u);
   EXPECT_EQ(s.beyond_range, 1u);
   EXPECT_EQ(s.endpoints, 1u);

@@ -26,8 +26,12 @@ lib::Status validate(const WorldConfig& c) noexcept {
                            half_extent_m);
   if (!std::isfinite(c.max_range_m) || c.max_range_m <= 0.0)
     return lib::make_error(ErrorCode::kInvalidArgument, "max_range_m %g: must be > 0", c.max_range_m);
-  if (c.max_points_per_frame == 0)
-    return lib::make_error(ErrorCode::kInvalidArgument, "max_points_per_frame must be > 0");
+  if (c.max_points_per_frame == 0 || c.max_points_per_frame > kMaxPointsPerFrame)
+    return lib::make_error(ErrorCode::kInvalidArgument, "max_points_per_frame %zu: must be in [1, %zu]",
+                           c.max_points_per_frame, kMaxPointsPerFrame);
+  if (c.max_robot_shapes > kMaxRobotShapes)
+    return lib::make_error(ErrorCode::kInvalidArgument, "max_robot_shapes %zu: must be <= %zu", c.max_robot_shapes,
+                           kMaxRobotShapes);
   if (c.threads != 1 && c.threads != 2)
     return lib::make_error(ErrorCode::kInvalidArgument, "threads %d: must be 1 or 2", c.threads);
   if (!is_probability(c.prob_hit) || c.prob_hit <= 0.5)
@@ -51,22 +55,22 @@ lib::Status read_world_config(lib::ConfigReader& reader, WorldConfig& c) {
   std::uint64_t max_points = c.max_points_per_frame;
   std::uint64_t max_shapes = c.max_robot_shapes;
   std::string policy = c.unknown_policy == UnknownPolicy::kFree ? "free" : "occupied_in_workspace";
-  reader.optional("resolution_m", c.resolution_m)
-      .optional("workspace_min_W", c.workspace_min_W)
-      .optional("workspace_max_W", c.workspace_max_W)
-      .optional("max_range_m", c.max_range_m)
-      .optional("memory_cap_bytes", cap)
-      .optional("max_points_per_frame", max_points)
+  reader.optional_in("resolution_m", c.resolution_m, 0.001, 1.0)
+      .optional_in("workspace_min_W", c.workspace_min_W, -1000.0, 1000.0)
+      .optional_in("workspace_max_W", c.workspace_max_W, -1000.0, 1000.0)
+      .optional_in("max_range_m", c.max_range_m, 0.01, 100.0)
+      .optional_in("memory_cap_bytes", cap, kMinMemoryCapBytes, kMaxMemoryCapBytes)
+      .optional_in("max_points_per_frame", max_points, std::uint64_t{1}, kMaxPointsPerFrame)
       .optional("outside_points_clear", c.outside_points_clear)
-      .optional("threads", c.threads)
-      .optional("prob_hit", c.prob_hit)
-      .optional("prob_miss", c.prob_miss)
-      .optional("clamping_min", c.clamping_min)
-      .optional("clamping_max", c.clamping_max)
-      .optional("occupancy_threshold", c.occupancy_threshold)
+      .optional_in("threads", c.threads, 1, 2)
+      .optional_in("prob_hit", c.prob_hit, 0.5, 1.0)
+      .optional_in("prob_miss", c.prob_miss, 0.0, 0.5)
+      .optional_in("clamping_min", c.clamping_min, 0.0, 0.5)
+      .optional_in("clamping_max", c.clamping_max, 0.5, 1.0)
+      .optional_in("occupancy_threshold", c.occupancy_threshold, 0.0, 1.0)
       .optional("unknown_policy", policy)
-      .optional("max_robot_shapes", max_shapes)
-      .optional("self_filter_padding_m", c.self_filter_padding_m)
+      .optional_in("max_robot_shapes", max_shapes, std::uint64_t{0}, kMaxRobotShapes)
+      .optional_in("self_filter_padding_m", c.self_filter_padding_m, 0.0, 1.0)
       .check(policy == "free" || policy == "occupied_in_workspace", "unknown_policy",
              "expected 'occupied_in_workspace' or 'free'");
   c.memory_cap_bytes = static_cast<std::size_t>(cap);

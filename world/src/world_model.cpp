@@ -29,7 +29,7 @@ namespace {
 constexpr std::size_t kChunkPoints = 2048;
 
 struct ThreadCounts {
-  std::uint64_t non_finite = 0, behind_camera = 0, self_filtered = 0, beyond_range = 0,
+  std::uint64_t nan = 0, infinite = 0, behind_camera = 0, self_filtered = 0, beyond_range = 0,
                 outside_workspace = 0, endpoints = 0, endpoint_voxels = 0, rays = 0;
 };
 
@@ -150,7 +150,7 @@ struct WorldModel::Impl {
       for (std::size_t i = begin; i < end; ++i) {
         const Eigen::Vector3f& p_C = job.points[i];
         if (!std::isfinite(p_C.x()) || !std::isfinite(p_C.y()) || !std::isfinite(p_C.z())) {
-          ++n.non_finite;
+          ++(p_C.hasNaN() ? n.nan : n.infinite);
           continue;
         }
         if (p_C.z() <= 0.0f) {
@@ -276,7 +276,8 @@ lib::Status WorldModel::integrate(std::span<const Eigen::Vector3f> points_C, con
   impl.ends[1].next_frame();
   if (!points_C.empty()) impl.workers.run(&Impl::cast_entry, &impl);
   for (const ThreadCounts& n : job.counts) {
-    stats_.non_finite += n.non_finite;
+    stats_.nan += n.nan;
+    stats_.infinite += n.infinite;
     stats_.behind_camera += n.behind_camera;
     stats_.self_filtered += n.self_filtered;
     stats_.beyond_range += n.beyond_range;
@@ -298,7 +299,7 @@ lib::Status WorldModel::insert_occupied(std::span<const Eigen::Vector3f> points_
   Impl& impl = *impl_;
   for (const Eigen::Vector3f& p : points_W) {
     if (!p.allFinite()) {
-      ++stats_.non_finite;
+      ++(p.hasNaN() ? stats_.nan : stats_.infinite);
       continue;
     }
     if (!impl.workspace_f.contains(p)) {

@@ -5,6 +5,8 @@
 // Real-time safety: every function here is allocation-free and noexcept.
 #pragma once
 
+#include <numbers>
+
 #include <Eigen/Core>
 
 #include "cgrasp/lib/status.hpp"
@@ -13,6 +15,12 @@ namespace cgrasp::motion {
 
 inline constexpr int kNumJoints = 6;
 using JointVector = Eigen::Matrix<double, kNumJoints, 1>;
+
+// Bounds of any joint limit a robot description may give: two turns either way (a UR joint
+// turns +-2 pi), and rates far above any arm's.
+inline constexpr double kMaxJointPositionRad = 4.0 * std::numbers::pi;
+inline constexpr double kMaxJointVelocityRadS = 100.0;
+inline constexpr double kMaxJointAccelerationRadS2 = 10000.0;
 
 struct JointLimits {
   JointVector position_min_rad = JointVector::Constant(-6.283185307179586);
@@ -29,7 +37,8 @@ struct JointLimits {
   [[nodiscard]] bool wrap_into(int joint, double angle_rad, double near_rad,
                                double& wrapped_rad) const noexcept;
 
-  // ok when min < max, velocity and acceleration > 0, all finite; kInvalidArgument otherwise.
+  // ok when min < max within +-kMaxJointPositionRad, velocity in (0, kMaxJointVelocityRadS],
+  // acceleration in (0, kMaxJointAccelerationRadS2]; kInvalidArgument otherwise.
   [[nodiscard]] lib::Status validate() const noexcept;
 };
 

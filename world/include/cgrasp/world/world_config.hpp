@@ -23,6 +23,12 @@ enum class UnknownPolicy : std::uint8_t {
   kFree,                 // only occupied voxels collide (FCL's native behaviour; no derived tree)
 };
 
+// Upper bounds of the sizes read from configuration (each sizes buffers at init).
+inline constexpr std::size_t kMaxPointsPerFrame = std::size_t{1} << 22;  // 13 full 640x480 frames
+inline constexpr std::size_t kMaxRobotShapes = 1024;
+inline constexpr std::uint64_t kMinMemoryCapBytes = std::uint64_t{1} << 20;  // 1 MiB
+inline constexpr std::uint64_t kMaxMemoryCapBytes = std::uint64_t{64} << 30;  // 64 GiB
+
 struct WorldConfig {
   double resolution_m = 0.02;                          // leaf voxel edge
   lib::Vector3 workspace_min_W{-1.0, -1.0, -0.1};      // axis-aligned box in W
@@ -48,12 +54,17 @@ struct WorldConfig {
 
 // kInvalidArgument naming the field: resolution in [1 mm, 1 m], workspace min < max and finite,
 // range > 0, probabilities in (0,1) with clamping_min < 0.5 < clamping_max, threads 1 or 2,
-// max_points_per_frame > 0.
+// max_points_per_frame in [1, kMaxPointsPerFrame], max_robot_shapes <= kMaxRobotShapes.
 [[nodiscard]] lib::Status validate(const WorldConfig& config) noexcept;
 
 // Reads the keys of WorldConfig from a YAML map (names as the fields; workspace_min_W /
 // workspace_max_W as [x, y, z]; unknown_policy "occupied_in_workspace" | "free").
 // Missing keys keep their defaults; unknown keys and invalid values are errors naming the key.
+// Ranges checked as read: resolution_m [0.001, 1], workspace corners [-1000, 1000] m,
+// max_range_m [0.01, 100], memory_cap_bytes [kMinMemoryCapBytes, kMaxMemoryCapBytes],
+// max_points_per_frame [1, kMaxPointsPerFrame], threads [1, 2], prob_hit and clamping_max
+// [0.5, 1], prob_miss and clamping_min [0, 0.5], occupancy_threshold [0, 1], max_robot_shapes
+// [0, kMaxRobotShapes], self_filter_padding_m [0, 1]; validate() then the open bounds.
 [[nodiscard]] lib::Status read_world_config(lib::ConfigReader& reader, WorldConfig& config);
 [[nodiscard]] lib::Result<WorldConfig> load_world_config(const std::filesystem::path& file);
 

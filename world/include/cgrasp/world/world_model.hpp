@@ -71,7 +71,8 @@ struct BoxOccupancy {
 // What the last integrate() did. Point counts partition the input frame.
 struct IntegrationStats {
   std::uint64_t points_in = 0;
-  std::uint64_t non_finite = 0;          // NaN / inf coordinates: skipped
+  std::uint64_t nan = 0;                 // a NaN coordinate (an organized cloud's holes): skipped
+  std::uint64_t infinite = 0;            // an infinite coordinate, none NaN (no camera's output): skipped
   std::uint64_t behind_camera = 0;       // z <= 0 in C: skipped
   std::uint64_t self_filtered = 0;       // inside a robot capsule: ray cast, endpoint not occupied
   std::uint64_t beyond_range = 0;        // truncated at max_range_m (or dropped, see config)
