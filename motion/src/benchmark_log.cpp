@@ -13,6 +13,8 @@
 #include <string_view>
 #include <vector>
 
+#include "cgrasp/lib/input_file.hpp"
+
 namespace cgrasp::motion {
 namespace {
 
@@ -284,6 +286,7 @@ lib::Status read_planner(Lines& lines, long index, long count, PlannerRuns& out)
 }  // namespace
 
 lib::Result<ComparisonResult> read_benchmark_log(const std::filesystem::path& path) {
+  CGRASP_RETURN_IF_ERROR(lib::check_input_file(path, lib::kMaxBenchmarkLogBytes, "OMPL benchmark log"));
   Lines lines(path);
   if (!lines.is_open()) {
     return make_error(ErrorCode::kIoError, "%s: cannot open the benchmark log: %s", path.c_str(), std::strerror(errno));

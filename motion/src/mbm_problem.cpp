@@ -5,7 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
 #include <string_view>
+
+#include "cgrasp/lib/config.hpp"
+#include "cgrasp/lib/input_file.hpp"
 
 namespace cgrasp::motion {
 namespace {
@@ -102,12 +106,12 @@ class YamlDoc {
 };
 
 lib::Result<YAML::Node> load_yaml(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    return make_error(ErrorCode::kNotFound, "%s: no such file", file.c_str());
-  }
+  CGRASP_ASSIGN_OR_RETURN(const std::string text,
+                          lib::read_input_file(file, lib::kMaxYamlBytes, "MotionBenchMaker YAML"));
   try {
-    return YAML::LoadFile(file.string());
+    YAML::Node root = YAML::Load(text);
+    CGRASP_RETURN_IF_ERROR(lib::check_unique_keys(root, file.string()));
+    return root;
   } catch (const YAML::ParserException& e) {
     return make_error(ErrorCode::kParseError, "%s:%d:%d: %s", file.c_str(), e.mark.line + 1, e.mark.column + 1,
                       e.msg.c_str());
@@ -151,6 +155,28 @@ lib::Result<MbmScene> load_mbm_scene(const std::filesystem::path& file) {
   CGRASP_ASSIGN_OR_RETURN(const YAML::Node root, load_yaml(file));
   const YamlDoc doc(file.string());
   CGRASP_ASSIGN_OR_RETURN(const YAML::Node world, doc.child(root, "", "world"));
+  // Objects are read in the planning frame; a fixed frame other than it (a non-identity
+  // transform) would move them, and is refused rather than ignored.
+  const YAML::Node fixed = root["fixed_frame_transforms"];
+  if (fixed.IsDefined() && !fixed.IsNull()) {
+    if (!fixed.IsSequence()) return doc.error(fixed, "fixed_frame_transforms", "expected a list");
+    for (std::size_t i = 0; i < fixed.size(); ++i) {
+      const std::string path = "fixed_frame_transforms[" + std::to_string(i) + "]";
+      CGRASP_ASSIGN_OR_RETURN(const YAML::Node transform, doc.child(fixed[i], path, "transform"));
+      CGRASP_ASSIGN_OR_RETURN(const YAML::Node translation, doc.child(transform, path + ".transform", "translation"));
+      CGRASP_ASSIGN_OR_RETURN(const YAML::Node rotation, doc.child(transform, path + ".transform", "rotation"));
+      CGRASP_ASSIGN_OR_RETURN(const std::vector<double> t, doc.numbers(translation, path + ".transform.translation", 3));
+      CGRASP_ASSIGN_OR_RETURN(const std::vector<double> r, doc.numbers(rotation, path + ".transform.rotation", 4));
+      constexpr double kTolerance = 1e-9;
+      const bool identity = std::abs(t[0]) < kTolerance && std::abs(t[1]) < kTolerance && std::abs(t[2]) < kTolerance &&
+                            std::abs(r[0]) < kTolerance && std::abs(r[1]) < kTolerance && std::abs(r[2]) < kTolerance &&
+                            std::abs(std::abs(r[3]) - 1.0) < kTolerance;
+      if (!identity) {
+        return doc.error(fixed[i], path,
+                         "not the identity; only scenes in the planning frame are supported");
+      }
+    }
+  }
   MbmScene scene;
   const YAML::Node objects = world["collision_objects"];
   if (!objects.IsDefined() || objects.IsNull()) return scene;  // an empty world is a valid scene

@@ -7,6 +7,8 @@
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include "cgrasp/lib/input_file.hpp"
+
 namespace cgrasp::motion {
 namespace {
 
@@ -53,10 +55,8 @@ double signed_angle(const lib::Vector3& from, const lib::Vector3& to, const lib:
 
 lib::Result<UrdfChain> UrdfChain::load(const std::filesystem::path& file,
                                        std::string_view base_link, std::string_view tip_link) {
-  if (!std::filesystem::exists(file)) {
-    return lib::make_error(lib::ErrorCode::kNotFound, "URDF %s not found", file.c_str());
-  }
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDFFile(file.string());
+  CGRASP_ASSIGN_OR_RETURN(const std::string xml, lib::read_input_file(file, lib::kMaxUrdfBytes, "URDF"));
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
   if (!model) {
     return lib::make_error(lib::ErrorCode::kParseError, "URDF %s: not a valid URDF", file.c_str());
   }
@@ -106,7 +106,11 @@ lib::Result<UrdfChain> UrdfChain::load(const std::filesystem::path& file,
                            base.c_str(), tip.c_str());
   }
   c.X_J5E_ = pending;
-  CGRASP_RETURN_IF_ERROR(c.limits_.validate());
+  const lib::Status limits = c.limits_.validate();
+  if (!limits.ok()) {
+    return lib::make_error(limits.code(), "URDF %s: %.*s", file.c_str(), static_cast<int>(limits.message().size()),
+                           limits.message().data());
+  }
   // The base mount: fixed joints from the root down to base_link.
   for (urdf::LinkConstSharedPtr link = model->getLink(base); link->parent_joint;) {
     if (link->parent_joint->type != urdf::Joint::FIXED) {

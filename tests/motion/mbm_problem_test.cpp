@@ -107,6 +107,39 @@ TEST(MbmProblem, MalformedFilesNameFileKeyAndLine) {
   EXPECT_EQ(load_mbm_family("/nonexistent").status().code(), lib::ErrorCode::kNotFound);
 }
 
+const char* kOneBox =
+    "world:\n  collision_objects:\n    - id: a\n"
+    "      primitives:\n        - type: box\n          dimensions: [1, 1, 2]\n"
+    "      primitive_poses:\n        - position: [0, 0, 0]\n          orientation: [0, 0, 0, 1]\n";
+
+TEST(MbmProblem, FixedFrameTransformThatIsNotIdentityIsRefusedNotIgnored) {
+  const std::string frames = "fixed_frame_transforms:\n  - transform:\n      rotation: [0, 0, 0, 1]\n"
+                             "      translation: [0, 0, 0]\n    child_frame_id: world\n";
+  auto identity = load_mbm_scene(write_temp("identity_frame.yaml", frames + kOneBox));
+  ASSERT_TRUE(identity.ok()) << identity.status().to_string();  // as every MotionBenchMaker scene writes it
+  EXPECT_EQ(identity->primitives.size(), 1u);
+  const std::string moved = "fixed_frame_transforms:\n  - transform:\n      rotation: [0, 0, 0, 1]\n"
+                            "      translation: [0.5, 0, 0]\n    child_frame_id: world\n";
+  auto refused = load_mbm_scene(write_temp("moved_frame.yaml", moved + kOneBox));
+  ASSERT_EQ(refused.status().code(), lib::ErrorCode::kParseError);
+  EXPECT_NE(refused.status().message().find("moved_frame.yaml:2:"), std::string_view::npos) << refused.status().message();
+  EXPECT_NE(refused.status().message().find("fixed_frame_transforms[0]': not the identity"), std::string_view::npos)
+      << refused.status().message();
+}
+
+TEST(MbmProblem, DuplicateKeyInASceneNamesBothLines) {
+  auto r = load_mbm_scene(write_temp("duplicate.yaml", std::string(kOneBox) + "world: {}\n"));
+  ASSERT_EQ(r.status().code(), lib::ErrorCode::kParseError);
+  EXPECT_NE(r.status().message().find("duplicate.yaml:10:1: key 'world': given twice (lines 1 and 10)"),
+            std::string_view::npos) << r.status().message();
+}
+
+TEST(MbmProblem, DevZeroSceneIsNotARegularFile) {
+  auto r = load_mbm_scene("/dev/zero");
+  ASSERT_EQ(r.status().code(), lib::ErrorCode::kIoError);
+  EXPECT_EQ(r.status().message(), "/dev/zero: not a regular file (MotionBenchMaker YAML)");
+}
+
 // Distance from p to the surface of an axis-aligned box of half-extents h at the origin.
 double box_surface_distance(const lib::Vector3& p, const lib::Vector3& h) {
   const lib::Vector3 q = p.cwiseAbs() - h;

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <system_error>
 
+#include "cgrasp/lib/input_file.hpp"
 #include "lzf.hpp"
 
 namespace cgrasp::hal {
@@ -340,13 +341,7 @@ lib::Status decode_ascii(const std::filesystem::path& file, const Header& h, con
 }  // namespace
 
 lib::Result<PcdCloud> load_pcd(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) {
-    return lib::make_error(ErrorCode::kNotFound, "%s: no such file", file_name(file).c_str());
-  }
-  if (!std::filesystem::is_regular_file(file, ec)) {
-    return lib::make_error(ErrorCode::kIoError, "%s: not a regular file", file_name(file).c_str());
-  }
+  CGRASP_RETURN_IF_ERROR(lib::check_input_file(file, lib::kMaxPcdBytes, "PCD cloud"));
   std::ifstream in(file, std::ios::binary);
   if (!in) return lib::make_error(ErrorCode::kIoError, "%s: cannot open for reading", file_name(file).c_str());
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
