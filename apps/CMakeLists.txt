@@ -1,7 +1,7 @@
 # The cgrasp tool: one file per subcommand under cgrasp/commands/, each registering itself.
 file(GLOB CGRASP_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cgrasp/commands/*.cpp)
 add_executable(cgrasp_tool cgrasp/main.cpp cgrasp/command_registry.cpp cgrasp/cli_output.cpp
-               cgrasp/picture.cpp cgrasp/grasp_picture.cpp cgrasp/pick_outputs.cpp
+               cgrasp/picture.cpp cgrasp/grasp_picture.cpp cgrasp/pick_outputs.cpp cgrasp/cli_numbers.cpp
                ${CGRASP_COMMAND_SOURCES})
 set_target_properties(cgrasp_tool PROPERTIES OUTPUT_NAME cgrasp)
 target_include_directories(cgrasp_tool PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cgrasp)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "cgrasp/motion/mbm_benchmark.hpp"
 
@@ -13,6 +14,17 @@
 #endif
 
 namespace cgrasp::motion {
+
+std::string plot_file_stem(std::string_view scene) {
+  constexpr std::size_t kMaxStemBytes = 96;
+  std::string stem;
+  for (const char ch : scene.substr(0, kMaxStemBytes)) {
+    const bool plain = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' ||
+                       ch == '-' || (ch == '.' && !stem.empty() && stem.back() != '.');
+    stem += plain ? ch : '_';
+  }
+  return stem.empty() ? std::string("scene") : stem;
+}
 
 #if defined(CGRASP_MOTION_HAS_CAIRO)
 namespace {
@@ -262,9 +274,10 @@ lib::Status write_comparison_plots(const ComparisonResult& r, const std::filesys
     cairo_restore(c.cr);
     text(c.cr, c.x(i) - ext.width / 2 - ext.x_bearing, c.y(pct) - 4, buf, 10);
   }
-  CGRASP_RETURN_IF_ERROR(finish(c, out_dir / (r.scene + "_solved.png")));
-  CGRASP_RETURN_IF_ERROR(box_plot(r, true, out_dir / (r.scene + "_time.png")));
-  return box_plot(r, false, out_dir / (r.scene + "_length.png"));
+  const std::string stem = plot_file_stem(r.scene);
+  CGRASP_RETURN_IF_ERROR(finish(c, out_dir / (stem + "_solved.png")));
+  CGRASP_RETURN_IF_ERROR(box_plot(r, true, out_dir / (stem + "_time.png")));
+  return box_plot(r, false, out_dir / (stem + "_length.png"));
 }
 
 #else

@@ -13,5 +13,6 @@ if(cgrasp_tool_launcher)
   set(cgrasp_tool_launcher "'${cgrasp_tool_launcher}' ")
 endif()
 target_compile_definitions(test_apps_cgrasp_cli PRIVATE
-  CGRASP_TOOL="$<TARGET_FILE:cgrasp_tool>" CGRASP_TOOL_LAUNCHER="${cgrasp_tool_launcher}")
+  CGRASP_TOOL="$<TARGET_FILE:cgrasp_tool>" CGRASP_TOOL_LAUNCHER="${cgrasp_tool_launcher}"
+  CGRASP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_apps_cgrasp_cli cgrasp_tool)

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <limits>
 #include <sstream>
@@ -182,6 +183,159 @@ TEST_F(CgraspCli, GrabWithoutAnXtionSaysSoQuickly) {
   const ToolRun r = run("camera grab --json");
   EXPECT_EQ(r.exit_code, 10) << r.err;  // unavailable: no device, or a build without OpenNI2
   expect_json_error(r, "unavailable");
+}
+
+// Hostile input (issue 16): each case a clear error naming its input and cause, no crash.
+
+// A usage error (exit 2) whose stderr holds every one of `needles`.
+void expect_usage_error(const ToolRun& r, std::initializer_list<const char*> needles) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  for (const char* needle : needles) EXPECT_NE(r.err.find(needle), std::string::npos) << needle << " not in: " << r.err;
+}
+
+// A typed error with its exit code whose stderr holds `needle`.
+void expect_error(const ToolRun& r, int exit_code, const std::string& needle) {
+  EXPECT_EQ(r.exit_code, exit_code) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << needle << " not in: " << r.err;
+}
+
+TEST_F(CgraspCli, UnknownSubcommandIsNamedAsSuch) {
+  expect_usage_error(run("grap"), {"unknown subcommand 'grap' of 'cgrasp'", "grasp"});
+  expect_usage_error(run("world integrat x.pcd"), {"unknown subcommand 'integrat' of 'world'", "integrate"});
+}
+
+TEST_F(CgraspCli, WorldIntegrateResolutionMinusOneOrNanIsRefused) {
+  const fs::path file = write_pcd("p.pcd", "0 0 1\n", 1);
+  expect_usage_error(run("world integrate '" + file.string() + "' --resolution -1"),
+                     {"--resolution: '-1' is outside [0.001, 1]"});
+  expect_usage_error(run("world integrate '" + file.string() + "' --resolution nan"),
+                     {"--resolution: 'nan' is not a finite number"});
+}
+
+TEST_F(CgraspCli, GripperCloseObjectWidthAndTimeoutOutOfRangeAreRefused) {
+  for (const char* width : {"-1", "1e30"}) {
+    expect_usage_error(run(std::string("gripper close --bus virtual --object-width ") + width),
+                       {"--object-width: '", "' is outside [0, 1]"});
+  }
+  expect_usage_error(run("gripper close --bus virtual --object-width nan"), {"--object-width: 'nan' is not a finite number"});
+  for (const char* timeout : {"-1", "0"}) {
+    expect_usage_error(run(std::string("gripper close --bus virtual --timeout-s ") + timeout),
+                       {"--timeout-s: '", "' is outside [0.01, 3600]"});
+  }
+  expect_usage_error(run("gripper close --bus virtual --timeout-s nan"), {"--timeout-s: 'nan' is not a finite number"});
+}
+
+TEST_F(CgraspCli, UrSimDurationMinusOneOrNanIsRefusedNotForever) {
+  expect_usage_error(run("ur sim --duration -1"), {"--duration: '-1' is outside [0, 10000000]"});
+  expect_usage_error(run("ur sim --duration nan"), {"--duration: 'nan' is not a finite number"});
+}
+
+TEST_F(CgraspCli, GraspBudget1e13MsIsRefusedNotOverflowed) {
+  const fs::path file = write_pcd("p.pcd", "0 0 1\n", 1);
+  expect_usage_error(run("grasp '" + file.string() + "' --budget-ms 1e13"), {"--budget-ms: '1e13' is outside [0.001, 3600000]"});
+}
+
+TEST_F(CgraspCli, PlanFrom1e999IsOutOfRangeNotNotANumber) {
+  const ToolRun r = run("plan --from 1e999,0,0,0,0,0 --to 0,0,0,0,0,0");
+  expect_error(r, 3, "--from: '1e999' is out of a double's range");
+  expect_error(run("plan --from 1e300,0,0,0,0,0 --to 0,0,0,0,0,0"), 3, "--from: '1e300' is outside [-12.566");
+}
+
+TEST_F(CgraspCli, MaxPointsPerFrameNear2To64IsAConfigErrorNotAnAbort) {
+  const fs::path file = write_pcd("p.pcd", "0 0 1\n", 1);
+  for (const char* key : {"max_points_per_frame", "max_robot_shapes"}) {
+    const fs::path config = write("world.yaml", std::string(key) + ": 18446744073709551615\n");
+    const ToolRun r = run("world integrate '" + file.string() + "' --config '" + config.string() + "'");
+    expect_error(r, 9, "world.yaml:1:");
+    EXPECT_NE(r.err.find(std::string("key '") + key + "': 18446744073709551615 is outside ["), std::string::npos) << r.err;
+  }
+}
+
+TEST_F(CgraspCli, PickCellWorldSectionMaxPointsNear2To64IsAConfigError) {
+  const fs::path cell = write("cell.yaml", "robot_file: r.yaml\ngrasp_config_file: g.yaml\ngripper_file: h.yaml\n"
+                                           "home_q_rad: [0, 0, 0, 0, 0, 0]\nworld:\n  max_points_per_frame: 18446744073709551615\npick: {}\n");
+  expect_error(run("pick --config '" + cell.string() + "'"), 9,
+               "cell.yaml:6:25: key 'world.max_points_per_frame': 18446744073709551615 is outside [1, 4194304]");
+}
+
+TEST_F(CgraspCli, PickCellHomeQ1e300IsRefusedWhereItIsRead) {
+  const fs::path cell = write("cell.yaml", "robot_file: r.yaml\ngrasp_config_file: g.yaml\ngripper_file: h.yaml\n"
+                                           "home_q_rad: [1e300, 0, 0, 0, 0, 0]\nworld: {}\npick: {}\n");
+  expect_error(run("pick --config '" + cell.string() + "'"), 9,
+               "cell.yaml:4:13: key 'home_q_rad': element 0: 1e300 is outside [-6.28318531, 6.28318531]");
+}
+
+TEST_F(CgraspCli, PickCellRobotFileDevZeroIsNotARegularFile) {
+  const std::string src = CGRASP_SOURCE_DIR;
+  const fs::path cell = write("cell.yaml", "robot_file: /dev/zero\ngrasp_config_file: " + src + "/grasp/config/grasp_default.yaml\n"
+                                           "gripper_file: " + src + "/grasp/grippers/robotiq_2f85.yaml\n"
+                                           "home_q_rad: [0, 0, 0, 0, 0, 0]\nworld: {}\npick: {}\n");
+  expect_error(run("pick --config '" + cell.string() + "'"), 8, "/dev/zero: not a regular file (YAML config)");
+}
+
+TEST_F(CgraspCli, GraspGripperDevZeroIsNotARegularFile) {
+  const fs::path file = write_pcd("p.pcd", "0 0 1\n", 1);
+  expect_error(run("grasp '" + file.string() + "' --gripper /dev/zero"), 8, "/dev/zero: not a regular file (YAML config)");
+}
+
+TEST_F(CgraspCli, PlanPlotDevZeroIsNotARegularFile) {
+  expect_error(run("plan plot /dev/zero --out '" + (dir_ / "plots").string() + "'"), 8,
+               "/dev/zero: not a regular file (OMPL benchmark log)");
+}
+
+TEST_F(CgraspCli, GripperR1Around2e19IsRefusedNotAnInfiniteGrasp) {
+  const std::string src = CGRASP_SOURCE_DIR;
+  std::ifstream in(src + "/grasp/grippers/robotiq_2f85.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = text.find("r1_m: ");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find('\n', at) - at, "r1_m: 2e19");
+  const fs::path gripper = write("gripper.yaml", text);
+  const fs::path file = write_pcd("p.pcd", "0 0 1\n", 1);
+  expect_error(run("grasp '" + file.string() + "' --gripper '" + gripper.string() + "'"), 9,
+               "key 'c_shape.r1_m': 2e19 is outside [0.001, 1]");
+}
+
+TEST_F(CgraspCli, TinyVoxelIsNamedNotAPointTooFar) {
+  const std::string src = CGRASP_SOURCE_DIR;
+  const fs::path file = write_pcd("p.pcd", "0 0 1\n", 1);
+  for (const char* key : {"voxel_m: 0.004", "candidate_voxel_m: 0.010"}) {
+    std::ifstream in(src + "/grasp/config/grasp_default.yaml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t at = text.find(key);
+    ASSERT_NE(at, std::string::npos) << key;
+    const std::string name = std::string(key).substr(0, std::string(key).find(':'));
+    text.replace(at, std::string(key).size(), name + ": 1e-9");
+    const std::size_t g = text.find("gripper_file: ");
+    text.replace(g, text.find('\n', g) - g, "gripper_file: " + src + "/grasp/grippers/robotiq_2f85.yaml");
+    const fs::path config = write("grasp.yaml", text);
+    expect_error(run("grasp '" + file.string() + "' --config '" + config.string() + "'"), 9,
+                 name + "': 1e-9 is outside [0.0001, ");
+  }
+}
+
+TEST_F(CgraspCli, DuplicatedYamlKeyNamesBothLines) {
+  const fs::path gripper = write("gripper.yaml", "name: a\nsource: b\nname: c\n");
+  const fs::path file = write_pcd("p.pcd", "0 0 1\n", 1);
+  expect_error(run("grasp '" + file.string() + "' --gripper '" + gripper.string() + "'"), 9,
+               "gripper.yaml:3:1: key 'name': given twice (lines 1 and 3)");
+}
+
+TEST_F(CgraspCli, InfinitePointsAreCountedApartFromNan) {
+  const fs::path file = write_pcd("p.pcd", "0 0 1\ninf 0 1\n0 -inf 1\nnan nan nan\n", 4);
+  const ToolRun r = run("world integrate '" + file.string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out, nullptr, /*allow_exceptions=*/false);
+  ASSERT_FALSE(doc.is_discarded()) << r.out;
+  EXPECT_EQ(doc["frames"][0].value("nan", -1), 1) << r.out;
+  EXPECT_EQ(doc["frames"][0].value("infinite", -1), 2) << r.out;
+}
+
+TEST_F(CgraspCli, CloudOf1e30CoordinatesIsNamedNotTheOctree) {
+  const fs::path file = write_pcd("far.pcd", "1e30 1e30 1e30\n1e30 1e30 1.1e30\n", 2);
+  const ToolRun r = run("pick --cloud '" + file.string() + "'");
+  expect_error(r, 3, "far.pcd: the cloud's centroid (1e+30, 1e+30, 1.05e+30) m lies beyond 100 m of its camera");
+  EXPECT_EQ(r.err.find("octree"), std::string::npos) << r.err;
 }
 
 }  // namespace

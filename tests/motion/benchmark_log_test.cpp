@@ -279,10 +279,10 @@ TEST_F(BenchmarkLogTest, MergesLogsPerSceneWithBaselineSuffixes) {
   EXPECT_EQ(scenes[0].planners[1].time_s, std::vector<double>{0.001});  // runs move along
 }
 
-TEST_F(BenchmarkLogTest, MissingFileIsAnIoError) {
+TEST_F(BenchmarkLogTest, MissingFileIsNotFound) {
   auto r = read_benchmark_log(dir_ / "no_such.log");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.status().code(), lib::ErrorCode::kIoError);
+  EXPECT_EQ(r.status().code(), lib::ErrorCode::kNotFound);
   EXPECT_NE(r.status().message().find("no_such.log"), std::string_view::npos);
 }
 
@@ -327,6 +327,41 @@ TEST_F(BenchmarkLogTest, MalformedLogsNameTheLine) {
     EXPECT_EQ(message.rfind(file.string() + ":" + std::to_string(c.line) + ": ", 0), 0u) << message;
     EXPECT_NE(message.find(c.says), std::string::npos) << message;
   }
+}
+
+TEST(PlotFileStem, KeepsPlainNamesAndTurnsPathsIntoOneFileName) {
+  EXPECT_EQ(plot_file_stem("narrow"), "narrow");
+  EXPECT_EQ(plot_file_stem("table_pick-2.v1"), "table_pick-2.v1");
+  EXPECT_EQ(plot_file_stem("../../x"), "_._.__x");  // never two dots in a row
+  EXPECT_EQ(plot_file_stem("/etc/cron.d/evil"), "_etc_cron.d_evil");
+  EXPECT_EQ(plot_file_stem(".hidden"), "_hidden");
+  EXPECT_EQ(plot_file_stem(""), "scene");
+  EXPECT_EQ(plot_file_stem(std::string(300, 'a')).size(), 96u);
+}
+
+// An experiment name that is a path (absolute or with ..) still plots inside --out.
+TEST_F(BenchmarkLogTest, PlotOfAnExperimentNamedLikeAPathStaysInsideTheOutputFolder) {
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  for (const std::string& name : {std::string("../escaped"), (dir_ / "absolute").string()}) {
+    auto r = read_benchmark_log(write("path.log", replaced(kLog, "Experiment narrow", "Experiment " + name)));
+    ASSERT_TRUE(r.ok()) << r.status().to_string();
+    EXPECT_EQ(r->scene, name);
+    const lib::Status plots = write_comparison_plots(*r, out);
+    ASSERT_TRUE(plots.ok()) << plots.to_string();
+    EXPECT_TRUE(fs::exists(out / (plot_file_stem(name) + "_solved.png"))) << plot_file_stem(name);
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "escaped_solved.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "absolute_solved.png"));
+  std::size_t files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(dir_)) files += entry.is_regular_file() ? 1 : 0;
+  EXPECT_EQ(files, 7u) << "path.log and 2 x 3 plots in out/";
+}
+
+TEST(BenchmarkLogFile, DevZeroIsNotARegularFile) {
+  auto r = read_benchmark_log("/dev/zero");
+  ASSERT_EQ(r.status().code(), lib::ErrorCode::kIoError);
+  EXPECT_EQ(r.status().message(), "/dev/zero: not a regular file (OMPL benchmark log)");
 }
 
 }  // namespace

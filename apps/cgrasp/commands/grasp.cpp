@@ -32,6 +32,7 @@
 #include "cli_output.hpp"
 #include "grasp_picture.hpp"
 #include "command_registry.hpp"
+#include "cli_numbers.hpp"
 
 namespace {
 
@@ -301,7 +302,8 @@ const cgrasp::app::CommandRegistration kGrasp{"grasp", [](CLI::App& root) {
                 "Stop at the first object with a grasp (default: search every object, to list each one's grasp)");
   cmd->add_option("--gripper", o->gripper, "Gripper description YAML (default: built-in Lacquey Fetch estimate)");
   cmd->add_option("--config", o->config, "Grasp search config YAML (grasp/config/grasp_default.yaml)");
-  cmd->add_option("--budget-ms", o->budget_ms, "Time budget for the whole search, ms (default 200)");
+  cmd->add_option("--budget-ms", o->budget_ms, "Time budget for the whole search, ms (default 200)")
+      ->check(cgrasp::app::number_in(0.001, 3.6e6));
   cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
   cmd->add_option("--out", o->out, "Write grasp.png and grasp.pcd into this folder");
   cmd->callback([o] { cgrasp::app::set_exit_code(run(*o)); });

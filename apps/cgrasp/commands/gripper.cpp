@@ -23,6 +23,7 @@
 #include "cgrasp/lib/time.hpp"
 #include "cli_output.hpp"
 #include "command_registry.hpp"
+#include "cli_numbers.hpp"
 
 namespace {
 
@@ -196,7 +197,8 @@ int run_command(const std::string& action, const Options& o) {
 void add_common(CLI::App* cmd, const std::shared_ptr<Options>& o) {
   cmd->add_option("--bus", o->bus, "SocketCAN interface (vcan0, can0) or 'virtual' (in-process simulated node)");
   cmd->add_option("--node-id", o->node_id, "CANopen node id of the gripper (1..127)")->check(CLI::Range(1, 127));
-  cmd->add_option("--object-width", o->object_width_m, "Simulated object width between the fingers in m (0 = none)");
+  cmd->add_option("--object-width", o->object_width_m, "Simulated object width between the fingers in m (0 = none)")
+      ->check(app::number_in(0.0, 1.0));
   cmd->add_flag("--json", o->json, "Print the result as JSON on stdout");
 }
 
@@ -206,15 +208,16 @@ const app::CommandRegistration kGripper{"gripper", [](CLI::App& root) {
   auto sim_options = std::make_shared<Options>();
   auto* sim = cmd->add_subcommand("sim", "Run the gripper firmware node (a process on SocketCAN, or a co-simulation)");
   add_common(sim, sim_options);
-  sim->add_option("--duration-s", sim_options->duration_s, "Stop after this many seconds (0 = until Ctrl-C)");
+  sim->add_option("--duration-s", sim_options->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
+      ->check(app::number_in(0.0, 1e7));
   sim->add_option("--candump", sim_options->candump, "With --bus virtual: write the bus traffic as candump -L");
   sim->callback([sim_options] { app::set_exit_code(run_sim(*sim_options)); });
   for (const char* action : {"open", "close", "status"}) {
     auto o = std::make_shared<Options>();
     auto* sub = cmd->add_subcommand(action, std::string("Gripper ") + action + " through the CANopen driver");
     add_common(sub, o);
-    sub->add_option("--force-n", o->force_n, "Grip force limit for close, N");
-    sub->add_option("--timeout-s", o->timeout_s, "Give up after this long");
+    sub->add_option("--force-n", o->force_n, "Grip force limit for close, N")->check(app::number_in(0.1, 1000.0));
+    sub->add_option("--timeout-s", o->timeout_s, "Give up after this long, s")->check(app::number_in(0.01, 3600.0));
     sub->add_option("--fetch", o->fetch, "Drive a Lacquey Fetch with raw PWM: 'float' (id 64/65) or 'legacy' (0x640)")
         ->check(CLI::IsMember({"float", "legacy"}));
     sub->add_option("--fetch-id", o->fetch_id, "CAN id of the float firmware (64 or 65)");

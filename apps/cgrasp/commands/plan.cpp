@@ -19,6 +19,7 @@
 #include "cgrasp/motion/time_parameterization.hpp"
 #include "cli_output.hpp"
 #include "command_registry.hpp"
+#include "cli_numbers.hpp"
 
 namespace {
 
@@ -34,13 +35,8 @@ lib::Result<std::vector<double>> numbers(const std::string& text, std::size_t n,
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    try {
-      std::size_t used = 0;
-      out.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: '%s' is not a number", option, item.c_str());
-    }
+    CGRASP_ASSIGN_OR_RETURN(const double value, app::parse_number(item, -kMaxJointPositionRad, kMaxJointPositionRad, option));
+    out.push_back(value);
   }
   if (out.size() != n) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: expected %zu comma-separated numbers, got %zu", option,
@@ -328,7 +324,7 @@ int plan_plot(const PlotOptions& o) {
     json files = json::array();
     if (!o.json) std::printf("%s: %zu planners ->", scene.scene.c_str(), scene.planners.size());
     for (const char* kind : {"solved", "time", "length"}) {
-      files.push_back((std::filesystem::path(o.out) / (scene.scene + "_" + kind + ".png")).string());
+      files.push_back((std::filesystem::path(o.out) / (plot_file_stem(scene.scene) + "_" + kind + ".png")).string());
       if (!o.json) std::printf(" %s", files.back().get<std::string>().c_str());
     }
     if (!o.json) std::printf("\n");
@@ -347,11 +343,11 @@ const cgrasp::app::CommandRegistration kPlan{"plan", [](CLI::App& root) {
   cmd->add_option("--robot", once->robot, "Robot YAML (kinematics, limits, collision model)");
   cmd->add_option("--scene", once->scene, "World: none, narrow, long, or an MBM sceneNNNN.yaml");
   cmd->add_option("--planner", once->planner, "OMPL planner name");
-  cmd->add_option("--time-limit", once->time_limit_s, "Planning time limit (s)");
-  cmd->add_option("--searches", once->searches, "Searches racing on their own threads (the first path wins)");
-  cmd->add_option("--voxel", once->voxel_m, "Octree voxel size (m)");
-  cmd->add_option("--period", once->period_s, "Trajectory sample period (s): 0.008 = 125 Hz, 0.002 = 500 Hz");
-  cmd->add_option("--pre-grasp", once->pre_grasp_m, "Pre-grasp distance along the approach (m)");
+  cmd->add_option("--time-limit", once->time_limit_s, "Planning time limit (s)")->check(app::number_in(0.001, 3600.0));
+  cmd->add_option("--searches", once->searches, "Searches racing on their own threads (the first path wins)")->check(CLI::Range(1, kMaxParallelSearches));
+  cmd->add_option("--voxel", once->voxel_m, "Octree voxel size (m)")->check(app::number_in(0.001, 1.0));
+  cmd->add_option("--period", once->period_s, "Trajectory sample period (s): 0.008 = 125 Hz, 0.002 = 500 Hz")->check(app::number_in(1e-4, 1.0));
+  cmd->add_option("--pre-grasp", once->pre_grasp_m, "Pre-grasp distance along the approach (m)")->check(app::number_in(0.0, 1.0));
   cmd->add_flag("--no-free-stretches", once->no_free_stretches,
                 "Check every resolution step exactly (no certified free stretches from the clearance grid)");
   cmd->add_flag("--json", once->json, "Print as JSON on stdout");
@@ -362,21 +358,21 @@ const cgrasp::app::CommandRegistration kPlan{"plan", [](CLI::App& root) {
   mbm->add_option("--urdf", mo->urdf, "Robot URDF (default: DIR/../ur5_robotiq85.urdf)");
   mbm->add_option("--collision", mo->collision, "Robot YAML whose collision section models the arm");
   mbm->add_option("--planner", mo->planner, "OMPL planner name");
-  mbm->add_option("--voxel", mo->voxel_m, "Octree voxel size (m)");
-  mbm->add_option("--time-limit", mo->time_limit_s, "Planning time limit per problem (s)");
-  mbm->add_option("--searches", mo->searches, "Searches racing on their own threads (the first path wins)");
+  mbm->add_option("--voxel", mo->voxel_m, "Octree voxel size (m)")->check(app::number_in(0.001, 1.0));
+  mbm->add_option("--time-limit", mo->time_limit_s, "Planning time limit per problem (s)")->check(app::number_in(0.001, 3600.0));
+  mbm->add_option("--searches", mo->searches, "Searches racing on their own threads (the first path wins)")->check(CLI::Range(1, kMaxParallelSearches));
   mbm->add_flag("--json", mo->json, "Print as JSON on stdout");
   mbm->callback([mo] { cgrasp::app::set_exit_code(plan_mbm(*mo)); });
 
   auto* bench = cmd->add_subcommand("bench", "The paper's planner comparison (OMPL benchmark log + PNG plots)");
   auto bo = std::make_shared<BenchOptions>();
   bench->add_option("--planners", bo->planners, "all, moveit (the paper's 23), or comma-separated names");
-  bench->add_option("--runs", bo->runs, "Runs per planner");
-  bench->add_option("--time-limit", bo->time_limit_s, "Time cap per run (s)");
+  bench->add_option("--runs", bo->runs, "Runs per planner")->check(CLI::Range(1, 10000));
+  bench->add_option("--time-limit", bo->time_limit_s, "Time cap per run (s)")->check(app::number_in(0.001, 3600.0));
   bench->add_option("--scene", bo->scene, "Comma-separated: narrow, long, or MBM sceneNNNN.yaml files");
   bench->add_option("--out", bo->out, "Output folder for <scene>.log and PNG plots");
   bench->add_option("--robot", bo->robot, "Robot YAML");
-  bench->add_option("--voxel", bo->voxel_m, "Octree voxel size (m)");
+  bench->add_option("--voxel", bo->voxel_m, "Octree voxel size (m)")->check(app::number_in(0.001, 1.0));
   bench->add_flag("--json", bo->json, "Print as JSON on stdout");
   bench->callback([bo] { cgrasp::app::set_exit_code(plan_bench(*bo)); });
 

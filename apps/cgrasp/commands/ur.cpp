@@ -12,6 +12,7 @@
 #include "cgrasp/hal/ur/ur_rtde_arm.hpp"
 #include "cli_output.hpp"
 #include "command_registry.hpp"
+#include "cli_numbers.hpp"
 
 namespace {
 
@@ -143,7 +144,8 @@ const app::CommandRegistration kUr{"ur", [](CLI::App& root) {
   s->add_option("--allow-peer", sim->allow_peer, "The only client address accepted (0.0.0.0 = any)");
   s->add_option("--rate", sim->rate_hz, "Control and max output rate, Hz (500 e-Series, 125 CB3)")
       ->check(CLI::Range(1.0, 500.0));
-  s->add_option("--duration", sim->duration_s, "Stop after this many seconds (0 = until Ctrl-C)");
+  s->add_option("--duration", sim->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
+      ->check(cgrasp::app::number_in(0.0, 1e7));
   s->add_flag("--cb3", sim->cb3, "A CB3 controller: 125 Hz, the CB3 field set, version 3.15");
   s->add_flag("--json", sim->json, "Print the final counters as JSON");
   s->callback([sim] { app::set_exit_code(run_sim(*sim)); });

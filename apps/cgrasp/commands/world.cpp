@@ -20,6 +20,7 @@
 #include "cgrasp/world/world_model.hpp"
 #include "cli_output.hpp"
 #include "command_registry.hpp"
+#include "cli_numbers.hpp"
 
 namespace {
 
@@ -44,7 +45,7 @@ struct BenchCliOptions {
 };
 
 nlohmann::json stats_json(const world::IntegrationStats& s) {
-  return {{"points", s.points_in},          {"non_finite", s.non_finite},
+  return {{"points", s.points_in},          {"nan", s.nan}, {"infinite", s.infinite},
           {"behind_camera", s.behind_camera}, {"self_filtered", s.self_filtered},
           {"beyond_range", s.beyond_range},   {"outside_workspace", s.outside_workspace},
           {"endpoints", s.endpoints},         {"endpoint_voxels", s.endpoint_voxels},
@@ -101,9 +102,10 @@ int run_integrate(const IntegrateOptions& o) {
     entry["file"] = o.files[i];
     frames.push_back(entry);
     if (!o.json) {
-      std::printf("%s: %llu points (%llu non-finite, %llu behind camera, %llu beyond range, %llu outside the "
+      std::printf("%s: %llu points (%llu NaN, %llu infinite, %llu behind camera, %llu beyond range, %llu outside the "
                   "workspace), %llu occupied + %llu free voxels in %.2f ms (cast %.2f, predict %.2f, apply %.2f)\n",
-                  o.files[i].c_str(), (unsigned long long)s.points_in, (unsigned long long)s.non_finite,
+                  o.files[i].c_str(), (unsigned long long)s.points_in, (unsigned long long)s.nan,
+                  (unsigned long long)s.infinite,
                   (unsigned long long)s.behind_camera, (unsigned long long)s.beyond_range,
                   (unsigned long long)s.outside_workspace, (unsigned long long)s.endpoint_voxels,
                   (unsigned long long)s.free_voxels, s.total_ms, s.cast_ms, s.predict_ms, s.apply_ms);
@@ -224,7 +226,8 @@ const cgrasp::app::CommandRegistration kWorld{"world", [](CLI::App& root) {
   i->add_option("files", in->files, "PCD files, integrated in order")->required();
   i->add_option("--camera-pose", in->camera_pose, "Camera pose X_WC: x y z qx qy qz qw (default identity)")
       ->expected(7);
-  i->add_option("--resolution", in->resolution_m, "Voxel edge, m (default 0.02 or the config's)");
+  i->add_option("--resolution", in->resolution_m, "Voxel edge, m (default 0.02 or the config's)")
+      ->check(cgrasp::app::number_in(0.001, 1.0));
   i->add_option("--config", in->config_file, "WorldConfig YAML (keys as docs/world.md)");
   i->add_option("--workspace", in->workspace, "Workspace box in W: xmin ymin zmin xmax ymax zmax, m")->expected(6);
   i->add_option("--out", in->out, "Write the map as OctoMap binary (.bt, opens in octovis)");
@@ -235,7 +238,8 @@ const cgrasp::app::CommandRegistration kWorld{"world", [](CLI::App& root) {
   auto* b = cmd->add_subcommand("bench", "Integration speed and map agreement vs stock OcTree::insertPointCloud");
   b->add_option("--runs", bench->runs, "Runs of ours per input and resolution")->capture_default_str();
   b->add_option("--stock-runs", bench->stock_runs, "Runs of each stock variant (slow)")->capture_default_str();
-  b->add_option("--resolution", bench->resolution_m, "One resolution, m (default: 0.02 and 0.01)");
+  b->add_option("--resolution", bench->resolution_m, "One resolution, m (default: 0.02 and 0.01)")
+      ->check(cgrasp::app::number_in(0.001, 1.0));
   b->add_option("--data", bench->data_dir, "Shared data folder with clouds/ (default $CGRASP_DATA_DIR)");
   b->add_flag("--json", bench->json, "Print the results as JSON");
   b->callback([bench] { cgrasp::app::set_exit_code(run_bench(*bench)); });

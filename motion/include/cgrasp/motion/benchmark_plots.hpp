@@ -16,8 +16,13 @@
 
 namespace cgrasp::motion {
 
-// Writes <out_dir>/<scene>_solved.png, _time.png, _length.png. kIoError when a file cannot be
-// written, kUnavailable without cairo.
+// The file-name stem of a scene's plots: the experiment name comes from a log, so every byte
+// but [A-Za-z0-9_-] and an inner '.' becomes '_' (no '/', no "..", no leading '.'), at most
+// 96 bytes, "scene" when empty. The plots always land inside the output folder.
+[[nodiscard]] std::string plot_file_stem(std::string_view scene);
+
+// Writes <out_dir>/<stem>_solved.png, _time.png, _length.png (stem = plot_file_stem(scene)).
+// kIoError when a file cannot be written, kUnavailable without cairo.
 [[nodiscard]] lib::Status write_comparison_plots(const ComparisonResult& result, const std::filesystem::path& out_dir);
 
 }  // namespace cgrasp::motion
