@@ -24,6 +24,7 @@ std::string_view to_string(DriverPhase phase) noexcept {
     case DriverPhase::kEnabling: return "enabling";
     case DriverPhase::kReady: return "ready";
     case DriverPhase::kBusOff: return "bus_off";
+    case DriverPhase::kRefused: return "refused";
   }
   return "unknown";
 }
@@ -85,6 +86,8 @@ Status GripperDriver::activate() {
   now_us_ = 0;
   retry_after_us_ = 0;
   max_width_m_ = 0.0;
+  identity_attempts_ = 0;
+  boot_error_ = Status();
   lifecycle_ = hal::LifecycleState::kActive;
   enter(DriverPhase::kResetting);
   return Status::ok_status();
@@ -153,6 +156,7 @@ void GripperDriver::enter(DriverPhase phase) noexcept {
       user_sdo_active_ = false;
       config_step_ = 0;
       config_step_started_ = false;
+      heartbeat_configured_ = false;
       break;
     case DriverPhase::kStarting:
       send(canopen::encode_nmt(canopen::NmtCommand::kStart, config_.node_id));
@@ -173,6 +177,7 @@ void GripperDriver::enter(DriverPhase phase) noexcept {
       break;
     case DriverPhase::kBusOff:
     case DriverPhase::kInactive:
+    case DriverPhase::kRefused:
       status_.ready = false;
       break;
   }
@@ -203,6 +208,10 @@ void GripperDriver::on_frame(const CanFrame& frame) noexcept {
 }
 
 void GripperDriver::handle_heartbeat() noexcept {
+  if (phase_ == DriverPhase::kRefused) {  // not our device: nothing it sends is acted on
+    boot_up_flag_ = heartbeat_box_.full = false;
+    return;
+  }
   if (boot_up_flag_) {
     boot_up_flag_ = false;
     if (phase_ != DriverPhase::kResetting) {
@@ -283,7 +292,10 @@ void GripperDriver::step_configuring() noexcept {
   };
   const Step steps[] = {
       {true, od::kDeviceType, 0, 0, 0},
+      {true, od::kIdentity, 1, 0, 0},
       {true, od::kIdentity, 2, 0, 0},
+      {true, od::kIdentity, 3, 0, 0},
+      {true, od::kIdentity, 4, 0, 0},
       {true, od::kMaxWidth, 0, 0, 0},
       {false, od::kHeartbeatTime, 0, config_.heartbeat_ms, 2},
       {false, od::kModesOfOperation, 0, static_cast<std::uint8_t>(cia402::kProfilePositionMode), 1},
@@ -292,7 +304,13 @@ void GripperDriver::step_configuring() noexcept {
   };
   constexpr std::size_t kSteps = sizeof(steps) / sizeof(steps[0]);
   const Step& step = steps[config_step_];
+  const bool boot_check = step.index == od::kDeviceType || step.index == od::kIdentity;
+  if (step.index == od::kIdentity && step.sub == 4 && config_.expected_identity.serial == 0) {
+    ++config_step_;  // the serial number is read only when one is expected
+    return;
+  }
   if (!config_step_started_) {
+    if (now_us_ < retry_after_us_) return;  // the pause before a boot-up check is repeated
     const Status s = step.upload ? sdo_.start_upload(step.index, step.sub)
                                  : sdo_.start_download(step.index, step.sub, step.value, step.size);
     if (!s.ok()) ++counters_.send_failures;  // the SDO timeout retries it
@@ -304,6 +322,15 @@ void GripperDriver::step_configuring() noexcept {
     case SdoClient::State::kIdle:
       return;
     case SdoClient::State::kAborted:
+      if (boot_check) {
+        // A CiA 301 node answers 0x1000 and 0x1018:1; an abort there (or of an object the
+        // configuration expects) means it is not the configured device.
+        ++counters_.sdo_aborts;
+        refuse(lib::make_error(ErrorCode::kNotFound, "gripper node %u: reading 0x%04X:%u aborted (0x%08X)",
+                               config_.node_id, step.index, step.sub, sdo_.abort_code()));
+        return;
+      }
+      [[fallthrough]];
     case SdoClient::State::kTimedOut:
       if (sdo_.state() == SdoClient::State::kAborted) ++counters_.sdo_aborts;
       else ++counters_.sdo_timeouts;
@@ -314,17 +341,58 @@ void GripperDriver::step_configuring() noexcept {
     case SdoClient::State::kDone:
       break;
   }
-  if (step.index == od::kDeviceType && (sdo_.value() & 0xFFFFU) != 0x0192U) {
-    raise_fault(GripperFault::kProtocolError);  // not a CiA 402 device
-    retry_after_us_ = now_us_ + config_.fault_retry_us;
-    enter(DriverPhase::kResetting);
-    return;
-  }
+  if (boot_check && !check_identity(step.index, step.sub, sdo_.value())) return;
   if (step.index == od::kMaxWidth) max_width_m_ = sdo_.value() * 1e-6;
   if (step.index == od::kForceLimit) node_force_cn_ = static_cast<std::uint16_t>(step.value);
+  if (step.index == od::kHeartbeatTime) {
+    heartbeat_configured_ = true;
+    last_heartbeat_us_ = now_us_;  // the producer's first period starts now
+  }
   sdo_.reset();
   config_step_started_ = false;
   if (++config_step_ == kSteps) enter(DriverPhase::kStarting);
+}
+
+bool GripperDriver::check_identity(std::uint16_t index, std::uint8_t sub, std::uint32_t value) noexcept {
+  const gripper::Identity& want = config_.expected_identity;
+  const unsigned node = config_.node_id;
+  if (index == od::kDeviceType) {
+    if ((value & 0xFFFFU) != gripper::kCia402Profile) {
+      refuse(lib::make_error(ErrorCode::kNotFound, "gripper node %u: 0x1000 device type 0x%08X is not CiA 402 (low word 0x%04X)",
+                             node, value, gripper::kCia402Profile));
+      return false;
+    }
+    if (want.device_type != 0 && value != want.device_type) {
+      refuse(lib::make_error(ErrorCode::kNotFound, "gripper node %u: 0x1000 device type 0x%08X, expected 0x%08X", node,
+                             value, want.device_type));
+      return false;
+    }
+    return true;
+  }
+  static constexpr const char* kNames[] = {"", "vendor id", "product code", "revision", "serial number"};
+  const std::uint32_t expected[] = {0, want.vendor_id, want.product_code, want.revision, want.serial};
+  if (sub < 1 || sub > 4 || expected[sub] == 0 || value == expected[sub]) return true;
+  refuse(lib::make_error(ErrorCode::kNotFound, "gripper node %u: 0x1018:%u %s 0x%08X, expected 0x%08X", node, sub,
+                         kNames[sub], value, expected[sub]));
+  return false;
+}
+
+void GripperDriver::refuse(const Status& reason) noexcept {
+  ++counters_.identity_mismatches;
+  sdo_.reset();
+  config_step_ = 0;
+  config_step_started_ = false;
+  if (identity_attempts_ < config_.identity_retries) {
+    // Read the identity again after a pause (a frame may have been corrupted); the node
+    // stays as it is: resetting it would not change whom it reports.
+    ++identity_attempts_;
+    raise_fault(GripperFault::kWrongDevice);
+    retry_after_us_ = now_us_ + config_.fault_retry_us;
+    return;
+  }
+  boot_error_ = reason;
+  raise_fault(GripperFault::kWrongDevice);
+  enter(DriverPhase::kRefused);
 }
 
 void GripperDriver::step_enabling() noexcept {
@@ -533,7 +601,9 @@ Status GripperDriver::process(std::uint32_t elapsed_us) noexcept {
   sdo_.process(elapsed_us);
   handle_pdos();
 
-  const bool consuming = phase_ == DriverPhase::kConfiguring || phase_ == DriverPhase::kStarting ||
+  // While configuring, the consumer waits for 0x1017 to be written: before it, the node (a CiA
+  // 301 default is 0, off) need not produce heartbeats, e.g. while the boot-up check pauses.
+  const bool consuming = (phase_ == DriverPhase::kConfiguring && heartbeat_configured_) || phase_ == DriverPhase::kStarting ||
                          phase_ == DriverPhase::kEnabling || phase_ == DriverPhase::kReady;
   if (consuming && heartbeat_seen_ && now_us_ - last_heartbeat_us_ > config_.heartbeat_timeout_us) {
     ++counters_.heartbeat_losses;
@@ -583,6 +653,7 @@ Status GripperDriver::process(std::uint32_t elapsed_us) noexcept {
       break;
     case DriverPhase::kInactive:
     case DriverPhase::kBusOff:
+    case DriverPhase::kRefused:
       break;
   }
   return bus_.flush();

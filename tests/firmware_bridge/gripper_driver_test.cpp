@@ -237,5 +237,101 @@ TEST(DriverConfig, RejectsBadSettings) {
   EXPECT_EQ(d3.open().code(), lib::ErrorCode::kFailedPrecondition);
 }
 
+// CiA 302-2 boot-up: a CiA 301 node on the gripper's id that is not the configured gripper.
+GripperCoSimConfig node_reporting(const gripper::Identity& identity) {
+  GripperCoSimConfig c;
+  c.node.node_id = 0x10;
+  c.node.identity = identity;
+  c.driver.node_id = 0x10;
+  c.driver.fault_retry_us = 100'000;
+  return c;
+}
+
+// Runs until the driver refuses the node, then 2 s more: the refusal is latched, the node is
+// never reset again nor started.
+void expect_refused(GripperCoSim& sim, const char* message) {
+  ASSERT_TRUE(sim.start().ok());
+  ASSERT_TRUE(sim.run_until([&] { return sim.driver().phase() == DriverPhase::kRefused; }, 3'000'000).ok())
+      << to_string(sim.driver().phase());
+  EXPECT_EQ(sim.driver().status().fault_reason, GripperFault::kWrongDevice);
+  EXPECT_FALSE(sim.driver().status().ready);
+  EXPECT_EQ(sim.driver().boot_error().code(), lib::ErrorCode::kNotFound);
+  EXPECT_EQ(sim.driver().boot_error().message(), message);
+  EXPECT_EQ(sim.driver().counters().identity_mismatches, 3U) << "the first read and identity_retries = 2 more";
+  const std::uint32_t boot_ups = sim.node().counters().boot_ups;
+  for (int i = 0; i < 2000; ++i) ASSERT_TRUE(sim.step(1000).ok());
+  EXPECT_EQ(sim.node().counters().boot_ups, boot_ups) << "no reset after the refusal";
+  EXPECT_EQ(boot_ups, 2U) << "power-on and the driver's one NMT reset";
+  EXPECT_EQ(sim.driver().phase(), DriverPhase::kRefused);
+  EXPECT_EQ(sim.node().nmt_state(), canopen::NmtState::kPreOperational) << "never started";
+  EXPECT_EQ(sim.driver().status().commands_sent, 0U);
+}
+
+TEST(DriverBootUp, NodeThatIsNotCia402IsRefusedWithTheDeviceTypeRead) {
+  gripper::Identity io_module = gripper::kFirmwareIdentity;
+  io_module.device_type = 0x000F0191;  // CiA 401, a generic I/O module
+  GripperCoSim sim(node_reporting(io_module));
+  expect_refused(sim, "gripper node 16: 0x1000 device type 0x000F0191 is not CiA 402 (low word 0x0192)");
+}
+
+TEST(DriverBootUp, SomeoneElsesIdentityIsRefusedNamingTheObject) {
+  gripper::Identity other = gripper::kFirmwareIdentity;
+  other.product_code = 0x12345678;
+  GripperCoSim sim(node_reporting(other));
+  expect_refused(sim, "gripper node 16: 0x1018:2 product code 0x12345678, expected 0x43475250");
+}
+
+TEST(DriverBootUp, VendorRevisionAndSerialAreComparedWhenConfigured) {
+  gripper::Identity ours = gripper::kFirmwareIdentity;
+  ours.vendor_id = 0x0000ABCD;
+  ours.serial = 7;
+  {
+    GripperCoSimConfig c = node_reporting(ours);
+    c.driver.expected_identity = ours;
+    c.driver.expected_identity.vendor_id = 0x0000ABCE;
+    GripperCoSim sim(c);
+    expect_refused(sim, "gripper node 16: 0x1018:1 vendor id 0x0000ABCD, expected 0x0000ABCE");
+  }
+  {
+    GripperCoSimConfig c = node_reporting(ours);
+    c.driver.expected_identity = ours;
+    c.driver.expected_identity.revision = 0x00020000;
+    GripperCoSim sim(c);
+    expect_refused(sim, "gripper node 16: 0x1018:3 revision 0x00010000, expected 0x00020000");
+  }
+  {
+    GripperCoSimConfig c = node_reporting(ours);
+    c.driver.expected_identity = ours;
+    c.driver.expected_identity.serial = 8;
+    GripperCoSim sim(c);
+    expect_refused(sim, "gripper node 16: 0x1018:4 serial number 0x00000007, expected 0x00000008");
+  }
+}
+
+TEST(DriverBootUp, TheConfiguredGripperBoots) {
+  gripper::Identity ours = gripper::kFirmwareIdentity;
+  ours.vendor_id = 0x0000ABCD;
+  ours.serial = 7;
+  GripperCoSimConfig c = node_reporting(ours);
+  c.driver.expected_identity = ours;
+  GripperCoSim sim(c);
+  ASSERT_TRUE(sim.start().ok());
+  ASSERT_TRUE(sim.run_until([&] { return sim.driver().phase() == DriverPhase::kReady; }, 2'000'000).ok());
+  EXPECT_TRUE(sim.driver().boot_error().ok());
+  EXPECT_EQ(sim.driver().counters().identity_mismatches, 0U);
+  EXPECT_FALSE(sim.driver().status().fault);
+}
+
+TEST(DriverBootUp, OneCorruptedReadIsReadAgainNotRefused) {
+  GripperCoSimConfig c = node_reporting(gripper::kFirmwareIdentity);
+  c.driver.identity_retries = 2;
+  GripperCoSim sim(c);
+  ASSERT_TRUE(sim.start().ok());
+  // The first 0x1018:2 answer never arrives: an SDO timeout, retried as any configuration step.
+  sim.bus().drop_next(1, canopen::sdo_tx_cob_id(0x10));
+  ASSERT_TRUE(sim.run_until([&] { return sim.driver().phase() == DriverPhase::kReady; }, 3'000'000).ok());
+  EXPECT_TRUE(sim.driver().boot_error().ok());
+}
+
 }  // namespace
 }  // namespace cgrasp::firmware_bridge

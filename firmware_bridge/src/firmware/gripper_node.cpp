@@ -16,7 +16,13 @@ namespace cw = cia402::controlword;
 
 GripperNode::GripperNode(const GripperNodeConfig& config, FirmwarePort& port) noexcept
     : node_id_(std::clamp(config.node_id, canopen::kMinNodeId, canopen::kMaxNodeId)), port_(port),
-      model_(config.model) {}
+      model_(config.model) {
+  values_.device_type = config.identity.device_type;
+  values_.vendor_id = config.identity.vendor_id;
+  values_.product_code = config.identity.product_code;
+  values_.revision = config.identity.revision;
+  values_.serial = config.identity.serial;
+}
 
 void GripperNode::send(const CanFrame& frame) noexcept {
   if (!port_.transmit(frame)) ++counters_.transmit_failures;

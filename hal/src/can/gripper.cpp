@@ -12,6 +12,7 @@ std::string_view to_string(GripperFault fault) noexcept {
     case GripperFault::kBusOff: return "bus_off";
     case GripperFault::kProtocolError: return "protocol_error";
     case GripperFault::kCommandRejected: return "command_rejected";
+    case GripperFault::kWrongDevice: return "wrong_device";
   }
   return "unknown";
 }

@@ -8,9 +8,15 @@
 //
 //  - resetting: NMT reset communication to the node, wait for its boot-up (resent every
 //    boot_timeout_us; fault kNotResponding after the first timeout, still retrying);
-//  - configuring: expedited SDO (timeout and retry): check 0x1000 is a CiA 402 device, read
-//    0x1018:02 and the stroke 0x2005, write heartbeat time 0x1017, mode 0x6060 = 1, speed
-//    0x6081 and force limit 0x2001; an abort or timeout is fault kProtocolError, retried;
+//  - configuring: expedited SDO (timeout and retry). First CiA 302-2's boot-up check: 0x1000
+//    must be a CiA 402 device (low word 0x0192) and equal expected_identity.device_type, and
+//    0x1018:1 vendor id, :2 product code, :3 revision and :4 serial must equal
+//    expected_identity's (an expected 0 is not checked; :4 is not read then). A mismatch or
+//    an abort of these reads is re-read identity_retries times fault_retry_us apart (no NMT
+//    reset), then latched: phase refused, fault kWrongDevice, boot_error() naming the object,
+//    the value read and the value expected; only deactivate() and activate() leave it. Then
+//    read the stroke 0x2005, write heartbeat time 0x1017, mode 0x6060 = 1, speed 0x6081 and
+//    force limit 0x2001; an abort or timeout is fault kProtocolError, retried;
 //  - starting: NMT start, wait for heartbeat state operational;
 //  - enabling: CiA 402 controlword sequence on RPDO1 from the statusword on TPDO1: shutdown
 //    0x06, switch on 0x07, enable operation 0x0F; in fault, fault reset (bit 7 edge 0 -> 1);
@@ -50,6 +56,12 @@ struct GripperDriverConfig {
   std::uint32_t command_timeout_us = 100'000;  // set-point acknowledge, then resent
   std::uint8_t command_retries = 3;
   std::uint32_t fault_retry_us = 500'000;     // pause before a recovery attempt
+  // Whom the driver expects on node_id (defaults: this repository's firmware node, its serial
+  // not checked). The Lacquey Fetch adapter (fetch_gripper.hpp) speaks raw PWM frames, not
+  // CANopen, and has no identity objects to check.
+  gripper::Identity expected_identity{gripper::kDeviceTypeValue, gripper::kVendorId, gripper::kProductCode,
+                                      gripper::kRevision, 0};
+  std::uint8_t identity_retries = 2;
   SdoClientConfig sdo{};
   double speed_mps = 0.05;
   double default_force_n = 20.0;
@@ -57,7 +69,7 @@ struct GripperDriverConfig {
   bool auto_recover = true;
 };
 
-enum class DriverPhase : std::uint8_t { kInactive, kResetting, kConfiguring, kStarting, kEnabling, kReady, kBusOff };
+enum class DriverPhase : std::uint8_t { kInactive, kResetting, kConfiguring, kStarting, kEnabling, kReady, kBusOff, kRefused };
 [[nodiscard]] std::string_view to_string(DriverPhase phase) noexcept;
 
 struct GripperDriverCounters {
@@ -74,6 +86,7 @@ struct GripperDriverCounters {
   std::uint32_t bus_off_events = 0;
   std::uint32_t send_failures = 0;
   std::uint32_t fault_resets = 0;
+  std::uint32_t identity_mismatches = 0;  // boot-up checks that failed (each attempt)
 };
 
 class GripperDriver final : public hal::Gripper {
@@ -102,6 +115,9 @@ class GripperDriver final : public hal::Gripper {
   [[nodiscard]] std::uint32_t user_sdo_abort() const noexcept { return user_sdo_abort_; }
 
   [[nodiscard]] DriverPhase phase() const noexcept { return phase_; }
+  // Why the boot-up check refused the node (phase refused), e.g. "gripper node 16: 0x1018:2
+  // product code 0x00001234, expected 0x43475250"; ok otherwise.
+  [[nodiscard]] const lib::Status& boot_error() const noexcept { return boot_error_; }
   [[nodiscard]] cia402::DriveState drive_state() const noexcept { return drive_state_; }
   [[nodiscard]] canopen::NmtState node_nmt_state() const noexcept { return node_nmt_; }
   [[nodiscard]] const GripperDriverCounters& counters() const noexcept { return counters_; }
@@ -125,6 +141,9 @@ class GripperDriver final : public hal::Gripper {
   void handle_pdos() noexcept;
   void handle_emcy() noexcept;
   void step_configuring() noexcept;
+  // Compares one boot-up read with expected_identity; false (and the refusal handled) on a mismatch.
+  bool check_identity(std::uint16_t index, std::uint8_t sub, std::uint32_t value) noexcept;
+  void refuse(const lib::Status& reason) noexcept;
   void step_enabling() noexcept;
   void step_command() noexcept;
   lib::Status request(std::int32_t target_um, std::uint16_t force_cn) noexcept;
@@ -158,6 +177,9 @@ class GripperDriver final : public hal::Gripper {
   bool config_step_started_ = false;
   double max_width_m_ = 0.0;
   bool recovering_ = false;
+  std::uint8_t identity_attempts_ = 0;
+  bool heartbeat_configured_ = false;
+  lib::Status boot_error_;
   std::uint64_t retry_after_us_ = 0;
 
   Command command_ = Command::kNone;

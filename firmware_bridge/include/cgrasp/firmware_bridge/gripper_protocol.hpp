@@ -42,9 +42,24 @@ inline constexpr std::uint16_t kMaxWidth = 0x2005;            // u32 RO, um
 
 // 0x1000: CiA 402 device profile (0x0192) in the low word.
 inline constexpr std::uint32_t kDeviceTypeValue = 0x00020192;
-inline constexpr std::uint32_t kVendorId = 0x00000000;       // not CiA-assigned: a test device
+inline constexpr std::uint16_t kCia402Profile = 0x0192;
+// CiA assigns vendor ids; 0 is none. The firmware node reports whatever its integrator
+// configures (GripperNodeConfig::identity), and 0 until then.
+inline constexpr std::uint32_t kVendorId = 0x00000000;
 inline constexpr std::uint32_t kProductCode = 0x43475250;    // "CGRP"
-inline constexpr std::uint32_t kRevision = 0x00010000;
+inline constexpr std::uint32_t kRevision = 0x00010000;       // major 1, minor 0
+
+// What a node reports in 0x1000 and 0x1018:1..4, and what a master expects of it (CiA 302-2's
+// 0x1F84..0x1F88 for one node: an expected 0 is not checked).
+struct Identity {
+  std::uint32_t device_type = 0;
+  std::uint32_t vendor_id = 0;
+  std::uint32_t product_code = 0;
+  std::uint32_t revision = 0;
+  std::uint32_t serial = 0;
+};
+// The firmware node of this repository (serial 1 unless configured).
+inline constexpr Identity kFirmwareIdentity{kDeviceTypeValue, kVendorId, kProductCode, kRevision, 1};
 inline constexpr std::uint8_t kDefaultNodeId = 0x10;
 inline constexpr std::uint16_t kDefaultHeartbeatMs = 50;
 inline constexpr std::uint16_t kDefaultTpdoEventMs = 10;

@@ -29,6 +29,7 @@ enum class GripperFault : std::uint8_t {
   kBusOff,          // the CAN controller went bus-off
   kProtocolError,   // SDO abort or timeout while configuring the node
   kCommandRejected, // the node refused or never acknowledged a command
+  kWrongDevice,     // the node's device type or identity is not the configured one (CiA 302-2)
 };
 [[nodiscard]] std::string_view to_string(GripperFault fault) noexcept;
 

@@ -30,6 +30,9 @@ namespace cgrasp::firmware_bridge::firmware {
 struct GripperNodeConfig {
   std::uint8_t node_id = gripper::kDefaultNodeId;  // 1..127
   FingerModelParams model{};
+  // 0x1000 and 0x1018:1..4 as the node reports them. Set vendor_id to the integrator's
+  // CiA-assigned id (0 is none); the driver's expected_identity must match.
+  gripper::Identity identity = gripper::kFirmwareIdentity;
 };
 
 struct GripperNodeCounters {
