@@ -19,8 +19,8 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCGRASP_BUILD_
   -DCGRASP_BUILD_APPS=OFF >/dev/null
 cmake --build "$build" --target vcan_node vcan_suite vcan_latency_bench -j"$(nproc)"
 bin="$build/tests/firmware_bridge/vcan"
-scenarios="cycle drops flood restart bad_frames bus_off"
-logged="cycle restart bad_frames bus_off"  # flood would bury the log in cangen frames
+scenarios="cycle drops flood restart bad_frames bus_off foreign"
+logged="cycle restart bad_frames bus_off foreign"  # flood would bury the log in cangen frames
 
 run_native() {
   echo "vcan: this kernel has CAN; running natively on vcan0"

@@ -1,5 +1,6 @@
 // The gripper firmware node as its own process on a SocketCAN interface, for the vcan suite:
 //   vcan_node --bus vcan0 [--node-id 16] [--object-width 0.05] [--drop-every N]
+//             [--device-type 0x00020192] [--product-code 0x43475250]
 // --drop-every N loses every Nth frame in each direction in the port layer: a lossy link
 // between node and bus (the kernel's vcan itself never loses frames).
 #include <signal.h>
@@ -64,12 +65,16 @@ int main(int argc, char** argv) {
   int node_id = 0x10;
   double object_width_m = 0.0;
   unsigned drop_every = 0;
+  cgrasp::firmware_bridge::firmware::GripperNodeConfig config;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--bus") bus_name = argv[i + 1];
     else if (key == "--node-id") node_id = std::atoi(argv[i + 1]);
     else if (key == "--object-width") object_width_m = std::atof(argv[i + 1]);
     else if (key == "--drop-every") drop_every = static_cast<unsigned>(std::atoi(argv[i + 1]));
+    // A node that reports someone else's identity (the vcan suite's foreign scenario).
+    else if (key == "--device-type") config.identity.device_type = static_cast<std::uint32_t>(std::strtoul(argv[i + 1], nullptr, 0));
+    else if (key == "--product-code") config.identity.product_code = static_cast<std::uint32_t>(std::strtoul(argv[i + 1], nullptr, 0));
   }
   ::signal(SIGTERM, on_signal);
   ::signal(SIGINT, on_signal);
@@ -83,7 +88,8 @@ int main(int argc, char** argv) {
     return 3;
   }
   cgrasp::firmware_bridge::firmware::CanBusPort port(bus);
-  cgrasp::firmware_bridge::firmware::GripperNode node({id, {}}, port);
+  config.node_id = id;
+  cgrasp::firmware_bridge::firmware::GripperNode node(config, port);
   node.model().set_object_width(object_width_m);
   cgrasp::firmware_bridge::firmware::NodeHost host(bus, node);
   node.start();

@@ -1,6 +1,6 @@
 // The vcan suite: the controller driver in this process, the firmware node (vcan_node) as a
 // second process, both on a real SocketCAN vcan interface. One scenario per run:
-//   vcan_suite <cycle|drops|flood|restart|bad_frames|bus_off> [--bus vcan0] [--node PATH]
+//   vcan_suite <cycle|drops|flood|restart|bad_frames|bus_off|foreign> [--bus vcan0] [--node PATH]
 // Each scenario ends in a state it checks; prints "CHECK ok|FAIL ..." lines and exits 1 on
 // any failure. Every wait has a timeout; the CI script adds an overall one.
 #include <linux/can.h>
@@ -280,9 +280,44 @@ int scenario_bus_off() {
 
 }  // namespace
 
+// A CiA 301 node on the gripper's id that is not the gripper (a CiA 401 device type, then
+// someone else's product code): the boot-up check refuses it, names what differed, and the
+// refusal holds without resetting the node again.
+int scenario_foreign() {
+  struct Case {
+    const char* option;
+    const char* value;
+    const char* reason;
+  };
+  const Case cases[] = {
+      {"--device-type", "0x000F0191", "gripper node 16: 0x1000 device type 0x000F0191 is not CiA 402 (low word 0x0192)"},
+      {"--product-code", "0x12345678", "gripper node 16: 0x1018:2 product code 0x12345678, expected 0x43475250"},
+  };
+  for (const Case& c : cases) {
+    const char* argv[] = {g_node.c_str(), "--bus", g_bus.c_str(), c.option, c.value, nullptr};
+    const pid_t node = cgrasp::vcan::spawn(argv);
+    Rig rig;
+    cgrasp::lib::Status s = rig.driver.configure();
+    if (s.ok()) s = rig.driver.activate();
+    check(s.ok(), "foreign %s: driver activates", c.option);
+    const bool refused =
+        drive_until(rig.driver, rig.bus, [&] { return rig.driver.phase() == DriverPhase::kRefused; }, 5000);
+    const std::string reason(rig.driver.boot_error().message());
+    std::printf("REFUSED %s: %s\n", c.option, reason.c_str());
+    check(refused && rig.driver.status().fault_reason == cgrasp::hal::GripperFault::kWrongDevice,
+          "foreign %s: refused as wrong_device (phase %s)", c.option, std::string(to_string(rig.driver.phase())).c_str());
+    check(reason == c.reason, "foreign %s: the reason names the object, the value read and expected", c.option);
+    rig.idle(1000);
+    check(rig.driver.phase() == DriverPhase::kRefused && rig.driver.counters().identity_mismatches == 3,
+          "foreign %s: latched after 3 reads (%u), no reset loop", c.option, rig.driver.counters().identity_mismatches);
+    cgrasp::vcan::stop(node, SIGTERM);
+  }
+  return cgrasp::vcan::exit_code();
+}
+
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: vcan_suite <cycle|drops|flood|restart|bad_frames|bus_off> [--bus B] [--node PATH]\n");
+    std::fprintf(stderr, "usage: vcan_suite <cycle|drops|flood|restart|bad_frames|bus_off|foreign> [--bus B] [--node PATH]\n");
     return 2;
   }
   for (int i = 2; i + 1 < argc; i += 2) {
@@ -298,6 +333,7 @@ int main(int argc, char** argv) {
   else if (s == "restart") rc = scenario_restart();
   else if (s == "bad_frames") rc = scenario_bad_frames();
   else if (s == "bus_off") rc = scenario_bus_off();
+  else if (s == "foreign") rc = scenario_foreign();
   std::printf("SCENARIO %s %s\n", s.c_str(), rc == 0 ? "PASS" : "FAIL");
   return rc;
 }
