@@ -1,6 +1,5 @@
 #include "cgrasp/grasp/grasp_config.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -16,8 +15,6 @@ namespace {
 constexpr double kMinCellM = 1e-4;
 // Largest capacity of a buffer in points or voxels: 2^24, 55 full 640x480 frames.
 constexpr std::uint64_t kMaxCapacity = std::uint64_t{1} << 24;
-// Grid cells per axis a point may lie from the origin (point_grid.hpp's voxel_of, 2^20 keys).
-constexpr double kMaxCellsPerAxis = 1048000.0;
 
 lib::Status bad(const char* field, const char* reason) {
   return lib::make_error(lib::ErrorCode::kInvalidArgument, "grasp config: %s %s", field, reason);
@@ -44,20 +41,6 @@ lib::Status validate(const GraspConfig& c) noexcept {
       {"estimated_camera_distance_m", c.estimated_camera_distance_m}, {"min_camera_height_m", c.min_camera_height_m}};
   for (const Positive& p : positives) {
     if (!(p.v > 0.0) || !std::isfinite(p.v)) return bad(p.name, "must be a finite number > 0");
-  }
-  // The voxel filter and the point grids key a cell by 20 bits per axis: the farthest point the
-  // search accepts (max_range_m from the camera, or the workspace's farthest corner) must lie
-  // within 2^20 cells of the smallest cell.
-  const double reach_m = std::max({c.max_range_m, c.workspace_min_F.cwiseAbs().maxCoeff(),
-                                   c.workspace_max_F.cwiseAbs().maxCoeff()});
-  const Positive cells[] = {{"voxel_m", c.voxel_m}, {"candidate_voxel_m", c.candidate_voxel_m},
-                            {"normal_radius_m", c.normal_radius_m}, {"cluster_tolerance_m", c.cluster_tolerance_m}};
-  for (const Positive& cell : cells) {
-    if (reach_m / cell.v >= kMaxCellsPerAxis) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "grasp config: %s %g is too small for points up to %g m away (at least %g)", cell.name,
-                             cell.v, reach_m, reach_m / kMaxCellsPerAxis);
-    }
   }
   if (c.delta_rad > std::numbers::pi) return bad("delta_rad", "must be <= pi");
   if (!(c.plane_min_inlier_fraction > 0.0 && c.plane_min_inlier_fraction <= 1.0)) {
