@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
-#include <time.h>
+
+#include "cgrasp/lib/cpu_time.hpp"
+#include "cgrasp/lib/invariant.hpp"
 
 namespace cgrasp::grasp {
 
@@ -20,12 +22,7 @@ constexpr float kSameAxisRad = 0.0175f;
 
 double ms_since(lib::TimePoint t0) noexcept { return lib::to_ms(lib::SteadyClock::now() - t0); }
 
-// CPU time of the calling thread, ms (a system call of about a microsecond; no allocation).
-double thread_cpu_ms() noexcept {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-}
+using lib::thread_cpu_ms;
 
 // Wall and CPU time of consecutive stages: lap() stores the time since the last lap (or
 // restart) and starts the next stage. The laps tile plan() without gaps: the CPU clock is a
@@ -210,9 +207,9 @@ lib::Status GraspPlanner::index_obstacles(std::span<const Eigen::Vector3f> objec
   // kObstacleCellM (the object's cells first, then its unseen part's, then the neighbours'),
   // each cell with a sphere that holds its points.
   const std::size_t count = object.size() + unseen.size() + neighbours.size() + neighbours_unseen.size();
-  (void)obstacle_x_.resize(count);
-  (void)obstacle_y_.resize(count);
-  (void)obstacle_z_.resize(count);
+  CGRASP_INVARIANT(obstacle_x_.resize(count).ok(), "buffers are sized for every point at create()");
+  CGRASP_INVARIANT(obstacle_y_.resize(count).ok(), "buffers are sized for every point at create()");
+  CGRASP_INVARIANT(obstacle_z_.resize(count).ok(), "buffers are sized for every point at create()");
   obstacle_cells_.clear();
   std::size_t k = 0;
   int part_index = 0;
@@ -238,7 +235,7 @@ lib::Status GraspPlanner::index_obstacles(std::span<const Eigen::Vector3f> objec
         r2 = std::max(r2, (Eigen::Vector3f(obstacle_x_[j], obstacle_y_[j], obstacle_z_[j]) - cell.centre).squaredNorm());
       }
       cell.radius = std::sqrt(r2) + 1e-4f;  // + float rounding of the transforms that use it
-      (void)obstacle_cells_.push_back(cell);  // cells <= points: capacity suffices
+      CGRASP_INVARIANT(obstacle_cells_.push_back(cell).ok(), "buffers are sized for every point at create()");  // cells <= points: capacity suffices
     }
     if (part_index == 0) object_cells_ = obstacle_cells_.size();
     if (part_index == 1) target_cells_ = obstacle_cells_.size();
@@ -330,12 +327,12 @@ void GraspPlanner::load_local(std::uint32_t idx, Eigen::Matrix3f& R_NF) noexcept
   }
   if (object_cells_ == obstacle_cells_.size()) local_observed_ = n;
   if (target_cells_ == obstacle_cells_.size()) local_target_ = n;
-  (void)local_x_.resize(n);
-  (void)local_y_.resize(n);
-  (void)local_z_.resize(n);
-  (void)centre_x_.resize(nc);
-  (void)centre_y_.resize(nc);
-  (void)centre_z_.resize(nc);
+  CGRASP_INVARIANT(local_x_.resize(n).ok(), "buffers are sized for every point at create()");
+  CGRASP_INVARIANT(local_y_.resize(n).ok(), "buffers are sized for every point at create()");
+  CGRASP_INVARIANT(local_z_.resize(n).ok(), "buffers are sized for every point at create()");
+  CGRASP_INVARIANT(centre_x_.resize(nc).ok(), "buffers are sized for every point at create()");
+  CGRASP_INVARIANT(centre_y_.resize(nc).ok(), "buffers are sized for every point at create()");
+  CGRASP_INVARIANT(centre_z_.resize(nc).ok(), "buffers are sized for every point at create()");
   last_hit_block_ = 0;
 }
 
@@ -420,7 +417,7 @@ GraspPlanner::Rotation GraspPlanner::evaluate(float c, float s, std::span<const 
     enveloped[e] = Eigen::Vector2f(x, y);
     e += static_cast<std::size_t>(shape_.envelops(x, y, lz[i] - zc) & (e < e_max));
   }
-  (void)enveloped_xy_.resize(e);
+  CGRASP_INVARIANT(enveloped_xy_.resize(e).ok(), "buffers are sized for every point at create()");
   // The hand stays clear of every removed table plane.
   for (const Plane& plane : planes_N) {
     for (std::size_t k = 0; k < hand_sample_count_; ++k) {
@@ -478,7 +475,7 @@ void GraspPlanner::rank(const detail::RankedEntry& candidate) noexcept {
   for (std::size_t i = 0; i < ranked_entries_.size(); ++i) {
     if (distinct_grasps(ranked_entries_[i].grasp, candidate.grasp, config_)) ranked_entries_[kept++] = ranked_entries_[i];
   }
-  (void)ranked_entries_.resize(kept);
+  CGRASP_INVARIANT(ranked_entries_.resize(kept).ok(), "buffers are sized for every point at create()");
   if (ranked_entries_.full()) {
     if (ranked_entries_.back().score >= candidate.score) return;
     ranked_entries_.pop_back();
@@ -486,7 +483,7 @@ void GraspPlanner::rank(const detail::RankedEntry& candidate) noexcept {
   // Sorted insert, best first; equal scores keep the order found.
   std::size_t pos = ranked_entries_.size();
   while (pos > 0 && ranked_entries_[pos - 1].score < candidate.score) --pos;
-  (void)ranked_entries_.resize(ranked_entries_.size() + 1);
+  CGRASP_INVARIANT(ranked_entries_.resize(ranked_entries_.size() + 1).ok(), "buffers are sized for every point at create()");
   for (std::size_t i = ranked_entries_.size() - 1; i > pos; --i) ranked_entries_[i] = ranked_entries_[i - 1];
   ranked_entries_[pos] = candidate;
 }
@@ -495,7 +492,7 @@ lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> can
   const std::span<const Eigen::Vector3f> object = object_.object();
   // The paper takes "another random normal": a seeded shuffle keeps runs repeatable.
   order_.clear();
-  for (std::uint32_t c : candidates) (void)order_.push_back(c);
+  for (std::uint32_t c : candidates) CGRASP_INVARIANT(order_.push_back(c).ok(), "buffers are sized for every point at create()");
   std::uint64_t rng = config_.seed * 0xD1B54A32D192ED03ULL + 7;
   for (std::size_t i = order_.size(); i > 1; --i) std::swap(order_[i - 1], order_[next(rng) % i]);
 
@@ -614,7 +611,7 @@ lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> can
     return lib::make_error(lib::ErrorCode::kNoSolution, "no C-shape grasp on %zu normals (%s)", last_.search.normals_tried,
                            rejects);
   }
-  for (const detail::RankedEntry& e : ranked_entries_) (void)ranked_.push_back(e.grasp);
+  for (const detail::RankedEntry& e : ranked_entries_) CGRASP_INVARIANT(ranked_.push_back(e.grasp).ok(), "buffers are sized for every point at create()");
   // The enveloped points of the best C-shape, for the caller's picture.
   const detail::RankedEntry& top = ranked_entries_[0];
   load_local(top.idx, R_NF);
@@ -627,7 +624,7 @@ lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> can
   enveloped_F_.clear();
   for (std::size_t i = 0; i < local_x_.size(); ++i) {
     const Eigen::Vector3f g = R_NG.transpose() * Eigen::Vector3f(local_x_[i], local_y_[i], local_z_[i]) - Eigen::Vector3f(0.f, 0.f, zc);
-    if (i < local_observed_ && shape_.envelops(g.x(), g.y(), g.z())) (void)enveloped_F_.push_back(p_FG + R_FG * g);
+    if (i < local_observed_ && shape_.envelops(g.x(), g.y(), g.z())) CGRASP_INVARIANT(enveloped_F_.push_back(p_FG + R_FG * g).ok(), "buffers are sized for every point at create()");
   }
   GraspResult& r = last_;
   r.grasp = top.grasp;

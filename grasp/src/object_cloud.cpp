@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "cgrasp/lib/invariant.hpp"
+
 namespace cgrasp::grasp {
 
 namespace {
@@ -72,7 +74,7 @@ lib::Result<std::size_t> ObjectCloud::crop(std::span<const Eigen::Vector3f> poin
       finite_ += static_cast<std::size_t>(finite);
     }
   }
-  (void)cropped_.resize(kept);
+  CGRASP_INVARIANT(cropped_.resize(kept).ok(), "buffers are sized for every point at construction");
   if (finite_ == 0) return lib::make_error(lib::ErrorCode::kInvalidArgument, "cloud has no finite point (%zu NaN)", points.size());
   if (cropped_.empty()) {
     return lib::make_error(lib::ErrorCode::kNotFound, "none of %zu finite points is inside the workspace box and range", finite_);
@@ -199,7 +201,7 @@ lib::Result<int> ObjectCloud::remove_planes(const Eigen::Vector3f& p_camera, boo
     const bool found = find_plane(p_camera, orient_by_camera, deadline, plane);
     if (deadline.expired()) return timeout("table removal");  // also when the deadline cut the fit
     if (!found) break;
-    (void)planes_.push_back(plane);
+    CGRASP_INVARIANT(planes_.push_back(plane).ok(), "at most kMaxPlanes planes are searched");
     std::size_t kept = 0;
     for (std::size_t i = 0; i < remaining_.size(); ++i) {
       if ((i % kDeadlineStride) == 0 && i > 0 && deadline.expired()) return timeout("table removal");

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "cgrasp/lib/invariant.hpp"
+
 namespace cgrasp::grasp {
 
 namespace {
@@ -89,7 +91,7 @@ lib::Status UnseenPart::generate(std::span<const Eigen::Vector3f> object, const 
                         image_[static_cast<std::size_t>(py - 1) * w + px] < 0 ||
                         image_[static_cast<std::size_t>(py + 1) * w + px] < 0;
       if (!edge) continue;
-      (void)boundary_.push_back(static_cast<std::uint32_t>(idx));  // one per pixel <= object size
+      CGRASP_INVARIANT(boundary_.push_back(static_cast<std::uint32_t>(idx)).ok(), "buffers are sized for every point at construction");  // one per pixel <= object size
       if (count + static_cast<std::size_t>(samples) > points_.capacity()) {
         return lib::make_error(lib::ErrorCode::kCapacityExceeded,
                                "unseen part: rays need more than max_unseen_points = %zu points", points_.capacity());
@@ -97,7 +99,7 @@ lib::Status UnseenPart::generate(std::span<const Eigen::Vector3f> object, const 
       const Eigen::Vector3f p = object[static_cast<std::size_t>(idx)];
       const Eigen::Vector3f ray = (p - cam).normalized();
       for (int s = 1; s <= samples; ++s) out[count++] = p + ray * (step_m * static_cast<float>(s));
-      (void)points_.resize(count);
+      CGRASP_INVARIANT(points_.resize(count).ok(), "buffers are sized for every point at construction");
     }
   }
   return lib::Status();

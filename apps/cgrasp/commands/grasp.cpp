@@ -14,8 +14,6 @@
 // grasp.pcd (the same colours plus the unseen part in orange, for pcl_viewer or CloudCompare).
 #include <Eigen/Geometry>
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -29,6 +27,7 @@
 #include "cgrasp/grasp/grasp_config.hpp"
 #include "cgrasp/grasp/grasp_planner.hpp"
 #include "cgrasp/hal/camera/pcd_file.hpp"
+#include "cgrasp/lib/cpu_time.hpp"
 #include "cli_output.hpp"
 #include "grasp_picture.hpp"
 #include "command_registry.hpp"
@@ -161,13 +160,6 @@ nlohmann::json objects_json(std::span<const cgrasp::grasp::ObjectOutcome> object
   return list;
 }
 
-// CPU of the whole process (all threads the search uses), to set beside the stages' wall times.
-double process_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return 1e3 * double(t.tv_sec) + 1e-6 * double(t.tv_nsec);
-}
-
 int run(const Options& o) {
   const char* cmd = "grasp";
   auto cloud = cgrasp::hal::load_pcd(o.file);
@@ -202,9 +194,10 @@ int run(const Options& o) {
   in.search_every_object = !o.first_object_only;
   const auto deadline = cgrasp::lib::Deadline::after(
       std::chrono::duration_cast<cgrasp::lib::Nanoseconds>(std::chrono::duration<double, std::milli>(o.budget_ms)));
-  const double cpu_before_ms = process_cpu_ms();
+  // CPU of the whole process (all threads the search uses), beside the stages' wall times.
+  const double cpu_before_ms = cgrasp::lib::process_cpu_ms();
   auto result = (*planner)->plan(in, deadline);
-  const double cpu_ms = process_cpu_ms() - cpu_before_ms;
+  const double cpu_ms = cgrasp::lib::process_cpu_ms() - cpu_before_ms;
   const cgrasp::grasp::GraspResult& seen = (*planner)->last();
   const nlohmann::json scene = {{"viewpoint", viewpoint_json(seen.viewpoint, in)}, {"objects", objects_json(seen.objects)}};
   if (seen.viewpoint.estimated) {

@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "cgrasp/lib/cpu_time.hpp"
 #include "cgrasp/grasp/grasp_planner.hpp"
 #include "cgrasp/hal/camera/pcd_file.hpp"
 #include "cgrasp/lib/stage_stats.hpp"
@@ -69,11 +70,7 @@ grasp::GraspConfig config_for(const Case& c) {
 
 // CPU time of this thread: what plan() costs when the scheduler lets it run (the machine is
 // shared, so wall time includes time spent preempted).
-double thread_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
-}
+using lib::thread_cpu_ms;
 
 struct PclRow {
   std::string name;
