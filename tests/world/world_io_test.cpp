@@ -67,6 +67,14 @@ TEST_F(WorldIo, MissingFileIsNotFound) {
   EXPECT_EQ(m->load_bt(dir_ / "nope.bt").code(), lib::ErrorCode::kNotFound);
 }
 
+TEST_F(WorldIo, AFolderOrDeviceIsNotARegularBtFile) {
+  auto m = fresh();
+  const lib::Status folder = m->load_bt(dir_);
+  EXPECT_EQ(folder.code(), lib::ErrorCode::kIoError) << folder.to_string();
+  EXPECT_NE(folder.message().find("regular"), std::string_view::npos) << folder.to_string();
+  EXPECT_EQ(m->load_bt("/dev/zero").code(), lib::ErrorCode::kIoError);
+}
+
 TEST_F(WorldIo, GarbageIsAParseErrorAndKeepsTheMap) {
   const auto file = dir_ / "garbage.bt";
   write(file, "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n");

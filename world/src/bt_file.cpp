@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "cgrasp/lib/input_file.hpp"
+
 namespace cgrasp::world::detail {
 namespace {
 
@@ -55,9 +57,7 @@ struct Walk {
 }  // namespace
 
 lib::Result<BtSummary> check_bt_file(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    return lib::make_error(ErrorCode::kNotFound, "%s: no such .bt file", file.c_str());
+  CGRASP_RETURN_IF_ERROR(lib::check_input_file(file, lib::kMaxOctreeFileBytes, "OctoMap .bt file"));
   std::ifstream in(file, std::ios::binary);
   if (!in) return lib::make_error(ErrorCode::kIoError, "%s: cannot open", file.c_str());
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
