@@ -1,6 +1,7 @@
 #include "pick_outputs.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -25,10 +26,22 @@ nlohmann::json execution_json(const std::optional<hal::control::ExecutionReport>
                                 {"max", e->period_jitter.max_us}}}};
 }
 
-// Joint positions against time, approach then lift, one colour per joint.
+// A round tick step (1, 2 or 5 times a power of ten) giving about five ticks over range.
+double tick_step(double range) {
+  const double raw = range / 5.0;
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (const double m : {1.0, 2.0, 5.0}) {
+    if (m * decade >= raw) return m * decade;
+  }
+  return 10.0 * decade;
+}
+
+// Joint positions against time, approach then lift, one colour per joint; both axes carry
+// ticks with their values, and the stages are named above their spans.
 lib::Status write_trajectory_png(const std::filesystem::path& file, const pipeline::PickReport& r) {
-  constexpr int kWidth = 900, kHeight = 420, kLeft = 60, kRight = 20, kTop = 30, kBottom = 40;
+  constexpr int kWidth = 900, kHeight = 440, kLeft = 70, kRight = 20, kTop = 40, kBottom = 60;
   constexpr std::uint32_t kColours[6] = {0xd62728, 0x1f77b4, 0x2ca02c, 0xff7f0e, 0x9467bd, 0x8c564b};
+  constexpr const char* kJointNames[6] = {"shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"};
   Picture p(kWidth, kHeight);
   std::vector<std::pair<double, motion::JointVector>> samples;
   double t0 = 0.0;
@@ -45,25 +58,40 @@ lib::Status write_trajectory_png(const std::filesystem::path& file, const pipeli
   q_min -= 0.1;
   q_max += 0.1;
   const double t_max = std::max(t0, 1e-3);
-  const auto x = [&](double t) { return kLeft + (kWidth - kLeft - kRight) * t / t_max; };
-  const auto y = [&](double q) { return kTop + (kHeight - kTop - kBottom) * (q_max - q) / (q_max - q_min); };
-  p.rectangle(kLeft, kTop, kWidth - kLeft - kRight, kHeight - kTop - kBottom, 0x000000, false);
-  p.line(x(r.approach.duration_s), kTop, x(r.approach.duration_s), kHeight - kBottom, 1.0, 0xaaaaaa);
+  const double plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
+  const auto x = [&](double t) { return kLeft + plot_w * t / t_max; };
+  const auto y = [&](double q) { return kTop + plot_h * (q_max - q) / (q_max - q_min); };
+  char label[96];
+  // Ticks: grey grid lines with their values on the left and below.
+  const double q_step = tick_step(q_max - q_min);
+  for (double q = std::ceil(q_min / q_step) * q_step; q <= q_max; q += q_step) {
+    p.line(kLeft, y(q), kWidth - kRight, y(q), 0.5, 0xdddddd);
+    p.line(kLeft - 5, y(q), kLeft, y(q), 1.0, 0x000000);
+    std::snprintf(label, sizeof label, "%.*f", q_step < 1.0 ? 1 : 0, std::fabs(q) < 1e-9 ? 0.0 : q);
+    p.text(kLeft - 40, y(q) + 4, label, 11, 0x000000);
+  }
+  const double t_step = tick_step(t_max);
+  for (double t = 0.0; t <= t_max + 1e-9; t += t_step) {
+    p.line(x(t), kTop, x(t), kHeight - kBottom, 0.5, 0xdddddd);
+    p.line(x(t), kHeight - kBottom, x(t), kHeight - kBottom + 5, 1.0, 0x000000);
+    std::snprintf(label, sizeof label, "%.*f", t_step < 1.0 ? 1 : 0, t);
+    p.text(x(t) - 8, kHeight - kBottom + 17, label, 11, 0x000000);
+  }
+  p.rectangle(kLeft, kTop, plot_w, plot_h, 0x000000, false);
+  // The stage boundary, and each stage's name over its span.
+  p.line(x(r.approach.duration_s), kTop, x(r.approach.duration_s), kHeight - kBottom, 1.5, 0x555555);
+  p.text(x(0.5 * r.approach.duration_s) - 25, kTop - 6, "approach", 12, 0x555555);
+  p.text(x(r.approach.duration_s + 0.5 * r.lift.duration_s) - 10, kTop - 6, "lift", 12, 0x555555);
   for (std::size_t k = 1; k < samples.size(); ++k) {
     for (int j = 0; j < 6; ++j) {
       p.line(x(samples[k - 1].first), y(samples[k - 1].second[j]), x(samples[k].first), y(samples[k].second[j]), 1.5,
              kColours[j]);
     }
   }
-  char label[96];
-  std::snprintf(label, sizeof label, "joint positions (rad, %.2f .. %.2f) over %.2f s: approach | lift", q_min, q_max,
-                t_max);
-  p.text(kLeft, 20, label, 13, 0x000000);
-  for (int j = 0; j < 6; ++j) {
-    std::snprintf(label, sizeof label, "q%d", j + 1);
-    p.text(kLeft + 40.0 * j, kHeight - 12, label, 13, kColours[j]);
-  }
-  p.text(kWidth - 80, kHeight - 12, "time (s)", 12, 0x000000);
+  p.text(kLeft, 16, "UR5 joint positions during the pick", 13, 0x000000);
+  p.text(8, kTop + plot_h / 2, "rad", 12, 0x000000);
+  p.text(kLeft + plot_w / 2 - 20, kHeight - kBottom + 34, "time (s)", 12, 0x000000);
+  for (int j = 0; j < 6; ++j) p.text(kLeft + 135.0 * j, kHeight - 8, kJointNames[j], 12, kColours[j]);
   return p.save_png(file);
 }
 
