@@ -736,7 +736,10 @@ lib::Result<GraspResult> GraspPlanner::plan(const GraspInput& in, lib::Deadline 
     // The views (object, unseen, enveloped, ranked) are the last object's: search the grasp's
     // object again (the search is seeded, so the same grasp comes back).
     auto again = search_object(first + *chosen, view, deadline);
-    if (!again.ok()) return again.status();
+    if (!again.ok()) {
+      return lib::make_error(again.status().code(), "object %zu has a grasp, but searching it again for its views failed: %.*s",
+                             *chosen, static_cast<int>(again.status().message().size()), again.status().message().data());
+    }
   }
   last_.grasp = objects_[*chosen].best;
   total.stop();  // the copy returned is made before ~TotalTimer would run

@@ -83,7 +83,8 @@ struct GraspInput {
   bool camera_is_measured = true;
   std::optional<lib::Vector3> target_F;  // search only the object nearest to this point
   // Search every object (GraspResult::objects then holds each one's grasp or reason), not
-  // only up to the first that has a grasp.
+  // only up to the first that has a grasp; the grasp's object is then searched again for the
+  // views, and the deadline covers it all (a deadline that cuts that repeat is an error).
   bool search_every_object = false;
 };
 
