@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <span>
 
 #include "cgrasp/grasp/grasp_planner.hpp"
-#include "cgrasp/grasp/object_cloud.hpp"
 
 namespace cgrasp::pipeline {
 namespace {
@@ -15,10 +15,6 @@ namespace {
 using lib::ErrorCode;
 
 constexpr double kSegmentedViewElevationRad = 0.7853981633974483;  // 45 deg
-
-lib::Status bad(const char* format, const std::string& detail) {
-  return lib::make_error(ErrorCode::kInvalidArgument, format, detail.c_str());
-}
 
 // The rotation of a camera frame (z forward, y down in the image) looking along view_W with
 // the world's z up in the image.
@@ -48,41 +44,38 @@ lib::Result<CapturePlacement> place_capture(const hal::PcdCloud& cloud, const gr
   c.workspace_max_F = lib::Vector3::Constant(1e3);
   c.max_range_m = 1e4;
   c.max_input_points = std::max(c.max_input_points, cloud.points.size());
-  grasp::ObjectCloud oc(c);
-  const Eigen::Vector3f viewpoint = cloud.viewpoint.translation().cast<float>();
-  const lib::Deadline never = lib::Deadline::never();
-  CGRASP_RETURN_IF_ERROR(oc.crop(cloud.points, viewpoint, never).status());
-  CGRASP_RETURN_IF_ERROR(oc.downsample(never).status());
-  const float cone = oc.view_cone_resultant(viewpoint);
-  CGRASP_RETURN_IF_ERROR(oc.remove_planes(viewpoint, false, never).status());
-  const Eigen::Vector3f above_centroid = oc.remaining_centroid();
-  CGRASP_RETURN_IF_ERROR(oc.cluster(never).status());
-
-  // The object placed at the target is the one the grasp search takes (the first in its order
-  // with a grasp), else the first in its order.
-  grasp::Cluster object = oc.clusters()[0];
+  // One grasp search on the capture gives the table, the objects in the search's order and the
+  // sensor: the VIEWPOINT, or the search's estimate when that cannot be the sensor.
   CGRASP_ASSIGN_OR_RETURN(std::unique_ptr<grasp::GraspPlanner> planner, grasp::GraspPlanner::create(c));
   grasp::GraspInput in;
   in.points_F = cloud.points;
   in.width = cloud.organized() ? cloud.width : 0;
   in.height = cloud.organized() ? cloud.height : 1;
-  in.p_camera_F = viewpoint.cast<double>();
+  in.p_camera_F = cloud.viewpoint.translation();
   in.camera_is_measured = false;
-  if (planner->plan(in, never).ok()) object = planner->last().objects[planner->last().object_index].cluster;
+  const lib::Result<grasp::GraspResult> searched = planner->plan(in, lib::Deadline::never());
+  const grasp::GraspResult& last = planner->last();
+  if (last.objects.empty()) {
+    const lib::Status& st = searched.status();
+    // The cause first: a Status message is cut at 191 bytes.
+    const char* why = !last.viewpoint.why_not_sensor.ok() && !last.viewpoint.estimated
+                          ? "the capture shows no table, so nothing tells where its sensor was: "
+                          : "";
+    return lib::make_error(st.code(), "capture placement: %s%.*s", why, static_cast<int>(st.message().size()),
+                           st.message().data());
+  }
+  // The object placed at the target is the one the grasp search takes (the first in its order
+  // with a grasp), else the first in its order.
+  const grasp::Cluster& object = last.objects[searched.ok() ? last.object_index : 0].cluster;
 
   CapturePlacement out;
-  out.objects = oc.clusters().size();
+  out.objects = last.objects.size();
   out.object_centroid_F = object.centroid_F.cast<double>();
-  out.p_sensor_F = viewpoint.cast<double>();
-  const bool surrounded = cone < grasp::kMinViewConeResultant;
-  char why[160] = "";
-  if (oc.planes().empty()) {
-    if (surrounded) {
-      std::snprintf(why, sizeof why, "viewpoint (%.3f, %.3f, %.3f) lies among the points (view cone resultant %.2f)",
-                    static_cast<double>(viewpoint.x()), static_cast<double>(viewpoint.y()), static_cast<double>(viewpoint.z()),
-                    static_cast<double>(cone));
-      return bad("capture placement: %s and the capture shows no table: nothing tells where its sensor was", why);
-    }
+  out.p_sensor_F = last.viewpoint.p_camera_F;
+  out.sensor_estimated = last.viewpoint.estimated;
+  out.why_not_sensor = std::string(last.viewpoint.why_not_sensor.message());
+  const std::span<const grasp::Plane> planes = planner->planes();
+  if (planes.empty()) {
     // Seen by a camera 45 deg above the table from the azimuth; resting on its lowest points.
     const lib::Vector3 to_sensor_W(std::cos(kSegmentedViewElevationRad) * std::cos(view_azimuth_rad),
                                    std::cos(kSegmentedViewElevationRad) * std::sin(view_azimuth_rad),
@@ -101,16 +94,7 @@ lib::Result<CapturePlacement> place_capture(const hal::PcdCloud& cloud, const gr
     return out;
   }
   out.has_table = true;
-  const grasp::Plane& table = oc.planes()[0];
-  const double height = static_cast<double>(table.signed_distance(viewpoint));
-  if (height < c.min_camera_height_m || surrounded) {
-    std::snprintf(why, sizeof why, "viewpoint (%.3f, %.3f, %.3f) %s", static_cast<double>(viewpoint.x()),
-                  static_cast<double>(viewpoint.y()), static_cast<double>(viewpoint.z()),
-                  surrounded ? "lies among the points" : (height < 0.0 ? "lies below the table" : "lies on the table"));
-    out.why_not_sensor = why;
-    out.sensor_estimated = true;
-    out.p_sensor_F = (above_centroid + table.n_F * static_cast<float>(c.estimated_camera_distance_m)).cast<double>();
-  }
+  const grasp::Plane& table = planes[0];
   // Up onto +z, then about z so that the sensor looks from the azimuth.
   const lib::Vector3 n_F = table.n_F.cast<double>();
   const Eigen::Matrix3d R_up = Eigen::Quaterniond::FromTwoVectors(n_F, lib::Vector3::UnitZ()).toRotationMatrix();

@@ -82,7 +82,7 @@ TEST(CapturePlacement, AViewpointBelowTheTableIsReplacedByAnEstimateAbove) {
   auto placed = place_capture(cloud, config, kTarget_W, kAzimuthRad);
   ASSERT_TRUE(placed.ok()) << placed.status().to_string();
   EXPECT_TRUE(placed->sensor_estimated);
-  EXPECT_NE(placed->why_not_sensor.find("below the table"), std::string::npos) << placed->why_not_sensor;
+  EXPECT_NE(placed->why_not_sensor.find("below the support plane"), std::string::npos) << placed->why_not_sensor;
   EXPECT_NEAR(placed->X_WC().translation().z(), config.estimated_camera_distance_m, 0.1);
   std::size_t on_table = 0;
   for (const Eigen::Vector3f& p : cloud.points) on_table += std::fabs((placed->X_WF * p.cast<double>()).z()) < 0.003;

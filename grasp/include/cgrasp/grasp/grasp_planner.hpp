@@ -192,6 +192,9 @@ class GraspPlanner {
   // Times, counts and views of the last plan(), also when it failed.
   [[nodiscard]] const GraspResult& last() const noexcept { return last_; }
   [[nodiscard]] const GraspConfig& config() const noexcept { return config_; }
+  // The planes the last plan() removed (the support plane first, its upper side positive),
+  // valid until the next plan().
+  [[nodiscard]] std::span<const Plane> planes() const noexcept { return object_.planes(); }
 
  private:
   explicit GraspPlanner(const GraspConfig& config);

@@ -14,7 +14,7 @@
 // (grasp_planner.hpp, Viewpoint) and reported.
 // Frames: F is the file's frame, C the sensor's: C has F's axes and its origin at the sensor,
 // so the cell's camera pose is X_WC = X_WF * Translation(p_sensor_F).
-// Not real-time: allocates the object cloud's and a grasp planner's buffers and runs a grasp
+// Not real-time: allocates a grasp planner's buffers and runs one grasp
 // search; call at cell set-up.
 #pragma once
 
