@@ -9,8 +9,10 @@ namespace {
 
 // Spinning on this thread advances its CPU clock, and the process's by at least as much.
 TEST(CpuTime, SpinningAdvancesTheThreadAndTheProcessClocks) {
-  const double thread_before_ms = thread_cpu_ms();
+  // The process clock is read first at the start and last at the end, so every moment the
+  // thread's span covers lies inside the process's span.
   const double process_before_ms = process_cpu_ms();
+  const double thread_before_ms = thread_cpu_ms();
   ASSERT_GT(thread_before_ms, 0.0);
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   volatile double sink = 0.0;
@@ -20,7 +22,8 @@ TEST(CpuTime, SpinningAdvancesTheThreadAndTheProcessClocks) {
   const double thread_spent_ms = thread_cpu_ms() - thread_before_ms;
   const double process_spent_ms = process_cpu_ms() - process_before_ms;
   EXPECT_GE(thread_spent_ms, 5.0);
-  EXPECT_GE(process_spent_ms, thread_spent_ms - 0.01);  // read after the thread's clock
+  // 0.1 ms of slack: the two clocks are separate kernel samples of the scheduler's runtime.
+  EXPECT_GE(process_spent_ms, thread_spent_ms - 0.1);
 }
 
 }  // namespace
