@@ -38,6 +38,8 @@ ObjectCloud::ObjectCloud(const GraspConfig& config)
       queue_(config.max_scene_voxels),
       free_in_cell_(config.max_scene_voxels),
       planes_(kMaxPlanes),
+      patch_cells_(kPatchGridSide * kPatchGridSide),
+      patch_stack_(kPatchGridSide * kPatchGridSide),
       // n / max(1, n / kScoreSample) points: below 2 kScoreSample for every n.
       sample_x_(2 * kScoreSample),
       sample_y_(2 * kScoreSample),
@@ -157,18 +159,23 @@ bool ObjectCloud::find_plane(const Eigen::Vector3f& p_camera, bool orient_by_cam
   es.computeDirect(cov);
   const Eigen::Vector3f normal = es.eigenvectors().col(0).cast<float>().normalized();
   const Eigen::Vector3f short_axis = es.eigenvectors().col(1).cast<float>();
+  const Eigen::Vector3f long_axis = es.eigenvectors().col(2).cast<float>();
   const float d = -normal.dot(mean.cast<float>());
-  float lo = std::numeric_limits<float>::max(), hi = -lo;
+  Eigen::Vector2f lo = Eigen::Vector2f::Constant(std::numeric_limits<float>::max()), hi = -lo;
   std::uint32_t inliers = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (std::fabs(normal.dot(remaining_[i]) + d) <= band) {
-      const float s = short_axis.dot(remaining_[i]);
-      lo = std::min(lo, s);
-      hi = std::max(hi, s);
+      const Eigen::Vector2f s(long_axis.dot(remaining_[i]), short_axis.dot(remaining_[i]));
+      lo = lo.cwiseMin(s);
+      hi = hi.cwiseMax(s);
       ++inliers;
     }
   }
-  if (!(hi - lo >= static_cast<float>(config_.plane_min_extent_m))) return false;
+  const float min_extent = static_cast<float>(config_.plane_min_extent_m);
+  if (!(hi.y() - lo.y() >= min_extent)) return false;
+  // The band of a plane through several objects' faces (tops of equal height, bottoms) spans
+  // the table without being a surface: only one connected patch that wide is a table or wall.
+  if (!(largest_patch_extent_m(normal, d, long_axis, short_axis, lo, hi) >= min_extent)) return false;
   out.n_F = normal;
   out.d = d;
   out.inliers = inliers;
@@ -188,6 +195,57 @@ bool ObjectCloud::find_plane(const Eigen::Vector3f& p_camera, bool orient_by_cam
     out.d = -out.d;
   }
   return true;
+}
+
+float ObjectCloud::largest_patch_extent_m(const Eigen::Vector3f& normal, float d, const Eigen::Vector3f& long_axis,
+                                          const Eigen::Vector3f& short_axis, const Eigen::Vector2f& lo,
+                                          const Eigen::Vector2f& hi) noexcept {
+  const float band = static_cast<float>(config_.plane_distance_m);
+  // Cells of the cluster tolerance (coarser when the plane is wider than kPatchGridSide of them).
+  const float span = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  const float cell = std::max(static_cast<float>(config_.cluster_tolerance_m), span / static_cast<float>(kPatchGridSide - 1));
+  const auto cells_along = [&](float extent) {
+    return std::min<std::size_t>(kPatchGridSide, static_cast<std::size_t>(extent / cell) + 1);
+  };
+  const std::size_t nu = cells_along(hi.x() - lo.x()), nv = cells_along(hi.y() - lo.y());
+  std::int32_t* grid = patch_cells_.data();  // 0 empty, -1 inliers not yet in a patch, 1 taken
+  std::fill(grid, grid + nu * nv, 0);
+  const auto index = [&](float u, float v) {
+    const std::size_t iu = std::min(nu - 1, static_cast<std::size_t>(std::max(0.f, (u - lo.x()) / cell)));
+    const std::size_t iv = std::min(nv - 1, static_cast<std::size_t>(std::max(0.f, (v - lo.y()) / cell)));
+    return iu * nv + iv;
+  };
+  for (const Eigen::Vector3f& p : remaining_) {
+    if (std::fabs(normal.dot(p) + d) <= band) grid[index(long_axis.dot(p), short_axis.dot(p))] = -1;
+  }
+  // Flood fill over the 8 neighbours of each cell; a patch's extent is its cell span.
+  float best = 0.f;
+  std::uint32_t* stack = patch_stack_.data();  // each cell is pushed once
+  for (std::size_t start = 0; start < nu * nv; ++start) {
+    if (grid[start] != -1) continue;
+    std::size_t top = 0;
+    stack[top++] = static_cast<std::uint32_t>(start);
+    grid[start] = 1;
+    std::size_t u_min = nu, u_max = 0, v_min = nv, v_max = 0;
+    while (top > 0) {
+      const std::size_t c = stack[--top];
+      const std::size_t cu = c / nv, cv = c % nv;
+      u_min = std::min(u_min, cu);
+      u_max = std::max(u_max, cu);
+      v_min = std::min(v_min, cv);
+      v_max = std::max(v_max, cv);
+      for (std::size_t u = cu > 0 ? cu - 1 : 0; u <= std::min(nu - 1, cu + 1); ++u) {
+        for (std::size_t v = cv > 0 ? cv - 1 : 0; v <= std::min(nv - 1, cv + 1); ++v) {
+          if (grid[u * nv + v] != -1) continue;
+          grid[u * nv + v] = 1;
+          stack[top++] = static_cast<std::uint32_t>(u * nv + v);
+        }
+      }
+    }
+    const float extent = cell * static_cast<float>(std::min(u_max - u_min, v_max - v_min) + 1);
+    best = std::max(best, extent);
+  }
+  return best;
 }
 
 lib::Result<int> ObjectCloud::remove_planes(const Eigen::Vector3f& p_camera, bool orient_by_camera,

@@ -110,6 +110,34 @@ TEST(ObjectCloud, WithoutAMeasuredCameraUpIsTheSideHoldingThePoints) {
   EXPECT_LT(oc.view_cone_resultant(Eigen::Vector3f(0.f, 0.f, 0.07f)), 0.7f);  // inside the cylinder
 }
 
+// Nine boxes of equal height on a 3 x 3 grid: their tops lie in one plane whose inliers span
+// 0.36 m, wider than a table must be, but they are nine separate patches, not a surface.
+TEST(ObjectCloud, CoplanarTopsOfSeparateObjectsAreNotATable) {
+  std::vector<Eigen::Vector3f> cloud;
+  for (float x = -0.4f; x <= 0.4f; x += 0.004f) {
+    for (float y = -0.4f; y <= 0.4f; y += 0.004f) cloud.emplace_back(x, y, 0.f);
+  }
+  for (int i = -1; i <= 1; ++i) {
+    for (int j = -1; j <= 1; ++j) {
+      const auto box = test::box_view({0.15f * static_cast<float>(i), 0.15f * static_cast<float>(j), 0.025f},
+                                      {0.03f, 0.03f, 0.025f}, kCamera);
+      cloud.insert(cloud.end(), box.begin(), box.end());
+    }
+  }
+  GraspConfig config;
+  ASSERT_GE(config.max_planes, 2);
+  ObjectCloud oc(config);
+  ASSERT_TRUE(oc.crop(cloud, kCamera, lib::Deadline::never()).ok());
+  ASSERT_TRUE(oc.downsample().ok());
+  auto planes = oc.remove_planes(kCamera, true, lib::Deadline::never());
+  ASSERT_TRUE(planes.ok()) << planes.status().to_string();
+  EXPECT_EQ(*planes, 1);
+  EXPECT_NEAR(oc.planes()[0].d, 0.f, 0.005f);
+  auto objects = oc.cluster(lib::Deadline::never());
+  ASSERT_TRUE(objects.ok()) << objects.status().to_string();
+  EXPECT_EQ(*objects, 9u);
+}
+
 TEST(ObjectCloud, TypedErrors) {
   GraspConfig config;
   config.max_input_points = 100;

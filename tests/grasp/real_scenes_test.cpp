@@ -29,12 +29,11 @@ std::vector<std::filesystem::path> real_clouds() {
   return files;
 }
 
-// The floor is what the search reaches now (12 of the 18 shared captures, 7 of the 12
-// labelled): a regression fails it. The target is 90% (docs/grasp.md lists the failures: lying
-// cylinders and boxes the rigid C cannot enclose above the table, stacked boxes taken as one
-// object, a closed cloud without a sensor).
-constexpr double kMinHeldFraction = 0.6;
-constexpr double kMinLabelledHeldFraction = 0.55;
+// The floor is what the search reaches now (15 of the 18 shared captures, 10 of the 12
+// labelled): a regression fails it. The target is 90% (docs/grasp.md lists the failures:
+// stacked boxes taken as one object, a closed cloud without a sensor).
+constexpr double kMinHeldFraction = 0.8;
+constexpr double kMinLabelledHeldFraction = 0.8;
 
 TEST(RealScenes, RealCapturesGetGraspsThatEncloseOneObject) {
   const std::vector<std::filesystem::path> files = real_clouds();

@@ -4,9 +4,10 @@
 //   crop()          finite points inside the workspace box (frame F) and range from the camera;
 //   downsample()    voxel grid, one centroid per voxel;
 //   remove_planes() up to max_planes RANSAC planes, each accepted as a table (or wall) only if
-//                   wide enough (plane_min_extent_m in its short direction) and holding
-//                   enough points; then only points on its upper side, beyond the inlier band,
-//                   stay. "Upper" is the camera's side when the camera is measured, else the
+//                   one connected patch of its inliers is wide enough (plane_min_extent_m in
+//                   its narrower direction; coplanar faces of separate objects are not a
+//                   table) and it holds enough points; then only points on its upper side,
+//                   beyond the inlier band, stay. "Upper" is the camera's side when the camera is measured, else the
 //                   side that holds more of the points beyond the band (objects stand on a
 //                   table). No plane is not an error: the cloud is taken as already segmented
 //                   (a single-object capture);
@@ -96,6 +97,12 @@ class ObjectCloud {
  private:
   // One RANSAC plane over remaining_; false when none qualifies as a table.
   bool find_plane(const Eigen::Vector3f& p_camera_F, bool orient_by_camera, lib::Deadline deadline, Plane& out) noexcept;
+  // The extent, in its narrower direction, of the widest connected patch of the plane's inliers
+  // (lo, hi: the inliers' range along long_axis, short_axis), on a grid of cluster_tolerance_m
+  // cells, coarser for a plane wider than kPatchGridSide cells.
+  float largest_patch_extent_m(const Eigen::Vector3f& normal, float d, const Eigen::Vector3f& long_axis,
+                               const Eigen::Vector3f& short_axis, const Eigen::Vector2f& lo,
+                               const Eigen::Vector2f& hi) noexcept;
   // Grows the cluster of seed with label into queue_; its size, 0 once the deadline passed.
   std::size_t grow(std::uint32_t seed, std::int32_t label, lib::Deadline deadline) noexcept;
   void summarize(Cluster& c) const noexcept;
@@ -110,6 +117,9 @@ class ObjectCloud {
   lib::FixedVector<std::uint32_t> queue_;
   lib::FixedVector<std::uint32_t> free_in_cell_;  // clustering: points of a grid cell not yet labelled
   lib::FixedVector<Plane> planes_;
+  static constexpr std::size_t kPatchGridSide = 256;
+  lib::FixedVector<std::int32_t> patch_cells_;  // largest_patch_extent_m's grid and flood-fill stack
+  lib::FixedVector<std::uint32_t> patch_stack_;
   lib::FixedVector<float> sample_x_, sample_y_, sample_z_;  // RANSAC's scoring sample
   VoxelFilter voxels_;
   PointGrid grid_;
