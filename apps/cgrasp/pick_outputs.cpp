@@ -113,10 +113,12 @@ void print_budget_table(const pipeline::PickReport& report) {
   std::fprintf(stderr, "%-14s %12.2f  (integrate + grasp + plan + parameterise)\n%-14s %12.2f\n", "perceive..traj",
                report.perceive_to_trajectory_ms, "total", report.total_ms);
   if (report.grasp_rank >= 0) {
-    std::fprintf(stderr, "grasp rank %d of %zu ranked (%zu tried)\n", report.grasp_rank, report.grasps_ranked,
-                 report.grasps_tried);
+    std::fprintf(stderr, "grasp rank %d of %zu ranked on object %zu of %zu (%zu grasps tried on %zu objects)\n",
+                 report.grasp_rank, report.grasps_ranked, report.grasp->object_index, report.objects_found,
+                 report.grasps_tried, report.objects_tried);
   } else if (report.grasps_tried > 0) {
-    std::fprintf(stderr, "no reachable grasp among %zu tried of %zu ranked\n", report.grasps_tried, report.grasps_ranked);
+    std::fprintf(stderr, "no reachable grasp among %zu tried on %zu of %zu objects\n", report.grasps_tried,
+                 report.objects_tried, report.objects_found);
   }
   std::fprintf(stderr, "\n");
 }
@@ -173,6 +175,9 @@ nlohmann::json pick_report_json(const pipeline::PickReport& r, const pipeline::S
                     {"rank", r.grasp_rank},
                     {"ranked", r.grasps_ranked},
                     {"tried", r.grasps_tried},
+                    {"object_index", r.grasp->object_index},
+                    {"objects_found", r.objects_found},
+                    {"objects_tried", r.objects_tried},
                     {"width_m", r.grasp->grasp.width_m},
                     {"score", r.grasp->grasp.score_sigma},
                     {"object_points", r.grasp->points.object},
@@ -200,12 +205,11 @@ lib::Status write_pick_outputs(const std::filesystem::path& dir, const pipeline:
   }
   CGRASP_RETURN_IF_ERROR(cell.world().save_bt(dir / "map.bt"));
   if (report.grasp) {
-    const grasp::GraspResult& last = cell.grasp_planner().last();
     GraspPictureInput in;
     in.scene_C = cell.frame().points_C;
-    in.object_C = last.object_F;
-    // The planner's enveloped points belong to its best grasp (rank 0) only.
-    if (report.grasp_rank <= 0) in.enveloped_C = last.enveloped_F;
+    in.object_C = report.object_C;
+    // The enveloped points belong to the object's best grasp (rank 0) only.
+    if (report.grasp_rank <= 0) in.enveloped_C = report.enveloped_C;
     in.X_CG = report.grasp->grasp.X_FG;
     in.gripper = cell.gripper();
     CGRASP_RETURN_IF_ERROR(write_camera_view_grasp_png(dir / "grasp.png", in));

@@ -702,9 +702,14 @@ lib::Result<GraspResult> GraspPlanner::plan(const GraspInput& in, lib::Deadline 
     CGRASP_RETURN_IF_ERROR(objects_.push_back(o));  // capacity max_clusters, as clusters()
   }
   last_.objects = objects_.span();
+  const std::size_t start = in.target_F ? 0 : in.first_object;
+  if (start >= count) {
+    return lib::make_error(lib::ErrorCode::kNotFound, "no object left to search: the scene has %zu, the search starts at object %zu",
+                           count, start);
+  }
   std::optional<std::size_t> chosen;
   lib::Status first_failure;
-  for (std::size_t k = 0; k < count; ++k) {
+  for (std::size_t k = start; k < count; ++k) {
     if (chosen && !in.search_every_object) break;
     auto result = search_object(first + k, view, deadline);
     double wall_ms = 0.0, cpu_ms = 0.0;
@@ -727,8 +732,8 @@ lib::Result<GraspResult> GraspPlanner::plan(const GraspInput& in, lib::Deadline 
   last_.times.search_ms = std::max(0.0, last_.times.search_ms - last_.times.unseen_ms - last_.times.normals_ms);
   last_.cpu_times.search_ms = std::max(0.0, last_.cpu_times.search_ms - last_.cpu_times.unseen_ms - last_.cpu_times.normals_ms);
   if (!chosen) {
-    if (count == 1) return first_failure;
-    return lib::make_error(first_failure.code(), "no grasp on any of %zu objects; the first: %.*s", count,
+    if (count - start == 1) return first_failure;
+    return lib::make_error(first_failure.code(), "no grasp on any of %zu objects; the first: %.*s", count - start,
                            static_cast<int>(first_failure.message().size()), first_failure.message().data());
   }
   last_.object_index = *chosen;

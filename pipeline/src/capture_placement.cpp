@@ -29,6 +29,21 @@ Eigen::Matrix3d look_along(const lib::Vector3& view_W) {
   return R;
 }
 
+// The height in W of the highest point of the objects (the clusters the search listed).
+double objects_top_W_m(const grasp::GraspPlanner& planner, const lib::Isometry3& X_WF) {
+  const grasp::ObjectCloud& scene = planner.object_cloud();
+  const std::span<const Eigen::Vector3f> points = scene.remaining();
+  const std::span<const std::int32_t> labels = scene.labels();
+  const std::span<const grasp::ObjectOutcome> objects = planner.last().objects;
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < points.size() && i < labels.size(); ++i) {
+    const bool in_object = std::any_of(objects.begin(), objects.end(),
+                                       [&](const grasp::ObjectOutcome& o) { return o.cluster.label == labels[i]; });
+    if (in_object) top = std::max(top, (X_WF * points[i].cast<double>()).z());
+  }
+  return top;
+}
+
 }  // namespace
 
 lib::Isometry3 CapturePlacement::X_WC() const { return X_WF * Eigen::Translation3d(p_sensor_F); }
@@ -91,6 +106,7 @@ lib::Result<CapturePlacement> place_capture(const hal::PcdCloud& cloud, const gr
     const lib::Vector3 t(target_W.x() - c_W.x(), target_W.y() - c_W.y(), -lowest);  // the sensor in W
     out.X_WF.linear() = R_WC;
     out.X_WF.translation() = t - R_WC * out.p_sensor_F;
+    out.objects_top_W_m = objects_top_W_m(*planner, out.X_WF);
     return out;
   }
   out.has_table = true;
@@ -104,6 +120,7 @@ lib::Result<CapturePlacement> place_capture(const hal::PcdCloud& cloud, const gr
   const Eigen::Matrix3d R_WF = Eigen::AngleAxisd(view_azimuth_rad - yaw, lib::Vector3::UnitZ()).toRotationMatrix() * R_up;
   out.X_WF.linear() = R_WF;
   out.X_WF.translation() = lib::Vector3(target_W.x(), target_W.y(), 0.0) - R_WF * foot_F;
+  out.objects_top_W_m = objects_top_W_m(*planner, out.X_WF);
   return out;
 }
 

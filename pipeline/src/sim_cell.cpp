@@ -182,13 +182,17 @@ struct SimCell::Impl {
       w.workspace_min_W(axis) = std::max(w.workspace_min_W(axis), lo(axis));
       w.workspace_max_W(axis) = std::min(w.workspace_max_W(axis), hi(axis));
     }
+    // Seen from above its objects, a capture hides nothing higher than them: unknown space
+    // counts as occupied up to one map cell above their top (the cell of a point at the top).
+    w.workspace_max_W.z() = std::min(w.workspace_max_W.z(), placement->objects_top_W_m + w.resolution_m);
     if ((w.workspace_min_W.array() >= w.workspace_max_W.array()).any()) {
       return lib::make_error(ErrorCode::kInvalidArgument, "sim_cell: %s, placed, lies outside the cell's workspace box",
                              input.cloud_file->c_str());
     }
-    CGRASP_LOG_INFO("sim_cell", "%s: unknown space counts as occupied over x %.2f..%.2f, y %.2f..%.2f m (what it saw)",
+    CGRASP_LOG_INFO("sim_cell",
+                    "%s: unknown space counts as occupied over x %.2f..%.2f, y %.2f..%.2f, z %.2f..%.2f m (what it saw)",
                     input.cloud_file->c_str(), w.workspace_min_W.x(), w.workspace_max_W.x(), w.workspace_min_W.y(),
-                    w.workspace_max_W.y());
+                    w.workspace_max_W.y(), w.workspace_min_W.z(), w.workspace_max_W.z());
     return Status();
   }
 

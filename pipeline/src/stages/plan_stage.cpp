@@ -1,5 +1,6 @@
 // The plan stage: the grasp stage's ranked grasps in rank order, each planned to with
-// motion::plan_to_grasp over two views of the map, until one is reachable.
+// motion::plan_to_grasp over two views of the map, until one is reachable; when none of an
+// object's is, the next object's (PickContext::next_object).
 #include <algorithm>
 #include <memory>
 
@@ -50,6 +51,39 @@ class PlanStage final : public PickStage {
  public:
   [[nodiscard]] std::string_view name() const noexcept override { return "plan"; }
   Status run(PickContext& context, const lib::Budget& budget) override {
+    PickReport& report = context.report;
+    // The objects in the grasp planner's order, each until one of its grasps is reachable.
+    Status first_failure;
+    for (;;) {
+      ++report.objects_tried;
+      bool unreachable = false;
+      const Status tried = plan_to_object(context, budget, first_failure, unreachable);
+      if (tried.ok() || !unreachable) return tried;
+      if (!context.next_object || budget.expired()) return summary(report, first_failure, tried);
+      const Status next = context.next_object(context, budget.deadline());
+      if (!next.ok()) {
+        if (next.code() != ErrorCode::kNotFound) report.grasp_failures.push_back(next);
+        return summary(report, first_failure, tried);
+      }
+    }
+  }
+
+ private:
+  // The plan stage's error once no object is left: the one object's own when only one was
+  // tried, else a count with the first object's best failure.
+  static Status summary(const PickReport& report, const Status& first_failure, const Status& last) {
+    if (report.objects_tried == 1) return last;
+    return lib::make_error(first_failure.code(),
+                           "no reachable grasp on %zu objects (%zu grasps tried); the first object's best: %.*s",
+                           report.objects_tried, report.grasps_tried, static_cast<int>(first_failure.message().size()),
+                           first_failure.message().data());
+  }
+
+  // The current object's candidates in rank order. When none is reachable, unreachable is set
+  // and the first failure over all objects kept in first_failure; any other error means the
+  // pick cannot go on.
+  static Status plan_to_object(PickContext& context, const lib::Budget& budget, Status& first_failure,
+                               bool& unreachable) {
     const PickConfig& c = context.config;
     PickParts& parts = context.parts;
     PickPlanningState& m = context.planning;
@@ -76,12 +110,12 @@ class PlanStage final : public PickStage {
     motion::GraspApproach approach_request;
     approach_request.pre_grasp_distances_m = c.pregrasp_distances_m;
     approach_request.lift_height_m = c.lift_height_m;
-    // Ranks in order; each query may use half of what is left (the last one 80 %), so a
-    // planner timeout on one grasp still leaves time for the next.
-    Status first_failure;
+    // Ranks in order; each query may use half of what is left (the last one of the last
+    // object 80 %), so a planner timeout on one grasp still leaves time for the next.
+    Status object_failure;
     for (std::size_t k = 0; k < candidates.size(); ++k) {
       if (k > 0 && budget.expired()) break;
-      const double share = k + 1 == candidates.size() ? 0.8 : 0.5;
+      const double share = k + 1 == candidates.size() && !context.next_object ? 0.8 : 0.5;
       const lib::Isometry3 X_WG = context.X_WC * candidates[k].X_FG;
       const lib::Isometry3 X_WT = X_WG * c.X_GT;
       motion::PlanOptions options;
@@ -92,7 +126,7 @@ class PlanStage final : public PickStage {
       ++report.grasps_tried;
       if (!motion_to_grasp.ok()) {
         report.grasp_failures.push_back(motion_to_grasp.status());
-        if (first_failure.ok()) first_failure = motion_to_grasp.status();
+        if (object_failure.ok()) object_failure = motion_to_grasp.status();
         continue;
       }
       report.grasp_rank = static_cast<int>(k);
@@ -110,11 +144,13 @@ class PlanStage final : public PickStage {
       if (parts.on_grasp_chosen) parts.on_grasp_chosen(report.X_WG, candidates[k]);
       return Status();
     }
-    if (first_failure.ok()) return Status(ErrorCode::kFailedPrecondition, "plan: the grasp stage gave no grasp");
-    if (candidates.size() == 1) return first_failure;
-    return lib::make_error(first_failure.code(), "none of %zu ranked grasps is reachable (%zu tried); best: %.*s",
-                           candidates.size(), report.grasps_tried, static_cast<int>(first_failure.message().size()),
-                           first_failure.message().data());
+    if (object_failure.ok()) return Status(ErrorCode::kFailedPrecondition, "plan: the grasp stage gave no grasp");
+    unreachable = true;
+    if (first_failure.ok()) first_failure = object_failure;
+    if (candidates.size() == 1) return object_failure;
+    return lib::make_error(object_failure.code(), "none of %zu ranked grasps is reachable (%zu tried); best: %.*s",
+                           candidates.size(), report.grasps_tried, static_cast<int>(object_failure.message().size()),
+                           object_failure.message().data());
   }
 };
 

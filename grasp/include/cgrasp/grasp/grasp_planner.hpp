@@ -86,6 +86,9 @@ struct GraspInput {
   // only up to the first that has a grasp; the grasp's object is then searched again for the
   // views, and the deadline covers it all (a deadline that cuts that repeat is an error).
   bool search_every_object = false;
+  // Without target_F: objects before this index of the search order are listed but not
+  // searched (a pick whose earlier objects had no reachable grasp); kNotFound past the last.
+  std::size_t first_object = 0;
 };
 
 // The view the search used.
@@ -151,8 +154,9 @@ struct GraspResult {
   PointCounts points;   // object, unseen, boundary, candidates: of the grasp's object
   SearchCounts search;  // of the last object searched
   ViewpointUsed viewpoint;
-  // Every object above the support plane(s), in the order searched; objects[object_index] is
-  // the grasp's. Valid until the next plan().
+  // Every object above the support plane(s), in the order searched (the one nearest to
+  // GraspInput::target_F alone when given); objects[object_index] is the grasp's. Valid until
+  // the next plan().
   std::span<const ObjectOutcome> objects;
   std::size_t object_index = 0;
   // Views into the planner's buffers, valid until the next plan(): the object cloud, the
@@ -195,6 +199,8 @@ class GraspPlanner {
   // The planes the last plan() removed (the support plane first, its upper side positive),
   // valid until the next plan().
   [[nodiscard]] std::span<const Plane> planes() const noexcept { return object_.planes(); }
+  // The last plan()'s object cloud stages (points above the planes, their cluster labels).
+  [[nodiscard]] const ObjectCloud& object_cloud() const noexcept { return object_; }
 
  private:
   explicit GraspPlanner(const GraspConfig& config);

@@ -93,6 +93,10 @@ class ObjectCloud {
   [[nodiscard]] std::span<const Eigen::Vector3f> object() const noexcept { return object_.span(); }
   [[nodiscard]] std::span<const Eigen::Vector3f> neighbours() const noexcept { return neighbours_.span(); }
   [[nodiscard]] std::size_t finite_points() const noexcept { return finite_; }
+  // The voxel centroids left above the planes and, after cluster(), each one's label (that of
+  // a Cluster, or of a smaller cluster that is no object).
+  [[nodiscard]] std::span<const Eigen::Vector3f> remaining() const noexcept { return remaining_.span(); }
+  [[nodiscard]] std::span<const std::int32_t> labels() const noexcept { return labels_.span(); }
 
  private:
   // One RANSAC plane over remaining_; false when none qualifies as a table.

@@ -35,6 +35,9 @@ struct CapturePlacement {
   bool has_table = false;
   std::size_t objects = 0;
   lib::Vector3 object_centroid_F = lib::Vector3::Zero();  // the object placed at the target
+  // Height in W of the objects' highest point (a voxel centroid of the search's grid): a
+  // sensor above them left nothing unseen higher than that.
+  double objects_top_W_m = 0.0;
   [[nodiscard]] lib::Isometry3 X_WC() const;              // X_WF * Translation(p_sensor_F)
   [[nodiscard]] lib::Isometry3 X_CF() const;              // Translation(-p_sensor_F)
 };

@@ -80,13 +80,18 @@ struct PickReport {
   std::size_t frame_points = 0;
   world::IntegrationStats integration;
   std::size_t octree_bytes = 0;
-  // Its spans are cleared (they view planner buffers); grasp.grasp is the grasp planned to.
+  // Its spans are cleared (they view planner buffers); grasp.grasp is the grasp planned to and
+  // grasp.object_index its object's place in the search order.
   std::optional<grasp::GraspResult> grasp;
-  std::size_t grasps_ranked = 0;     // alternatives the grasp planner returned (best first)
-  std::size_t grasps_tried = 0;      // of them, tried by the plan stage in rank order
+  std::vector<Eigen::Vector3f> object_C;     // the grasp's object (camera frame)
+  std::vector<Eigen::Vector3f> enveloped_C;  // the points its best-ranked grasp envelops
+  std::size_t objects_found = 0;     // objects the grasp planner found on the table
+  std::size_t objects_tried = 0;     // of them, whose grasps the plan stage tried
+  std::size_t grasps_ranked = 0;     // alternatives the grasp planner returned for the object (best first)
+  std::size_t grasps_tried = 0;      // grasps tried by the plan stage, over every object tried
   int grasp_rank = -1;               // rank of the grasp planned to (0 = best); -1 when none
-  std::vector<lib::Isometry3> ranked_X_WG;  // the ranked grasps in W, best first
-  std::vector<lib::Status> grasp_failures;  // why each rank tried before it (or all) was not reachable
+  std::vector<lib::Isometry3> ranked_X_WG;  // the object's ranked grasps in W, best first
+  std::vector<lib::Status> grasp_failures;  // why each grasp tried before it (or all) was not reachable
   lib::Isometry3 X_WG = lib::Isometry3::Identity();
   lib::Isometry3 X_WT = lib::Isometry3::Identity();
   double pregrasp_distance_m = 0.0;  // of PickConfig::pregrasp_distances_m, the one used

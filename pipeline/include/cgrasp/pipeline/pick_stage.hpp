@@ -66,6 +66,11 @@ struct PickContext {
   // grasp: the grasp planner's ranked grasps (in C, best first), copied: its views last only
   // until its next plan().
   std::vector<grasp::Grasp> candidates;
+  // grasp: moves on to the next object of the grasp planner's order that has a grasp,
+  // replacing candidates, the world's target and the report's grasp (kNotFound when no object
+  // is left); the plan stage calls it once no candidate of the current object is reachable.
+  // Empty: no other object is offered.
+  std::function<lib::Status(PickContext&, lib::Deadline)> next_object;
   // plan: the joints at the grasp and at the end of the lift (report.path ends at q_grasp).
   motion::JointVector q_grasp = motion::JointVector::Zero();
   motion::JointVector q_lift = motion::JointVector::Zero();
