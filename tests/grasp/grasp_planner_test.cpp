@@ -217,6 +217,35 @@ TEST(GraspPlanner, AnObjectTheHandFitsIsTriedBeforeALargerOneItDoesNot) {
   EXPECT_TRUE(first->grasp.X_FG.isApprox(r->grasp.X_FG));
 }
 
+// Two cylinders far apart: first_object 1 lists both but searches only the second; past the
+// last object there is nothing to search.
+TEST(GraspPlanner, FirstObjectSkipsTheEarlierObjectsOfTheOrder) {
+  test::Cylinder a, b;
+  b.cx = 0.3f;
+  b.radius_m = 0.025f;
+  auto cloud = test::cylinder_scene(a, kCamera, true);
+  const auto second = test::cylinder_scene(b, kCamera, false);
+  cloud.insert(cloud.end(), second.begin(), second.end());
+  auto p = planner();
+  GraspInput in = input_of(cloud);
+  auto from_first = p->plan(in, lib::Deadline::never());
+  ASSERT_TRUE(from_first.ok()) << from_first.status().to_string();
+  ASSERT_EQ(from_first->objects.size(), 2u);
+  EXPECT_EQ(from_first->object_index, 0u);
+  const Eigen::Vector3f second_centroid = from_first->objects[1].cluster.centroid_F;
+  in.first_object = 1;
+  auto from_second = p->plan(in, lib::Deadline::never());
+  ASSERT_TRUE(from_second.ok()) << from_second.status().to_string();
+  ASSERT_EQ(from_second->objects.size(), 2u);
+  EXPECT_FALSE(from_second->objects[0].searched);
+  EXPECT_TRUE(from_second->objects[1].searched);
+  EXPECT_EQ(from_second->object_index, 1u);
+  EXPECT_LT((from_second->grasp.X_FG.translation().cast<float>() - second_centroid).head<2>().norm(), 0.05f);
+  in.first_object = 2;
+  auto past = p->plan(in, lib::Deadline::never());
+  EXPECT_EQ(past.status().code(), lib::ErrorCode::kNotFound) << past.status().to_string();
+}
+
 TEST(GraspPlanner, TheHandNeitherHitsNorClosesOnANeighbour) {
   // A 40 mm cylinder 25 mm beside the 60 mm target: many approaches to the target would put a
   // finger in it or close the fingers on both.

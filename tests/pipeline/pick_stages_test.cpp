@@ -10,6 +10,7 @@
 
 #include "cgrasp/pipeline/pick_pipeline.hpp"
 #include "cgrasp/pipeline/sim_cell.hpp"
+#include "test_data.hpp"
 
 namespace cgrasp::pipeline {
 namespace {
@@ -193,6 +194,66 @@ TEST(PickStages, AFailingReplacementStopsTheLaterStages) {
   EXPECT_EQ(report.stages[0].outcome, StageOutcome::kFailed);
   for (std::size_t i = 1; i < report.stages.size(); ++i) {
     EXPECT_EQ(report.stages[i].outcome, StageOutcome::kSkipped) << report.stages[i].name;
+  }
+}
+
+// A stage before plan that moves every candidate of the first object 5 m away, out of the
+// arm's reach; the later objects' candidates are left as the grasp stage gives them.
+PickStageSlot out_of_reach_first_object(int& runs) {
+  return {make_stage("out_of_reach",
+                     [&runs](PickContext& c, const lib::Budget&) {
+                       ++runs;
+                       for (grasp::Grasp& g : c.candidates) g.X_FG.translation() += lib::Vector3(5.0, 5.0, 5.0);
+                       return lib::Status();
+                     }),
+          50.0};
+}
+
+// With one object on the table, a pick whose grasps are all out of reach fails with that
+// object's reason: no other object is left to try.
+TEST(PickStages, WithOneObjectUnreachableGraspsEndThePick) {
+  auto config = plan_only_config();
+  ASSERT_TRUE(config.ok()) << config.status().to_string();
+  auto cell = SimCell::create(*config, CellInput{});
+  ASSERT_TRUE(cell.ok()) << cell.status().to_string();
+  PickPipeline& pipeline = (*cell)->pipeline();
+  int runs = 0;
+  ASSERT_TRUE(pipeline.insert_stage("plan", out_of_reach_first_object(runs)).ok());
+  const PickReport report = pipeline.run({}, {}, RunMode::kPlanOnly);
+  EXPECT_FALSE(report.outcome.ok());
+  EXPECT_EQ(runs, 1);
+  EXPECT_EQ(report.objects_found, 1u);
+  EXPECT_EQ(report.objects_tried, 1u);
+  EXPECT_EQ(report.grasps_tried, report.grasps_ranked);
+  EXPECT_EQ(report.grasp_rank, -1);
+  EXPECT_EQ(report.outcome.message().find("objects"), std::string_view::npos) << report.outcome.to_string();
+}
+
+// A real capture with several objects: when none of the first object's grasps is reachable,
+// the plan stage goes on to the next objects of the grasp search's order.
+TEST(PickStages, UnreachableGraspsMoveThePickToTheNextObject) {
+  const std::filesystem::path capture = test::data_dir() / "clouds/mosd__learn33.pcd";
+  if (!std::filesystem::exists(capture)) GTEST_SKIP() << "no " << capture << " (set CGRASP_DATA_DIR)";
+  auto config = plan_only_config();
+  ASSERT_TRUE(config.ok()) << config.status().to_string();
+  CellInput input;
+  input.cloud_file = capture;
+  auto cell = SimCell::create(*config, input);
+  ASSERT_TRUE(cell.ok()) << cell.status().to_string();
+  PickPipeline& pipeline = (*cell)->pipeline();
+  int runs = 0;
+  ASSERT_TRUE(pipeline.insert_stage("plan", out_of_reach_first_object(runs)).ok());
+  const PickReport report = pipeline.run({}, {}, RunMode::kPlanOnly);
+  EXPECT_EQ(runs, 1);
+  ASSERT_GE(report.objects_found, 2u);
+  EXPECT_GE(report.objects_tried, 2u) << report.outcome.to_string();
+  ASSERT_TRUE(report.grasp.has_value());
+  EXPECT_GE(report.grasp->object_index, 1u);  // the report's grasp is a later object's
+  if (report.outcome.ok()) {
+    EXPECT_GE(report.grasp_rank, 0);
+    EXPECT_FALSE(report.approach.empty());
+  } else {
+    EXPECT_NE(report.outcome.message().find("objects"), std::string_view::npos) << report.outcome.to_string();
   }
 }
 
