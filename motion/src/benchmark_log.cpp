@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -30,14 +29,15 @@ std::string_view trim(std::string_view s) {
 // The log line by line, with the number of the line last read (1-based) for errors.
 class Lines {
  public:
-  explicit Lines(const std::filesystem::path& path) : path_(path), in_(path) {}
-  bool is_open() const { return in_.is_open(); }
-  bool bad() const { return in_.bad(); }
+  Lines(std::string_view text, std::string_view source) : rest_(text), source_(source) {}
   int number() const { return number_; }
 
-  // False at the end of the file.
+  // False at the end of the text.
   bool next(std::string& line) {
-    if (!std::getline(in_, line)) return false;
+    if (rest_.empty()) return false;
+    const std::size_t end = rest_.find('\n');
+    line.assign(rest_.substr(0, end));
+    rest_.remove_prefix(end == std::string_view::npos ? rest_.size() : end + 1);
     ++number_;
     if (!line.empty() && line.back() == '\r') line.pop_back();  // a log copied through Windows
     return true;
@@ -59,10 +59,9 @@ class Lines {
     return st;
   }
 
-  // The next line, or the error that the file ends before `what`.
+  // The next line, or the error that the log ends before `what`.
   lib::Status require(std::string& line, const char* what) {
     if (next(line)) return lib::Status::ok_status();
-    if (in_.bad()) return make_error(ErrorCode::kIoError, "%s: read failed after line %d", path_.c_str(), number_);
     return error("file ends before %s (truncated?)", what);
   }
 
@@ -70,11 +69,11 @@ class Lines {
   lib::Status verror(int at, const char* format, va_list args) const {
     char reason[160];
     std::vsnprintf(reason, sizeof reason, format, args);
-    return make_error(ErrorCode::kParseError, "%s:%d: %s", path_.c_str(), at, reason);
+    return make_error(ErrorCode::kParseError, "%s:%d: %s", source_.c_str(), at, reason);
   }
 
-  const std::filesystem::path& path_;
-  std::ifstream in_;
+  std::string_view rest_;
+  std::string source_;
   int number_ = 0;
 };
 
@@ -285,14 +284,10 @@ lib::Status read_planner(Lines& lines, long index, long count, PlannerRuns& out)
 
 }  // namespace
 
-lib::Result<ComparisonResult> read_benchmark_log(const std::filesystem::path& path) {
-  CGRASP_RETURN_IF_ERROR(lib::check_input_file(path, lib::kMaxBenchmarkLogBytes, "OMPL benchmark log"));
-  Lines lines(path);
-  if (!lines.is_open()) {
-    return make_error(ErrorCode::kIoError, "%s: cannot open the benchmark log: %s", path.c_str(), std::strerror(errno));
-  }
+lib::Result<ComparisonResult> parse_benchmark_log(std::string_view text, std::string_view source_name) {
+  Lines lines(text, source_name);
   ComparisonResult result;
-  result.log_file = path;
+  result.log_file = std::filesystem::path(source_name);
   long planners = 0;
   CGRASP_RETURN_IF_ERROR(read_header(lines, result.scene, planners));
   for (long i = 0; i < planners; ++i) {
@@ -305,8 +300,13 @@ lib::Result<ComparisonResult> read_benchmark_log(const std::filesystem::path& pa
       return lines.error("'%s' after the last of %ld planners (planner count too small?)", line.c_str(), planners);
     }
   }
-  if (lines.bad()) return make_error(ErrorCode::kIoError, "%s: read failed", path.c_str());
   return result;
+}
+
+lib::Result<ComparisonResult> read_benchmark_log(const std::filesystem::path& path) {
+  CGRASP_ASSIGN_OR_RETURN(const std::string text,
+                          lib::read_input_file(path, lib::kMaxBenchmarkLogBytes, "OMPL benchmark log"));
+  return parse_benchmark_log(text, path.string());
 }
 
 std::vector<ComparisonResult> merge_benchmark_logs(std::vector<ComparisonResult> logs) {

@@ -36,6 +36,10 @@ lib::Isometry3 pose_from_xyz_rpy(const lib::Vector3& xyz, const lib::Vector3& rp
 
 lib::Result<RobotYaml> read_robot_yaml(const std::filesystem::path& file) {
   CGRASP_ASSIGN_OR_RETURN(lib::ConfigReader reader, lib::ConfigReader::from_file(file));
+  return read_robot_yaml(reader);
+}
+
+lib::Result<RobotYaml> read_robot_yaml(lib::ConfigReader& reader) {
   RobotYaml y;
   auto& d = y.robot;
   reader.required("name", d.name);

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "cgrasp/lib/config.hpp"
 #include "cgrasp/lib/result.hpp"
 #include "cgrasp/motion/collision_model.hpp"
 #include "cgrasp/motion/robot_model.hpp"
@@ -24,6 +25,8 @@ struct RobotYaml {
 };
 
 lib::Result<RobotYaml> read_robot_yaml(const std::filesystem::path& file);
+// The same from a parsed document (ConfigReader::from_string for text).
+lib::Result<RobotYaml> read_robot_yaml(lib::ConfigReader& reader);
 
 // X from a URDF-style xyz + rpy (fixed axes: R = Rz(yaw) Ry(pitch) Rx(roll)).
 lib::Isometry3 pose_from_xyz_rpy(const lib::Vector3& xyz, const lib::Vector3& rpy) noexcept;

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string_view>
 #include <vector>
 
 #include "cgrasp/lib/result.hpp"
@@ -34,12 +35,15 @@
 namespace cgrasp::motion {
 
 // The log's experiment as a ComparisonResult: scene = the experiment's name, planners in the
-// log's order, log_file = path. kIoError when the file cannot be opened or read;
+// log's order, log_file = path. A file that is missing, not regular or over
+// kMaxBenchmarkLogBytes is refused as read_input_file() says (input_file.hpp);
 // kParseError "FILE:LINE: reason" for a malformed log (truncated, a count that does not match
 // the lines that follow, a value that is not a number of its property's type, a row with the
 // wrong number of values, a missing "solved BOOLEAN" or "time REAL" property, content after
 // the last planner).
 [[nodiscard]] lib::Result<ComparisonResult> read_benchmark_log(const std::filesystem::path& path);
+// The same from the log's text; source_name stands in for the file in messages and log_file.
+[[nodiscard]] lib::Result<ComparisonResult> parse_benchmark_log(std::string_view text, std::string_view source_name);
 
 // Logs of comparisons as their plots show them, one result per scene: logs of the same
 // experiment are joined (planners in the order given), and a log whose experiment is
