@@ -39,6 +39,21 @@ std::size_t format_candump_line(const CanFrame& frame, std::string_view interfac
   return static_cast<std::size_t>(n);
 }
 
+namespace {
+
+// The whole of text as a number in base; false for an empty, partial or out-of-range field.
+template <typename T>
+bool parse_field(std::string_view text, T& out, int base) noexcept {
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, out, base);
+  return !text.empty() && ec == std::errc{} && ptr == end;
+}
+
+// A timestamp's seconds such that the frame's timestamp_ns fits an int64 (year 2262).
+constexpr unsigned long long kMaxCandumpSeconds = 9'223'372'035;
+
+}  // namespace
+
 lib::Result<CanFrame> parse_candump_line(std::string_view line) noexcept {
   auto bad = [](const char* why) { return lib::make_error(ErrorCode::kParseError, "candump line: %s", why); };
   while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.remove_suffix(1);
@@ -46,11 +61,14 @@ lib::Result<CanFrame> parse_candump_line(std::string_view line) noexcept {
   const std::size_t close = line.find(')');
   const std::size_t dot = line.find('.');
   if (close == std::string_view::npos || dot == std::string_view::npos || dot > close) return bad("bad timestamp");
-  long long sec = 0, usec = 0;
-  if (std::from_chars(line.data() + 1, line.data() + dot, sec).ec != std::errc{} ||
-      std::from_chars(line.data() + dot + 1, line.data() + close, usec).ec != std::errc{}) {
-    return bad("bad timestamp digits");
+  // candump -L writes "(SECONDS.MICROSECONDS)" with six digits of microseconds.
+  const std::string_view sec_text = line.substr(1, dot - 1);
+  const std::string_view usec_text = line.substr(dot + 1, close - dot - 1);
+  unsigned long long sec = 0, usec = 0;  // unsigned: no sign is accepted
+  if (usec_text.size() != 6 || !parse_field(sec_text, sec, 10) || !parse_field(usec_text, usec, 10)) {
+    return bad("timestamp is not SECONDS.MICROSECONDS (six digits)");
   }
+  if (sec > kMaxCandumpSeconds) return bad("timestamp beyond the year 2262");
   std::string_view rest = line.substr(close + 1);
   if (rest.empty() || rest.front() != ' ') return bad("no interface");
   rest.remove_prefix(1);
@@ -60,10 +78,12 @@ lib::Result<CanFrame> parse_candump_line(std::string_view line) noexcept {
   const std::size_t hash = rest.find('#');
   if (hash == std::string_view::npos || (hash != 3 && hash != 8)) return bad("id must have 3 or 8 hex digits");
   std::uint32_t id = 0;
-  if (std::from_chars(rest.data(), rest.data() + hash, id, 16).ec != std::errc{}) return bad("bad id");
+  if (!parse_field(rest.substr(0, hash), id, 16)) return bad("bad id");
   CanFrame f;
-  f.timestamp_ns = sec * 1'000'000'000 + usec * 1000;
+  f.timestamp_ns = static_cast<std::int64_t>(sec * 1'000'000'000 + usec * 1000);
   if (hash == 8) {
+    // 29 id bits, and the error flag for an error frame; the remote flag is the 'R' payload.
+    if ((id & ~(kExtendedIdMask | kErrorFlag)) != 0) return bad("29-bit id out of range");
     f.can_id = (id & kErrorFlag) != 0 ? id : (id | kExtendedFlag);
   } else {
     if (id > kStandardIdMask) return bad("11-bit id out of range");
@@ -77,9 +97,7 @@ lib::Result<CanFrame> parse_candump_line(std::string_view line) noexcept {
   if (payload.size() % 2 != 0 || payload.size() > 2 * kMaxDataBytes) return bad("bad payload length");
   f.len = static_cast<std::uint8_t>(payload.size() / 2);
   for (std::uint8_t i = 0; i < f.len; ++i) {
-    if (std::from_chars(payload.data() + 2 * i, payload.data() + 2 * i + 2, f.data[i], 16).ec != std::errc{}) {
-      return bad("bad payload digit");
-    }
+    if (!parse_field(payload.substr(2 * i, 2), f.data[i], 16)) return bad("bad payload digit");
   }
   return f;
 }

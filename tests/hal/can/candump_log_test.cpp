@@ -42,9 +42,32 @@ TEST(CandumpLog, ParsesWhatItWrites) {
     EXPECT_EQ(parsed->data, f.data);
   }
   EXPECT_FALSE(parse_candump_line("garbage").ok());
-  EXPECT_FALSE(parse_candump_line("(1.0) vcan0 12#00").ok());
-  EXPECT_FALSE(parse_candump_line("(1.0) vcan0 123#0").ok());
-  EXPECT_FALSE(parse_candump_line("(1.0) vcan0 123#001122334455667788").ok());
+  EXPECT_FALSE(parse_candump_line("(1.000000) vcan0 12#00").ok());
+  EXPECT_FALSE(parse_candump_line("(1.000000) vcan0 123#0").ok());
+  EXPECT_FALSE(parse_candump_line("(1.000000) vcan0 123#001122334455667788").ok());
+}
+
+// Cases of fuzz_candump: seconds that overflow the nanosecond timestamp, and fields that
+// from_chars reads only in part, are refused.
+TEST(CandumpLog, FuzzTimestampBeyondInt64NanosecondsIsRefused) {
+  const auto huge = parse_candump_line("(14365090521.000000) vcan0 123#00");
+  ASSERT_FALSE(huge.ok());
+  EXPECT_EQ(huge.status().message(), "candump line: timestamp beyond the year 2262");
+  const auto last = parse_candump_line("(9223372035.999999) vcan0 123#00");
+  ASSERT_TRUE(last.ok()) << last.status().to_string();
+  EXPECT_EQ(last->timestamp_ns, 9'223'372'035'999'999'000);
+  EXPECT_FALSE(parse_candump_line("(-1.000000) vcan0 123#00").ok());
+  EXPECT_FALSE(parse_candump_line("(.000000) vcan0 123#00").ok());
+  EXPECT_FALSE(parse_candump_line("(1.5) vcan0 123#00").ok());  // candump writes six digits
+}
+
+TEST(CandumpLog, FuzzPartlyHexFieldsAreRefused) {
+  EXPECT_FALSE(parse_candump_line("(1.000000) vcan0 12G#00").ok());
+  EXPECT_FALSE(parse_candump_line("(1.000000) vcan0 123#0G").ok());
+  EXPECT_FALSE(parse_candump_line("(1a.000000) vcan0 123#00").ok());
+  // The remote flag is the 'R' payload, never a bit of an 8-digit id.
+  EXPECT_FALSE(parse_candump_line("(1.000000) vcan0 40000123#00").ok());
+  EXPECT_TRUE(parse_candump_line("(1.000000) vcan0 1FFFFFFF#00").ok());
 }
 
 TEST(CandumpLog, WriterAppendsLines) {
