@@ -51,31 +51,60 @@ double signed_angle(const lib::Vector3& from, const lib::Vector3& to, const lib:
   return std::atan2(from.cross(to).dot(axis), from.dot(to));
 }
 
+// liburdfdom's links own their children; a link that is its own ancestor (which it accepts
+// beside the root) is a reference cycle that would outlive the model. Only the chain's values
+// are kept, so the child lists are cleared when the parse ends.
+struct ChildLinkCycleBreaker {
+  urdf::ModelInterface& model;
+  ~ChildLinkCycleBreaker() {
+    for (auto& [name, link] : model.links_) {
+      if (link) link->child_links.clear();
+    }
+  }
+};
+
 }  // namespace
 
 lib::Result<UrdfChain> UrdfChain::load(const std::filesystem::path& file,
                                        std::string_view base_link, std::string_view tip_link) {
   CGRASP_ASSIGN_OR_RETURN(const std::string xml, lib::read_input_file(file, lib::kMaxUrdfBytes, "URDF"));
-  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  return parse(xml, file.string(), base_link, tip_link);
+}
+
+lib::Result<UrdfChain> UrdfChain::parse(std::string_view xml, std::string_view source_name,
+                                        std::string_view base_link, std::string_view tip_link) {
+  const std::string source(source_name);
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(std::string(xml));
   if (!model) {
-    return lib::make_error(lib::ErrorCode::kParseError, "URDF %s: not a valid URDF", file.c_str());
+    return lib::make_error(lib::ErrorCode::kParseError, "URDF %s: not a valid URDF", source.c_str());
   }
+  const ChildLinkCycleBreaker breaker{*model};
   const std::string base(base_link);
   const std::string tip(tip_link);
   if (!model->getLink(base) || !model->getLink(tip)) {
     return lib::make_error(lib::ErrorCode::kNotFound, "URDF %s: link '%s' or '%s' missing",
-                           file.c_str(), base.c_str(), tip.c_str());
+                           source.c_str(), base.c_str(), tip.c_str());
   }
-  // Walk from the tip up to the base, then reverse.
+  // Walk from the tip up to the base, then reverse. liburdfdom accepts a link that is its own
+  // ancestor (a loop beside the tree's root): a walk longer than the link count is one.
+  const std::size_t max_steps = model->links_.size();
   std::vector<urdf::JointConstSharedPtr> chain;
   for (urdf::LinkConstSharedPtr link = model->getLink(tip); link->name != base;) {
     if (!link->parent_joint) {
       return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "URDF %s: '%s' is not below '%s'", file.c_str(), tip.c_str(),
+                             "URDF %s: '%s' is not below '%s'", source.c_str(), tip.c_str(),
                              base.c_str());
+    }
+    if (chain.size() == max_steps) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "URDF %s: the links above '%s' form a loop",
+                             source.c_str(), tip.c_str());
     }
     chain.insert(chain.begin(), link->parent_joint);
     link = model->getLink(link->parent_joint->parent_link_name);
+    if (!link) {
+      return lib::make_error(lib::ErrorCode::kParseError, "URDF %s: joint '%s' names a missing parent link",
+                             source.c_str(), chain.front()->name.c_str());
+    }
   }
   UrdfChain c;
   c.robot_name_ = model->getName();
@@ -87,7 +116,7 @@ lib::Result<UrdfChain> UrdfChain::load(const std::filesystem::path& file,
     if (joint->type != urdf::Joint::REVOLUTE || n == kNumJoints || !joint->limits) {
       return lib::make_error(lib::ErrorCode::kInvalidArgument,
                              "URDF %s: joint '%s' must be one of 6 revolute joints with limits",
-                             file.c_str(), joint->name.c_str());
+                             source.c_str(), joint->name.c_str());
     }
     c.X_parent_joint_[n] = pending;
     c.axis_[n] = lib::Vector3(joint->axis.x, joint->axis.y, joint->axis.z).normalized();
@@ -102,24 +131,34 @@ lib::Result<UrdfChain> UrdfChain::load(const std::filesystem::path& file,
   }
   if (n != kNumJoints) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                           "URDF %s: %d movable joints from '%s' to '%s', need 6", file.c_str(), n,
+                           "URDF %s: %d movable joints from '%s' to '%s', need 6", source.c_str(), n,
                            base.c_str(), tip.c_str());
   }
   c.X_J5E_ = pending;
   const lib::Status limits = c.limits_.validate();
   if (!limits.ok()) {
-    return lib::make_error(limits.code(), "URDF %s: %.*s", file.c_str(), static_cast<int>(limits.message().size()),
+    return lib::make_error(limits.code(), "URDF %s: %.*s", source.c_str(), static_cast<int>(limits.message().size()),
                            limits.message().data());
   }
   // The base mount: fixed joints from the root down to base_link.
+  std::size_t steps = 0;
   for (urdf::LinkConstSharedPtr link = model->getLink(base); link->parent_joint;) {
+    if (++steps > max_steps) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "URDF %s: the links above '%s' form a loop",
+                             source.c_str(), base.c_str());
+    }
     if (link->parent_joint->type != urdf::Joint::FIXED) {
       return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "URDF %s: base '%s' hangs from a movable joint '%s'", file.c_str(),
+                             "URDF %s: base '%s' hangs from a movable joint '%s'", source.c_str(),
                              base.c_str(), link->parent_joint->name.c_str());
     }
     c.X_RB_ = to_isometry(link->parent_joint->parent_to_joint_origin_transform) * c.X_RB_;
-    link = model->getLink(link->parent_joint->parent_link_name);
+    const std::string& parent = link->parent_joint->parent_link_name;
+    link = model->getLink(parent);
+    if (!link) {
+      return lib::make_error(lib::ErrorCode::kParseError, "URDF %s: link '%s' is missing", source.c_str(),
+                             parent.c_str());
+    }
   }
   return c;
 }

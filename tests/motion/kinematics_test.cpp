@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "cgrasp/lib/alloc_probe.hpp"
 #include "cgrasp/motion/robot_model.hpp"
@@ -256,6 +257,62 @@ TEST(Kinematics, UrdfChainMatchesAnalyticIk) {
   EXPECT_LE(worst_p, 1e-6);
   EXPECT_LE(worst_r, 1e-6);
   EXPECT_EQ(found, kSamples);
+}
+
+// A UR5 chain from the published DH (as tests/fuzz/motion/corpus/urdf/ur5_chain.urdf), with
+// every revolute joint's limits given as lower/upper and the wrist_2 joint's parent link.
+std::string ur5_urdf(const std::string& lower, const std::string& upper,
+                     const std::string& wrist_2_parent = "wrist_1_link") {
+  struct J { const char *name, *parent, *child, *xyz, *rpy, *axis; };
+  const J joints[] = {{"shoulder_pan_joint", "base_link", "shoulder_link", "0 0 0.089159", "0 0 0", "0 0 1"},
+                      {"shoulder_lift_joint", "shoulder_link", "upper_arm_link", "0 0.13585 0", "0 1.570796 0", "0 1 0"},
+                      {"elbow_joint", "upper_arm_link", "forearm_link", "0 -0.1197 0.425", "0 0 0", "0 1 0"},
+                      {"wrist_1_joint", "forearm_link", "wrist_1_link", "0 0 0.39225", "0 1.570796 0", "0 1 0"},
+                      {"wrist_2_joint", wrist_2_parent.c_str(), "wrist_2_link", "0 0.093 0", "0 0 0", "0 0 1"},
+                      {"wrist_3_joint", "wrist_2_link", "wrist_3_link", "0 0 0.09465", "0 0 0", "0 1 0"}};
+  std::string x = "<robot name=\"ur5\">\n";
+  for (const char* link : {"base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link",
+                           "wrist_2_link", "wrist_3_link", "tool0"}) {
+    x += std::string("<link name=\"") + link + "\"/>\n";
+  }
+  for (const J& j : joints) {
+    x += std::string("<joint name=\"") + j.name + "\" type=\"revolute\"><parent link=\"" + j.parent +
+         "\"/><child link=\"" + j.child + "\"/><origin xyz=\"" + j.xyz + "\" rpy=\"" + j.rpy + "\"/><axis xyz=\"" +
+         j.axis + "\"/><limit lower=\"" + lower + "\" upper=\"" + upper + "\" effort=\"150\" velocity=\"3.15\"/></joint>\n";
+  }
+  x += "<joint name=\"tool0_joint\" type=\"fixed\"><parent link=\"wrist_3_link\"/><child link=\"tool0\"/>"
+       "<origin xyz=\"0 0.0823 0\" rpy=\"-1.570796 0 0\"/></joint>\n</robot>\n";
+  return x;
+}
+
+TEST(Kinematics, UrdfChainFromTextGivesTheUrDescription) {
+  auto chain = UrdfChain::parse(ur5_urdf("-6.28", "6.28"), "ur5.urdf", "base_link", "tool0");
+  ASSERT_TRUE(chain.ok()) << chain.status().to_string();
+  auto d = chain->to_ur_description();
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  EXPECT_NEAR(d->dh.d1_m, 0.089159, 1e-6);
+  EXPECT_NEAR(d->dh.a2_m, -0.425, 1e-6);
+  EXPECT_NEAR(d->dh.d6_m, 0.0823, 1e-6);
+}
+
+// Issue 16: limits of +-1e300 are named by the URDF's own check (file, joint, range), not by a
+// planner setting such as "segment_length_rad".
+TEST(Kinematics, UrdfJointLimitsOf1e300AreNamedWithTheUrdf) {
+  auto chain = UrdfChain::parse(ur5_urdf("-1e300", "1e300"), "ur5.urdf", "base_link", "tool0");
+  ASSERT_EQ(chain.status().code(), lib::ErrorCode::kInvalidArgument);
+  const std::string message(chain.status().message());
+  EXPECT_EQ(message.rfind("URDF ur5.urdf: joint 0: position range [-1e+300, 1e+300] rad is empty or outside [-12.56", 0), 0u)
+      << message;
+  EXPECT_EQ(message.find("segment_length_rad"), std::string::npos) << message;
+}
+
+// A case of fuzz_urdf: a joint whose parent is its own child (liburdfdom accepts the loop beside
+// the root) ends the walk up from tool0 with an error, and the loop's links are freed (the ASan
+// build's leak check covers that).
+TEST(Kinematics, FuzzUrdfLoopAboveTheTipIsRefusedNotWalkedForever) {
+  auto chain = UrdfChain::parse(ur5_urdf("-6.28", "6.28", "wrist_2_link"), "loop.urdf", "base_link", "tool0");
+  ASSERT_EQ(chain.status().code(), lib::ErrorCode::kInvalidArgument) << chain.status().to_string();
+  EXPECT_EQ(chain.status().message(), "URDF loop.urdf: the links above 'tool0' form a loop");
 }
 
 TEST(Kinematics, UrdfBadInputIsATypedError) {

@@ -25,6 +25,10 @@ class UrdfChain {
   // joints are folded in; prismatic/continuous/floating joints are rejected).
   static lib::Result<UrdfChain> load(const std::filesystem::path& file,
                                      std::string_view base_link, std::string_view tip_link);
+  // The same from the URDF's text (at most kMaxUrdfBytes when read from a file); source_name
+  // stands in for the file in messages.
+  static lib::Result<UrdfChain> parse(std::string_view xml, std::string_view source_name,
+                                      std::string_view base_link, std::string_view tip_link);
 
   // X_BE at joint positions q (URDF joint order from base to tip).
   [[nodiscard]] lib::Isometry3 forward_kinematics(const JointVector& q) const noexcept;
