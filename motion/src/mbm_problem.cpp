@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <string_view>
@@ -77,6 +78,9 @@ class YamlDoc {
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node p, child(node, path, "position"));
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node o, child(node, path, "orientation"));
     CGRASP_ASSIGN_OR_RETURN(const std::vector<double> xyz, vector_of(p, join(path, "position"), {"x", "y", "z"}));
+    for (double v : xyz) {
+      if (std::abs(v) > kMaxScenePositionM) return error(p, join(path, "position"), "beyond 1000 m of the origin");
+    }
     CGRASP_ASSIGN_OR_RETURN(const std::vector<double> q,
                             vector_of(o, join(path, "orientation"), {"x", "y", "z", "w"}));
     // MoveIt writes quaternions with a few digits; accept a norm off by 1e-4, then normalise.
@@ -84,6 +88,8 @@ class YamlDoc {
     if (!X.ok()) return error(o, join(path, "orientation"), X.status().message());
     return *X;
   }
+
+  const std::string& name() const { return file_; }
 
   static std::string join(const std::string& path, const char* name) {
     return path.empty() ? std::string(name) : path + "." + name;
@@ -105,18 +111,16 @@ class YamlDoc {
   std::string file_;
 };
 
-lib::Result<YAML::Node> load_yaml(const std::filesystem::path& file) {
-  CGRASP_ASSIGN_OR_RETURN(const std::string text,
-                          lib::read_input_file(file, lib::kMaxYamlBytes, "MotionBenchMaker YAML"));
+lib::Result<YAML::Node> parse_yaml(std::string_view text, const std::string& source) {
   try {
-    YAML::Node root = YAML::Load(text);
-    CGRASP_RETURN_IF_ERROR(lib::check_unique_keys(root, file.string()));
+    YAML::Node root = YAML::Load(std::string(text));
+    CGRASP_RETURN_IF_ERROR(lib::check_unique_keys(root, source));
     return root;
   } catch (const YAML::ParserException& e) {
-    return make_error(ErrorCode::kParseError, "%s:%d:%d: %s", file.c_str(), e.mark.line + 1, e.mark.column + 1,
+    return make_error(ErrorCode::kParseError, "%s:%d:%d: %s", source.c_str(), e.mark.line + 1, e.mark.column + 1,
                       e.msg.c_str());
   } catch (const YAML::Exception& e) {
-    return make_error(ErrorCode::kIoError, "%s: %s", file.c_str(), e.what());
+    return make_error(ErrorCode::kIoError, "%s: %s", source.c_str(), e.what());
   }
 }
 
@@ -142,18 +146,35 @@ lib::Result<ScenePrimitive> parse_primitive(const YamlDoc& doc, const YAML::Node
   }
   CGRASP_ASSIGN_OR_RETURN(const std::vector<double> dims, doc.numbers(dims_node, path + ".dimensions", n));
   for (std::size_t i = 0; i < n; ++i) {
-    if (!(dims[i] > 0.0)) return doc.error(dims_node, path + ".dimensions", "dimensions must be > 0");
+    if (!(dims[i] > 0.0 && dims[i] <= kMaxPrimitiveSizeM)) {
+      return doc.error(dims_node, path + ".dimensions", "dimensions must lie in (0, 100] m");
+    }
     out.size_m[static_cast<int>(i)] = dims[i];
   }
   CGRASP_ASSIGN_OR_RETURN(out.X_WP, doc.pose(prim_pose, pose_path));
   return out;
 }
 
-}  // namespace
+// "<value> rad is outside [-4 pi, 4 pi]": a joint angle no UR joint (two turns) reaches.
+std::string joint_outside(double value_rad) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%g rad is outside [%g, %g]", value_rad, -kMaxJointPositionRad, kMaxJointPositionRad);
+  return text;
+}
 
-lib::Result<MbmScene> load_mbm_scene(const std::filesystem::path& file) {
-  CGRASP_ASSIGN_OR_RETURN(const YAML::Node root, load_yaml(file));
-  const YamlDoc doc(file.string());
+// yaml-cpp throws where a lookup meets a node of another kind than it expects (a key of a
+// scalar); such a document is malformed, and the throw becomes its parse error.
+template <typename Read>
+auto guarded(const YamlDoc& doc, Read read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const YAML::Exception& e) {
+    return make_error(ErrorCode::kParseError, "%s:%d:%d: %s", doc.name().c_str(), e.mark.line + 1, e.mark.column + 1,
+                      e.msg.c_str());
+  }
+}
+
+lib::Result<MbmScene> read_scene(const YamlDoc& doc, const YAML::Node& root) {
   CGRASP_ASSIGN_OR_RETURN(const YAML::Node world, doc.child(root, "", "world"));
   // Objects are read in the planning frame; a fixed frame other than it (a non-identity
   // transform) would move them, and is refused rather than ignored.
@@ -177,6 +198,7 @@ lib::Result<MbmScene> load_mbm_scene(const std::filesystem::path& file) {
       }
     }
   }
+  if (!world.IsMap()) return doc.error(world, "world", "expected a map");
   MbmScene scene;
   const YAML::Node objects = world["collision_objects"];
   if (!objects.IsDefined() || objects.IsNull()) return scene;  // an empty world is a valid scene
@@ -215,10 +237,8 @@ lib::Result<MbmScene> load_mbm_scene(const std::filesystem::path& file) {
   return scene;
 }
 
-lib::Result<MbmRequest> load_mbm_request(const std::filesystem::path& file,
-                                         const std::array<std::string, kNumJoints>& arm_joints) {
-  CGRASP_ASSIGN_OR_RETURN(const YAML::Node root, load_yaml(file));
-  const YamlDoc doc(file.string());
+lib::Result<MbmRequest> read_request(const YamlDoc& doc, const YAML::Node& root,
+                                     const std::array<std::string, kNumJoints>& arm_joints) {
   MbmRequest out;
   CGRASP_ASSIGN_OR_RETURN(const YAML::Node start, doc.child(root, "", "start_state"));
   CGRASP_ASSIGN_OR_RETURN(const YAML::Node js, doc.child(start, "start_state", "joint_state"));
@@ -228,6 +248,12 @@ lib::Result<MbmRequest> load_mbm_request(const std::filesystem::path& file,
                           doc.numbers(positions, "start_state.joint_state.position", 0));
   if (!names.IsSequence() || names.size() != values.size()) {
     return doc.error(names, "start_state.joint_state.name", "names and positions differ in length");
+  }
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (std::abs(values[i]) > kMaxJointPositionRad) {
+      return doc.error(positions[i], "start_state.joint_state.position[" + std::to_string(i) + "]",
+                       joint_outside(values[i]));
+    }
   }
   std::map<std::string, double, std::less<>> start_by_name;
   for (std::size_t i = 0; i < names.size(); ++i) start_by_name[names[i].Scalar()] = values[i];
@@ -245,17 +271,18 @@ lib::Result<MbmRequest> load_mbm_request(const std::filesystem::path& file,
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node n, doc.child(jc[i], path, "joint_name"));
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node p, doc.child(jc[i], path, "position"));
     CGRASP_ASSIGN_OR_RETURN(const double v, doc.number(p, path + ".position"));
+    if (std::abs(v) > kMaxJointPositionRad) return doc.error(p, path + ".position", joint_outside(v));
     goal_by_name[n.Scalar()] = v;
   }
   for (int j = 0; j < kNumJoints; ++j) {
     const auto s = start_by_name.find(arm_joints[static_cast<std::size_t>(j)]);
     if (s == start_by_name.end()) {
-      return make_error(ErrorCode::kInvalidArgument, "%s: start state has no joint '%s'", file.c_str(),
+      return make_error(ErrorCode::kInvalidArgument, "%s: start state has no joint '%s'", doc.name().c_str(),
                         arm_joints[static_cast<std::size_t>(j)].c_str());
     }
     const auto g = goal_by_name.find(arm_joints[static_cast<std::size_t>(j)]);
     if (g == goal_by_name.end()) {
-      return make_error(ErrorCode::kInvalidArgument, "%s: goal has no constraint on joint '%s'", file.c_str(),
+      return make_error(ErrorCode::kInvalidArgument, "%s: goal has no constraint on joint '%s'", doc.name().c_str(),
                         arm_joints[static_cast<std::size_t>(j)].c_str());
     }
     out.start_rad[j] = s->second;
@@ -267,6 +294,36 @@ lib::Result<MbmRequest> load_mbm_request(const std::filesystem::path& file,
                             doc.number(root["allowed_planning_time"], "allowed_planning_time"));
   }
   return out;
+}
+
+}  // namespace
+
+lib::Result<MbmScene> load_mbm_scene(const std::filesystem::path& file) {
+  CGRASP_ASSIGN_OR_RETURN(const std::string text,
+                          lib::read_input_file(file, lib::kMaxYamlBytes, "MotionBenchMaker YAML"));
+  return parse_mbm_scene(text, file.string());
+}
+
+lib::Result<MbmScene> parse_mbm_scene(std::string_view yaml, std::string_view source_name) {
+  const std::string source(source_name);
+  CGRASP_ASSIGN_OR_RETURN(const YAML::Node root, parse_yaml(yaml, source));
+  const YamlDoc doc(source);
+  return guarded(doc, [&] { return read_scene(doc, root); });
+}
+
+lib::Result<MbmRequest> load_mbm_request(const std::filesystem::path& file,
+                                         const std::array<std::string, kNumJoints>& arm_joints) {
+  CGRASP_ASSIGN_OR_RETURN(const std::string text,
+                          lib::read_input_file(file, lib::kMaxYamlBytes, "MotionBenchMaker YAML"));
+  return parse_mbm_request(text, file.string(), arm_joints);
+}
+
+lib::Result<MbmRequest> parse_mbm_request(std::string_view yaml, std::string_view source_name,
+                                          const std::array<std::string, kNumJoints>& arm_joints) {
+  const std::string source(source_name);
+  CGRASP_ASSIGN_OR_RETURN(const YAML::Node root, parse_yaml(yaml, source));
+  const YamlDoc doc(source);
+  return guarded(doc, [&] { return read_request(doc, root, arm_joints); });
 }
 
 lib::Result<std::vector<MbmProblem>> load_mbm_family(const std::filesystem::path& folder,
@@ -337,8 +394,27 @@ void sample_disc(const lib::Vector3& c, const lib::Vector3& x, const lib::Vector
 
 }  // namespace
 
-void sample_primitive_surfaces(const MbmScene& scene, double spacing_m, std::vector<Eigen::Vector3f>& points_W) {
+lib::Status sample_primitive_surfaces(const MbmScene& scene, double spacing_m, std::vector<Eigen::Vector3f>& points_W,
+                                      std::size_t max_points) {
+  if (!(std::isfinite(spacing_m) && spacing_m > 0.0)) {
+    return make_error(ErrorCode::kInvalidArgument, "surface sampling: spacing %g m must be finite and > 0", spacing_m);
+  }
   const double s = spacing_m;
+  // An upper bound of the samples below, in doubles, so that no count overflows an int.
+  double needed = 0.0;
+  for (const ScenePrimitive& p : scene.primitives) {
+    const double a = p.size_m[0] / s + 2.0, b = p.size_m[1] / s + 2.0, c = p.size_m[2] / s + 2.0;
+    switch (p.shape) {
+      case PrimitiveShape::kBox: needed += 2.0 * (a * b + b * c + c * a); break;
+      case PrimitiveShape::kCylinder: needed += (2.0 * b + a + 2.0) * (2.0 * M_PI * b + 7.0); break;
+      case PrimitiveShape::kSphere: needed += (M_PI * a + 2.0) * (2.0 * M_PI * a + 2.0); break;
+    }
+  }
+  if (!(needed <= static_cast<double>(max_points))) {
+    return make_error(ErrorCode::kCapacityExceeded,
+                      "surface sampling: %zu primitives need up to %.3g points at %g m spacing, more than %zu",
+                      scene.primitives.size(), needed, s, max_points);
+  }
   for (const ScenePrimitive& p : scene.primitives) {
     const lib::Matrix3 R = p.X_WP.linear();
     const lib::Vector3 o = p.X_WP.translation();
@@ -387,6 +463,7 @@ void sample_primitive_surfaces(const MbmScene& scene, double spacing_m, std::vec
       }
     }
   }
+  return lib::Status();
 }
 
 }  // namespace cgrasp::motion

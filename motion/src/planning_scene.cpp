@@ -14,7 +14,7 @@ lib::Result<std::unique_ptr<PlanningScene>> PlanningScene::create(const RobotMod
   MbmScene scene;
   scene.primitives.assign(primitives.begin(), primitives.end());
   std::vector<Eigen::Vector3f> points_W;
-  sample_primitive_surfaces(scene, 0.5 * config.voxel_m, points_W);
+  CGRASP_RETURN_IF_ERROR(sample_primitive_surfaces(scene, 0.5 * config.voxel_m, points_W));
 
   // The workspace: the robot's reach around its base, grown to hold every surface point.
   const lib::Vector3 base_W = robot.X_WB().translation();

@@ -134,6 +134,66 @@ TEST(MbmProblem, DuplicateKeyInASceneNamesBothLines) {
             std::string_view::npos) << r.status().message();
 }
 
+// A case of fuzz_mbm: a key looked up in a node of another kind (world: a scalar) is a parse
+// error, not a YAML::BadSubscript thrown out of the reader.
+TEST(MbmProblem, FuzzWorldThatIsAScalarIsAParseError) {
+  auto r = parse_mbm_scene("world: 3\n", "scene0001.yaml");
+  ASSERT_EQ(r.status().code(), lib::ErrorCode::kParseError);
+  EXPECT_EQ(r.status().message(), "scene0001.yaml:1:8: key 'world': expected a map");
+  auto objects = parse_mbm_scene("world:\n  collision_objects:\n    - 7\n", "scene0002.yaml");
+  ASSERT_EQ(objects.status().code(), lib::ErrorCode::kParseError);
+  EXPECT_NE(objects.status().message().find("scene0002.yaml:3:7: key 'world.collision_objects[0]'"), std::string_view::npos)
+      << objects.status().message();
+}
+
+// A primitive of 1e300 m is refused where it is read, and a sampler asked for more points than
+// it holds says so before it allocates anything.
+TEST(MbmProblem, HugePrimitiveIsRefusedAndSamplingIsCapped) {
+  auto huge = parse_mbm_scene(
+      "world:\n  collision_objects:\n    - id: a\n      primitives:\n        - type: box\n"
+      "          dimensions: [1e300, 1, 1]\n      primitive_poses:\n"
+      "        - position: [0, 0, 0]\n          orientation: [0, 0, 0, 1]\n", "scene0001.yaml");
+  ASSERT_EQ(huge.status().code(), lib::ErrorCode::kParseError);
+  EXPECT_EQ(huge.status().message(),
+            "scene0001.yaml:6:23: key 'world.collision_objects[0].primitives[0].dimensions': dimensions must lie in (0, 100] m");
+  auto far = parse_mbm_scene(
+      "world:\n  collision_objects:\n    - id: a\n      primitives:\n        - type: sphere\n"
+      "          dimensions: [1]\n      primitive_poses:\n"
+      "        - position: [1e9, 0, 0]\n          orientation: [0, 0, 0, 1]\n", "scene0001.yaml");
+  ASSERT_EQ(far.status().code(), lib::ErrorCode::kParseError);
+  EXPECT_NE(far.status().message().find("position': beyond 1000 m of the origin"), std::string_view::npos)
+      << far.status().message();
+
+  MbmScene scene;
+  ScenePrimitive box;
+  box.shape = PrimitiveShape::kBox;
+  box.size_m = {100.0, 100.0, 100.0};
+  scene.primitives.push_back(box);
+  std::vector<Eigen::Vector3f> points;
+  const lib::Status capped = sample_primitive_surfaces(scene, 0.0005, points);
+  EXPECT_EQ(capped.code(), lib::ErrorCode::kCapacityExceeded) << capped.to_string();
+  EXPECT_TRUE(points.empty());
+  EXPECT_EQ(sample_primitive_surfaces(scene, 0.0, points).code(), lib::ErrorCode::kInvalidArgument);
+  EXPECT_TRUE(sample_primitive_surfaces(scene, 1.0, points).ok());
+  EXPECT_LE(points.size(), 2u * 3u * 102u * 102u);
+}
+
+// A case of tests/apps/hostile_inputs.py: a request's joint of 1e300 rad is refused where it is
+// read, naming its key.
+TEST(MbmProblem, RequestJointOf1e300IsRefusedWhereItIsRead) {
+  const std::string goal = "goal_constraints:\n  - joint_constraints:\n      - joint_name: shoulder_pan_joint\n        position: ";
+  auto start = parse_mbm_request("start_state:\n  joint_state:\n    name: [shoulder_pan_joint]\n    position: [1e300]\n" +
+                                     goal + "0\n", "request0001.yaml");
+  ASSERT_EQ(start.status().code(), lib::ErrorCode::kParseError);
+  EXPECT_EQ(start.status().message(),
+            "request0001.yaml:4:16: key 'start_state.joint_state.position[0]': 1e+300 rad is outside [-12.5664, 12.5664]");
+  auto goal_far = parse_mbm_request("start_state:\n  joint_state:\n    name: [shoulder_pan_joint]\n    position: [0]\n" +
+                                        goal + "-20\n", "request0001.yaml");
+  ASSERT_EQ(goal_far.status().code(), lib::ErrorCode::kParseError);
+  EXPECT_NE(goal_far.status().message().find("joint_constraints[0].position': -20 rad is outside"), std::string_view::npos)
+      << goal_far.status().message();
+}
+
 TEST(MbmProblem, DevZeroSceneIsNotARegularFile) {
   auto r = load_mbm_scene("/dev/zero");
   ASSERT_EQ(r.status().code(), lib::ErrorCode::kIoError);
@@ -161,7 +221,7 @@ TEST(MbmProblem, SurfaceSamplesLieOnAndCoverThePrimitives) {
   scene.primitives.push_back(cyl);
   const double spacing = 0.01;
   std::vector<Eigen::Vector3f> points;
-  sample_primitive_surfaces(scene, spacing, points);
+  ASSERT_TRUE(sample_primitive_surfaces(scene, spacing, points).ok());
   ASSERT_GT(points.size(), 100u);
   std::vector<lib::Vector3> box_pts;
   for (const auto& pf : points) {

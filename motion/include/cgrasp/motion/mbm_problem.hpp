@@ -12,8 +12,10 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -55,12 +57,25 @@ inline const std::array<std::string, kNumJoints> kUrArmJointNames = {
     "shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
     "wrist_1_joint",      "wrist_2_joint",       "wrist_3_joint"};
 
+// A primitive's dimensions lie in (0, kMaxPrimitiveSizeM], every position within
+// kMaxScenePositionM of the origin of its frame; a request's joint angles within
+// +-kMaxJointPositionRad (joint_types.hpp).
+inline constexpr double kMaxPrimitiveSizeM = 100.0;
+inline constexpr double kMaxScenePositionM = 1000.0;
+
 // Errors name the file, the key path and the line: kNotFound (no file), kParseError (bad YAML,
-// missing or malformed key, unknown primitive type, non-unit quaternion, a non-positive
-// dimension), kInvalidArgument (an arm joint missing from the start state or the goal).
+// missing or malformed key, unknown primitive type, non-unit quaternion, a dimension, a
+// position or a joint angle out of its range), kInvalidArgument (an arm joint missing from the start state or
+// the goal).
 [[nodiscard]] lib::Result<MbmScene> load_mbm_scene(const std::filesystem::path& file);
 [[nodiscard]] lib::Result<MbmRequest> load_mbm_request(
     const std::filesystem::path& file,
+    const std::array<std::string, kNumJoints>& arm_joints = kUrArmJointNames);
+// The same from a file's text (at most kMaxYamlBytes when read from a file); source_name
+// stands in for the file in messages.
+[[nodiscard]] lib::Result<MbmScene> parse_mbm_scene(std::string_view yaml, std::string_view source_name);
+[[nodiscard]] lib::Result<MbmRequest> parse_mbm_request(
+    std::string_view yaml, std::string_view source_name,
     const std::array<std::string, kNumJoints>& arm_joints = kUrArmJointNames);
 
 // Every sceneNNNN.yaml / requestNNNN.yaml pair in folder, by number. kNotFound when the folder
@@ -69,11 +84,16 @@ inline const std::array<std::string, kNumJoints> kUrArmJointNames = {
     const std::filesystem::path& folder,
     const std::array<std::string, kNumJoints>& arm_joints = kUrArmJointNames);
 
+// Surface samples a planning scene holds at most (12 bytes each): 8 Mi, a 10 m table at 5 mm.
+inline constexpr std::size_t kMaxSurfacePoints = std::size_t{1} << 23;
+
 // Points on the surfaces of the scene's primitives in W, appended to points_W: grids and rings
 // no more than spacing_m apart, so every surface point lies within spacing_m of a sample (for an
 // occupancy octree, spacing of half a voxel marks the voxels a surface passes through).
-// Precondition: spacing_m > 0.
-void sample_primitive_surfaces(const MbmScene& scene, double spacing_m,
-                               std::vector<Eigen::Vector3f>& points_W);
+// kInvalidArgument for a spacing that is not finite and > 0; kCapacityExceeded, before any
+// point is added, when the samples would number more than max_points.
+[[nodiscard]] lib::Status sample_primitive_surfaces(const MbmScene& scene, double spacing_m,
+                                                    std::vector<Eigen::Vector3f>& points_W,
+                                                    std::size_t max_points = kMaxSurfacePoints);
 
 }  // namespace cgrasp::motion
