@@ -2,6 +2,12 @@
 # CI stage: every libFuzzer target (tests/fuzz/<module>/, executables fuzz_*) runs for a fixed
 # number of executions under ASan+UBSan; any crash, leak or sanitizer report fails the stage.
 # Crash inputs and the run logs are kept in build/ci-artifacts/fuzz/.
+# Per target, two settings differ from the defaults (CGRASP_FUZZ_RUNS runs, 512-byte inputs):
+# - max_len: inputs must be as long as a real file of their kind to reach past its first
+#   sections (a 6-joint URDF is about 2 KB, a robot description or a pick cell 1-2 KB);
+# - runs: the YAML readers run at about 400-1000 inputs/s under ASan (yaml-cpp parses every
+#   input, the config fuzzer five times), so they get fewer runs to keep the stage's time small
+#   (CI's total is close to its limit); CGRASP_FUZZ_RUNS scales them alike.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 "$root/scripts/install-packages.sh" "$root/scripts/packages/build.txt" "$root/scripts/packages/fuzz.txt"
@@ -9,6 +15,8 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 build="$root/build/ci-fuzz"
 artifacts="$root/build/ci-artifacts/fuzz"
 runs=${CGRASP_FUZZ_RUNS:-100000}
+declare -A max_len_for=([fuzz_config_readers]=4096 [fuzz_urdf]=4096 [fuzz_mbm]=1024 [fuzz_benchmark_log]=2048)
+declare -A runs_percent_for=([fuzz_config_readers]=20 [fuzz_mbm]=30)
 mkdir -p "$artifacts"
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -21,12 +29,13 @@ targets=$(ninja -C "$build" -t targets all | sed -n 's/^\(fuzz_[A-Za-z0-9_]*\): 
 # shellcheck disable=SC2086
 cmake --build "$build" --target $targets -j"$(nproc)"
 
-# Committed seeds: tests/fuzz/<module>/corpus/ belongs to the fuzzers that folder declares.
+# Committed seeds: tests/fuzz/<module>/corpus/<name>/ belongs to fuzz_<name>, else
+# tests/fuzz/<module>/corpus/ to every fuzzer that folder declares.
 seeds_for() {
   local name=${1#fuzz_} dir
   for dir in "$root"/tests/fuzz/*/; do
     if [ -d "$dir/corpus" ] && grep -q "cgrasp_add_fuzzer($name " "$dir/CMakeLists.txt"; then
-      echo "$dir/corpus"
+      if [ -d "$dir/corpus/$name" ]; then echo "$dir/corpus/$name"; else echo "$dir/corpus"; fi
     fi
   done
 }
@@ -37,9 +46,11 @@ for t in $targets; do
   corpus="$build/corpus/$t"  # new inputs go here; the committed seeds are only read
   mkdir -p "$corpus"
   seeds=$(seeds_for "$t")
-  echo "fuzz: $t -runs=$runs, seeds: ${seeds:-none}"
+  t_runs=$(( runs * ${runs_percent_for[$t]:-100} / 100 ))
+  max_len=${max_len_for[$t]:-512}
+  echo "fuzz: $t -runs=$t_runs -max_len=$max_len, seeds: ${seeds:-none}"
   # shellcheck disable=SC2086
-  if ! (cd "$artifacts" && timeout 600 "$exe" -runs="$runs" -max_len=512 -timeout=10 \
+  if ! (cd "$artifacts" && timeout 600 "$exe" -runs="$t_runs" -max_len="$max_len" -timeout=10 \
         -artifact_prefix="$artifacts/$t-" "$corpus" $seeds >"$artifacts/$t.log" 2>&1); then
     echo "fuzz: $t FAILED (see $artifacts/$t.log)" >&2
     tail -n 30 "$artifacts/$t.log" >&2
