@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "command_registry.hpp"
@@ -33,6 +34,30 @@ std::string unknown_subcommand(CLI::App& app, int argc, char** argv) {
   return {};
 }
 
+// The first option word that neither the subcommand it follows nor a parent knows ("cgrasp
+// grasp --no-such-option"): CLI11 reports a missing required argument before such a word, and
+// then never names it. Words that read as numbers are option values ("--resolution -1").
+std::string unknown_option(CLI::App& app, int argc, char** argv) {
+  CLI::App* level = &app;
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.size() < 2 || word[0] != '-') {
+      for (CLI::App* s : level->get_subcommands([](CLI::App*) { return true; })) {
+        if (s->check_name(word)) level = s;
+      }
+      continue;
+    }
+    char* end = nullptr;
+    (void)std::strtod(word.c_str(), &end);
+    if (end != word.c_str() && *end == '\0') continue;
+    const std::string name = word.substr(0, word.find('='));
+    bool known = false;
+    for (CLI::App* a = level; a != nullptr && !known; a = a->get_parent()) known = a->get_option_no_throw(name) != nullptr;
+    if (!known) return "unknown option '" + name.substr(0, 64) + "' of '" + level->get_name() + "'";
+  }
+  return {};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -48,6 +73,12 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    if (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr) {
+      if (const std::string unknown = unknown_option(app, argc, argv); !unknown.empty()) {
+        std::fprintf(stderr, "cgrasp: %s\nRun with --help for more information.\n", unknown.c_str());
+        return 2;
+      }
+    }
     const int code = app.exit(e);
     // CLI11 reports --help / --version as "errors" with code 0; usage errors exit 2.
     return code == 0 ? 0 : 2;

@@ -204,6 +204,14 @@ TEST_F(CgraspCli, UnknownSubcommandIsNamedAsSuch) {
   expect_usage_error(run("world integrat x.pcd"), {"unknown subcommand 'integrat' of 'world'", "integrate"});
 }
 
+// A case of tests/apps/hostile_inputs.py: with a required argument also missing, the unknown
+// option is named (CLI11 alone names only the missing argument).
+TEST_F(CgraspCli, UnknownOptionIsNamedBeforeAMissingArgument) {
+  expect_usage_error(run("grasp --no-such-option"), {"unknown option '--no-such-option' of 'grasp'"});
+  expect_usage_error(run("plan mbm --bogus=3"), {"unknown option '--bogus' of 'mbm'"});
+  expect_usage_error(run("world integrate --resolution -1"), {"--resolution: '-1' is outside [0.001, 1]"});
+}
+
 TEST_F(CgraspCli, WorldIntegrateResolutionMinusOneOrNanIsRefused) {
   const fs::path file = write_pcd("p.pcd", "0 0 1\n", 1);
   expect_usage_error(run("world integrate '" + file.string() + "' --resolution -1"),
