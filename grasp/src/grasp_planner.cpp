@@ -14,7 +14,10 @@
 namespace cgrasp::grasp {
 
 namespace {
-
+// The hand moves back along its approach to clear a table plane only when the approach runs
+// into the plane at least this steeply (cosine to the plane's normal, 60 deg): nearer parallel,
+// backing off lifts it little and mostly takes the fingers off the object.
+constexpr float kMinTableLiftCos = 0.5f;
 // A plane normal closer than this (sin of the angle) to the approach gives no table axis.
 constexpr float kMinTiltForTableAxis = 0.05f;
 // A table axis within this of a rotation of the series is that rotation.
@@ -363,10 +366,50 @@ GraspPlanner::Rotation GraspPlanner::evaluate(float c, float s, std::span<const 
     const float near = cz[i] <= r1 ? v : std::numeric_limits<float>::infinity();
     zc = std::min(zc, std::fabs(x) <= half_w ? near : std::numeric_limits<float>::infinity());
   }
-  out.zc = zc;
-  if (!(out.zc >= -shape_.r1_m)) {
+  if (!(zc >= -shape_.r1_m)) {
+    out.zc = zc;
     ++last_.search.pulled_back;  // something sticks out toward the hand: the centre leaves the gathered ball
     return out;
+  }
+  // The hand stays table_clearance_m clear of every removed table plane. Not in the paper: when
+  // the fingers at the first contact would reach past a plane the approach runs into (an object
+  // lower than the fingers are long), the hand stops short along the approach, fingertips just
+  // above the table, as a robot would; what it then envelops is judged as for any grasp.
+  const float clearance = static_cast<float>(config_.table_clearance_m);
+  std::array<float, kMaxPlanes> lowest{};  // per plane: the hand's lowest sample at zc = 0
+  bool lifted = false;
+  for (std::size_t p = 0; p < planes_N.size(); ++p) {
+    const Eigen::Vector3f& pn = planes_N[p].n_F;
+    lowest[p] = std::numeric_limits<float>::infinity();
+    for (std::size_t k = 0; k < hand_sample_count_; ++k) {
+      const Eigen::Vector3f& g = hand_samples_G_[k];
+      lowest[p] = std::min(lowest[p], pn.x() * (c * g.x() - s * g.y()) + pn.y() * (s * g.x() + c * g.y()) +
+                                          pn.z() * g.z() + planes_N[p].d);
+    }
+    if (lowest[p] + pn.z() * zc >= clearance) continue;
+    if (!(pn.z() < -kMinTableLiftCos)) {  // moving back along the approach does not lift the hand off it
+      out.zc = zc;
+      ++last_.search.table_hits;
+      return out;
+    }
+    zc = (clearance - lowest[p]) / pn.z();
+    lifted = true;
+  }
+  out.zc = zc;
+  if (lifted) {
+    // The obstacles are loaded for a centre within r1 of the approach point (load_local); and
+    // moving back lifts the hand off one plane but may bring it nearer another (a wall).
+    if (!(zc >= -shape_.r1_m)) {
+      ++last_.search.table_hits;
+      return out;
+    }
+    for (std::size_t p = 0; p < planes_N.size(); ++p) {
+      if (lowest[p] + planes_N[p].n_F.z() * zc < clearance - kContactToleranceM) {
+        ++last_.search.table_hits;
+        return out;
+      }
+    }
+    ++last_.search.table_lifts;
   }
   // III.G: no observed or unseen point may fall inside the hand. Blocks of kBlock points end
   // the test at the first block with a collision; the scan starts at the block that hit the
@@ -418,17 +461,6 @@ GraspPlanner::Rotation GraspPlanner::evaluate(float c, float s, std::span<const 
     e += static_cast<std::size_t>(shape_.envelops(x, y, lz[i] - zc) & (e < e_max));
   }
   CGRASP_INVARIANT(enveloped_xy_.resize(e).ok(), "buffers are sized for every point at create()");
-  // The hand stays clear of every removed table plane.
-  for (const Plane& plane : planes_N) {
-    for (std::size_t k = 0; k < hand_sample_count_; ++k) {
-      const Eigen::Vector3f& g = hand_samples_G_[k];
-      const Eigen::Vector3f q(c * g.x() - s * g.y(), s * g.x() + c * g.y(), g.z() + out.zc);
-      if (plane.signed_distance(q) < static_cast<float>(config_.table_clearance_m)) {
-        ++last_.search.table_hits;
-        return out;
-      }
-    }
-  }
   out.enveloped = static_cast<int>(enveloped_xy_.size());
   if (out.enveloped < config_.min_enveloped_points) {
     ++last_.search.too_few_points;

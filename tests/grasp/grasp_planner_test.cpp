@@ -96,7 +96,9 @@ TEST(GraspPlanner, StageTimesInWallAndCpuAddUpToTheTotals) {
     EXPECT_LE(sum, t->total_ms + 1e-3);
     // Most of the CPU time is in the stages; the wall time between them may also hold a wait
     // for a core on a loaded machine.
-    if (t == &r->cpu_times) EXPECT_GT(sum, 0.5 * t->total_ms);
+    if (t == &r->cpu_times) {
+      EXPECT_GT(sum, 0.5 * t->total_ms);
+    }
   }
   // A thread cannot use more CPU than the wall time it ran (one thread, 10 us of clock skew).
   EXPECT_LE(r->cpu_times.total_ms, r->times.total_ms + 0.01);

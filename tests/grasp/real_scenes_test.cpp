@@ -29,11 +29,10 @@ std::vector<std::filesystem::path> real_clouds() {
   return files;
 }
 
-// The floor is what the search reaches now (15 of the 18 shared captures, 10 of the 12
-// labelled): a regression fails it. The target is 90% (docs/grasp.md lists the failures:
-// stacked boxes taken as one object, a closed cloud without a sensor).
-constexpr double kMinHeldFraction = 0.8;
-constexpr double kMinLabelledHeldFraction = 0.8;
+// The floor is the target, 90%, which the search reaches (17 of the 18 shared captures, 12 of
+// the 12 labelled): a regression fails it. docs/grasp.md says why the one capture fails.
+constexpr double kMinHeldFraction = 0.9;
+constexpr double kMinLabelledHeldFraction = 0.9;
 
 TEST(RealScenes, RealCapturesGetGraspsThatEncloseOneObject) {
   const std::vector<std::filesystem::path> files = real_clouds();

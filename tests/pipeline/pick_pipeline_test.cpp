@@ -130,9 +130,9 @@ TEST(PickPipeline, OtherSyntheticScenesArePicked) {
 }
 
 // Every shared real capture, placed by its own table (capture_placement.hpp). The floor is
-// below what the pick reaches now (7 of the 18 on an idle machine; a loaded one loses the odd
-// RTDE sample): a regression fails it. The target is 80% (docs/pipeline.md lists the failures).
-constexpr double kMinPickedFraction = 0.3;
+// below what the pick reaches now (12 of the 18; a loaded machine loses the odd RTDE sample):
+// a regression fails it. The target is 80% (docs/pipeline.md lists the failures).
+constexpr double kMinPickedFraction = 0.55;
 
 TEST(PickPipeline, RealCapturesArePlacedByTheirTableAndPicked) {
   std::vector<std::filesystem::path> files;

@@ -131,7 +131,9 @@ struct PointCounts {
 };
 
 struct SearchCounts {
-  std::size_t normals_tried = 0, rotations = 0, collisions = 0, neighbour_hits = 0, table_hits = 0, pulled_back = 0,
+  // table_lifts: rotations whose hand stopped short of the first contact to clear the table.
+  std::size_t normals_tried = 0, rotations = 0, collisions = 0, neighbour_hits = 0, table_hits = 0, table_lifts = 0,
+              pulled_back = 0,
               too_few_points = 0, width_rejects = 0, variance_rejects = 0, valid = 0,
               degenerate_normals = 0;  // candidates skipped: no normal (III.D.1 degenerate)
 };
