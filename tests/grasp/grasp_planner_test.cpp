@@ -4,6 +4,7 @@
 
 #include <array>
 #include <chrono>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <span>
@@ -397,6 +398,53 @@ TEST(GraspPlanner, BallOnATableIsGraspedWithTheHandAboveTheTable) {
           if (!shape.in_c_c(xx, yy, zz)) continue;
           EXPECT_GT((g.X_FG.cast<float>() * Eigen::Vector3f(xx, yy, zz)).z(), 0.f);
         }
+      }
+    }
+  }
+}
+
+// A 50 mm ball under the 2F-85 with its full body: at the first contact its fingers reach
+// 46 mm past the C's centre, through the table; the hand stops short along the approach, the
+// fingertips above the table, and still holds the ball from both sides.
+TEST(GraspPlanner, AHandOverALowBallStopsShortOfTheTable) {
+  auto gripper = load_gripper(std::filesystem::path(CGRASP_SOURCE_DIR) / "grasp/grippers/robotiq_2f85_full_body.yaml");
+  ASSERT_TRUE(gripper.ok()) << gripper.status().to_string();
+  GraspConfig config;
+  config.gripper = *gripper;
+  const Eigen::Vector3f centre(0.f, 0.f, 0.025f);
+  const float radius = 0.025f;
+  auto cloud = test::sphere_view(centre, radius, kCamera, 0.003f);
+  std::erase_if(cloud, [](const Eigen::Vector3f& p) { return p.z() < 0.002f; });
+  for (float x = -0.3f; x <= 0.3f; x += 0.005f) {
+    for (float y = -0.3f; y <= 0.3f; y += 0.005f) {
+      if (x * x + y * y > 0.03f * 0.03f) cloud.emplace_back(x, y, 0.f);
+    }
+  }
+  auto p = planner(config);
+  auto r = p->plan(input_of(cloud), lib::Deadline::never());
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_GT(r->search.table_lifts, 0u);
+  const CShape shape = CShape::from(p->config().gripper);
+  const Eigen::Isometry3f X_GF = r->grasp.X_FG.inverse().cast<float>();
+  const std::vector<Eigen::Vector3f> hidden = test::sphere_view(centre, radius, -kCamera, 0.003f);
+  int enveloped = 0;
+  for (const std::vector<Eigen::Vector3f>* half : std::array<const std::vector<Eigen::Vector3f>*, 2>{&hidden, &cloud}) {
+    for (const Eigen::Vector3f& p_F : *half) {
+      if (p_F.z() < 0.001f) continue;  // table points
+      const Eigen::Vector3f q = X_GF * p_F;
+      EXPECT_FALSE(shape.collides(q.x(), q.y(), q.z())) << p_F.transpose();
+      enveloped += shape.envelops(q.x(), q.y(), q.z());
+    }
+  }
+  EXPECT_GT(enveloped, 20);
+  // The whole hand, fingertips included, stays table_clearance_m above the table (1 mm for
+  // the sampling of the outline).
+  const float lowest_allowed = static_cast<float>(config.table_clearance_m) - 0.001f;
+  for (float xx : {-0.5f * shape.width_m, 0.5f * shape.width_m}) {
+    for (float yy = -shape.r2_m; yy <= shape.r2_m; yy += 0.002f) {
+      for (float zz = -shape.r2_m; zz <= shape.r2_m; zz += 0.002f) {
+        if (!shape.in_c_c(xx, yy, zz)) continue;
+        EXPECT_GT((r->grasp.X_FG.cast<float>() * Eigen::Vector3f(xx, yy, zz)).z(), lowest_allowed) << yy << " " << zz;
       }
     }
   }
