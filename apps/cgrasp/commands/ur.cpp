@@ -109,16 +109,24 @@ int run_status(const StatusOptions& o) {
   const std::string version = std::to_string(v.major) + "." + std::to_string(v.minor) + "." +
                               std::to_string(v.bugfix) + "." + std::to_string(v.build);
   nlohmann::json q = nlohmann::json::array();
-  for (int j = 0; j < hal::kArmJoints; ++j) q.push_back(st.q_rad[j]);
+  nlohmann::json tcp = nlohmann::json::array();
+  for (int j = 0; j < hal::kArmJoints; ++j) {
+    q.push_back(st.q_rad[j]);
+    tcp.push_back(arm.tcp_pose()[j]);
+  }
   if (o.json) {
-    app::print_json({{"status", r.ok() ? "ok" : std::string(lib::to_string(r.code()))},
-                     {"controller_version", version},
-                     {"robot_time_s", st.robot_time_s},
-                     {"q_rad", q},
-                     {"robot_mode", arm.robot_mode()},
-                     {"safety_mode", arm.safety_mode()},
-                     {"safety", std::string(hal::to_string(arm.safety()))},
-                     {"runtime_state", arm.runtime_state()}});
+    nlohmann::json doc = {{"status", r.ok() ? "ok" : std::string(lib::to_string(r.code()))},
+                          {"controller_version", version},
+                          {"robot_time_s", st.robot_time_s},
+                          {"q_rad", q},
+                          {"tcp_pose", tcp},
+                          {"tcp_disagreement_m", arm.tcp_disagreement_m()},
+                          {"robot_mode", arm.robot_mode()},
+                          {"safety_mode", arm.safety_mode()},
+                          {"safety", std::string(hal::to_string(arm.safety()))},
+                          {"runtime_state", arm.runtime_state()}};
+    if (!r.ok()) doc["error"] = std::string(r.message());
+    app::print_json(doc);
   } else {
     std::printf("controller %s at %s:%d, robot time %.3f s\n", version.c_str(), o.host.c_str(), o.port,
                 st.robot_time_s);
@@ -126,6 +134,10 @@ int run_status(const StatusOptions& o) {
                 st.q_rad[4], st.q_rad[5]);
     std::printf("  robot_mode %d, safety_mode %d (%s), runtime_state %u\n", arm.robot_mode(), arm.safety_mode(),
                 std::string(hal::to_string(arm.safety())).c_str(), arm.runtime_state());
+    std::printf("  actual_TCP_pose [m, rad]: %.4f %.4f %.4f %.4f %.4f %.4f (%.2f mm from the forward kinematics)\n",
+                arm.tcp_pose()[0], arm.tcp_pose()[1], arm.tcp_pose()[2], arm.tcp_pose()[3], arm.tcp_pose()[4],
+                arm.tcp_pose()[5], arm.tcp_disagreement_m() * 1e3);
+    if (!r.ok()) std::fprintf(stderr, "cgrasp ur status: %s\n", r.to_string().c_str());
   }
   arm.disconnect();
   return r.ok() ? 0 : app::exit_code_for(r.code());

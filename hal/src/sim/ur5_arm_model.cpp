@@ -2,16 +2,12 @@
 
 #include <array>
 #include <cmath>
-#include <numbers>
+
+#include "cgrasp/hal/ur/ur_kinematics.hpp"
 
 namespace cgrasp::hal::sim {
 namespace {
 
-// Universal Robots' UR5 DH table (m, rad).
-constexpr std::array<double, 6> kD{0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823};
-constexpr std::array<double, 6> kA{0.0, -0.425, -0.39225, 0.0, 0.0, 0.0};
-constexpr std::array<double, 6> kAlpha{std::numbers::pi / 2, 0.0, 0.0, std::numbers::pi / 2, -std::numbers::pi / 2,
-                                       0.0};
 // UR's published UR5 link masses [kg], links 1..6.
 constexpr std::array<double, 6> kMassKg{3.7, 8.393, 2.275, 1.219, 1.219, 0.1879};
 constexpr double kGravityM_s2 = 9.81;
@@ -19,26 +15,7 @@ constexpr double kGravityM_s2 = 9.81;
 // smooth trigonometry, far below the model's own resolution.
 constexpr double kStepS = 1e-6;
 
-// X_B_Li for i = 1..n (n <= 6), standard DH: Rz(theta) Tz(d) Tx(a) Rx(alpha).
-lib::Isometry3 dh_chain(const lib::Vector6& q, int n) noexcept {
-  lib::Isometry3 x = lib::Isometry3::Identity();
-  for (int i = 0; i < n; ++i) {
-    const double ct = std::cos(q[i]), st = std::sin(q[i]);
-    const double ca = std::cos(kAlpha[i]), sa = std::sin(kAlpha[i]);
-    lib::Matrix4 m;
-    m << ct, -st * ca, st * sa, kA[i] * ct,  //
-        st, ct * ca, -ct * sa, kA[i] * st,   //
-        0.0, sa, ca, kD[i],                  //
-        0.0, 0.0, 0.0, 1.0;
-    x = x * lib::Isometry3(m);
-  }
-  return x;
-}
-
-lib::Vector3 rotation_vector(const lib::Matrix3& r) noexcept {
-  const Eigen::AngleAxisd aa(r);
-  return aa.axis() * aa.angle();
-}
+lib::Isometry3 dh_chain(const lib::Vector6& q, int n) noexcept { return ur::dh_frame(ur::UrDhTable::ur5(), q, n); }
 
 }  // namespace
 
@@ -63,10 +40,7 @@ lib::Vector6 ur5_holding_torque_nm(const lib::Vector6& q_rad) noexcept {
 }
 
 lib::Vector6 ur5_tcp_pose(const lib::Vector6& q_rad) noexcept {
-  const lib::Isometry3 x = dh_chain(q_rad, 6);
-  lib::Vector6 pose;
-  pose << x.translation(), rotation_vector(x.linear());
-  return pose;
+  return ur::to_pose_vector(dh_chain(q_rad, 6));
 }
 
 lib::Matrix3 ur5_tcp_rotation(const lib::Vector6& q_rad) noexcept { return dh_chain(q_rad, 6).linear(); }
@@ -77,7 +51,7 @@ lib::Vector6 ur5_tcp_speed(const lib::Vector6& q_rad, const lib::Vector6& qd_rad
   lib::Vector6 v;
   // omega in B: the rotation from a to b, expressed in B, over the interval.
   v << (b.translation() - a.translation()) / (2 * kStepS),
-      rotation_vector(b.linear() * a.linear().transpose()) / (2 * kStepS);
+      ur::to_pose_vector(lib::Isometry3(b.linear() * a.linear().transpose())).tail<3>() / (2 * kStepS);
   return v;
 }
 

@@ -5,7 +5,9 @@
 #include <time.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <utility>
 
 #include "cgrasp/hal/ur/robot_status.hpp"
@@ -19,9 +21,9 @@ using lib::Result;
 using lib::Status;
 
 constexpr std::size_t kRxCapacity = 2 * kRtdeMaxPackageBytes;
-constexpr std::array<DataType, 8> kOutputTypes{DataType::kDouble,   DataType::kVector6d, DataType::kVector6d,
+constexpr std::array<DataType, 9> kOutputTypes{DataType::kDouble,   DataType::kVector6d, DataType::kVector6d,
                                                DataType::kVector6d, DataType::kInt32,    DataType::kInt32,
-                                               DataType::kUint32,   DataType::kInt32};
+                                               DataType::kUint32,   DataType::kInt32,    DataType::kVector6d};
 constexpr std::array<DataType, 8> kInputTypes{DataType::kDouble, DataType::kDouble, DataType::kDouble,
                                               DataType::kDouble, DataType::kDouble, DataType::kDouble,
                                               DataType::kInt32,  DataType::kInt32};
@@ -63,6 +65,18 @@ Status validate(const UrRtdeConfig& c) noexcept {
     return Status(ErrorCode::kInvalidArgument, "ur: watchdog needs 1 <= hold_after_cycles < stop_after_cycles");
   }
   if (c.connection_timeout_cycles < 1) return Status(ErrorCode::kInvalidArgument, "ur: connection_timeout_cycles < 1");
+  if (!(c.tcp_check_tolerance_m >= 0.0 && c.tcp_check_tolerance_m <= 1.0)) {
+    return lib::make_error(ErrorCode::kInvalidArgument, "ur: tcp_check_tolerance_m %g outside [0, 1] m", c.tcp_check_tolerance_m);
+  }
+  if (!c.tcp_in_flange.allFinite() || c.tcp_in_flange.head<3>().norm() > 1.0) {
+    return Status(ErrorCode::kInvalidArgument, "ur: tcp_in_flange must be finite and within 1 m of the flange");
+  }
+  for (int i = 0; i < 6; ++i) {
+    if (!(std::isfinite(c.dh.d_m[i]) && std::isfinite(c.dh.a_m[i]) && std::isfinite(c.dh.alpha_rad[i]) &&
+          std::fabs(c.dh.d_m[i]) <= 2.0 && std::fabs(c.dh.a_m[i]) <= 2.0)) {
+      return lib::make_error(ErrorCode::kInvalidArgument, "ur: DH row %d is not finite or longer than 2 m", i + 1);
+    }
+  }
   ServoProgramParams servo = c.servo;
   servo.period_s = 1.0 / c.frequency_hz;
   return validate(servo);
@@ -72,6 +86,7 @@ UrRtdeArm::UrRtdeArm(UrRtdeConfig config)
     : config_(std::move(config)), rx_(std::make_unique<std::uint8_t[]>(kRxCapacity)) {
   config_.servo.period_s = 1.0 / config_.frequency_hz;
   guard_ = JointLimitGuard(config_.limits, config_.servo.period_s);
+  X_E_tcp_ = from_pose_vector(config_.tcp_in_flange);
   watchdog_ = TargetWatchdog(config_.watchdog);
 }
 
@@ -356,6 +371,7 @@ Status UrRtdeArm::handle_package(const Package& p) noexcept {
       safety_mode_ = r.get_int32(5);
       runtime_state_ = r.get_uint32(6);
       echo_ = r.get_int32(7);
+      tcp_pose_ = r.get_vector6d(8);
       sample_.received_ns = steady_ns();
       sample_.safety = arm_safety_from(safety_mode_);
       sample_.program_running =
@@ -416,6 +432,18 @@ Status UrRtdeArm::read(JointState& state) noexcept {
   if (!safety_allows_motion(sample_.safety)) {
     return fail(lib::make_error(ErrorCode::kDeviceFault, "ur: robot safety is %s (safety_mode %d)",
                                 std::string_view(to_string(sample_.safety)).data(), safety_mode_));
+  }
+  // Both sides agree (see the header).
+  const lib::Vector3 p_tcp_fk = (dh_frame(config_.dh, sample_.q_rad) * X_E_tcp_).translation();
+  tcp_disagreement_m_ = (tcp_pose_.head<3>() - p_tcp_fk).norm();
+  if (!std::isfinite(tcp_disagreement_m_)) tcp_disagreement_m_ = std::numeric_limits<double>::infinity();
+  counters_.max_tcp_disagreement_m = std::max(counters_.max_tcp_disagreement_m, tcp_disagreement_m_);
+  if (config_.tcp_check_tolerance_m > 0.0 && tcp_disagreement_m_ > config_.tcp_check_tolerance_m) {
+    return fail(lib::make_error(ErrorCode::kDeviceFault,
+                                "ur: actual_TCP_pose (%.4f, %.4f, %.4f) m lies %.1f mm from the forward kinematics of "
+                                "actual_q (tolerance %.1f mm): the robot's kinematics or TCP are not the configured ones",
+                                tcp_pose_.x(), tcp_pose_.y(), tcp_pose_.z(), tcp_disagreement_m_ * 1e3,
+                                config_.tcp_check_tolerance_m * 1e3));
   }
   if (state_ != LifecycleState::kActive) return Status();
   if (!sample_.program_running) {

@@ -4,6 +4,7 @@ cgrasp_add_test(hal_ur_rtde_protocol_test SOURCES rtde_protocol_test.cpp LIBS cg
 cgrasp_add_test(hal_ur_rtde_arm_golden_test SOURCES ur_rtde_arm_golden_test.cpp LIBS cgrasp::hal)
 cgrasp_add_test(hal_ur_rtde_arm_test SOURCES ur_rtde_arm_test.cpp LIBS cgrasp::ur_sim cgrasp::alloc_probe)
 cgrasp_add_test(hal_ur_servo_program_test SOURCES servo_program_test.cpp LIBS cgrasp::hal)
+cgrasp_add_test(hal_ur_kinematics_test SOURCES ur_kinematics_test.cpp LIBS cgrasp::hal)
 
 # Interop: a second RTDE implementation written from UR's guide in Python (interop/rtde_spec.py)
 # plays a standard client against `cgrasp ur sim` and a controller against `cgrasp ur status`.

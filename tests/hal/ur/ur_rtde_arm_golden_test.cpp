@@ -53,7 +53,7 @@ Bytes read_exactly(int fd, std::size_t n) {
 void send_bytes(int fd, const Bytes& b) { ASSERT_EQ(::send(fd, b.data(), b.size(), MSG_NOSIGNAL), static_cast<ssize_t>(b.size())); }
 
 const std::string kOutputs =
-    "timestamp,actual_q,actual_qd,target_q,robot_mode,safety_mode,runtime_state,output_int_register_0";
+    "timestamp,actual_q,actual_qd,target_q,robot_mode,safety_mode,runtime_state,output_int_register_0,actual_TCP_pose";
 const std::string kInputs =
     "input_double_register_0,input_double_register_1,input_double_register_2,input_double_register_3,"
     "input_double_register_4,input_double_register_5,input_int_register_0,input_int_register_1";
@@ -82,7 +82,7 @@ TEST(UrRtdeArmGolden, ConfigureSendsTheSpecBytesAndDecodesTheFirstSample) {
     send_bytes(fd, v);
     // 'O' 125 Hz + names -> recipe 1.
     received.push_back(read_exactly(fd, 3 + 8 + kOutputs.size()));
-    const std::string out_types = "DOUBLE,VECTOR6D,VECTOR6D,VECTOR6D,INT32,INT32,UINT32,INT32";
+    const std::string out_types = "DOUBLE,VECTOR6D,VECTOR6D,VECTOR6D,INT32,INT32,UINT32,INT32,VECTOR6D";
     Bytes o = header(1 + out_types.size(), 'O');
     o.push_back(1);
     append(o, out_types);
@@ -104,7 +104,7 @@ TEST(UrRtdeArmGolden, ConfigureSendsTheSpecBytesAndDecodesTheFirstSample) {
     append(m, "urc");
     m.push_back(3);
     send_bytes(fd, m);
-    Bytes u = header(1 + 8 + 3 * 48 + 4 + 4 + 4 + 4, 'U');
+    Bytes u = header(1 + 8 + 3 * 48 + 4 + 4 + 4 + 4 + 48, 'U');
     u.push_back(1);
     append_double(u, 12.5);                                    // timestamp
     for (int j = 0; j < 6; ++j) append_double(u, 0.1 * j);     // actual_q
@@ -114,6 +114,7 @@ TEST(UrRtdeArmGolden, ConfigureSendsTheSpecBytesAndDecodesTheFirstSample) {
     append_be(u, 3, 4);                                        // safety_mode PROTECTIVE_STOP
     append_be(u, 1, 4);                                        // runtime_state STOPPED
     append_be(u, 0xFFFFFFFF, 4);                               // output_int_register_0 = -1
+    for (int j = 0; j < 6; ++j) append_double(u, 0.25 + j);    // actual_TCP_pose
     send_bytes(fd, u);
     // The backend pauses on disconnect: 'P'.
     received.push_back(read_exactly(fd, 3));
@@ -144,6 +145,8 @@ TEST(UrRtdeArmGolden, ConfigureSendsTheSpecBytesAndDecodesTheFirstSample) {
   EXPECT_EQ(arm.robot_mode(), 7);
   EXPECT_EQ(arm.runtime_state(), 1u);
   EXPECT_EQ(arm.last_text_message(), "hello");
+  EXPECT_DOUBLE_EQ(arm.tcp_pose()[0], 0.25);
+  EXPECT_DOUBLE_EQ(arm.tcp_pose()[5], 5.25);
   arm.disconnect();
   controller.join();
 
@@ -180,7 +183,7 @@ TEST(UrRtdeArmGolden, InUseInputRegisterIsReportedByName) {
     append_be(v, 0, 4);
     send_bytes(fd, v);
     read_exactly(fd, 3 + 8 + kOutputs.size());
-    const std::string out_types = "DOUBLE,VECTOR6D,VECTOR6D,VECTOR6D,INT32,INT32,UINT32,INT32";
+    const std::string out_types = "DOUBLE,VECTOR6D,VECTOR6D,VECTOR6D,INT32,INT32,UINT32,INT32,VECTOR6D";
     Bytes o = header(1 + out_types.size(), 'O');
     o.push_back(1);
     append(o, out_types);

@@ -99,10 +99,29 @@ TEST_F(UrRtdeArmTest, StreamsATrajectoryThatTheRobotTracks) {
   EXPECT_NEAR(sim_->snapshot().q_rad[0], q0[0] + 0.2, 1e-6);
   EXPECT_TRUE(s.program_running);
   EXPECT_GE(arm_->counters().targets_sent, static_cast<std::uint64_t>(n));
+  // Both sides agree: the controller's actual_TCP_pose and the backend's forward kinematics.
+  EXPECT_GT(arm_->tcp_pose().head<3>().norm(), 0.1);
+  EXPECT_LE(arm_->counters().max_tcp_disagreement_m, 1e-3);
   const lib::Status d = arm_->deactivate();
   ASSERT_TRUE(d.ok()) << d.to_string();
   EXPECT_EQ(arm_->state(), LifecycleState::kInactive);
   EXPECT_FALSE(sim_->snapshot().program_running);
+}
+
+// A backend configured with a TCP the robot does not have refuses to drive it, naming the
+// field and the distance.
+TEST_F(UrRtdeArmTest, ATcpPoseThatDisagreesWithTheKinematicsIsAFault) {
+  start();
+  UrRtdeConfig c = arm_->config();
+  c.tcp_in_flange << 0.0, 0.0, 0.1, 0.0, 0.0, 0.0;  // 10 cm ahead of the flange; the robot's TCP is the flange
+  arm_ = std::make_unique<UrRtdeArm>(c);
+  ASSERT_TRUE(arm_->configure().ok());
+  JointState s;
+  const lib::Status r = arm_->read(s);
+  EXPECT_EQ(r.code(), lib::ErrorCode::kDeviceFault) << r.to_string();
+  EXPECT_NE(r.message().find("actual_TCP_pose"), std::string_view::npos) << r.to_string();
+  EXPECT_NEAR(arm_->tcp_disagreement_m(), 0.1, 1e-6);
+  EXPECT_EQ(arm_->state(), LifecycleState::kError);
 }
 
 TEST_F(UrRtdeArmTest, TargetsBeyondLimitsAreRefusedBeforeSending) {

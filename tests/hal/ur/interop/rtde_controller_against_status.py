@@ -9,11 +9,17 @@ some glued to the next package. Scenarios:
   in_use           the input registers are owned by another client (IN_USE): the client
                    refuses to configure and names the register;
   nan              joint 0 is NaN: status exits non-zero;
-  protective_stop  safety_mode 3: status exits non-zero.
+  protective_stop  safety_mode 3: status exits non-zero;
+  tcp_offset       actual_TCP_pose 20 mm off the forward kinematics of actual_q (a TCP the
+                   client was not told of): status exits non-zero naming actual_TCP_pose.
+In every scenario actual_TCP_pose is this script's own UR5 forward kinematics (the published
+DH table, written here apart from the C++ one), so the client's check of the two sides' agreement
+meets an independent implementation.
 Usage: rtde_controller_against_status.py [LAUNCHER...] CGRASP_TOOL
 """
 
 import json
+import math
 import random
 import select
 import socket
@@ -35,6 +41,30 @@ SAFETY_MODE_PROTECTIVE_STOP = 3
 RUNTIME_STATE_STOPPED = 1
 OUTPUT_RECIPE_ID = 5
 INPUT_RECIPE_ID = 9
+
+# Universal Robots' published UR5 DH table: d, a, alpha per joint (m, rad).
+UR5_DH = [(0.089159, 0.0, math.pi / 2), (0.0, -0.425, 0.0), (0.0, -0.39225, 0.0),
+          (0.10915, 0.0, math.pi / 2), (0.09465, 0.0, -math.pi / 2), (0.0823, 0.0, 0.0)]
+
+
+def matmul(a, b):
+    return [[sum(a[i][k] * b[k][j] for k in range(4)) for j in range(4)] for i in range(4)]
+
+
+def ur5_tcp_pose(q):
+    """The flange pose as UR reports it: position, then the rotation vector (axis * angle)."""
+    t = [[1.0 if i == j else 0.0 for j in range(4)] for i in range(4)]
+    for theta, (d, a, alpha) in zip(q, UR5_DH):
+        ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(alpha), math.sin(alpha)
+        t = matmul(t, [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0.0, sa, ca, d],
+                       [0.0, 0.0, 0.0, 1.0]])
+    r = [row[:3] for row in t[:3]]
+    angle = math.acos(max(-1.0, min(1.0, (r[0][0] + r[1][1] + r[2][2] - 1.0) / 2.0)))
+    axis = [r[2][1] - r[1][2], r[0][2] - r[2][0], r[1][0] - r[0][1]]
+    norm = math.sqrt(sum(c * c for c in axis))
+    rotation = [0.0, 0.0, 0.0] if norm < 1e-12 else [c / norm * angle for c in axis]
+    return [t[0][3], t[1][3], t[2][3]] + rotation
+
 
 class Controller:
     def __init__(self, scenario):
@@ -112,9 +142,12 @@ class Controller:
     def value(self, name, robot_time_s):
         q = [float("nan")] + Q_RAD[1:] if self.scenario == "nan" else Q_RAD
         safety = SAFETY_MODE_PROTECTIVE_STOP if self.scenario == "protective_stop" else SAFETY_MODE_NORMAL
+        tcp = ur5_tcp_pose(Q_RAD)
+        if self.scenario == "tcp_offset":
+            tcp[2] += 0.02
         return {"timestamp": robot_time_s, "actual_q": q, "target_q": q, "actual_qd": [0.0] * 6,
                 "robot_mode": ROBOT_MODE_RUNNING, "safety_mode": safety,
-                "runtime_state": RUNTIME_STATE_STOPPED}.get(name, 0)
+                "runtime_state": RUNTIME_STATE_STOPPED, "actual_TCP_pose": tcp}.get(name, 0)
 
     def handle(self, package_type, payload):
         if package_type == rtde.REQUEST_PROTOCOL_VERSION:
@@ -173,6 +206,15 @@ def main():
     check("".join(controller.seen).startswith("VvOIS"), "negotiation in the guide's order: V v O I S")
     check(controller.seen[-1] == "P", "the client pauses before it closes")
     check(not controller.errors, f"controller side errors: {controller.errors}")
+    check(isinstance(doc.get("tcp_disagreement_m"), float) and doc["tcp_disagreement_m"] < 1e-3,
+          f"the client's forward kinematics agree with this script's within 1 mm: {doc.get('tcp_disagreement_m')}")
+
+    controller = Controller("tcp_offset")
+    run, doc = run_status(command, controller.port)
+    controller.thread.join(timeout=10)
+    message = json.dumps(doc) + run.stderr
+    print(f"tcp_offset: exit {run.returncode}, stdout {run.stdout.strip()}")
+    check(run.returncode != 0 and "actual_TCP_pose" in message, "a TCP 20 mm off the kinematics is refused by name")
 
     controller = Controller("in_use")
     run, doc = run_status(command, controller.port)

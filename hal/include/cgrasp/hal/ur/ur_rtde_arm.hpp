@@ -2,7 +2,7 @@
 //
 // configure(): TCP to robot_address:rtde_port, negotiate version 2, read the controller
 //   version, set up the output recipe (timestamp, actual_q, actual_qd, target_q, robot_mode,
-//   safety_mode, runtime_state, output_int_register_0) at frequency_hz and the input recipe
+//   safety_mode, runtime_state, output_int_register_0, actual_TCP_pose) at frequency_hz and the input recipe
 //   (input_double_register_0..5, input_int_register_0..1), start, wait for the first sample.
 // activate(): seeds the targets with the measured position, sends the servo program
 //   (ur/servo_program.hpp) to robot_address:script_port and waits until it echoes the
@@ -15,6 +15,11 @@
 //   Recovery: configure() reconnects.
 // Protective / emergency / safeguard stop and faults read from safety_mode -> kError with
 //   kDeviceFault; safety() tells which.
+// Both sides agree: each sample's actual_TCP_pose is compared with this backend's forward
+//   kinematics of its actual_q (ur_kinematics.hpp: dh, then tcp_in_flange);
+//   tcp_disagreement_m() is the distance. Above tcp_check_tolerance_m -> kError with
+//   kDeviceFault (a robot whose kinematics, calibration or TCP the configuration does not
+//   describe is not driven); 0 turns the check off.
 //
 // Real-time safety: read() and write() use buffers sized in the constructor, make no heap
 // allocation, never block (non-blocking socket, one recv / one send) and never log; the other
@@ -30,6 +35,7 @@
 #include "cgrasp/hal/ur/rtde_protocol.hpp"
 #include "cgrasp/hal/ur/servo_program.hpp"
 #include "cgrasp/hal/ur/tcp_socket.hpp"
+#include "cgrasp/hal/ur/ur_kinematics.hpp"
 #include "cgrasp/lib/counters.hpp"
 #include "cgrasp/lib/result.hpp"
 #include "cgrasp/lib/time.hpp"
@@ -48,6 +54,10 @@ struct UrRtdeConfig {
   lib::Nanoseconds connect_timeout = std::chrono::seconds(1);
   lib::Nanoseconds reply_timeout = std::chrono::seconds(1);   // each setup request
   lib::Nanoseconds program_start_timeout = std::chrono::seconds(2);
+  UrDhTable dh = UrDhTable::ur5();
+  lib::Vector6 tcp_in_flange = lib::Vector6::Zero();  // the TCP set on the robot, as a pose vector in E
+  // A factory calibration moves the real TCP by up to a few mm from the nominal table.
+  double tcp_check_tolerance_m = 0.005;
 };
 
 // kInvalidArgument naming the bad setting.
@@ -63,6 +73,7 @@ struct UrRtdeCounters {
   std::uint64_t text_messages = 0;      // 'M' packages from the controller
   std::uint64_t unexpected_packages = 0;
   std::uint64_t connection_losses = 0;
+  double max_tcp_disagreement_m = 0.0;  // over the samples since configure()
 };
 
 class UrRtdeArm final : public Arm {
@@ -99,10 +110,14 @@ class UrRtdeArm final : public Arm {
   [[nodiscard]] std::int32_t robot_mode() const noexcept { return robot_mode_; }
   [[nodiscard]] std::int32_t safety_mode() const noexcept { return safety_mode_; }
   [[nodiscard]] std::uint32_t runtime_state() const noexcept { return runtime_state_; }
+  // The latest sample's actual_TCP_pose (pose vector in B) and its distance from the forward
+  // kinematics of its actual_q.
+  [[nodiscard]] const lib::Vector6& tcp_pose() const noexcept { return tcp_pose_; }
+  [[nodiscard]] double tcp_disagreement_m() const noexcept { return tcp_disagreement_m_; }
 
   // The exact output and input variable lists this backend requests (for docs and tests).
   static constexpr std::string_view kOutputNames =
-      "timestamp,actual_q,actual_qd,target_q,robot_mode,safety_mode,runtime_state,output_int_register_0";
+      "timestamp,actual_q,actual_qd,target_q,robot_mode,safety_mode,runtime_state,output_int_register_0,actual_TCP_pose";
   static constexpr std::string_view kInputNames =
       "input_double_register_0,input_double_register_1,input_double_register_2,input_double_register_3,"
       "input_double_register_4,input_double_register_5,input_int_register_0,input_int_register_1";
@@ -142,6 +157,9 @@ class UrRtdeArm final : public Arm {
   std::int32_t robot_mode_ = 0;
   std::int32_t safety_mode_ = 0;
   std::uint32_t runtime_state_ = 0;
+  lib::Vector6 tcp_pose_ = lib::Vector6::Zero();
+  double tcp_disagreement_m_ = 0.0;
+  lib::Isometry3 X_E_tcp_ = lib::Isometry3::Identity();
   std::int32_t echo_ = 0;
   std::int32_t sequence_ = 0;
   std::int32_t first_sequence_ = 0;
