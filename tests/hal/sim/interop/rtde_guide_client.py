@@ -288,8 +288,11 @@ def hostile_neighbours(port):
     print(f"     arrival lateness vs robot time: median {sorted(late)[len(late) // 2] * 1e3:.2f} ms, "
           f"p99 {sorted(late)[int(len(late) * 0.99)] * 1e3:.2f} ms, max {max(late) * 1e3:.2f} ms, "
           f"{over} of {len(late)} over 2 periods")
-    # The 2-period target is for an idle machine (docs/ur-rtde.md); here only a stall fails.
-    check(max(late) < 0.25, f"no sample later than 250 ms (max {max(late) * 1e3:.1f} ms)")
+    # The 2-period target is for an idle machine (docs/ur-rtde.md); here only a stall fails:
+    # the controller waiting on a hostile client (its idle timeouts are 5 and 10 s), not the
+    # few hundred ms this process's own threads (one interpreter lock) or a loaded test run
+    # can hold the reader up.
+    check(max(late) < 1.0, f"no sample later than 1 s (max {max(late) * 1e3:.1f} ms)")
 
 
 def version_1(port):
