@@ -136,33 +136,60 @@ namespace {
 // Nodes visited when looking for duplicate keys: aliases can make a small file a huge tree.
 constexpr std::size_t kMaxYamlNodes = 1'000'000;
 
-Status find_duplicate_key(const YAML::Node& node, std::string_view source, const std::string& prefix,
+// One step of the path from the root to a node: a map key or a sequence index.
+struct PathStep {
+  const std::string* key;  // nullptr for a sequence element
+  std::size_t index;
+};
+
+// "a.b[2].c": the dotted key of the node that path leads to (built only for an error).
+std::string dotted(const std::vector<PathStep>& path) {
+  std::string out;
+  for (const PathStep& step : path) {
+    if (step.key == nullptr) {
+      out += "[" + std::to_string(step.index) + "]";
+    } else {
+      if (!out.empty()) out += '.';
+      out += *step.key;
+    }
+  }
+  return out;
+}
+
+// Iterates children (no node[i] lookups, no string per node): a million aliased nodes take
+// well under a second, also under the sanitizers.
+Status find_duplicate_key(const YAML::Node& node, std::string_view source, std::vector<PathStep>& path,
                           std::size_t& visited) {
   if (++visited > kMaxYamlNodes) {
     return make_error(ErrorCode::kCapacityExceeded, "%.*s: more than %zu YAML nodes (aliases?)",
                       static_cast<int>(source.size()), source.data(), kMaxYamlNodes);
   }
   if (node.IsSequence()) {
-    for (std::size_t i = 0; i < node.size(); ++i) {
-      CGRASP_RETURN_IF_ERROR(
-          find_duplicate_key(node[i], source, prefix + "[" + std::to_string(i) + "]", visited));
+    std::size_t i = 0;
+    for (const YAML::Node& child : node) {
+      path.push_back({nullptr, i++});
+      CGRASP_RETURN_IF_ERROR(find_duplicate_key(child, source, path, visited));
+      path.pop_back();
     }
   } else if (node.IsMap()) {
-    std::vector<std::pair<std::string, int>> keys;  // key, line (1-based)
+    std::vector<std::pair<const std::string*, int>> keys;  // key, line (1-based)
     for (const auto& entry : node) {
       if (!entry.first.IsScalar()) continue;
       const std::string& key = entry.first.Scalar();
       const int line = entry.first.Mark().line + 1;
-      const std::string full = prefix.empty() ? key : prefix + "." + key;
       for (const auto& [seen, seen_line] : keys) {
-        if (seen == key) {
+        if (*seen == key) {
+          path.push_back({&key, 0});
+          const std::string full = dotted(path);
           return make_error(ErrorCode::kParseError, "%.*s:%d:%d: key '%s': given twice (lines %d and %d)",
                             static_cast<int>(source.size()), source.data(), line, entry.first.Mark().column + 1,
                             full.c_str(), seen_line, line);
         }
       }
-      keys.emplace_back(key, line);
-      CGRASP_RETURN_IF_ERROR(find_duplicate_key(entry.second, source, full, visited));
+      keys.emplace_back(&key, line);
+      path.push_back({&key, 0});
+      CGRASP_RETURN_IF_ERROR(find_duplicate_key(entry.second, source, path, visited));
+      path.pop_back();
     }
   }
   return Status::ok_status();
@@ -172,7 +199,8 @@ Status find_duplicate_key(const YAML::Node& node, std::string_view source, const
 
 Status check_unique_keys(const YAML::Node& root, std::string_view source_name) {
   std::size_t visited = 0;
-  return find_duplicate_key(root, source_name, "", visited);
+  std::vector<PathStep> path;
+  return find_duplicate_key(root, source_name, path, visited);
 }
 
 ConfigReader::ConfigReader(YAML::Node node, std::string source, std::string prefix)

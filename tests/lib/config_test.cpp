@@ -205,6 +205,9 @@ TEST(Config, DuplicateKeyNamesBothLines) {
   auto top = ConfigReader::from_string("a: 1\nb: 2\na: 3\n", "x.yaml");
   ASSERT_FALSE(top.ok());
   EXPECT_EQ(top.status().message(), "x.yaml:3:1: key 'a': given twice (lines 1 and 3)");
+  auto listed = ConfigReader::from_string("pick:\n  items:\n    - {n: 1}\n    - {n: 1, n: 2}\n", "cell.yaml");
+  ASSERT_FALSE(listed.ok());
+  EXPECT_EQ(listed.status().message(), "cell.yaml:4:14: key 'pick.items[1].n': given twice (lines 4 and 4)");
 }
 
 TEST(Config, AliasBombIsRefusedByItsNodeCount) {
