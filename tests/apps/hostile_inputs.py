@@ -7,7 +7,8 @@ The script writes its own corpus into a temporary folder (PCD clouds, world / gr
 robot / cell YAML with huge, NaN, negative and duplicated values, /dev/zero and folders where a
 file belongs, URDFs, MotionBenchMaker folders, OMPL benchmark logs with ../ and absolute
 experiment names, command-line numbers such as -1, nan, 1e999, 1e13, unknown subcommands) and a
-few well-formed inputs of the same kinds, then runs the tool on each under a timeout. A case
+few well-formed inputs of the same kinds, then runs the tool on each under a timeout (20 s,
+100 s under the sanitizers). A case
 passes when the tool
   - ends by itself within the timeout (no hang) and not by a signal (no crash),
   - prints no sanitizer report (the ASan build runs the same cases),
@@ -25,7 +26,9 @@ import sys
 import tempfile
 import time
 
-TIMEOUT_S = 20.0
+# A case that runs longer has hung. The sanitizer build (the asan preset sets ASAN_OPTIONS) runs
+# the tool 10-30 times slower, a million-node alias walk a few seconds: five times the time.
+TIMEOUT_S = 20.0 * (5 if os.environ.get("ASAN_OPTIONS") else 1)
 # README.md, "The tool": exit codes per error kind (apps/cgrasp/cli_output.cpp).
 OK, USAGE, INVALID, OUT_OF_RANGE, CAPACITY, TIMEOUT, NOT_FOUND, IO, PARSE = 0, 2, 3, 4, 5, 6, 7, 8, 9
 SANITIZER_MARKS = ("ERROR: AddressSanitizer", "ERROR: LeakSanitizer", "runtime error:", "UndefinedBehaviorSanitizer")
