@@ -5,9 +5,9 @@
 # Per target, two settings differ from the defaults (CGRASP_FUZZ_RUNS runs, 512-byte inputs):
 # - max_len: inputs must be as long as a real file of their kind to reach past its first
 #   sections (a 6-joint URDF is about 2 KB, a robot description or a pick cell 1-2 KB);
-# - runs: the YAML readers run at about 400-1000 inputs/s under ASan (yaml-cpp parses every
-#   input, the config fuzzer five times), so they get fewer runs to keep the stage's time small
-#   (CI's total is close to its limit); CGRASP_FUZZ_RUNS scales them alike.
+# - runs: the YAML readers run at about 150-700 inputs/s under ASan on a loaded machine (yaml-cpp
+#   parses every input, the config fuzzer six times), so they get 10% and 15% of the runs to
+#   keep the stage's time small (CI's total is close to its limit); CGRASP_FUZZ_RUNS scales them.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 "$root/scripts/install-packages.sh" "$root/scripts/packages/build.txt" "$root/scripts/packages/fuzz.txt"
@@ -16,7 +16,7 @@ build="$root/build/ci-fuzz"
 artifacts="$root/build/ci-artifacts/fuzz"
 runs=${CGRASP_FUZZ_RUNS:-100000}
 declare -A max_len_for=([fuzz_config_readers]=4096 [fuzz_urdf]=4096 [fuzz_mbm]=1024 [fuzz_benchmark_log]=2048)
-declare -A runs_percent_for=([fuzz_config_readers]=20 [fuzz_mbm]=30)
+declare -A runs_percent_for=([fuzz_config_readers]=10 [fuzz_mbm]=15)
 mkdir -p "$artifacts"
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
