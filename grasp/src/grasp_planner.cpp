@@ -339,18 +339,13 @@ void GraspPlanner::load_local(std::uint32_t idx, Eigen::Matrix3f& R_NF) noexcept
   last_hit_block_ = 0;
 }
 
-GraspPlanner::Rotation GraspPlanner::evaluate(float c, float s, std::span<const Plane> planes_N) noexcept {
-  Rotation out;
-  const float half_w = 0.5f * shape_.width_m;
-  const float r1 = shape_.r1_m;
-  const std::size_t n = local_x_.size();
-  const float* lx = local_x_.data();
-  const float* ly = local_y_.data();
-  const float* lz = local_z_.data();
+float GraspPlanner::first_contact_centre(float c, float s) const noexcept {
   // III.F: points of the slab |x| <= w/2 within the opening's half-width, projected on YOZ;
   // eq. 6 is their smallest contact_z. A point deeper than r1 cannot be the first contact (the
   // approach point itself, at the origin, gives z_c <= r1), so only the nearer points count;
   // load_local() kept those that can lie in the slab and the opening at some rotation.
+  const float half_w = 0.5f * shape_.width_m;
+  const float r1 = shape_.r1_m;
   float zc = std::numeric_limits<float>::infinity();
   const std::size_t nc = centre_x_.size();
   const float* cx = centre_x_.data();
@@ -366,11 +361,10 @@ GraspPlanner::Rotation GraspPlanner::evaluate(float c, float s, std::span<const 
     const float near = cz[i] <= r1 ? v : std::numeric_limits<float>::infinity();
     zc = std::min(zc, std::fabs(x) <= half_w ? near : std::numeric_limits<float>::infinity());
   }
-  if (!(zc >= -shape_.r1_m)) {
-    out.zc = zc;
-    ++last_.search.pulled_back;  // something sticks out toward the hand: the centre leaves the gathered ball
-    return out;
-  }
+  return zc;
+}
+
+bool GraspPlanner::clear_of_planes(float c, float s, std::span<const Plane> planes_N, float& zc) noexcept {
   // The hand stays table_clearance_m clear of every removed table plane. Not in the paper: when
   // the fingers at the first contact would reach past a plane the approach runs into (an object
   // lower than the fingers are long), the hand stops short along the approach, fingertips just
@@ -387,41 +381,35 @@ GraspPlanner::Rotation GraspPlanner::evaluate(float c, float s, std::span<const 
                                           pn.z() * g.z() + planes_N[p].d);
     }
     if (lowest[p] + pn.z() * zc >= clearance) continue;
-    if (!(pn.z() < -kMinTableLiftCos)) {  // moving back along the approach does not lift the hand off it
-      out.zc = zc;
-      ++last_.search.table_hits;
-      return out;
-    }
+    if (!(pn.z() < -kMinTableLiftCos)) return false;  // moving back along the approach does not lift the hand off it
     zc = (clearance - lowest[p]) / pn.z();
     lifted = true;
   }
-  out.zc = zc;
-  if (lifted) {
-    // The obstacles are loaded for a centre within r1 of the approach point (load_local); and
-    // moving back lifts the hand off one plane but may bring it nearer another (a wall).
-    if (!(zc >= -shape_.r1_m)) {
-      ++last_.search.table_hits;
-      return out;
-    }
-    for (std::size_t p = 0; p < planes_N.size(); ++p) {
-      if (lowest[p] + planes_N[p].n_F.z() * zc < clearance - kContactToleranceM) {
-        ++last_.search.table_hits;
-        return out;
-      }
-    }
-    ++last_.search.table_lifts;
+  if (!lifted) return true;
+  // The obstacles are loaded for a centre within r1 of the approach point (load_local); and
+  // moving back lifts the hand off one plane but may bring it nearer another (a wall).
+  if (!(zc >= -shape_.r1_m)) return false;
+  for (std::size_t p = 0; p < planes_N.size(); ++p) {
+    if (lowest[p] + planes_N[p].n_F.z() * zc < clearance - kContactToleranceM) return false;
   }
+  ++last_.search.table_lifts;
+  return true;
+}
+
+bool GraspPlanner::hits_object(float c, float s, float zc) noexcept {
   // III.G: no observed or unseen point may fall inside the hand. Blocks of kBlock points end
   // the test at the first block with a collision; the scan starts at the block that hit the
   // previous rotation of this normal (neighbouring points, often in the hand again), which
   // changes how soon a collision is found, not whether.
-  constexpr std::size_t kBlock = 64;
+  const float* lx = local_x_.data();
+  const float* ly = local_y_.data();
+  const float* lz = local_z_.data();
   const std::size_t n_target = local_target_;
-  const std::size_t blocks = (n_target + kBlock - 1) / kBlock;
+  const std::size_t blocks = (n_target + kHitBlock - 1) / kHitBlock;
   for (std::size_t b = 0; b < blocks; ++b) {
     const std::size_t block = (last_hit_block_ + b) % blocks;
-    const std::size_t begin = block * kBlock;
-    const std::size_t end = std::min(n_target, begin + kBlock);
+    const std::size_t begin = block * kHitBlock;
+    const std::size_t end = std::min(n_target, begin + kHitBlock);
     int hit = 0;
 #pragma omp simd reduction(| : hit)
     for (std::size_t i = begin; i < end; ++i) {
@@ -431,13 +419,20 @@ GraspPlanner::Rotation GraspPlanner::evaluate(float c, float s, std::span<const 
     }
     if (hit != 0) {
       last_hit_block_ = block;
-      ++last_.search.collisions;
-      return out;
+      return true;
     }
   }
+  return false;
+}
+
+bool GraspPlanner::hits_neighbour(float c, float s, float zc) const noexcept {
   // A neighbour's point may not even lie between the fingers: they would close on it too.
-  for (std::size_t begin = n_target; begin < n; begin += kBlock) {
-    const std::size_t end = std::min(n, begin + kBlock);
+  const float* lx = local_x_.data();
+  const float* ly = local_y_.data();
+  const float* lz = local_z_.data();
+  const std::size_t n = local_x_.size();
+  for (std::size_t begin = local_target_; begin < n; begin += kHitBlock) {
+    const std::size_t end = std::min(n, begin + kHitBlock);
     int hit = 0;
 #pragma omp simd reduction(| : hit)
     for (std::size_t i = begin; i < end; ++i) {
@@ -445,12 +440,16 @@ GraspPlanner::Rotation GraspPlanner::evaluate(float c, float s, std::span<const 
       const float y = -s * lx[i] + c * ly[i];
       hit |= static_cast<int>(shape_.occupies_closed(x, y, lz[i] - zc));
     }
-    if (hit != 0) {
-      ++last_.search.neighbour_hits;
-      return out;
-    }
+    if (hit != 0) return true;
   }
+  return false;
+}
+
+void GraspPlanner::gather_enveloped(float c, float s, float zc) noexcept {
   // The observed points between the fingers, for III.H and III.I.
+  const float* lx = local_x_.data();
+  const float* ly = local_y_.data();
+  const float* lz = local_z_.data();
   std::size_t e = 0;
   Eigen::Vector2f* enveloped = enveloped_xy_.data();
   const std::size_t e_max = enveloped_xy_.capacity() - 1;  // the last slot takes rejected writes
@@ -461,13 +460,39 @@ GraspPlanner::Rotation GraspPlanner::evaluate(float c, float s, std::span<const 
     e += static_cast<std::size_t>(shape_.envelops(x, y, lz[i] - zc) & (e < e_max));
   }
   CGRASP_INVARIANT(enveloped_xy_.resize(e).ok(), "buffers are sized for every point at create()");
+}
+
+GraspPlanner::Rotation GraspPlanner::evaluate(float c, float s, std::span<const Plane> planes_N) noexcept {
+  Rotation out;
+  float zc = first_contact_centre(c, s);
+  if (!(zc >= -shape_.r1_m)) {
+    out.zc = zc;
+    ++last_.search.pulled_back;  // something sticks out toward the hand: the centre leaves the gathered ball
+    return out;
+  }
+  const bool clear = clear_of_planes(c, s, planes_N, zc);
+  out.zc = zc;
+  if (!clear) {
+    ++last_.search.table_hits;
+    return out;
+  }
+  if (hits_object(c, s, zc)) {
+    ++last_.search.collisions;
+    return out;
+  }
+  if (hits_neighbour(c, s, zc)) {
+    ++last_.search.neighbour_hits;
+    return out;
+  }
+  gather_enveloped(c, s, zc);
   out.enveloped = static_cast<int>(enveloped_xy_.size());
   if (out.enveloped < config_.min_enveloped_points) {
     ++last_.search.too_few_points;
     return out;
   }
   // III.H and III.I.
-  out.sides = analyse_sides(enveloped_xy_.span(), half_w, static_cast<float>(config_.side_bin_m), config_.min_side_bins);
+  out.sides = analyse_sides(enveloped_xy_.span(), 0.5f * shape_.width_m, static_cast<float>(config_.side_bin_m),
+                            config_.min_side_bins);
   if (!out.sides.valid) {
     ++last_.search.too_few_points;
     return out;

@@ -226,7 +226,21 @@ class GraspPlanner {
   lib::Status resolve_viewpoint(const GraspInput& in, bool surrounded) noexcept;
   // Unseen parts, normals and search on object k of object_.clusters().
   lib::Result<GraspResult> search_object(std::size_t k, const Eigen::Vector3f& cam, lib::Deadline deadline) noexcept;
+  // One rotation of the C about the approach (cos_t, sin_t of its angle), in the normal frame
+  // N of the last load_local(): the steps below, in order, each ending the test when it fails.
   Rotation evaluate(float cos_t, float sin_t, std::span<const Plane> planes_N) noexcept;
+  // Eq. 6: the centre along the approach at the first contact (+infinity when none).
+  [[nodiscard]] float first_contact_centre(float cos_t, float sin_t) const noexcept;
+  // False when the hand cannot stay table_clearance_m above every plane; may move zc back
+  // along the approach to lift it off one (see the definition).
+  bool clear_of_planes(float cos_t, float sin_t, std::span<const Plane> planes_N, float& zc) noexcept;
+  // An object point (observed or unseen) inside the hand at centre zc.
+  bool hits_object(float cos_t, float sin_t, float zc) noexcept;
+  // A neighbour's point in the hand or between its closed fingers.
+  [[nodiscard]] bool hits_neighbour(float cos_t, float sin_t, float zc) const noexcept;
+  // The observed object points between the fingers into enveloped_xy_.
+  void gather_enveloped(float cos_t, float sin_t, float zc) noexcept;
+  static constexpr std::size_t kHitBlock = 64;  // points per early-exit block of the collision tests
   lib::Result<GraspResult> search(std::span<const std::uint32_t> candidates, lib::Deadline deadline) noexcept;
   // Inserts the best grasp of one normal into ranked_entries_ (sorted, pairwise distinct).
   void rank(const detail::RankedEntry& candidate) noexcept;
