@@ -545,19 +545,128 @@ void GraspPlanner::rank(const detail::RankedEntry& candidate) noexcept {
   ranked_entries_[pos] = candidate;
 }
 
-lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> candidates, lib::Deadline deadline) noexcept {
-  const std::span<const Eigen::Vector3f> object = object_.object();
+void GraspPlanner::shuffle_candidates(std::span<const std::uint32_t> candidates) noexcept {
   // The paper takes "another random normal": a seeded shuffle keeps runs repeatable.
   order_.clear();
   for (std::uint32_t c : candidates) CGRASP_INVARIANT(order_.push_back(c).ok(), "buffers are sized for every point at create()");
   std::uint64_t rng = config_.seed * 0xD1B54A32D192ED03ULL + 7;
   for (std::size_t i = order_.size(); i > 1; --i) std::swap(order_[i - 1], order_[next(rng) % i]);
+}
 
+int GraspPlanner::table_axis_angles(std::span<const Plane> planes_N, std::array<float, kMaxPlanes>& angles) const noexcept {
+  // Beside the delta series from the principal axis, one C-shape axis per removed plane: the
+  // plane's normal projected on the tangent plane. With x_G along it the fingers sweep parallel
+  // to the table, the only attitude in which a hand reaches round a low object (a ball) without
+  // entering the table; the series hits it only by chance where the principal axis is noise.
+  int count = 0;
+  for (const Plane& plane : planes_N) {
+    const Eigen::Vector3f& n_N = plane.n_F;
+    if (n_N.head<2>().norm() < kMinTiltForTableAxis) continue;  // approach along the plane normal
+    float t = std::atan2(n_N.y(), n_N.x());
+    if (t < 0.f) t += std::numbers::pi_v<float>;  // the C is symmetric under a half turn about z
+    const float off = std::fmod(t, static_cast<float>(config_.delta_rad));
+    if (std::min(off, static_cast<float>(config_.delta_rad) - off) < kSameAxisRad) continue;  // in the series
+    angles[static_cast<std::size_t>(count++)] = t;
+  }
+  return count;
+}
+
+bool GraspPlanner::best_rotation(std::span<const Plane> planes_N, lib::Deadline deadline, Rotation& best, float& best_angle,
+                                 bool& expired) noexcept {
   const int rotations = std::max(1, static_cast<int>(std::ceil(std::numbers::pi / config_.delta_rad - 1e-9)));
   const bool prefer_largest = config_.sigma_preference == SigmaPreference::kLargest;
+  std::array<float, kMaxPlanes> table_angles{};
+  const int table_angle_count = table_axis_angles(planes_N, table_angles);
+  bool found = false;
+  for (int j = 0; j < rotations + table_angle_count; ++j) {
+    if (deadline.expired()) {
+      expired = true;
+      break;
+    }
+    ++last_.search.rotations;
+    const float angle = j < rotations ? static_cast<float>(j * config_.delta_rad)
+                                      : table_angles[static_cast<std::size_t>(j - rotations)];
+    const Rotation r = evaluate(std::cos(angle), std::sin(angle), planes_N);
+    if (!r.valid) continue;
+    ++last_.search.valid;
+    const bool better = !found || (prefer_largest ? r.sides.sigma > best.sides.sigma : r.sides.sigma < best.sides.sigma);
+    found = true;
+    if (better) {
+      best = r;
+      best_angle = angle;
+    }
+  }
+  return found;
+}
+
+detail::RankedEntry GraspPlanner::ranked_entry(std::uint32_t idx, const Eigen::Matrix3f& R_NF, const Rotation& best,
+                                               float angle) const noexcept {
+  const float c = std::cos(angle), s = std::sin(angle);
+  Eigen::Matrix3f R_NG;
+  R_NG << c, -s, 0.f, s, c, 0.f, 0.f, 0.f, 1.f;
+  const Eigen::Matrix3f R_FG = R_NF.transpose() * R_NG;
+  detail::RankedEntry e;
+  e.grasp.X_FG = lib::Isometry3::Identity();
+  e.grasp.X_FG.linear() = R_FG.cast<double>();
+  e.grasp.X_FG.translation() = (object_.object()[idx] + R_FG.col(2) * best.zc).cast<double>();
+  e.grasp.approach_F = R_FG.col(2).cast<double>();
+  e.grasp.closing_F = R_FG.col(1).cast<double>();
+  e.grasp.width_m = best.sides.width_m;
+  e.grasp.score_sigma = best.sides.sigma;
+  e.grasp.variance_m = best.sides.variance_m;
+  e.grasp.enveloped_points = best.enveloped;
+  e.score = ranking_score(e.grasp, config_.sigma_preference);
+  e.idx = idx;
+  e.angle = angle;
+  e.zc = best.zc;
+  return e;
+}
+
+lib::Status GraspPlanner::no_grasp_error(bool expired) const noexcept {
+  if (expired) {
+    return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: %zu of %zu normals tried",
+                           last_.search.normals_tried, order_.size());
+  }
+  // Why the rotations were rejected, for either error below.
+  char rejects[192];
+  std::snprintf(rejects, sizeof rejects, "%zu collisions, %zu neighbour, %zu table, %zu too few points, %zu width, %zu variance",
+                last_.search.collisions, last_.search.neighbour_hits, last_.search.table_hits, last_.search.too_few_points,
+                last_.search.width_rejects, last_.search.variance_rejects);
+  const Eigen::Vector3f e = principal_extents(object_.object());
+  if (e(1) > static_cast<float>(config_.gripper.max_opening_m)) {
+    return lib::make_error(lib::ErrorCode::kOutOfRange,
+                           "object %.3f x %.3f m across its visible faces is wider than '%s' opens (%.3f m); no grasp on %zu normals (%s)",
+                           static_cast<double>(e(0)), static_cast<double>(e(1)), config_.gripper.name.c_str(),
+                           config_.gripper.max_opening_m, order_.size(), rejects);
+  }
+  return lib::make_error(lib::ErrorCode::kNoSolution, "no C-shape grasp on %zu normals (%s)", last_.search.normals_tried,
+                         rejects);
+}
+
+void GraspPlanner::collect_enveloped_of_best() noexcept {
+  // The enveloped points of the best C-shape, in F, for the caller's picture.
+  const detail::RankedEntry& top = ranked_entries_[0];
+  Eigen::Matrix3f R_NF;
+  load_local(top.idx, R_NF);
+  const float c = std::cos(top.angle), s = std::sin(top.angle);
+  Eigen::Matrix3f R_NG;
+  R_NG << c, -s, 0.f, s, c, 0.f, 0.f, 0.f, 1.f;
+  const Eigen::Matrix3f R_FG = top.grasp.X_FG.linear().cast<float>();
+  const Eigen::Vector3f p_FG = top.grasp.X_FG.translation().cast<float>();
+  enveloped_F_.clear();
+  for (std::size_t i = 0; i < local_observed_; ++i) {
+    const Eigen::Vector3f g = R_NG.transpose() * Eigen::Vector3f(local_x_[i], local_y_[i], local_z_[i]) - Eigen::Vector3f(0.f, 0.f, top.zc);
+    if (shape_.envelops(g.x(), g.y(), g.z())) {
+      CGRASP_INVARIANT(enveloped_F_.push_back(p_FG + R_FG * g).ok(), "buffers are sized for every point at create()");
+    }
+  }
+}
+
+lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> candidates, lib::Deadline deadline) noexcept {
+  const std::span<const Eigen::Vector3f> object = object_.object();
+  shuffle_candidates(candidates);
   std::array<Plane, kMaxPlanes> planes_N{};
   const std::span<const Plane> planes_F = config_.avoid_planes ? object_.planes() : std::span<const Plane>();
-
   ranked_entries_.clear();
   ranked_.clear();
   int successful_normals = 0;
@@ -588,103 +697,19 @@ lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> can
       planes_N[k].n_F = R_NF * planes_F[k].n_F;  // the plane in N (n_F holds N's components here)
       planes_N[k].d = planes_F[k].d + planes_F[k].n_F.dot(p);
     }
-    // Beside the delta series from the principal axis, one C-shape axis per removed plane: the
-    // plane's normal projected on the tangent plane. With x_G along it the fingers sweep parallel
-    // to the table, the only attitude in which a hand reaches round a low object (a ball) without
-    // entering the table; the series hits it only by chance where the principal axis is noise.
-    std::array<float, kMaxPlanes> table_angles{};
-    int table_angle_count = 0;
-    for (std::size_t k = 0; k < planes_F.size(); ++k) {
-      const Eigen::Vector3f& n_N = planes_N[k].n_F;
-      if (n_N.head<2>().norm() < kMinTiltForTableAxis) continue;  // approach along the plane normal
-      float t = std::atan2(n_N.y(), n_N.x());
-      if (t < 0.f) t += std::numbers::pi_v<float>;  // the C is symmetric under a half turn about z
-      const float off = std::fmod(t, static_cast<float>(config_.delta_rad));
-      if (std::min(off, static_cast<float>(config_.delta_rad) - off) < kSameAxisRad) continue;  // in the series
-      table_angles[static_cast<std::size_t>(table_angle_count++)] = t;
-    }
-    bool normal_success = false;
     Rotation best;  // of this normal: its rotations share the approach, so only one is ranked
     float best_angle = 0.f;
-    for (int j = 0; j < rotations + table_angle_count; ++j) {
-      if (deadline.expired()) {
-        expired = true;
-        break;
-      }
-      ++last_.search.rotations;
-      const float angle = j < rotations ? static_cast<float>(j * config_.delta_rad)
-                                        : table_angles[static_cast<std::size_t>(j - rotations)];
-      const Rotation r = evaluate(std::cos(angle), std::sin(angle), std::span<const Plane>(planes_N.data(), planes_F.size()));
-      if (!r.valid) continue;
-      ++last_.search.valid;
-      const bool better = !normal_success || (prefer_largest ? r.sides.sigma > best.sides.sigma : r.sides.sigma < best.sides.sigma);
-      normal_success = true;
-      if (better) {
-        best = r;
-        best_angle = angle;
-      }
-    }
-    if (normal_success) {
-      const float c = std::cos(best_angle), s = std::sin(best_angle);
-      Eigen::Matrix3f R_NG;
-      R_NG << c, -s, 0.f, s, c, 0.f, 0.f, 0.f, 1.f;
-      const Eigen::Matrix3f R_FG = R_NF.transpose() * R_NG;
-      detail::RankedEntry e;
-      e.grasp.X_FG = lib::Isometry3::Identity();
-      e.grasp.X_FG.linear() = R_FG.cast<double>();
-      e.grasp.X_FG.translation() = (p + R_FG.col(2) * best.zc).cast<double>();
-      e.grasp.approach_F = R_FG.col(2).cast<double>();
-      e.grasp.closing_F = R_FG.col(1).cast<double>();
-      e.grasp.width_m = best.sides.width_m;
-      e.grasp.score_sigma = best.sides.sigma;
-      e.grasp.variance_m = best.sides.variance_m;
-      e.grasp.enveloped_points = best.enveloped;
-      e.score = ranking_score(e.grasp, config_.sigma_preference);
-      e.idx = idx;
-      e.angle = best_angle;
-      e.zc = best.zc;
-      rank(e);
-    }
+    const bool normal_success =
+        best_rotation(std::span<const Plane>(planes_N.data(), planes_F.size()), deadline, best, best_angle, expired);
+    if (normal_success) rank(ranked_entry(idx, R_NF, best, best_angle));
     if (expired) break;
     if (normal_success && extra_normals < 0 && ++successful_normals >= config_.successful_normals_to_compare) extra_normals = 0;
   }
-  if (ranked_entries_.empty()) {
-    if (expired) {
-      return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: %zu of %zu normals tried",
-                             last_.search.normals_tried, order_.size());
-    }
-    // Why the rotations were rejected, for either error below.
-    char rejects[192];
-    std::snprintf(rejects, sizeof rejects, "%zu collisions, %zu neighbour, %zu table, %zu too few points, %zu width, %zu variance",
-                  last_.search.collisions, last_.search.neighbour_hits, last_.search.table_hits, last_.search.too_few_points,
-                  last_.search.width_rejects, last_.search.variance_rejects);
-    const Eigen::Vector3f e = principal_extents(object);
-    if (e(1) > static_cast<float>(config_.gripper.max_opening_m)) {
-      return lib::make_error(lib::ErrorCode::kOutOfRange,
-                             "object %.3f x %.3f m across its visible faces is wider than '%s' opens (%.3f m); no grasp on %zu normals (%s)",
-                             static_cast<double>(e(0)), static_cast<double>(e(1)), config_.gripper.name.c_str(),
-                             config_.gripper.max_opening_m, order_.size(), rejects);
-    }
-    return lib::make_error(lib::ErrorCode::kNoSolution, "no C-shape grasp on %zu normals (%s)", last_.search.normals_tried,
-                           rejects);
-  }
+  if (ranked_entries_.empty()) return no_grasp_error(expired);
   for (const detail::RankedEntry& e : ranked_entries_) CGRASP_INVARIANT(ranked_.push_back(e.grasp).ok(), "buffers are sized for every point at create()");
-  // The enveloped points of the best C-shape, for the caller's picture.
-  const detail::RankedEntry& top = ranked_entries_[0];
-  load_local(top.idx, R_NF);
-  const float c = std::cos(top.angle), s = std::sin(top.angle);
-  Eigen::Matrix3f R_NG;
-  R_NG << c, -s, 0.f, s, c, 0.f, 0.f, 0.f, 1.f;
-  const Eigen::Matrix3f R_FG = top.grasp.X_FG.linear().cast<float>();
-  const Eigen::Vector3f p_FG = top.grasp.X_FG.translation().cast<float>();
-  const float zc = top.zc;
-  enveloped_F_.clear();
-  for (std::size_t i = 0; i < local_x_.size(); ++i) {
-    const Eigen::Vector3f g = R_NG.transpose() * Eigen::Vector3f(local_x_[i], local_y_[i], local_z_[i]) - Eigen::Vector3f(0.f, 0.f, zc);
-    if (i < local_observed_ && shape_.envelops(g.x(), g.y(), g.z())) CGRASP_INVARIANT(enveloped_F_.push_back(p_FG + R_FG * g).ok(), "buffers are sized for every point at create()");
-  }
+  collect_enveloped_of_best();
   GraspResult& r = last_;
-  r.grasp = top.grasp;
+  r.grasp = ranked_entries_[0].grasp;
   r.budget_expired = expired;
   r.enveloped_F = enveloped_F_.span();
   r.ranked = ranked_.span();

@@ -242,6 +242,18 @@ class GraspPlanner {
   void gather_enveloped(float cos_t, float sin_t, float zc) noexcept;
   static constexpr std::size_t kHitBlock = 64;  // points per early-exit block of the collision tests
   lib::Result<GraspResult> search(std::span<const std::uint32_t> candidates, lib::Deadline deadline) noexcept;
+  // search()'s steps: the candidates in a seeded random order (order_); the table axes of one
+  // normal (returns how many); its best valid rotation (false: none; expired set when the
+  // deadline cut it); the ranked entry of that rotation; the error when no normal had a grasp;
+  // the points the best grasp envelops, in F (enveloped_F_).
+  void shuffle_candidates(std::span<const std::uint32_t> candidates) noexcept;
+  int table_axis_angles(std::span<const Plane> planes_N, std::array<float, kMaxPlanes>& angles) const noexcept;
+  bool best_rotation(std::span<const Plane> planes_N, lib::Deadline deadline, Rotation& best, float& best_angle,
+                     bool& expired) noexcept;
+  [[nodiscard]] detail::RankedEntry ranked_entry(std::uint32_t idx, const Eigen::Matrix3f& R_NF, const Rotation& best,
+                                                 float angle) const noexcept;
+  [[nodiscard]] lib::Status no_grasp_error(bool expired) const noexcept;
+  void collect_enveloped_of_best() noexcept;
   // Inserts the best grasp of one normal into ranked_entries_ (sorted, pairwise distinct).
   void rank(const detail::RankedEntry& candidate) noexcept;
   // True when object point idx and its approach lie within the distinctness limits of the
