@@ -146,11 +146,24 @@ nlohmann::json pick_report_json(const pipeline::PickReport& r, const pipeline::S
       {"gripper",
        {{"object_detected", r.gripper.object_detected}, {"width_m", r.gripper.width_m},
         {"force_n", r.gripper.force_n}, {"fault", r.gripper.fault},
-        {"simulated_object_width_m", cell.simulated_object_width_m()}}},
+        {"simulated_object_width_m", cell.simulated_object_width_m()},
+        {"held_object", cell.held_object()},
+        {"objects_between_fingers", cell.objects_between_fingers()}}},
       {"approach_execution", execution_json(r.approach_execution)},
       {"lift_execution", execution_json(r.lift_execution)},
   };
   if (!r.outcome.ok()) doc["error"] = std::string(r.outcome.message());
+  if (const hal::sim::Scene* scene = cell.scene()) {
+    nlohmann::json objects = nlohmann::json::array();
+    for (const hal::sim::SceneObject& o : scene->objects()) {
+      objects.push_back({{"kind", std::string(hal::sim::to_string(o.truth.kind))},
+                         {"position_W_m", vec(o.truth.X_WO.translation())},
+                         {"width_m", o.truth.width_m},
+                         {"depth_m", o.truth.depth_m},
+                         {"height_m", o.truth.height_m}});
+    }
+    doc["scene_objects"] = objects;
+  }
   {
     const Eigen::Quaterniond q_WC(cell.X_WC().linear());
     doc["camera"] = {{"position_W_m", vec(cell.X_WC().translation())},

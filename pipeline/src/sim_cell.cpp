@@ -24,6 +24,10 @@ namespace {
 using lib::ErrorCode;
 using lib::Status;
 
+// Surface samples per true object for what the simulated fingers meet (one per 0.7 mm^2 of a
+// 6 x 12 cm cylinder).
+constexpr std::size_t kFingerSurfaceSamples = 40000;
+
 // Farthest a replayed cloud's centroid may lie from its sensor: a depth camera sees a few metres.
 constexpr double kMaxCloudCentroidRangeM = 100.0;
 
@@ -47,20 +51,30 @@ Status check_capture_range(const hal::PcdCloud& cloud, const std::filesystem::pa
 
 }  // namespace
 
-double true_width_between_fingers(const hal::sim::Scene& scene, const lib::Isometry3& X_WG, double hand_width_m,
-                                  double depth_m) {
-  std::vector<Eigen::Vector3f> surface_W;
-  scene.sample_object_surface(40000, 7, surface_W);
+FingerContact contact_between_fingers(std::span<const std::vector<Eigen::Vector3f>> surfaces_W,
+                                      const lib::Isometry3& X_WG, double hand_width_m, double depth_m) {
   const lib::Isometry3 X_GW = X_WG.inverse();
   double y_min = std::numeric_limits<double>::infinity();
   double y_max = -std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector3f& p : surface_W) {
-    const lib::Vector3 p_G = X_GW * p.cast<double>();
-    if (std::abs(p_G.x()) > 0.5 * hand_width_m || std::abs(p_G.z()) > depth_m || std::abs(p_G.y()) > depth_m) continue;
-    y_min = std::min(y_min, p_G.y());
-    y_max = std::max(y_max, p_G.y());
+  double nearest_m = std::numeric_limits<double>::infinity();
+  FingerContact contact;
+  for (std::size_t i = 0; i < surfaces_W.size(); ++i) {
+    bool met = false;
+    for (const Eigen::Vector3f& p : surfaces_W[i]) {
+      const lib::Vector3 p_G = X_GW * p.cast<double>();
+      if (std::abs(p_G.x()) > 0.5 * hand_width_m || std::abs(p_G.z()) > depth_m || std::abs(p_G.y()) > depth_m) continue;
+      met = true;
+      y_min = std::min(y_min, p_G.y());
+      y_max = std::max(y_max, p_G.y());
+      if (p_G.norm() < nearest_m) {
+        nearest_m = p_G.norm();
+        contact.object = static_cast<int>(i);
+      }
+    }
+    contact.objects_met += met;
   }
-  return y_max > y_min ? y_max - y_min : 0.0;
+  contact.width_m = y_max > y_min ? y_max - y_min : 0.0;
+  return contact;
 }
 
 struct SimCell::Impl {
@@ -81,7 +95,8 @@ struct SimCell::Impl {
   std::unique_ptr<firmware_bridge::GripperCoSim> gripper;
   std::string candump_path;
   lib::TimePoint gripper_clock{};
-  double object_width_m = 0.0;
+  std::vector<std::vector<Eigen::Vector3f>> surfaces_W;  // a synthetic scene's objects', for the fingers
+  FingerContact contact;
   bool cut_gripper_power = false;
   std::optional<std::chrono::milliseconds> rtde_drop_delay;
   std::thread rtde_dropper;
@@ -148,9 +163,17 @@ struct SimCell::Impl {
       replay.X_CF = placement->X_CF();
       camera = std::make_unique<hal::PcdReplay>(replay);
     } else {
-      auto s = input.kind ? hal::sim::make_scene(*input.kind, input.seed) : hal::sim::make_named_scene(input.scene_name);
+      if (input.kind && input.clutter) {
+        return Status(ErrorCode::kInvalidArgument, "sim_cell: a scene is either of one object kind or a clutter");
+      }
+      auto s = input.clutter ? hal::sim::make_clutter_scene(input.seed, *input.clutter)
+               : input.kind  ? hal::sim::make_scene(*input.kind, input.seed)
+                             : hal::sim::make_named_scene(input.scene_name);
       if (!s.ok()) return s.status();
       scene.emplace(std::move(s).value());
+      for (const hal::sim::SceneObject& object : scene->objects()) {
+        object.sample_surface(kFingerSurfaceSamples, 7, surfaces_W.emplace_back());
+      }
       hal::SimulatedXtionConfig xtion;
       if (config.camera_mount) {
         const SimCellConfig::CameraMount& mount = *config.camera_mount;
@@ -264,10 +287,13 @@ lib::Result<std::unique_ptr<SimCell>> SimCell::create(const SimCellConfig& confi
   parts.gripper = &m->gripper->driver();
   parts.step_gripper = [m](std::uint32_t dt_us) { return m->step_gripper(dt_us); };
   parts.on_grasp_chosen = [m](const lib::Isometry3& X_WG, const grasp::Grasp& g) {
-    m->object_width_m = m->scene ? true_width_between_fingers(*m->scene, X_WG, m->grasp_config.gripper.width_m,
-                                                              m->grasp_config.gripper.r1_m)
-                                 : g.width_m;
-    m->gripper->node().model().set_object_width(m->object_width_m);
+    if (m->scene) {
+      m->contact =
+          contact_between_fingers(m->surfaces_W, X_WG, m->grasp_config.gripper.width_m, m->grasp_config.gripper.r1_m);
+    } else {
+      m->contact = FingerContact{g.width_m, -1, 0};
+    }
+    m->gripper->node().model().set_object_width(m->contact.width_m);
     if (m->cut_gripper_power) m->gripper->set_node_powered(false);
     m->cut_gripper_power = false;
     if (m->rtde_drop_delay) {
@@ -294,7 +320,9 @@ const hal::CameraFrame& SimCell::frame() const noexcept { return impl_->frame; }
 const lib::Isometry3& SimCell::X_WC() const noexcept { return impl_->X_WC; }
 const std::optional<CapturePlacement>& SimCell::capture_placement() const noexcept { return impl_->placement; }
 const grasp::GripperDescription& SimCell::gripper() const noexcept { return impl_->grasp_config.gripper; }
-double SimCell::simulated_object_width_m() const noexcept { return impl_->object_width_m; }
+double SimCell::simulated_object_width_m() const noexcept { return impl_->contact.width_m; }
+int SimCell::held_object() const noexcept { return impl_->contact.object; }
+std::size_t SimCell::objects_between_fingers() const noexcept { return impl_->contact.objects_met; }
 void SimCell::cut_gripper_power_at_grasp() noexcept { impl_->cut_gripper_power = true; }
 void SimCell::drop_rtde_after_grasp(std::chrono::milliseconds delay) noexcept { impl_->rtde_drop_delay = delay; }
 

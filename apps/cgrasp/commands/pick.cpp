@@ -52,9 +52,15 @@ int run(const Options& o) {
   pipeline::CellInput input;
   input.scene_name = o.scene;
   input.seed = o.seed;
-  if (!o.kind.empty()) {
+  if (o.kind == "clutter") {
+    input.clutter = cgrasp::hal::sim::ClutterRandomization{};
+  } else if (!o.kind.empty()) {
     auto kind = cgrasp::hal::sim::parse_object_kind(o.kind);
-    if (!kind.ok()) return cgrasp::app::report_error("pick", kind.status(), o.json);
+    if (!kind.ok()) {
+      return cgrasp::app::report_error(
+          "pick", Status(kind.status().code(), std::string("--kind: ") + std::string(kind.status().message()) + " or clutter"),
+          o.json);
+    }
     input.kind = *kind;
   }
   if (!o.cloud.empty()) input.cloud_file = o.cloud;
@@ -71,7 +77,7 @@ int run(const Options& o) {
     }
   }
   const std::string what = input.cloud_file ? input.cloud_file->string()
-                           : input.kind     ? o.kind + " seed " + std::to_string(o.seed)
+                           : !o.kind.empty() ? o.kind + " seed " + std::to_string(o.seed)
                                             : "scene " + o.scene;
   std::fprintf(stderr, "cgrasp pick: %s, cell %s\n", what.c_str(), config_file.c_str());
   auto cell = pipeline::SimCell::create(*config, input, out_dir.empty() ? std::filesystem::path() : out_dir / "can.log");
@@ -97,6 +103,12 @@ int run(const Options& o) {
   }
   std::fprintf(stderr, "cgrasp pick: object lifted, gripper reports object detected at width %.1f mm\n",
                report.gripper.width_m * 1000.0);
+  if (const cgrasp::hal::sim::Scene* scene = (*cell)->scene(); scene != nullptr && scene->objects().size() > 1) {
+    const int held = (*cell)->held_object();
+    std::fprintf(stderr, "cgrasp pick: the fingers hold object %d of %zu (%s)%s\n", held, scene->objects().size(),
+                 held >= 0 ? std::string(cgrasp::hal::sim::to_string(scene->objects()[held].truth.kind)).c_str() : "none",
+                 (*cell)->objects_between_fingers() > 1 ? ", with another object between the fingers" : "");
+  }
   return 0;
 }
 
@@ -105,7 +117,7 @@ const cgrasp::app::CommandRegistration kPick{"pick", [](CLI::App& root) {
   auto* cmd = root.add_subcommand("pick", "The main job: one pick on the simulated cell (no hardware)");
   cmd->add_option("--config", o->config, "Cell file (default: pipeline/config/sim_cell.yaml)");
   auto* scene = cmd->add_option("--scene", o->scene, "Named synthetic scene (cgrasp camera render --help lists them)");
-  auto* kind = cmd->add_option("--kind", o->kind, "Random scene of this object kind (with --seed)");
+  auto* kind = cmd->add_option("--kind", o->kind, "Random scene of this object kind, or clutter: 3 to 6 objects of random kinds (with --seed)");
   cmd->add_option("--seed", o->seed, "Seed of the random scene");
   auto* cloud = cmd->add_option("--cloud", o->cloud, "Replay this PCD file instead of a synthetic scene");
   scene->excludes(kind)->excludes(cloud);

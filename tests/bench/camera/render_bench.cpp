@@ -35,7 +35,9 @@ Stats summarise(std::vector<double> ms) {
 void render_naive(const hal::sim::Scene& scene, const lib::Isometry3& X_WC, std::vector<Eigen::Vector3f>& out) {
   const hal::CameraIntrinsics k;
   std::vector<const hal::sim::PlacedShape*> shapes = {&scene.table()};
-  for (const auto& p : scene.object_parts()) shapes.push_back(&p);
+  for (const auto& object : scene.objects()) {
+    for (const auto& p : object.parts) shapes.push_back(&p);
+  }
   std::vector<lib::Isometry3> X_SW;
   for (const auto* s : shapes) X_SW.push_back(s->X_WS().inverse());
   const lib::Vector3 eye = X_WC.translation();

@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
       if (!X_WC.ok()) continue;
       auto frame = bench::render(*scene, *X_WC, seed);
       if (!frame) continue;
-      scene->sample_object_surface(4000, seed, surface_W);
+      scene->objects().front().sample_surface(4000, seed, surface_W);
       grasp::GraspInput in;
       in.points_F = frame->points_C;
       in.width = 640;

@@ -21,7 +21,9 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "cgrasp/hal/camera/sim_scene.hpp"
 #include "cgrasp/pipeline/capture_placement.hpp"
@@ -30,10 +32,13 @@
 
 namespace cgrasp::pipeline {
 
-// What the camera sees: a named synthetic scene, a random one of a kind, or a PCD file.
+// What the camera sees: a named synthetic scene, a random one of a kind, a random clutter of
+// several objects, or a PCD file.
 struct CellInput {
   std::string scene_name = "default";
   std::optional<hal::sim::ObjectKind> kind;  // with seed: make_scene(kind, seed)
+  // With seed: make_clutter_scene(seed, *clutter); not together with kind.
+  std::optional<hal::sim::ClutterRandomization> clutter;
   std::uint64_t seed = 1;
   std::optional<std::filesystem::path> cloud_file;
 };
@@ -60,9 +65,14 @@ class SimCell {
   // How a replayed capture was placed (empty for a simulated scene).
   [[nodiscard]] const std::optional<CapturePlacement>& capture_placement() const noexcept;
   [[nodiscard]] const grasp::GripperDescription& gripper() const noexcept;
-  // The width the simulated fingers meet: the true object's extent along the closing axis
+  // The width the simulated fingers meet: the true objects' extent along the closing axis
   // between the fingers (synthetic scenes) or the grasp's own estimate (replayed clouds).
   [[nodiscard]] double simulated_object_width_m() const noexcept;
+  // What the fingers of the last chosen grasp meet in a synthetic scene (contact_between_fingers):
+  // the object they hold (index in scene()->objects(), -1 for none or a replayed cloud) and
+  // how many objects lie between them.
+  [[nodiscard]] int held_object() const noexcept;
+  [[nodiscard]] std::size_t objects_between_fingers() const noexcept;
 
   // Faults, for tests of the pipeline's safe stops. Each arms for the next pick only.
   // The gripper node loses power when the grasp is chosen (before the close command).
@@ -77,10 +87,15 @@ class SimCell {
   std::unique_ptr<Impl> impl_;
 };
 
-// The true object's extent along the grasp's closing axis y_G, over the part of the object
-// the fingers sweep (|x_G| <= half the hand's width, z_G within [-depth_m, depth_m]); 0 when
-// the fingers meet nothing.
-[[nodiscard]] double true_width_between_fingers(const hal::sim::Scene& scene, const lib::Isometry3& X_WG,
-                                                double hand_width_m, double depth_m);
+// What simulated fingers closing at X_WG meet, judged on the true objects' surface samples
+// (surfaces_W[i]: object i's, in W): the region they sweep is |x_G| <= half the hand's width
+// and |y_G|, |z_G| <= depth_m.
+struct FingerContact {
+  double width_m = 0.0;         // extent along y_G of every swept sample (0: the fingers meet nothing)
+  int object = -1;              // of the objects met, the one with a sample nearest the grasp centre
+  std::size_t objects_met = 0;  // objects with samples in the swept region
+};
+[[nodiscard]] FingerContact contact_between_fingers(std::span<const std::vector<Eigen::Vector3f>> surfaces_W,
+                                                    const lib::Isometry3& X_WG, double hand_width_m, double depth_m);
 
 }  // namespace cgrasp::pipeline
