@@ -14,6 +14,7 @@
 #include "cgrasp/motion/collision_checker.hpp"
 #include "cgrasp/pipeline/arm_limits.hpp"
 #include "cgrasp/pipeline/sim_cell.hpp"
+#include "cgrasp/pipeline/true_obstacle_check.hpp"
 #include "test_data.hpp"
 
 namespace cgrasp::pipeline {
@@ -39,6 +40,8 @@ lib::Result<SimCellConfig> test_config() {
   config->rtde_timeout_cycles = 25;
   return config;
 }
+
+constexpr std::uint64_t kClutterSeed = 2004;
 
 TEST(PickPipeline, DefaultCellDetectsRtdeLossWithinTwoCycles) {
   // The shipped cell keeps the spec value; only tests and benchmarks on shared machines relax it.
@@ -203,6 +206,66 @@ TEST(PickPipeline, TransitAvoidsTheObjectAndOnlyTheApproachEntersIt) {
   EXPECT_TRUE(r.clearance_built);
   EXPECT_GT(r.clearance_ms, 0.0);
   EXPECT_GT(r.stretch_checks, 0u);
+}
+
+// A clutter scene end to end: seed 2004 holds a bottle, a wine glass, a box and a mug (the
+// bench's clutter seeds start at 2000; this one picks the wine glass). The fingers close on exactly one of them, the gripper holds it after the lift, and
+// judged against the scene's truth the transit met no object and the approach and lift only
+// the one held, while the grasp state does hold it (the check sees what the fingers enclose).
+TEST(PickPipeline, ClutterScenePicksOneOfItsObjectsWithoutMeetingTheOthers) {
+  auto config = test_config();
+  ASSERT_TRUE(config.ok()) << config.status().to_string();
+  CellInput input;
+  input.clutter = hal::sim::ClutterRandomization{};
+  input.seed = kClutterSeed;
+  auto cell = SimCell::create(*config, input);
+  ASSERT_TRUE(cell.ok()) << cell.status().to_string();
+  const hal::sim::Scene* scene = (*cell)->scene();
+  ASSERT_NE(scene, nullptr);
+  ASSERT_GE(scene->objects().size(), 3u);
+  const PickReport r = (*cell)->pipeline().run();
+  ASSERT_TRUE(r.outcome.ok()) << r.outcome.to_string();
+  EXPECT_TRUE(r.gripper.object_detected);
+  EXPECT_GE(r.objects_found, 3u);
+  const int held = (*cell)->held_object();
+  ASSERT_GE(held, 0);
+  ASSERT_LT(static_cast<std::size_t>(held), scene->objects().size());
+  EXPECT_EQ((*cell)->objects_between_fingers(), 1u);
+  EXPECT_NEAR(r.gripper.width_m, (*cell)->simulated_object_width_m(), 0.005);
+
+  auto robot = motion::RobotModel::from_yaml(config->robot_file);
+  auto model = motion::CollisionModel::from_yaml(config->robot_file);
+  ASSERT_TRUE(robot.ok() && model.ok());
+  robot->set_base_mount(config->X_WB);
+  const TrueObstacleCheck check(*scene, *robot, *model);
+  ASSERT_GE(r.path.size(), 3u);
+  const motion::JointPath transit(r.path.begin(), r.path.end() - 1);
+  const auto transit_hit = check.first_hit(transit, -1);
+  EXPECT_FALSE(transit_hit.has_value()) << transit_hit->body << " in object " << transit_hit->object;
+  const motion::JointPath approach_and_lift = {r.path[r.path.size() - 2], r.path.back(), r.lift.positions.back()};
+  const auto other_hit = check.first_hit(approach_and_lift, held);
+  EXPECT_FALSE(other_hit.has_value()) << other_hit->body << " in object " << other_hit->object;
+  const auto at_grasp = check.first_hit({r.path.back()}, -1);
+  ASSERT_TRUE(at_grasp.has_value());
+  EXPECT_EQ(at_grasp->object, static_cast<std::size_t>(held));
+}
+
+TEST(PickPipeline, BadClutterRangesAreTypedErrorsOfTheCell) {
+  auto config = test_config();
+  ASSERT_TRUE(config.ok()) << config.status().to_string();
+  CellInput input;
+  input.clutter = hal::sim::ClutterRandomization{};
+  input.clutter->object_count_max = 2;  // below the minimum of 3
+  auto reversed = SimCell::create(*config, input);
+  ASSERT_FALSE(reversed.ok());
+  EXPECT_EQ(reversed.status().code(), lib::ErrorCode::kInvalidArgument);
+  EXPECT_NE(reversed.status().message().find("count"), std::string_view::npos) << reversed.status().to_string();
+  input.clutter = hal::sim::ClutterRandomization{};
+  input.clutter->objects.y_max_m = 5.0;  // off the table
+  EXPECT_EQ(SimCell::create(*config, input).status().code(), lib::ErrorCode::kInvalidArgument);
+  input.clutter = hal::sim::ClutterRandomization{};
+  input.kind = hal::sim::ObjectKind::kMug;  // one kind and a clutter at once
+  EXPECT_EQ(SimCell::create(*config, input).status().code(), lib::ErrorCode::kInvalidArgument);
 }
 
 TEST(PickPipeline, SilentGripperAbortsTheCloseStageSafely) {
