@@ -8,8 +8,9 @@
 // stepped at step_rad of the largest joint move, and at each state every world-checked body
 // (capsules and boxes, with the model's padding) is tested against the samples of the objects
 // its bounds meet.
-// Frames: the scene's W; the robot model's base mount X_WB must be set. Not real-time: the
-// constructor allocates the samples; first_hit() allocates nothing.
+// Frames: the scene's W; the robot model's base mount X_WB must be set. The robot and collision
+// models must outlive the check. Not real-time: the constructor allocates the samples;
+// first_hit() allocates nothing.
 #pragma once
 
 #include <optional>
