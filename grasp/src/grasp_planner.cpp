@@ -735,6 +735,16 @@ lib::Result<GraspResult> GraspPlanner::plan(const GraspInput& in, lib::Deadline 
       if (!stopped) stop();
     }
   } total{last_, t_start, cpu_start};
+  CGRASP_RETURN_IF_ERROR(check_input(in));
+  CGRASP_RETURN_IF_ERROR(segment(in, deadline));
+  const Eigen::Vector3f view = last_.viewpoint.p_camera_F.cast<float>();
+  CGRASP_ASSIGN_OR_RETURN(const std::size_t chosen, search_objects(in, view, deadline));
+  last_.grasp = objects_[chosen].best;
+  total.stop();  // the copy returned is made before ~TotalTimer would run
+  return last_;
+}
+
+lib::Status GraspPlanner::check_input(const GraspInput& in) const noexcept {
   if (in.points_F.empty()) return lib::make_error(lib::ErrorCode::kInvalidArgument, "empty cloud");
   const std::size_t expected = in.width == 0 ? in.points_F.size()
                                              : static_cast<std::size_t>(in.width) * static_cast<std::size_t>(in.height);
@@ -744,8 +754,11 @@ lib::Result<GraspResult> GraspPlanner::plan(const GraspInput& in, lib::Deadline 
   }
   if (!in.p_camera_F.allFinite()) return lib::make_error(lib::ErrorCode::kInvalidArgument, "camera position is not finite");
   if (in.target_F && !in.target_F->allFinite()) return lib::make_error(lib::ErrorCode::kInvalidArgument, "target point is not finite");
-  const Eigen::Vector3f cam = in.p_camera_F.cast<float>();
+  return lib::Status();
+}
 
+lib::Status GraspPlanner::segment(const GraspInput& in, lib::Deadline deadline) noexcept {
+  const Eigen::Vector3f cam = in.p_camera_F.cast<float>();
   // Each stage's times are recorded before its error return, so a timeout shows where it hit.
   StageClock clock;
   auto cropped = object_.crop(in.points_F, cam, deadline);
@@ -767,12 +780,15 @@ lib::Result<GraspResult> GraspPlanner::plan(const GraspInput& in, lib::Deadline 
   last_.points.planes = static_cast<int>(object_.planes().size());
   if (!planes.ok()) return planes.status();
   CGRASP_RETURN_IF_ERROR(resolve_viewpoint(in, surrounded));
-  const Eigen::Vector3f view = last_.viewpoint.p_camera_F.cast<float>();
 
   auto objects = object_.cluster(deadline);
   clock.lap(last_.times.cluster_ms, last_.cpu_times.cluster_ms);
-  if (!objects.ok()) return objects.status();
+  return objects.status();
+}
 
+lib::Result<std::size_t> GraspPlanner::search_objects(const GraspInput& in, const Eigen::Vector3f& view,
+                                                      lib::Deadline deadline) noexcept {
+  StageClock clock;
   // The objects in the order searched: the one nearest to the target alone, or all of them.
   objects_.clear();
   const std::span<const Cluster> clusters = object_.clusters();
@@ -828,9 +844,7 @@ lib::Result<GraspResult> GraspPlanner::plan(const GraspInput& in, lib::Deadline 
                              *chosen, static_cast<int>(again.status().message().size()), again.status().message().data());
     }
   }
-  last_.grasp = objects_[*chosen].best;
-  total.stop();  // the copy returned is made before ~TotalTimer would run
-  return last_;
+  return *chosen;
 }
 
 lib::Status GraspPlanner::resolve_viewpoint(const GraspInput& in, bool surrounded) noexcept {

@@ -222,6 +222,12 @@ class GraspPlanner {
   lib::Status index_obstacles(std::span<const Eigen::Vector3f> object, std::span<const Eigen::Vector3f> unseen,
                               std::span<const Eigen::Vector3f> neighbours,
                               std::span<const Eigen::Vector3f> neighbours_unseen, lib::Deadline deadline) noexcept;
+  // plan()'s steps: the input's shape and finiteness; the object cloud stages (crop, voxels,
+  // planes, the viewpoint, clusters); the objects searched in order, returning the index in
+  // last_.objects of the grasp's.
+  [[nodiscard]] lib::Status check_input(const GraspInput& in) const noexcept;
+  lib::Status segment(const GraspInput& in, lib::Deadline deadline) noexcept;
+  lib::Result<std::size_t> search_objects(const GraspInput& in, const Eigen::Vector3f& view, lib::Deadline deadline) noexcept;
   // The sensor position for the search (Viewpoint above) into last_.viewpoint.
   lib::Status resolve_viewpoint(const GraspInput& in, bool surrounded) noexcept;
   // Unseen parts, normals and search on object k of object_.clusters().
