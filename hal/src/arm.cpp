@@ -21,23 +21,6 @@ std::string_view to_string(ArmSafety s) noexcept {
   return "unknown";
 }
 
-Status validate(const JointLimits& l) noexcept {
-  if (!l.position_min_rad.allFinite() || !l.position_max_rad.allFinite() || !l.velocity_max_rad_s.allFinite() ||
-      !l.acceleration_max_rad_s2.allFinite()) {
-    return Status(ErrorCode::kInvalidArgument, "joint limits are not finite");
-  }
-  for (int j = 0; j < kArmJoints; ++j) {
-    if (!(l.position_min_rad[j] < l.position_max_rad[j])) {
-      return lib::make_error(ErrorCode::kInvalidArgument, "joint %d: position min %g >= max %g", j,
-                             l.position_min_rad[j], l.position_max_rad[j]);
-    }
-    if (!(l.velocity_max_rad_s[j] > 0.0) || !(l.acceleration_max_rad_s2[j] > 0.0)) {
-      return lib::make_error(ErrorCode::kInvalidArgument, "joint %d: velocity and acceleration limits must be > 0", j);
-    }
-  }
-  return Status();
-}
-
 void JointLimitGuard::reset(const lib::Vector6& q_rad) noexcept {
   last_q_ = q_rad;
   last_v_.setZero();

@@ -356,7 +356,7 @@ Planner::~Planner() = default;
 
 lib::Result<std::unique_ptr<Planner>> Planner::create(const JointLimits& limits, StateValidityFn is_valid,
                                                       const PlannerConfig& config) {
-  CGRASP_RETURN_IF_ERROR(limits.validate());
+  CGRASP_RETURN_IF_ERROR(validate(limits));
   if (!is_valid) return make_error(ErrorCode::kInvalidArgument, "planner: no state validity function");
   if (!(config.motion_resolution_rad > 0.0) || !std::isfinite(config.motion_resolution_rad)) {
     return make_error(ErrorCode::kInvalidArgument, "planner: motion_resolution_rad %g must be > 0",

@@ -20,7 +20,7 @@ RobotModel::RobotModel(const Description& d)
     : d_(d), X_B0_inv_(d.X_B0.inverse()), X_6T_inv_((d.X_6E * d.X_ET).inverse()) {}
 
 lib::Result<RobotModel> RobotModel::create(const Description& d) {
-  CGRASP_RETURN_IF_ERROR(d.limits.validate());
+  CGRASP_RETURN_IF_ERROR(validate(d.limits));
   const UrDhParameters& p = d.dh;
   const double values[] = {p.d1_m, p.a2_m, p.a3_m, p.d4_m, p.d5_m, p.d6_m};
   for (double v : values) {

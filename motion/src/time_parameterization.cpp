@@ -83,7 +83,7 @@ lib::Result<Trajectory> time_parameterize(const JointPath& path, const JointLimi
                       "time parameterisation: scalings (%g, %g) must lie in (0, 1]",
                       options.velocity_scaling, options.acceleration_scaling);
   }
-  CGRASP_RETURN_IF_ERROR(limits.validate());
+  CGRASP_RETURN_IF_ERROR(validate(limits));
   for (std::size_t i = 0; i < path.size(); ++i) {
     if (!path[i].allFinite()) {
       return make_error(ErrorCode::kInvalidArgument, "time parameterisation: waypoint %zu is not finite", i);

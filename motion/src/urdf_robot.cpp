@@ -135,7 +135,7 @@ lib::Result<UrdfChain> UrdfChain::parse(std::string_view xml, std::string_view s
                            base.c_str(), tip.c_str());
   }
   c.X_J5E_ = pending;
-  const lib::Status limits = c.limits_.validate();
+  const lib::Status limits = validate(c.limits_);
   if (!limits.ok()) {
     return lib::make_error(limits.code(), "URDF %s: %.*s", source.c_str(), static_cast<int>(limits.message().size()),
                            limits.message().data());

@@ -4,7 +4,6 @@
 #include <string>
 
 #include "cgrasp/motion/collision_checker.hpp"
-#include "cgrasp/pipeline/arm_limits.hpp"
 #include "cgrasp/pipeline/pick_stages.hpp"
 
 namespace cgrasp::pipeline {
@@ -67,8 +66,11 @@ lib::Result<std::unique_ptr<PickPipeline>> PickPipeline::create(const PickConfig
                                                "model, arm, executor, gripper, step_gripper) must be given");
   }
   // One source of joint limits: the guard that checks the streamed targets holds the limits
-  // the trajectories are parameterised within (arm_limits.hpp).
-  CGRASP_RETURN_IF_ERROR(check_arm_limits(parts.arm->limits(), parts.robot->limits()));
+  // the trajectories are parameterised within.
+  if (const Status same = lib::check_same_limits(parts.arm->limits(), parts.robot->limits()); !same.ok()) {
+    return lib::make_error(ErrorCode::kInvalidArgument, "arm limit guard differs from the robot description: %.*s",
+                           static_cast<int>(same.message().size()), same.message().data());
+  }
   std::unique_ptr<PickPipeline> p(new PickPipeline(config, std::move(parts)));
   Impl* impl = p->impl_.get();
   impl->stages = std::move(stages);

@@ -15,7 +15,6 @@
 #include "cgrasp/hal/sim/ur_sim_controller.hpp"
 #include "cgrasp/hal/ur/ur_rtde_arm.hpp"
 #include "cgrasp/lib/log.hpp"
-#include "cgrasp/pipeline/arm_limits.hpp"
 #include "cgrasp/pipeline/capture_placement.hpp"
 
 namespace cgrasp::pipeline {
@@ -231,9 +230,9 @@ struct SimCell::Impl {
     ur_sim = std::move(s).value();
     hal::ur::UrRtdeConfig backend = ur_sim->backend_config();
     backend.connection_timeout_cycles = config.rtde_timeout_cycles;
-    // The guard refuses what the robot description's limits refuse (arm_limits.hpp); the
-    // simulated controller keeps the hardware's own limits, as a real robot would.
-    backend.limits = arm_limits_from(robot->limits());
+    // The guard refuses what the robot description's limits refuse; the simulated controller
+    // keeps the hardware's own limits, as a real robot would.
+    backend.limits = robot->limits();
     // The robot-side keepalive must outlast the link timeout, or the program stops first.
     backend.servo.keepalive_cycles = std::max(backend.servo.keepalive_cycles, 2 * config.rtde_timeout_cycles);
     arm = std::make_unique<hal::ur::UrRtdeArm>(backend);

@@ -3,5 +3,4 @@ cgrasp_add_test(test_pipeline_stage_runner SOURCES stage_runner_test.cpp
 cgrasp_add_test(test_pipeline_pick SERIAL SOURCES pick_pipeline_test.cpp LIBS cgrasp::sim_cell)
 # One stage alone against fakes, and the default cell with a stage replaced and one inserted.
 cgrasp_add_test(test_pipeline_pick_stages SERIAL SOURCES pick_stages_test.cpp LIBS cgrasp::sim_cell)
-cgrasp_add_test(test_pipeline_arm_limits SOURCES arm_limits_test.cpp LIBS cgrasp::pipeline)
 cgrasp_add_test(test_pipeline_capture_placement SOURCES capture_placement_test.cpp LIBS cgrasp::sim_cell)

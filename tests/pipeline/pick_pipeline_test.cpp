@@ -12,7 +12,6 @@
 #include <fstream>
 
 #include "cgrasp/motion/collision_checker.hpp"
-#include "cgrasp/pipeline/arm_limits.hpp"
 #include "cgrasp/pipeline/sim_cell.hpp"
 #include "cgrasp/pipeline/true_obstacle_check.hpp"
 #include "test_data.hpp"
@@ -51,7 +50,7 @@ TEST(PickPipeline, DefaultCellDetectsRtdeLossWithinTwoCycles) {
   EXPECT_EQ(config->control_rate_hz, 125.0);
 }
 
-// The cell's arm refuses what the robot description's limits refuse (arm_limits.hpp): a step
+// The cell's arm refuses what the robot description's limits refuse: a step
 // whose acceleration lies between the description's 3.14 rad/s^2 and hal's generic 15 rad/s^2
 // is refused before it is sent, one within the description is accepted.
 TEST(PickPipeline, TheArmsGuardHoldsTheRobotDescriptionsLimits) {
@@ -62,9 +61,9 @@ TEST(PickPipeline, TheArmsGuardHoldsTheRobotDescriptionsLimits) {
   auto robot = motion::RobotModel::from_yaml(config->robot_file);
   ASSERT_TRUE(robot.ok());
   hal::Arm& arm = (*cell)->arm();
-  EXPECT_TRUE(check_arm_limits(arm.limits(), robot->limits()).ok());
+  EXPECT_TRUE(lib::check_same_limits(arm.limits(), robot->limits()).ok());
   const double a_max = robot->limits().acceleration_max_rad_s2[0];
-  ASSERT_LT(a_max, hal::JointLimits::ur5().acceleration_max_rad_s2[0]);
+  ASSERT_LT(a_max, lib::JointLimits::ur5().acceleration_max_rad_s2[0]);
   ASSERT_TRUE(arm.activate().ok());
   hal::JointState state;
   ASSERT_TRUE(arm.read(state).ok());

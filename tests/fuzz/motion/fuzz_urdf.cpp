@@ -21,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view xml(reinterpret_cast<const char*>(data), size);
   auto chain = UrdfChain::parse(xml, "fuzz.urdf", "base_link", "tool0");
   if (!chain.ok()) return 0;
-  if (!chain->limits().validate().ok()) __builtin_trap();
+  if (!lib::validate(chain->limits()).ok()) __builtin_trap();
   volatile double sink = chain->forward_kinematics(JointVector::Zero()).translation().sum();
   (void)sink;
   auto description = chain->to_ur_description();

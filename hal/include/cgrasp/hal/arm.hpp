@@ -20,6 +20,7 @@
 
 #include "cgrasp/hal/lifecycle.hpp"
 #include "cgrasp/lib/frames.hpp"
+#include "cgrasp/lib/joint_limits.hpp"
 #include "cgrasp/lib/status.hpp"
 
 namespace cgrasp::hal {
@@ -39,18 +40,9 @@ enum class ArmSafety : std::uint8_t {
 };
 [[nodiscard]] std::string_view to_string(ArmSafety s) noexcept;
 
-struct JointLimits {
-  lib::Vector6 position_min_rad = lib::Vector6::Constant(-6.283185307179586);
-  lib::Vector6 position_max_rad = lib::Vector6::Constant(6.283185307179586);
-  lib::Vector6 velocity_max_rad_s = lib::Vector6::Constant(3.141592653589793);
-  lib::Vector6 acceleration_max_rad_s2 = lib::Vector6::Constant(15.0);
-
-  // UR5 (CB3 and e-Series): every joint +-360 deg, 180 deg/s. UR publishes no joint
-  // acceleration limit; 15 rad/s^2 is the magnitude its drivers use for stopj/servoj.
-  [[nodiscard]] static JointLimits ur5() noexcept { return {}; }
-};
-// kInvalidArgument unless finite, min < max and velocity and acceleration limits > 0.
-[[nodiscard]] lib::Status validate(const JointLimits& limits) noexcept;
+// The joint limits are lib's (lib/joint_limits.hpp), the same type as a robot description's
+// (motion/robot_model.hpp): a cell sets its arm's guard from its description by assignment.
+using lib::JointLimits;
 
 // One cycle's joint state as read from the arm (all in the robot's joint space).
 struct JointState {

@@ -21,8 +21,8 @@
 // trajectories are parameterised within the robot's limits at the arm's control period and
 // streamed by the CyclicExecutor.
 // Limits: the arm's own guard (hal::Arm::limits()) must hold the robot description's joint
-// limits (arm_limits.hpp): create() refuses an arm whose guard differs, so the trajectories
-// and the guard that checks them come from one source.
+// limits (the same lib::JointLimits, set by assignment): create() refuses an arm whose guard
+// differs, so the trajectories and the guard that checks them come from one source.
 //
 // The pipeline does not own its parts: PickParts points at devices and modules that the
 // caller configured (sim_cell.hpp builds the embedded default). Not thread-safe; run() is a
@@ -61,8 +61,8 @@ struct PickParts {
   const motion::RobotModel* robot = nullptr;   // X_WB and the tool X_ET included
   const motion::CollisionModel* collision_model = nullptr;
   motion::PlannerConfig planner;
-  // Configured, its limit guard set from robot's limits (arm_limits_from); activated around
-  // each motion.
+  // Configured, its limit guard set to robot's limits (UrRtdeConfig::limits = robot->limits());
+  // activated around each motion.
   hal::Arm* arm = nullptr;
   hal::control::CyclicExecutor* executor = nullptr;
   hal::Gripper* gripper = nullptr;             // configured and active
@@ -131,7 +131,7 @@ struct PickStageInfo {
 class PickPipeline {
  public:
   // kInvalidArgument for a missing part, an invalid config or an arm whose limit guard does
-  // not hold the robot description's limits (arm_limits.hpp); builds the planner once.
+  // not hold the robot description's limits (lib::check_same_limits); builds the planner once.
   // The default stages (default_pick_stages(config)).
   static lib::Result<std::unique_ptr<PickPipeline>> create(const PickConfig& config, PickParts parts);
   // The given stages, in order; kInvalidArgument for an empty slot or a budget not > 0.
