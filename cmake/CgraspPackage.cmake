@@ -9,8 +9,11 @@ foreach(component IN LISTS CGRASP_COMPONENTS)
   install(EXPORT cgrasp_${component}Targets NAMESPACE cgrasp:: DESTINATION ${CGRASP_CMAKE_DIR}
           FILE cgrasp-${component}-targets.cmake COMPONENT ${component})
 endforeach()
+# cgrasp_DATA_DIR: the installed data (robot descriptions, grasp configurations, grippers).
+set(CGRASP_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/cgrasp)
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/cgrasp-config.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/cgrasp-config.cmake INSTALL_DESTINATION ${CGRASP_CMAKE_DIR})
+  ${CMAKE_CURRENT_BINARY_DIR}/cgrasp-config.cmake INSTALL_DESTINATION ${CGRASP_CMAKE_DIR}
+  PATH_VARS CGRASP_DATA_INSTALL_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cgrasp-config-version.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cgrasp-config.cmake
