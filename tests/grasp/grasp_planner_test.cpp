@@ -355,6 +355,33 @@ TEST(GraspPlanner, ThinBoxCornerIsGraspable) {
   }
 }
 
+// A grasp of a ball lying on the table (z = 0): no point of its whole surface (the observed
+// cloud and the hidden half, sampled every step_m) in the hand, more than 20 between the
+// fingers, and every point of the C's solid (sampled every step_m) above min_hand_z_m.
+void expect_holds_ball_above_table(const Grasp& g, const CShape& shape, const Eigen::Vector3f& centre, float radius,
+                                   const std::vector<Eigen::Vector3f>& cloud, float step_m, float min_hand_z_m) {
+  const Eigen::Isometry3f X_GF = g.X_FG.inverse().cast<float>();
+  const std::vector<Eigen::Vector3f> hidden = test::sphere_view(centre, radius, -kCamera, step_m);
+  int enveloped = 0;
+  for (const std::vector<Eigen::Vector3f>* half : std::array<const std::vector<Eigen::Vector3f>*, 2>{&hidden, &cloud}) {
+    for (const Eigen::Vector3f& p_F : *half) {
+      if (p_F.z() < 0.001f) continue;  // table points
+      const Eigen::Vector3f q = X_GF * p_F;
+      EXPECT_FALSE(shape.collides(q.x(), q.y(), q.z())) << p_F.transpose();
+      enveloped += shape.envelops(q.x(), q.y(), q.z());
+    }
+  }
+  EXPECT_GT(enveloped, 20);
+  for (float xx : {-0.5f * shape.width_m, 0.5f * shape.width_m}) {
+    for (float yy = -shape.r2_m; yy <= shape.r2_m; yy += step_m) {
+      for (float zz = -shape.r2_m; zz <= shape.r2_m; zz += step_m) {
+        if (!shape.in_c_c(xx, yy, zz)) continue;
+        EXPECT_GT((g.X_FG.cast<float>() * Eigen::Vector3f(xx, yy, zz)).z(), min_hand_z_m) << yy << " " << zz;
+      }
+    }
+  }
+}
+
 TEST(GraspPlanner, BallOnATableIsGraspedWithTheHandAboveTheTable) {
   // A 70 mm ball on a table: only a C-shape whose axis stands along the table normal (fingers
   // sweeping parallel to the table) reaches round it; the search must find it and never touch
@@ -379,28 +406,7 @@ TEST(GraspPlanner, BallOnATableIsGraspedWithTheHandAboveTheTable) {
   ASSERT_TRUE(r.ok()) << r.status().to_string();
   EXPECT_EQ(r->points.planes, 1);
   const CShape shape = CShape::from(p->config().gripper);
-  for (const Grasp& g : r->ranked) {
-    const Eigen::Isometry3f X_GF = g.X_FG.inverse().cast<float>();
-    const std::vector<Eigen::Vector3f> ball = test::sphere_view(centre, radius, -kCamera, 0.004f);  // hidden half
-    int enveloped = 0;
-    for (const std::vector<Eigen::Vector3f>* half : std::array<const std::vector<Eigen::Vector3f>*, 2>{&ball, &cloud}) {
-      for (const Eigen::Vector3f& p_F : *half) {
-        if (p_F.z() < 0.001f) continue;  // table points
-        const Eigen::Vector3f q = X_GF * p_F;
-        EXPECT_FALSE(shape.collides(q.x(), q.y(), q.z())) << p_F.transpose();
-        enveloped += shape.envelops(q.x(), q.y(), q.z());
-      }
-    }
-    EXPECT_GT(enveloped, 20);
-    for (float xx : {-0.5f * shape.width_m, 0.5f * shape.width_m}) {
-      for (float yy = -shape.r2_m; yy <= shape.r2_m; yy += 0.004f) {
-        for (float zz = -shape.r2_m; zz <= shape.r2_m; zz += 0.004f) {
-          if (!shape.in_c_c(xx, yy, zz)) continue;
-          EXPECT_GT((g.X_FG.cast<float>() * Eigen::Vector3f(xx, yy, zz)).z(), 0.f);
-        }
-      }
-    }
-  }
+  for (const Grasp& g : r->ranked) expect_holds_ball_above_table(g, shape, centre, radius, cloud, 0.004f, 0.f);
 }
 
 // A 50 mm ball under the 2F-85 with its full body: at the first contact its fingers reach
@@ -425,29 +431,10 @@ TEST(GraspPlanner, AHandOverALowBallStopsShortOfTheTable) {
   ASSERT_TRUE(r.ok()) << r.status().to_string();
   EXPECT_GT(r->search.table_lifts, 0u);
   const CShape shape = CShape::from(p->config().gripper);
-  const Eigen::Isometry3f X_GF = r->grasp.X_FG.inverse().cast<float>();
-  const std::vector<Eigen::Vector3f> hidden = test::sphere_view(centre, radius, -kCamera, 0.003f);
-  int enveloped = 0;
-  for (const std::vector<Eigen::Vector3f>* half : std::array<const std::vector<Eigen::Vector3f>*, 2>{&hidden, &cloud}) {
-    for (const Eigen::Vector3f& p_F : *half) {
-      if (p_F.z() < 0.001f) continue;  // table points
-      const Eigen::Vector3f q = X_GF * p_F;
-      EXPECT_FALSE(shape.collides(q.x(), q.y(), q.z())) << p_F.transpose();
-      enveloped += shape.envelops(q.x(), q.y(), q.z());
-    }
-  }
-  EXPECT_GT(enveloped, 20);
   // The whole hand, fingertips included, stays table_clearance_m above the table (1 mm for
   // the sampling of the outline).
-  const float lowest_allowed = static_cast<float>(config.table_clearance_m) - 0.001f;
-  for (float xx : {-0.5f * shape.width_m, 0.5f * shape.width_m}) {
-    for (float yy = -shape.r2_m; yy <= shape.r2_m; yy += 0.002f) {
-      for (float zz = -shape.r2_m; zz <= shape.r2_m; zz += 0.002f) {
-        if (!shape.in_c_c(xx, yy, zz)) continue;
-        EXPECT_GT((r->grasp.X_FG.cast<float>() * Eigen::Vector3f(xx, yy, zz)).z(), lowest_allowed) << yy << " " << zz;
-      }
-    }
-  }
+  expect_holds_ball_above_table(r->grasp, shape, centre, radius, cloud, 0.002f,
+                                static_cast<float>(config.table_clearance_m) - 0.001f);
 }
 
 TEST(GraspPlanner, ExpiredBudgetIsATypedTimeoutBeforeTheSearch) {
