@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "cgrasp/lib/joint_limits.hpp"
 #include "cgrasp/motion/robot_model.hpp"
 #include "cgrasp/motion/urdf_robot.hpp"
 
@@ -21,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view xml(reinterpret_cast<const char*>(data), size);
   auto chain = UrdfChain::parse(xml, "fuzz.urdf", "base_link", "tool0");
   if (!chain.ok()) return 0;
-  if (!lib::validate(chain->limits()).ok()) __builtin_trap();
+  if (!cgrasp::lib::validate(chain->limits()).ok()) __builtin_trap();
   volatile double sink = chain->forward_kinematics(JointVector::Zero()).translation().sum();
   (void)sink;
   auto description = chain->to_ur_description();
