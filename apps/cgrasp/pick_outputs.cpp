@@ -228,7 +228,7 @@ lib::Status write_pick_outputs(const std::filesystem::path& dir, const pipeline:
     CGRASP_RETURN_IF_ERROR(write_camera_view_grasp_png(dir / "grasp.png", in));
   }
   if (!report.approach.empty()) CGRASP_RETURN_IF_ERROR(write_trajectory_png(dir / "trajectory.png", report));
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 }  // namespace cgrasp::app

@@ -62,7 +62,7 @@ lib::Status Picture::save_png(const std::filesystem::path& file) const {
   if (status != CAIRO_STATUS_SUCCESS) {
     return lib::make_error(lib::ErrorCode::kIoError, "cannot write %s: %s", file.c_str(), cairo_status_to_string(status));
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 }  // namespace cgrasp::app

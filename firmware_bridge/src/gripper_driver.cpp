@@ -87,7 +87,7 @@ Status GripperDriver::activate() {
   retry_after_us_ = 0;
   max_width_m_ = 0.0;
   identity_attempts_ = 0;
-  boot_error_ = Status();
+  boot_error_ = Status::ok_status();
   lifecycle_ = hal::LifecycleState::kActive;
   enter(DriverPhase::kResetting);
   return Status::ok_status();

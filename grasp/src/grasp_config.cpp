@@ -65,7 +65,7 @@ lib::Status validate(const GraspConfig& c) noexcept {
       c.max_candidates == 0 || c.max_clusters == 0 || c.max_neighbour_points == 0 || c.max_boundary_image_px < 8) {
     return bad("capacity", "every capacity must be > 0 (boundary image >= 8 px)");
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 lib::Result<GraspConfig> parse_grasp_config(std::string_view yaml, std::string_view source_name,

@@ -244,7 +244,7 @@ lib::Status GraspPlanner::index_obstacles(std::span<const Eigen::Vector3f> objec
     if (part_index == 1) target_cells_ = obstacle_cells_.size();
     ++part_index;
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 void GraspPlanner::load_local(std::uint32_t idx, Eigen::Matrix3f& R_NF) noexcept {
@@ -754,7 +754,7 @@ lib::Status GraspPlanner::check_input(const GraspInput& in) const noexcept {
   }
   if (!in.p_camera_F.allFinite()) return lib::make_error(lib::ErrorCode::kInvalidArgument, "camera position is not finite");
   if (in.target_F && !in.target_F->allFinite()) return lib::make_error(lib::ErrorCode::kInvalidArgument, "target point is not finite");
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 lib::Status GraspPlanner::segment(const GraspInput& in, lib::Deadline deadline) noexcept {
@@ -860,7 +860,7 @@ lib::Status GraspPlanner::resolve_viewpoint(const GraspInput& in, bool surrounde
                              "camera position (%.3f, %.3f, %.3f) lies %.3f m from the support plane: no sensor sees the table from there",
                              p.x(), p.y(), p.z(), height);
     }
-    return lib::Status();
+    return lib::Status::ok_status();
   }
   if (!planes.empty() && height < config_.min_camera_height_m) {
     v.why_not_sensor = lib::make_error(lib::ErrorCode::kInvalidArgument,
@@ -872,7 +872,7 @@ lib::Status GraspPlanner::resolve_viewpoint(const GraspInput& in, bool surrounde
                                        p.x(), p.y(), p.z(), static_cast<double>(object_.view_cone_resultant(p.cast<float>())),
                                        static_cast<double>(kMinViewConeResultant));
   } else {
-    return lib::Status();
+    return lib::Status::ok_status();
   }
   if (planes.empty()) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument,
@@ -881,7 +881,7 @@ lib::Status GraspPlanner::resolve_viewpoint(const GraspInput& in, bool surrounde
   }
   v.estimated = true;
   v.p_camera_F = (object_.remaining_centroid() + planes[0].n_F * static_cast<float>(config_.estimated_camera_distance_m)).cast<double>();
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 lib::Result<GraspResult> GraspPlanner::search_object(std::size_t k, const Eigen::Vector3f& cam, lib::Deadline deadline) noexcept {

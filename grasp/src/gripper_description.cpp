@@ -37,7 +37,7 @@ lib::Status validate(const GripperDescription& g) noexcept {
   if (g.wrist_radius_m > 0.0 && !(g.wrist_front_m < g.wrist_back_m)) {
     return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': wrist front_m must be < back_m", g.name.c_str());
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 lib::Status read_gripper(lib::ConfigReader& r, GripperDescription& g) {

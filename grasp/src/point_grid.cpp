@@ -109,7 +109,7 @@ lib::Status PointGrid::build(std::span<const Eigen::Vector3f> points, float cell
     }
   }
   points_ = points;
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 VoxelFilter::VoxelFilter(std::size_t max_voxels)

@@ -27,7 +27,7 @@ lib::Status UnseenPart::generate(std::span<const Eigen::Vector3f> object, const 
                                  lib::Deadline deadline) noexcept {
   points_.clear();
   boundary_.clear();
-  if (object.empty()) return lib::Status();
+  if (object.empty()) return lib::Status::ok_status();
   if (object.size() > boundary_.capacity()) {
     return lib::make_error(lib::ErrorCode::kCapacityExceeded, "unseen part: %zu object points > capacity %zu",
                            object.size(), boundary_.capacity());
@@ -102,7 +102,7 @@ lib::Status UnseenPart::generate(std::span<const Eigen::Vector3f> object, const 
       CGRASP_INVARIANT(points_.resize(count).ok(), "buffers are sized for every point at construction");
     }
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 }  // namespace cgrasp::grasp

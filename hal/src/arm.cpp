@@ -48,7 +48,7 @@ Status JointLimitGuard::check(const lib::Vector6& q) const noexcept {
                              limits_.acceleration_max_rad_s2[j]);
     }
   }
-  return Status();
+  return Status::ok_status();
 }
 
 void JointLimitGuard::accept(const lib::Vector6& q) noexcept {

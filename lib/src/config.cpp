@@ -319,7 +319,7 @@ Status ConfigReader::finish() {
     fail(&entry.first, key, "unknown key (known here: " + known + ")");
     return first_error_;
   }
-  return Status();
+  return Status::ok_status();
 }
 
 }  // namespace cgrasp::lib

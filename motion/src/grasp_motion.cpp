@@ -29,7 +29,7 @@ Status explain_with_checker(const GraspCheckView& view, const IkSolutions& solut
   CheckResult shown_why;
   for (int i = 0; i < n; ++i) {
     const CheckResult why = view.checker->check(solutions[static_cast<std::size_t>(i)]);
-    if (why.free()) return Status();
+    if (why.free()) return Status::ok_status();
     if (why.verdict == StateVerdict::kOctree) ++against_map;
     if (why.verdict == StateVerdict::kSelfCollision) ++self;
     if (shown < 0 || (why.verdict == StateVerdict::kOctree && shown_why.verdict != StateVerdict::kOctree)) {

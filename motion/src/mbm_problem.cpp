@@ -463,7 +463,7 @@ lib::Status sample_primitive_surfaces(const MbmScene& scene, double spacing_m, s
       }
     }
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 }  // namespace cgrasp::motion

@@ -53,7 +53,7 @@ lib::Status validate(const PickConfig& c) noexcept {
   if (!(c.simplify_time_limit_s >= 0.0)) {
     return lib::Status(lib::ErrorCode::kInvalidArgument, "pick: simplify_time_limit_s must be >= 0");
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 lib::Status read_pick_config(lib::ConfigReader& r, PickConfig& c) {
@@ -95,7 +95,7 @@ lib::Status read_pick_config(lib::ConfigReader& r, PickConfig& c) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: %.*s", r.source().c_str(),
                            static_cast<int>(valid.message().size()), valid.message().data());
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 }  // namespace cgrasp::pipeline

@@ -27,7 +27,7 @@ Status check_stages(const std::vector<PickStageSlot>& stages) {
                              static_cast<int>(slot.stage->name().size()), slot.stage->name().data());
     }
   }
-  return Status();
+  return Status::ok_status();
 }
 
 }  // namespace
@@ -118,7 +118,7 @@ Status PickPipeline::replace_stage(std::string_view name, std::unique_ptr<PickSt
                            name.data());
   }
   it->stage = std::move(stage);
-  return Status();
+  return Status::ok_status();
 }
 
 Status PickPipeline::insert_stage(std::string_view before, PickStageSlot slot) {
@@ -131,7 +131,7 @@ Status PickPipeline::insert_stage(std::string_view before, PickStageSlot slot) {
                            before.data());
   }
   impl_->stages.insert(it, std::move(one.front()));
-  return Status();
+  return Status::ok_status();
 }
 
 PickReport PickPipeline::run(const StageRunner::ProgressCallback& on_stage_done,

@@ -40,9 +40,9 @@ Status check_capture_range(const hal::PcdCloud& cloud, const std::filesystem::pa
     sum += p.cast<double>();
     ++n;
   }
-  if (n == 0) return Status();  // the placement names an empty capture
+  if (n == 0) return Status::ok_status();  // the placement names an empty capture
   const lib::Vector3 centroid = sum / static_cast<double>(n);
-  if (centroid.norm() <= kMaxCloudCentroidRangeM) return Status();
+  if (centroid.norm() <= kMaxCloudCentroidRangeM) return Status::ok_status();
   return lib::make_error(ErrorCode::kInvalidArgument,
                          "%s: the cloud's centroid (%g, %g, %g) m lies beyond %g m of its camera (not a depth image?)",
                          file.c_str(), centroid.x(), centroid.y(), centroid.z(), kMaxCloudCentroidRangeM);
@@ -114,7 +114,7 @@ struct SimCell::Impl {
   // occupied only over the part of the workspace box the capture looked at (its points' x-y
   // bounds): beyond them the capture tells nothing, and the cell holds nothing else.
   Status place_replayed_capture(const CellInput& input) {
-    if (!input.cloud_file) return Status();
+    if (!input.cloud_file) return Status::ok_status();
     auto cloud = hal::load_pcd(*input.cloud_file);
     if (!cloud.ok()) return cloud.status();
     CGRASP_RETURN_IF_ERROR(check_capture_range(*cloud, *input.cloud_file));
@@ -150,7 +150,7 @@ struct SimCell::Impl {
                     "%s: unknown space counts as occupied over x %.2f..%.2f, y %.2f..%.2f, z %.2f..%.2f m (what it saw)",
                     input.cloud_file->c_str(), w.workspace_min_W.x(), w.workspace_max_W.x(), w.workspace_min_W.y(),
                     w.workspace_max_W.y(), w.workspace_min_W.z(), w.workspace_max_W.z());
-    return Status();
+    return Status::ok_status();
   }
 
   Status build_camera(const CellInput& input) {
@@ -218,7 +218,7 @@ struct SimCell::Impl {
     auto cm = motion::CollisionModel::from_yaml(config.robot_file);
     if (!cm.ok()) return cm.status();
     collision_model.emplace(std::move(cm).value());
-    return Status();
+    return Status::ok_status();
   }
 
   Status build_devices() {

@@ -65,7 +65,7 @@ lib::Status StageRunner::first_error() const noexcept {
   for (const StageRecord& r : records_) {
     if (!r.status.ok()) return r.status;
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 double StageRunner::total_elapsed_ms() const noexcept {

@@ -55,7 +55,7 @@ Result<int> half_of_even(int v) {
 Status quarter(int v, int& out) {
   CGRASP_ASSIGN_OR_RETURN(const int h, half_of_even(v));
   CGRASP_ASSIGN_OR_RETURN(out, half_of_even(h));
-  return Status();
+  return Status::ok_status();
 }
 
 TEST(Result, HoldsValueOrError) {
@@ -79,7 +79,7 @@ TEST(Result, MacrosPropagateTheFirstError) {
 }
 
 TEST(Result, OkStatusWithoutValueBecomesInternalError) {
-  const Result<int> r{Status()};
+  const Result<int> r{Status::ok_status()};
   EXPECT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), ErrorCode::kInternal);
 }

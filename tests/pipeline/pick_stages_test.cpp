@@ -27,19 +27,19 @@ class FakeGripper final : public hal::Gripper {
   int steps = 0;
   bool closed = false;
 
-  lib::Status configure() override { return lib::Status(); }
-  lib::Status activate() override { return lib::Status(); }
-  lib::Status deactivate() override { return lib::Status(); }
+  lib::Status configure() override { return lib::Status::ok_status(); }
+  lib::Status activate() override { return lib::Status::ok_status(); }
+  lib::Status deactivate() override { return lib::Status::ok_status(); }
   [[nodiscard]] hal::LifecycleState state() const noexcept override { return hal::LifecycleState::kActive; }
-  lib::Status open() noexcept override { return lib::Status(); }
+  lib::Status open() noexcept override { return lib::Status::ok_status(); }
   lib::Status close(double) noexcept override {
     closed = true;
-    return lib::Status();
+    return lib::Status::ok_status();
   }
-  lib::Status move(double) noexcept override { return lib::Status(); }
+  lib::Status move(double) noexcept override { return lib::Status::ok_status(); }
   lib::Status process(std::uint32_t) noexcept override {
     ++steps;
-    return lib::Status();
+    return lib::Status::ok_status();
   }
   [[nodiscard]] hal::GripperStatus status() const noexcept override {
     hal::GripperStatus s;
@@ -153,7 +153,7 @@ TEST(PickStages, ReplacedPerceiveAndAnInsertedStageRunInOrder) {
                                                       if (c.candidates.empty()) {
                                                         return lib::Status(lib::ErrorCode::kNoSolution, "no grasp");
                                                       }
-                                                      return lib::Status();
+                                                      return lib::Status::ok_status();
                                                     }),
                                          50.0})
                   .ok());
@@ -204,7 +204,7 @@ PickStageSlot out_of_reach_first_object(int& runs) {
                      [&runs](PickContext& c, const lib::Budget&) {
                        ++runs;
                        for (grasp::Grasp& g : c.candidates) g.X_FG.translation() += lib::Vector3(5.0, 5.0, 5.0);
-                       return lib::Status();
+                       return lib::Status::ok_status();
                      }),
           50.0};
 }

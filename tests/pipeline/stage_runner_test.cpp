@@ -12,7 +12,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-lib::Status ok_stage(const lib::Budget&) { return lib::Status(); }
+lib::Status ok_stage(const lib::Budget&) { return lib::Status::ok_status(); }
 
 TEST(StageRunner, RecordsEveryStageInOrder) {
   std::vector<std::string> progress;
@@ -36,7 +36,7 @@ TEST(StageRunner, FailureStopsAndLaterStagesAreSkipped) {
   EXPECT_TRUE(runner.stopped());
   const lib::Status skipped = runner.run("execute", 50.0, [&](const lib::Budget&) {
     later_ran = true;
-    return lib::Status();
+    return lib::Status::ok_status();
   });
   EXPECT_FALSE(later_ran);
   EXPECT_EQ(skipped.code(), lib::ErrorCode::kFailedPrecondition);
@@ -48,7 +48,7 @@ TEST(StageRunner, OverrunAbortsUnderAbortPolicy) {
   StageRunner runner(OverrunPolicy::kAbort);
   const lib::Status s = runner.run("grasp", 1.0, [](const lib::Budget&) {
     std::this_thread::sleep_for(5ms);
-    return lib::Status();
+    return lib::Status::ok_status();
   });
   EXPECT_EQ(s.code(), lib::ErrorCode::kTimeout);
   EXPECT_EQ(runner.records()[0].outcome, StageOutcome::kOverBudget);
@@ -60,7 +60,7 @@ TEST(StageRunner, OverrunIsReportedButKeptUnderKeepBestSoFar) {
   StageRunner runner(OverrunPolicy::kKeepBestSoFar);
   const lib::Status s = runner.run("grasp", 1.0, [](const lib::Budget&) {
     std::this_thread::sleep_for(3ms);
-    return lib::Status();
+    return lib::Status::ok_status();
   });
   EXPECT_TRUE(s.ok());
   EXPECT_EQ(runner.records()[0].outcome, StageOutcome::kOverBudget);
@@ -72,7 +72,7 @@ TEST(StageRunner, StageSeesItsBudget) {
   lib::Nanoseconds seen{};
   EXPECT_TRUE(runner.run("integrate", 33.0, [&](const lib::Budget& b) {
     seen = b.allowed();
-    return lib::Status();
+    return lib::Status::ok_status();
   }).ok());
   EXPECT_EQ(std::chrono::duration_cast<std::chrono::microseconds>(seen).count(), 33000);
 }
@@ -84,7 +84,7 @@ TEST(StageRunner, CountsAllocationsWithACounter) {
   EXPECT_TRUE(runner.run("allocates", 100.0, [](const lib::Budget&) {
     auto p = std::make_unique<std::array<char, 256>>();
     asm volatile("" : : "r"(p.get()) : "memory");
-    return lib::Status();
+    return lib::Status::ok_status();
   }).ok());
   EXPECT_TRUE(runner.run("quiet", 100.0, ok_stage).ok());
   EXPECT_GE(runner.records()[0].allocations, 1u);

@@ -22,7 +22,7 @@ lib::Status validate(const CameraIntrinsics& k) noexcept {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "range [%g, %g] m must satisfy 0 < min < max",
                            k.min_range_m, k.max_range_m);
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 }  // namespace cgrasp::hal

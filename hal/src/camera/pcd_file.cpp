@@ -194,7 +194,7 @@ lib::Status parse_header(const std::filesystem::path& file, std::string_view tex
     offset += static_cast<std::size_t>(f.size) * static_cast<std::size_t>(f.count);
   }
   h.point_bytes = offset;
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 const Field* find_field(const Header& h, std::string_view name) {
@@ -255,7 +255,7 @@ lib::Status find_layout(const std::filesystem::path& file, const Header& h, Layo
   if (layout.label != nullptr && (layout.label->type == 'F' || layout.label->size > 4)) {
     return parse_error(file, "label field is not an integer of 1, 2 or 4 bytes");
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 // Point-interleaved data (binary, and binary_compressed once de-interleaved per field).
@@ -335,7 +335,7 @@ lib::Status decode_ascii(const std::filesystem::path& file, const Header& h, con
     }
     cloud.points[i] = Eigen::Vector3f(xyz[0], xyz[1], xyz[2]);
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 }  // namespace
@@ -447,7 +447,7 @@ lib::Status save_pcd(const std::filesystem::path& file, std::span<const Eigen::V
   out.write(reinterpret_cast<const char*>(body.data()), static_cast<std::streamsize>(body.size()));
   out.close();
   if (!out) return lib::make_error(ErrorCode::kIoError, "%s: write failed", file_name(file).c_str());
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 }  // namespace cgrasp::hal

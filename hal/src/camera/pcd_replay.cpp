@@ -30,7 +30,7 @@ lib::Status PcdReplay::configure() {
     clouds_.push_back(std::move(cloud).value());
   }
   state_ = LifecycleState::kActive;
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 lib::Status PcdReplay::read(CameraFrame& frame) {
@@ -61,7 +61,7 @@ lib::Status PcdReplay::read(CameraFrame& frame) {
   frame.p_CV = config_.X_CF ? lib::Vector3::Zero() : lib::Vector3(cloud.viewpoint.translation());
   frame.X_WC = config_.X_WC;
   ++next_;
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 CameraIntrinsics PcdReplay::intrinsics() const {

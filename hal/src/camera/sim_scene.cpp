@@ -28,7 +28,7 @@ lib::Status check_range(const char* name, double lo, double hi, bool positive) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "scene range %s [%g, %g] must be finite, ordered%s", name,
                            lo, hi, positive ? " and > 0" : "");
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 // Truth of a random object of the given kind; the draw order is fixed so that scenes stay the
@@ -72,7 +72,7 @@ lib::Status validate(const SceneRandomization& r) noexcept {
       std::abs(r.y_max_m - t.top_centre_W.y()) > 0.5 * t.width_y_m) {
     return lib::Status(lib::ErrorCode::kInvalidArgument, "object position range reaches beyond the table");
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 lib::Status validate(const ClutterRandomization& r) noexcept {
@@ -88,7 +88,7 @@ lib::Status validate(const ClutterRandomization& r) noexcept {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "clutter max_tries_per_object %d must be 1..1000000",
                            r.max_tries_per_object);
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 bool SceneObject::contains(const lib::Vector3& p_W) const noexcept {

@@ -53,7 +53,7 @@ lib::Status check_rigid(const lib::Isometry3& X, const char* what) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: %.*s", what,
                            static_cast<int>(r.status().message().size()), r.status().message().data());
   }
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 }  // namespace
@@ -126,13 +126,13 @@ lib::Status SimulatedXtion::configure() {
   for (int i = 1; i < config_.threads; ++i) workers_.emplace_back([this, g = job_generation_] { worker_loop(g); });
   sequence_ = 0;
   state_ = LifecycleState::kActive;
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 lib::Status SimulatedXtion::set_pose(const lib::Isometry3& X_WC) {
   CGRASP_RETURN_IF_ERROR(check_rigid(X_WC, "simulated_xtion set_pose"));
   config_.X_WC = X_WC;
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 SimulatedXtion::PixelRect SimulatedXtion::object_footprint() const noexcept {
@@ -257,7 +257,7 @@ lib::Status SimulatedXtion::read(CameraFrame& frame) {
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
   frame.p_CV = lib::Vector3::Zero();
   frame.X_WC = config_.X_WC;
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 }  // namespace cgrasp::hal

@@ -62,7 +62,7 @@ Status validate(const ExecutorConfig& c) noexcept {
   if (c.settle_cycles < 0) return Status(ErrorCode::kInvalidArgument, "settle_cycles < 0");
   if (!(c.max_start_error_rad >= 0.0)) return Status(ErrorCode::kInvalidArgument, "max_start_error_rad < 0");
   if (c.stats_window == 0) return Status(ErrorCode::kInvalidArgument, "stats_window must be > 0");
-  return Status();
+  return Status::ok_status();
 }
 
 CyclicExecutor::CyclicExecutor(const ExecutorConfig& config)

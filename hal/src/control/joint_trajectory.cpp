@@ -21,7 +21,7 @@ Status validate(const JointTrajectoryView& t) noexcept {
                         (t.velocities_rad_s.empty() || t.velocities_rad_s[i].allFinite());
     if (!finite) return lib::make_error(ErrorCode::kInvalidArgument, "trajectory point %zu is not finite", i);
   }
-  return Status();
+  return Status::ok_status();
 }
 
 lib::Vector6 sample_position(const JointTrajectoryView& t, double t_s) noexcept {

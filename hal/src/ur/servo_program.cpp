@@ -24,7 +24,7 @@ Status validate(const ServoProgramParams& p) noexcept {
   if (!(p.stop_deceleration_rad_s2 > 0.0 && std::isfinite(p.stop_deceleration_rad_s2))) {
     return Status(ErrorCode::kInvalidArgument, "stop deceleration must be > 0");
   }
-  return Status();
+  return Status::ok_status();
 }
 
 lib::Result<std::size_t> write_servo_program(const ServoProgramParams& p, std::span<char> out) noexcept {

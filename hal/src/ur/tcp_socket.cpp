@@ -71,7 +71,7 @@ Status set_nonblocking(int fd, bool nonblocking) noexcept {
   if (flags < 0) return lib::make_error(ErrorCode::kIoError, "fcntl: %s", std::strerror(errno));
   const int wanted = nonblocking ? (flags | O_NONBLOCK) : (flags & ~O_NONBLOCK);
   if (fcntl(fd, F_SETFL, wanted) < 0) return lib::make_error(ErrorCode::kIoError, "fcntl: %s", std::strerror(errno));
-  return Status();
+  return Status::ok_status();
 }
 
 Result<UniqueFd> tcp_connect(std::string_view address, std::uint16_t port, lib::Nanoseconds timeout,
@@ -157,7 +157,7 @@ Status send_all(int fd, std::span<const std::uint8_t> data) noexcept {
     if (n <= 0) return lib::make_error(ErrorCode::kUnavailable, "send: %s", std::strerror(errno));
     sent += static_cast<std::size_t>(n);
   }
-  return Status();
+  return Status::ok_status();
 }
 
 Result<std::size_t> receive_some(int fd, std::span<std::uint8_t> buffer) noexcept {

@@ -181,7 +181,7 @@ Status UrRtdeArm::setup_recipe(PackageType type, std::size_t package_bytes, std:
     return lib::make_error(ErrorCode::kFailedPrecondition, "rtde: controller refused the %s recipe (id 0): %.*s", what,
                            static_cast<int>(text_message_length_), text_message_.data());
   }
-  return Status();
+  return Status::ok_status();
 }
 
 Status UrRtdeArm::configure() {
@@ -230,19 +230,19 @@ Status UrRtdeArm::configure() {
   }
   sample_at_last_read_ = sample_.sample;
   cycles_without_sample_ = 0;
-  last_error_ = Status();
+  last_error_ = Status::ok_status();
   state_ = LifecycleState::kInactive;
   CGRASP_LOG_INFO("ur", "RTDE v2 to %s:%u, controller %u.%u.%u.%u, outputs at %g Hz (recipe %u), inputs recipe %u",
                   config_.robot_address.c_str(), config_.rtde_port, version_.major, version_.minor, version_.bugfix,
                   version_.build, config_.frequency_hz, output_recipe_.recipe_id, input_recipe_.recipe_id);
-  return Status();
+  return Status::ok_status();
 }
 
 Status UrRtdeArm::wait_for(bool (*done)(const UrRtdeArm&), lib::Nanoseconds timeout, bool keep_alive) {
   const lib::Deadline deadline = lib::Deadline::after(timeout);
   while (!deadline.expired()) {
     CGRASP_RETURN_IF_ERROR(pump());
-    if (done(*this)) return Status();
+    if (done(*this)) return Status::ok_status();
     if (keep_alive) CGRASP_RETURN_IF_ERROR(send_command(kCommandServo, held_q_));
     sleep_for_s(period_s());
   }
@@ -272,7 +272,7 @@ Status UrRtdeArm::activate() {
                                                          config_.connect_timeout));
     CGRASP_RETURN_IF_ERROR(send_all(script.get(), {reinterpret_cast<const std::uint8_t*>(script_.data()), bytes}));
     ::shutdown(script.get(), SHUT_WR);
-    return Status();
+    return Status::ok_status();
   };
   if (Status s = send_program(); !s.ok()) {
     (void)send_command(kCommandStop, held_q_);
@@ -296,11 +296,11 @@ Status UrRtdeArm::activate() {
   cycles_without_sample_ = 0;
   sample_at_last_read_ = sample_.sample;
   state_ = LifecycleState::kActive;
-  return Status();
+  return Status::ok_status();
 }
 
 Status UrRtdeArm::deactivate() {
-  if (state_ == LifecycleState::kInactive) return Status();
+  if (state_ == LifecycleState::kInactive) return Status::ok_status();
   if (state_ != LifecycleState::kActive) {
     return lib::make_error(ErrorCode::kFailedPrecondition, "ur: deactivate() in state %s",
                            std::string(to_string(state_)).c_str());
@@ -313,7 +313,7 @@ Status UrRtdeArm::deactivate() {
       config_.program_start_timeout, false);
   if (!stopped.ok()) return fail(stopped);
   state_ = LifecycleState::kInactive;
-  return Status();
+  return Status::ok_status();
 }
 
 Status UrRtdeArm::send_command(std::int32_t command, const lib::Vector6& q_rad) noexcept {
@@ -329,7 +329,7 @@ Status UrRtdeArm::send_command(std::int32_t command, const lib::Vector6& q_rad) 
     // Half a package on the wire desynchronises the stream: the link is as good as lost.
     return lib::make_error(ErrorCode::kUnavailable, "rtde: send stalled (%zu of %zu bytes)", sent, bytes);
   }
-  return Status();
+  return Status::ok_status();
 }
 
 Status UrRtdeArm::pump() noexcept {
@@ -337,7 +337,7 @@ Status UrRtdeArm::pump() noexcept {
   while (true) {
     CGRASP_ASSIGN_OR_RETURN(const std::size_t n,
                             receive_some(socket_.get(), {rx_.get() + rx_bytes_, kRxCapacity - rx_bytes_}));
-    if (n == 0) return Status();
+    if (n == 0) return Status::ok_status();
     rx_bytes_ += n;
     std::size_t at = 0;
     while (true) {
@@ -361,7 +361,7 @@ Status UrRtdeArm::handle_package(const Package& p) noexcept {
       if (!r.status().ok()) {
         ++counters_.unexpected_packages;
         // Another recipe id is allowed (not ours); a wrong length for ours is a broken stream.
-        return (!p.payload.empty() && p.payload[0] == output_recipe_.recipe_id) ? r.status() : Status();
+        return (!p.payload.empty() && p.payload[0] == output_recipe_.recipe_id) ? r.status() : Status::ok_status();
       }
       sample_.robot_time_s = r.get_double(0);
       sample_.q_rad = r.get_vector6d(1);
@@ -378,7 +378,7 @@ Status UrRtdeArm::handle_package(const Package& p) noexcept {
           echo_ != kEchoProgramEnded && runtime_state_ == static_cast<std::uint32_t>(RuntimeState::kPlaying);
       ++sample_.sample;
       ++counters_.samples;
-      return Status();
+      return Status::ok_status();
     }
     case PackageType::kTextMessage: {
       ++counters_.text_messages;
@@ -386,11 +386,11 @@ Status UrRtdeArm::handle_package(const Package& p) noexcept {
         text_message_length_ = std::min(m->message.size(), text_message_.size());
         std::memcpy(text_message_.data(), m->message.data(), text_message_length_);
       }
-      return Status();
+      return Status::ok_status();
     }
     default:
       ++counters_.unexpected_packages;
-      return Status();
+      return Status::ok_status();
   }
 }
 
@@ -445,21 +445,21 @@ Status UrRtdeArm::read(JointState& state) noexcept {
                                 tcp_pose_.x(), tcp_pose_.y(), tcp_pose_.z(), tcp_disagreement_m_ * 1e3,
                                 config_.tcp_check_tolerance_m * 1e3));
   }
-  if (state_ != LifecycleState::kActive) return Status();
+  if (state_ != LifecycleState::kActive) return Status::ok_status();
   if (!sample_.program_running) {
     return fail(lib::make_error(ErrorCode::kDeviceFault, "ur: servo program stopped on the robot (runtime_state %u)",
                                 runtime_state_));
   }
   switch (watchdog_.tick()) {
     case TargetWatchdog::Verdict::kFresh:
-      return Status();
+      return Status::ok_status();
     case TargetWatchdog::Verdict::kHold: {
       ++counters_.watchdog_holds;
       const lib::Vector6 q = guard_.braking_target();
       const lib::Vector6 hold = guard_.check(q).ok() ? q : guard_.last_q_rad();
       if (Status s = send_command(kCommandServo, hold); !s.ok()) return fail(s);
       guard_.accept(hold);
-      return Status();
+      return Status::ok_status();
     }
     case TargetWatchdog::Verdict::kStop:
       ++counters_.watchdog_stops;
@@ -467,7 +467,7 @@ Status UrRtdeArm::read(JointState& state) noexcept {
       return fail(lib::make_error(ErrorCode::kTimeout, "ur: watchdog: no target for %d cycles, arm stopped",
                                   watchdog_.cycles_since_fed()));
   }
-  return Status();
+  return Status::ok_status();
 }
 
 Status UrRtdeArm::write(const JointTarget& target) noexcept {
@@ -481,7 +481,7 @@ Status UrRtdeArm::write(const JointTarget& target) noexcept {
   guard_.accept(target.q_rad);
   watchdog_.fed();
   ++counters_.targets_sent;
-  return Status();
+  return Status::ok_status();
 }
 
 }  // namespace cgrasp::hal::ur

@@ -23,7 +23,7 @@ class CloseStage final : public PickStage {
         if (s.feedback_available && !s.object_detected) {
           return Status(ErrorCode::kNoSolution, "the gripper closed without detecting the object");
         }
-        return Status();
+        return Status::ok_status();
       }
     }
     return Status(ErrorCode::kTimeout, "the gripper did not finish closing within its budget");

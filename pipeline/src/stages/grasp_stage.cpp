@@ -86,7 +86,7 @@ lib::Status grasp_objects_from(PickContext& context, std::size_t first_object, l
   for (const grasp::Grasp& g : candidates) report.ranked_X_WG.push_back(context.X_WC * g.X_FG);
   report.X_WG = context.X_WC * result->grasp.X_FG;
   report.X_WT = report.X_WG * c.X_GT;
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 class GraspStage final : public PickStage {

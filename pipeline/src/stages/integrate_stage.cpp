@@ -49,7 +49,7 @@ class IntegrateStage final : public PickStage {
     CGRASP_RETURN_IF_ERROR(parts.world->integrate(parts.frame->points_C, context.X_WC));
     context.report.integration = parts.world->last_stats();
     context.report.octree_bytes = parts.world->memory_usage_bytes();
-    return lib::Status();
+    return lib::Status::ok_status();
   }
 };
 

@@ -52,7 +52,7 @@ class LiftStage final : public PickStage {
     if (s.feedback_available && !s.object_detected) {
       return Status(ErrorCode::kDeviceFault, "the gripper lost the object during the lift");
     }
-    return Status();
+    return Status::ok_status();
   }
 };
 

@@ -18,7 +18,7 @@ class ParameteriseStage final : public PickStage {
     auto lift = motion::time_parameterize(motion::JointPath{context.q_grasp, context.q_lift}, context.limits, options);
     if (!lift.ok()) return lift.status();
     report.lift = std::move(lift).value();
-    return lib::Status();
+    return lib::Status::ok_status();
   }
 };
 

@@ -44,7 +44,7 @@ Status build_checkers(PickContext& context, ViewPtr& transit_view, ViewPtr& appr
     context.report.clearance_built = m.checker->build_clearance(c.clearance_cell_m, c.clearance_margin_m);
     context.report.clearance_ms = lib::to_ms(clearance.elapsed());
   }
-  return Status();
+  return Status::ok_status();
 }
 
 class PlanStage final : public PickStage {
@@ -142,7 +142,7 @@ class PlanStage final : public PickStage {
       report.validity_checks = motion_to_grasp->transit.validity_checks;
       report.stretch_checks = motion_to_grasp->transit.stretch_checks;
       if (parts.on_grasp_chosen) parts.on_grasp_chosen(report.X_WG, candidates[k]);
-      return Status();
+      return Status::ok_status();
     }
     if (object_failure.ok()) return Status(ErrorCode::kFailedPrecondition, "plan: the grasp stage gave no grasp");
     unreachable = true;

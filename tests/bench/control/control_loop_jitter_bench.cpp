@@ -61,26 +61,26 @@ Trajectory sinusoid(const lib::Vector6& q0, std::size_t points, double period_s)
 class MemoryArm final : public hal::Arm {
  public:
   explicit MemoryArm(double period_s) : period_s_(period_s) {}
-  lib::Status configure() override { return lib::Status(); }
+  lib::Status configure() override { return lib::Status::ok_status(); }
   lib::Status activate() override {
     state_ = hal::LifecycleState::kActive;
-    return lib::Status();
+    return lib::Status::ok_status();
   }
   lib::Status deactivate() override {
     state_ = hal::LifecycleState::kInactive;
-    return lib::Status();
+    return lib::Status::ok_status();
   }
   lib::Status read(hal::JointState& s) noexcept override {
     s.q_rad = q_;
-    return lib::Status();
+    return lib::Status::ok_status();
   }
   lib::Status write(const hal::JointTarget& t) noexcept override {
     q_ = t.q_rad;
-    return lib::Status();
+    return lib::Status::ok_status();
   }
   hal::LifecycleState state() const noexcept override { return state_; }
   hal::ArmSafety safety() const noexcept override { return hal::ArmSafety::kNormal; }
-  lib::Status last_error() const noexcept override { return lib::Status(); }
+  lib::Status last_error() const noexcept override { return lib::Status::ok_status(); }
   const hal::JointLimits& limits() const noexcept override { return limits_; }
   double period_s() const noexcept override { return period_s_; }
   std::string_view name() const noexcept override { return "memory"; }

@@ -46,29 +46,29 @@ Trajectory ramp(const lib::Vector6& q0, double travel, double duration, double p
 class MemoryArm final : public Arm {
  public:
   explicit MemoryArm(double period_s, std::size_t capacity) : period_s_(period_s) { targets.reserve(capacity); }
-  lib::Status configure() override { return lib::Status(); }
+  lib::Status configure() override { return lib::Status::ok_status(); }
   lib::Status activate() override {
     state_ = LifecycleState::kActive;
-    return lib::Status();
+    return lib::Status::ok_status();
   }
   lib::Status deactivate() override {
     state_ = LifecycleState::kInactive;
     ++deactivations;
-    return lib::Status();
+    return lib::Status::ok_status();
   }
   lib::Status read(JointState& s) noexcept override {
     s.q_rad = q_;
     ++s.sample;
-    return lib::Status();
+    return lib::Status::ok_status();
   }
   lib::Status write(const JointTarget& t) noexcept override {
     if (targets.size() < targets.capacity()) targets.push_back(t.q_rad);
     q_ = t.q_rad;
-    return lib::Status();
+    return lib::Status::ok_status();
   }
   LifecycleState state() const noexcept override { return state_; }
   ArmSafety safety() const noexcept override { return ArmSafety::kNormal; }
-  lib::Status last_error() const noexcept override { return lib::Status(); }
+  lib::Status last_error() const noexcept override { return lib::Status::ok_status(); }
   const JointLimits& limits() const noexcept override { return limits_; }
   double period_s() const noexcept override { return period_s_; }
   std::string_view name() const noexcept override { return "memory"; }

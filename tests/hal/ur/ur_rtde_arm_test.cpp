@@ -284,7 +284,7 @@ TEST_F(UrRtdeArmTest, ProtectiveAndEmergencyStopsAreSurfaced) {
   sim_->clear_safety_stop();
   sim_->inject_emergency_stop();
   ASSERT_TRUE(arm_->configure().ok());
-  r = lib::Status();
+  r = lib::Status::ok_status();
   for (int k = 0; k < 10 && r.ok(); ++k) {
     tick.wait();
     r = arm_->read(s);

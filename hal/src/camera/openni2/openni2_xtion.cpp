@@ -83,7 +83,7 @@ lib::Status OpenNi2Xtion::configure() {
   device_ = std::move(dev);
   sequence_ = 0;
   state_ = LifecycleState::kActive;
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 lib::Status OpenNi2Xtion::read(CameraFrame& frame) {
@@ -133,7 +133,7 @@ lib::Status OpenNi2Xtion::read(CameraFrame& frame) {
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
   frame.p_CV = lib::Vector3::Zero();
   frame.X_WC = config_.X_WC;
-  return lib::Status();
+  return lib::Status::ok_status();
 }
 
 }  // namespace cgrasp::hal

@@ -30,7 +30,7 @@ class FixedVector {
                         capacity_);
     }
     storage_[size_++] = std::move(value);
-    return Status();
+    return Status::ok_status();
   }
   // Sets the size to n (elements keep their old values), or kCapacityExceeded.
   [[nodiscard]] Status resize(std::size_t n) noexcept {
@@ -39,7 +39,7 @@ class FixedVector {
                         n, capacity_);
     }
     size_ = n;
-    return Status();
+    return Status::ok_status();
   }
   void clear() noexcept { size_ = 0; }
   void pop_back() noexcept { if (size_ > 0) --size_; }

@@ -38,6 +38,7 @@ class [[nodiscard]] Status {
   constexpr Status() noexcept = default;
   Status(ErrorCode code, std::string_view message) noexcept;
 
+  // The ok Status, and the one way the code spells it (a Status member starts ok).
   static constexpr Status ok_status() noexcept { return Status(); }
 
   [[nodiscard]] constexpr bool ok() const noexcept { return code_ == ErrorCode::kOk; }
