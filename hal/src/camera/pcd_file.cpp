@@ -74,107 +74,129 @@ bool parse_number(std::string_view s, T& out) {
   return ec == std::errc() && ptr == s.data() + s.size();
 }
 
-// Parses the header up to and including the DATA line; checks it is self-consistent.
-lib::Status parse_header(const std::filesystem::path& file, std::string_view text, Header& h) {
+// The per-field lines of a header, kept until the DATA line so they can be checked against
+// each other in whatever order the file lists them.
+struct FieldLines {
   std::vector<int> sizes;
   std::vector<char> types;
   std::vector<int> counts;
   bool has_fields = false;
-  bool has_data = false;
-  bool seen_keyword = false;
-  std::size_t pos = 0;
-  int line_number = 0;
-  while (pos < text.size() && !has_data) {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(pos, end - pos);
-    pos = std::min(end + 1, text.size());
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line.empty() || line.front() == '#') continue;
-    const auto words = split_words(line);
-    if (words.empty()) continue;
-    const std::string_view key = words[0];
-    const std::size_t n = words.size() - 1;
-    const auto bad = [&](const char* what) {
-      return parse_error(file, "header line " + std::to_string(line_number) + " (" +
-                                   std::string(key.substr(0, 32)) + "): " + what);
-    };
-    const bool known = key == "VERSION" || key == "FIELDS" || key == "SIZE" || key == "TYPE" || key == "COUNT" ||
-                       key == "WIDTH" || key == "HEIGHT" || key == "POINTS" || key == "VIEWPOINT" || key == "DATA";
-    if (!known) {
-      if (!seen_keyword) return parse_error(file, "not a PCD file (no PCD header)");
-      return bad("unknown header keyword");
+};
+
+using Words = std::vector<std::string_view>;
+
+bool is_known_keyword(std::string_view key) {
+  return key == "VERSION" || key == "FIELDS" || key == "SIZE" || key == "TYPE" || key == "COUNT" ||
+         key == "WIDTH" || key == "HEIGHT" || key == "POINTS" || key == "VIEWPOINT" || key == "DATA";
+}
+
+// Each parse_*_line returns nullptr when the line is good, otherwise what is wrong with it;
+// words[0] is the keyword.
+const char* parse_fields_line(const Words& words, Header& h, FieldLines& lines) {
+  const std::size_t n = words.size() - 1;
+  if (n == 0 || n > kMaxFields) return "expected 1 to 64 field names";
+  h.fields.clear();
+  for (std::size_t i = 1; i <= n; ++i) h.fields.push_back(Field{std::string(words[i]), 0, 0, 1, 0});
+  lines.has_fields = true;
+  return nullptr;
+}
+
+const char* parse_size_line(const Words& words, FieldLines& lines) {
+  lines.sizes.clear();
+  for (std::size_t i = 1; i < words.size(); ++i) {
+    int s = 0;
+    if (!parse_number(words[i], s) || (s != 1 && s != 2 && s != 4 && s != 8)) return "sizes must be 1, 2, 4 or 8";
+    lines.sizes.push_back(s);
+  }
+  return nullptr;
+}
+
+const char* parse_type_line(const Words& words, FieldLines& lines) {
+  lines.types.clear();
+  for (std::size_t i = 1; i < words.size(); ++i) {
+    if (words[i].size() != 1 || std::string_view("FUI").find(words[i][0]) == std::string_view::npos) {
+      return "types must be F, U or I";
     }
-    seen_keyword = true;
-    if (key == "VERSION") {
-      continue;
-    } else if (key == "FIELDS") {
-      if (n == 0 || n > kMaxFields) return bad("expected 1 to 64 field names");
-      h.fields.clear();
-      for (std::size_t i = 1; i <= n; ++i) h.fields.push_back(Field{std::string(words[i]), 0, 0, 1, 0});
-      has_fields = true;
-    } else if (key == "SIZE") {
-      sizes.clear();
-      for (std::size_t i = 1; i <= n; ++i) {
-        int s = 0;
-        if (!parse_number(words[i], s) || (s != 1 && s != 2 && s != 4 && s != 8)) {
-          return bad("sizes must be 1, 2, 4 or 8");
-        }
-        sizes.push_back(s);
-      }
-    } else if (key == "TYPE") {
-      types.clear();
-      for (std::size_t i = 1; i <= n; ++i) {
-        if (words[i].size() != 1 || std::string_view("FUI").find(words[i][0]) == std::string_view::npos) {
-          return bad("types must be F, U or I");
-        }
-        types.push_back(words[i][0]);
-      }
-    } else if (key == "COUNT") {
-      counts.clear();
-      for (std::size_t i = 1; i <= n; ++i) {
-        int c = 0;
-        if (!parse_number(words[i], c) || c < 1 || c > 4096) return bad("counts must be 1 to 4096");
-        counts.push_back(c);
-      }
-    } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
-      std::uint64_t v = 0;
-      if (n != 1 || !parse_number(words[1], v) || v > kMaxPoints) return bad("expected one count below 2^28");
-      if (key == "WIDTH") { h.width = v; h.has_width = true; }
-      if (key == "HEIGHT") { h.height = v; h.has_height = true; }
-      if (key == "POINTS") { h.points = v; h.has_points = true; }
-    } else if (key == "VIEWPOINT") {
-      double v[7];
-      if (n != 7) return bad("expected tx ty tz qw qx qy qz");
-      for (int i = 0; i < 7; ++i) {
-        if (!parse_number(words[static_cast<std::size_t>(i) + 1], v[i]) || !std::isfinite(v[i])) {
-          return bad("values must be finite numbers");
-        }
-      }
-      Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-      if (q.norm() < 1e-9) return bad("quaternion has zero norm");
-      q.normalize();
-      h.viewpoint = lib::Isometry3::Identity();
-      h.viewpoint.linear() = q.toRotationMatrix();
-      h.viewpoint.translation() = lib::Vector3(v[0], v[1], v[2]);
-    } else if (key == "DATA") {
-      if (n != 1) return bad("expected ascii, binary or binary_compressed");
-      if (words[1] == "ascii") h.data = DataKind::kAscii;
-      else if (words[1] == "binary") h.data = DataKind::kBinary;
-      else if (words[1] == "binary_compressed") h.data = DataKind::kBinaryCompressed;
-      else return bad("expected ascii, binary or binary_compressed");
-      has_data = true;
-      h.data_offset = pos;
+    lines.types.push_back(words[i][0]);
+  }
+  return nullptr;
+}
+
+const char* parse_count_line(const Words& words, FieldLines& lines) {
+  lines.counts.clear();
+  for (std::size_t i = 1; i < words.size(); ++i) {
+    int c = 0;
+    if (!parse_number(words[i], c) || c < 1 || c > 4096) return "counts must be 1 to 4096";
+    lines.counts.push_back(c);
+  }
+  return nullptr;
+}
+
+// WIDTH, HEIGHT or POINTS.
+const char* parse_extent_line(const Words& words, Header& h) {
+  std::uint64_t v = 0;
+  if (words.size() != 2 || !parse_number(words[1], v) || v > kMaxPoints) return "expected one count below 2^28";
+  const std::string_view key = words[0];
+  if (key == "WIDTH") {
+    h.width = v;
+    h.has_width = true;
+  } else if (key == "HEIGHT") {
+    h.height = v;
+    h.has_height = true;
+  } else {
+    h.points = v;
+    h.has_points = true;
+  }
+  return nullptr;
+}
+
+const char* parse_viewpoint_line(const Words& words, Header& h) {
+  double v[7];
+  if (words.size() != 8) return "expected tx ty tz qw qx qy qz";
+  for (int i = 0; i < 7; ++i) {
+    if (!parse_number(words[static_cast<std::size_t>(i) + 1], v[i]) || !std::isfinite(v[i])) {
+      return "values must be finite numbers";
     }
   }
-  if (!has_data) return parse_error(file, "not a PCD file or header incomplete: no DATA line");
-  if (!has_fields) return parse_error(file, "header has no FIELDS line");
+  Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+  if (q.norm() < 1e-9) return "quaternion has zero norm";
+  q.normalize();
+  h.viewpoint = lib::Isometry3::Identity();
+  h.viewpoint.linear() = q.toRotationMatrix();
+  h.viewpoint.translation() = lib::Vector3(v[0], v[1], v[2]);
+  return nullptr;
+}
+
+const char* parse_data_line(const Words& words, Header& h) {
+  constexpr const char* kExpected = "expected ascii, binary or binary_compressed";
+  if (words.size() != 2) return kExpected;
+  if (words[1] == "ascii") h.data = DataKind::kAscii;
+  else if (words[1] == "binary") h.data = DataKind::kBinary;
+  else if (words[1] == "binary_compressed") h.data = DataKind::kBinaryCompressed;
+  else return kExpected;
+  return nullptr;
+}
+
+const char* parse_keyword_line(const Words& words, Header& h, FieldLines& lines) {
+  const std::string_view key = words[0];
+  if (key == "VERSION") return nullptr;
+  if (key == "FIELDS") return parse_fields_line(words, h, lines);
+  if (key == "SIZE") return parse_size_line(words, lines);
+  if (key == "TYPE") return parse_type_line(words, lines);
+  if (key == "COUNT") return parse_count_line(words, lines);
+  if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") return parse_extent_line(words, h);
+  if (key == "VIEWPOINT") return parse_viewpoint_line(words, h);
+  return parse_data_line(words, h);
+}
+
+// Checks the per-field lines and the extents against each other and lays the fields out.
+lib::Status finish_header(const std::filesystem::path& file, const FieldLines& lines, Header& h) {
+  if (!lines.has_fields) return parse_error(file, "header has no FIELDS line");
   const std::size_t nf = h.fields.size();
-  if (sizes.size() != nf || types.size() != nf) {
+  if (lines.sizes.size() != nf || lines.types.size() != nf) {
     return parse_error(file, "FIELDS, SIZE and TYPE lines list different numbers of entries");
   }
-  if (!counts.empty() && counts.size() != nf) return parse_error(file, "COUNT and FIELDS lengths differ");
+  if (!lines.counts.empty() && lines.counts.size() != nf) return parse_error(file, "COUNT and FIELDS lengths differ");
   if (!h.has_width) return parse_error(file, "header has no WIDTH");
   if (!h.has_height) h.height = 1;
   if (h.width * h.height > kMaxPoints) return parse_error(file, "WIDTH x HEIGHT too large");
@@ -186,15 +208,47 @@ lib::Status parse_header(const std::filesystem::path& file, std::string_view tex
   std::size_t offset = 0;
   for (std::size_t i = 0; i < nf; ++i) {
     Field& f = h.fields[i];
-    f.size = sizes[i];
-    f.type = types[i];
-    f.count = counts.empty() ? 1 : counts[i];
+    f.size = lines.sizes[i];
+    f.type = lines.types[i];
+    f.count = lines.counts.empty() ? 1 : lines.counts[i];
     if (f.type == 'F' && f.size != 4 && f.size != 8) return parse_error(file, "float field " + f.name + " is not 4 or 8 bytes");
     f.offset = offset;
     offset += static_cast<std::size_t>(f.size) * static_cast<std::size_t>(f.count);
   }
   h.point_bytes = offset;
   return lib::Status::ok_status();
+}
+
+// Parses the header up to and including the DATA line; checks it is self-consistent.
+lib::Status parse_header(const std::filesystem::path& file, std::string_view text, Header& h) {
+  FieldLines lines;
+  bool seen_keyword = false;
+  std::size_t pos = 0;
+  int line_number = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    pos = std::min(end + 1, text.size());
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty() || line.front() == '#') continue;
+    const Words words = split_words(line);
+    if (words.empty()) continue;
+    const std::string_view key = words[0];
+    if (!is_known_keyword(key) && !seen_keyword) return parse_error(file, "not a PCD file (no PCD header)");
+    const char* what = is_known_keyword(key) ? parse_keyword_line(words, h, lines) : "unknown header keyword";
+    if (what != nullptr) {
+      return parse_error(file, "header line " + std::to_string(line_number) + " (" + std::string(key.substr(0, 32)) +
+                                   "): " + what);
+    }
+    seen_keyword = true;
+    if (key == "DATA") {
+      h.data_offset = pos;
+      return finish_header(file, lines, h);
+    }
+  }
+  return parse_error(file, "not a PCD file or header incomplete: no DATA line");
 }
 
 const Field* find_field(const Header& h, std::string_view name) {
