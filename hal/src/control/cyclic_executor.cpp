@@ -72,6 +72,71 @@ CyclicExecutor::CyclicExecutor(const ExecutorConfig& config)
       latency_stats_(config.stats_window),
       work_stats_(config.stats_window) {}
 
+void CyclicExecutor::reset_stats() noexcept {
+  period_stats_.reset();
+  jitter_stats_.reset();
+  latency_stats_.reset();
+  work_stats_.reset();
+}
+
+Status CyclicExecutor::check_can_run(const Arm& arm, const JointTrajectoryView& trajectory) const noexcept {
+  CGRASP_RETURN_IF_ERROR(validate(config_));
+  CGRASP_RETURN_IF_ERROR(validate(trajectory));
+  if (arm.state() != LifecycleState::kActive) {
+    return Status(ErrorCode::kFailedPrecondition, "control: the arm is not active");
+  }
+  const double dt_s = 1.0 / config_.rate_hz;
+  if (std::abs(arm.period_s() - dt_s) > 1e-9) {
+    return lib::make_error(ErrorCode::kFailedPrecondition, "control: loop period %.6f s, the arm expects %.6f s", dt_s,
+                           arm.period_s());
+  }
+  return Status::ok_status();
+}
+
+std::int64_t CyclicExecutor::wait_for_cycle(std::uint64_t k, CycleSchedule& schedule,
+                                            ExecutionReport& report) noexcept {
+  schedule.next_ns += schedule.period_ns;
+  const timespec deadline = from_ns(schedule.next_ns);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
+  }
+  const std::int64_t wake_ns = now_ns();
+  const std::int64_t latency_ns = wake_ns - schedule.next_ns;
+  latency_stats_.record(lib::Nanoseconds(latency_ns));
+  if (latency_ns >= schedule.period_ns) {
+    // A whole period lost: restart the schedule from now instead of catching up with a burst
+    // of back-to-back cycles (the robot would see only the last of them and jump ahead). The
+    // trajectory advances per cycle, so it runs late rather than skipping points.
+    ++report.overruns;
+    schedule.next_ns = wake_ns;
+  }
+  if (k > 0) {
+    const std::int64_t measured_ns = wake_ns - schedule.previous_wake_ns;
+    period_stats_.record(lib::Nanoseconds(measured_ns));
+    jitter_stats_.record(lib::Nanoseconds(std::llabs(measured_ns - schedule.period_ns)));
+  }
+  schedule.previous_wake_ns = wake_ns;
+  report.cycles = k + 1;
+  return wake_ns;
+}
+
+Status CyclicExecutor::step_cycle(Arm& arm, const JointTrajectoryView& trajectory, std::uint64_t k, double dt_s,
+                                  ExecutionReport& report) noexcept {
+  if (stop_requested_.load(std::memory_order_relaxed)) {
+    return Status(ErrorCode::kFailedPrecondition, "control: stop requested");
+  }
+  CGRASP_RETURN_IF_ERROR(arm.read(report.last_state));
+  if (k == 0) {
+    const double start_error = (trajectory.positions_rad.front() - report.last_state.q_rad).cwiseAbs().maxCoeff();
+    if (start_error > config_.max_start_error_rad) {
+      return lib::make_error(ErrorCode::kFailedPrecondition,
+                             "control: trajectory starts %.6f rad from the measured position (max %.6f)", start_error,
+                             config_.max_start_error_rad);
+    }
+  }
+  const double t_s = static_cast<double>(k) * dt_s;
+  return arm.write(JointTarget{sample_position(trajectory, t_s)});
+}
+
 ExecutionReport CyclicExecutor::run(Arm& arm, const JointTrajectoryView& trajectory) noexcept {
   ExecutionReport report;
   stop_requested_.store(false, std::memory_order_relaxed);
@@ -85,21 +150,9 @@ ExecutionReport CyclicExecutor::run(Arm& arm, const JointTrajectoryView& traject
     report.arm_state = arm.state();
     return report;
   };
-  period_stats_.reset();
-  jitter_stats_.reset();
-  latency_stats_.reset();
-  work_stats_.reset();
-  if (Status s = validate(config_); !s.ok()) return finish(s);
-  if (Status s = validate(trajectory); !s.ok()) return finish(s);
-  if (arm.state() != LifecycleState::kActive) {
-    return finish(Status(ErrorCode::kFailedPrecondition, "control: the arm is not active"));
-  }
+  reset_stats();
+  if (Status s = check_can_run(arm, trajectory); !s.ok()) return finish(s);
   const double dt_s = 1.0 / config_.rate_hz;
-  if (std::abs(arm.period_s() - dt_s) > 1e-9) {
-    return finish(lib::make_error(ErrorCode::kFailedPrecondition, "control: loop period %.6f s, the arm expects %.6f s",
-                                  dt_s, arm.period_s()));
-  }
-  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 / config_.rate_hz));
   const auto trajectory_cycles = static_cast<std::uint64_t>(std::ceil(trajectory.duration_s() / dt_s - 1e-9)) + 1;
   const std::uint64_t last_cycle = trajectory_cycles + static_cast<std::uint64_t>(config_.settle_cycles) - 1;
 
@@ -107,53 +160,13 @@ ExecutionReport CyclicExecutor::run(Arm& arm, const JointTrajectoryView& traject
   report.realtime = realtime.granted();
 
   Status status;
-  std::int64_t next_ns = now_ns();
-  std::int64_t previous_wake_ns = 0;
+  CycleSchedule schedule;
+  schedule.period_ns = static_cast<std::int64_t>(std::llround(1e9 / config_.rate_hz));
+  schedule.next_ns = now_ns();
   for (std::uint64_t k = 0;; ++k) {
-    next_ns += period_ns;
-    const timespec deadline = from_ns(next_ns);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
-    }
-    const std::int64_t wake_ns = now_ns();
-    const std::int64_t latency_ns = wake_ns - next_ns;
-    latency_stats_.record(lib::Nanoseconds(latency_ns));
-    if (latency_ns >= period_ns) {
-      // A whole period lost: restart the schedule from now instead of catching up with a burst
-      // of back-to-back cycles (the robot would see only the last of them and jump ahead). The
-      // trajectory advances per cycle, so it runs late rather than skipping points.
-      ++report.overruns;
-      next_ns = wake_ns;
-    }
-    if (k > 0) {
-      const std::int64_t measured_ns = wake_ns - previous_wake_ns;
-      period_stats_.record(lib::Nanoseconds(measured_ns));
-      jitter_stats_.record(lib::Nanoseconds(std::llabs(measured_ns - period_ns)));
-    }
-    previous_wake_ns = wake_ns;
-    report.cycles = k + 1;
-
-    if (stop_requested_.load(std::memory_order_relaxed)) {
-      status = Status(ErrorCode::kFailedPrecondition, "control: stop requested");
-      break;
-    }
-    if (Status s = arm.read(report.last_state); !s.ok()) {
-      status = s;
-      break;
-    }
-    const double t_s = static_cast<double>(k) * dt_s;
-    if (k == 0) {
-      const double start_error = (trajectory.positions_rad.front() - report.last_state.q_rad).cwiseAbs().maxCoeff();
-      if (start_error > config_.max_start_error_rad) {
-        status = lib::make_error(ErrorCode::kFailedPrecondition,
-                                 "control: trajectory starts %.6f rad from the measured position (max %.6f)",
-                                 start_error, config_.max_start_error_rad);
-        break;
-      }
-    }
-    if (Status s = arm.write(JointTarget{sample_position(trajectory, t_s)}); !s.ok()) {
-      status = s;
-      break;
-    }
+    const std::int64_t wake_ns = wait_for_cycle(k, schedule, report);
+    status = step_cycle(arm, trajectory, k, dt_s, report);
+    if (!status.ok()) break;
     if (k < trajectory_cycles) ++report.points_streamed;
     work_stats_.record(lib::Nanoseconds(now_ns() - wake_ns));
     if (k >= last_cycle) break;

@@ -71,6 +71,21 @@ class CyclicExecutor {
   [[nodiscard]] const ExecutorConfig& config() const noexcept { return config_; }
 
  private:
+  // The loop's absolute schedule on CLOCK_MONOTONIC.
+  struct CycleSchedule {
+    std::int64_t period_ns = 0;
+    std::int64_t next_ns = 0;
+    std::int64_t previous_wake_ns = 0;
+  };
+
+  [[nodiscard]] lib::Status check_can_run(const Arm& arm, const JointTrajectoryView& trajectory) const noexcept;
+  void reset_stats() noexcept;
+  // Sleeps until cycle k is due and records its timing; returns the wake-up time in ns.
+  std::int64_t wait_for_cycle(std::uint64_t k, CycleSchedule& schedule, ExecutionReport& report) noexcept;
+  // One control cycle: read the arm, check the start on cycle 0, write the trajectory's sample.
+  [[nodiscard]] lib::Status step_cycle(Arm& arm, const JointTrajectoryView& trajectory, std::uint64_t k, double dt_s,
+                                       ExecutionReport& report) noexcept;
+
   ExecutorConfig config_;
   lib::StageStats period_stats_;
   lib::StageStats jitter_stats_;
