@@ -319,75 +319,81 @@ void queue_message(UrSimController::Impl& impl, RtdeSession& s, ur::MessageLevel
 
 }  // namespace
 
-// A setup request ('O' or 'I'): the reply lists every name's type; the recipe gets an id only
-// when every name is known (and, for inputs, free) and the request is otherwise valid.
-static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config, RtdeSession& s,
-                         const ur::Package& p) {
-  const bool outputs = p.type == PackageType::kSetupOutputs;
-  const char* kind = outputs ? "output" : "input";
+namespace {
+
+// What a setup request ('O' or 'I') asks for, before any check.
+struct SetupRequest {
+  bool outputs = false;
+  bool v1 = false;
+  const char* kind = "input";
   double frequency_hz = 0.0;
   std::string_view names;
-  const bool v1 = s.protocol == ur::kRtdeProtocolVersion1;
-  if (outputs && v1) {
+};
+
+}  // namespace
+
+static SetupRequest read_setup_request(const UrSimConfig& config, const RtdeSession& s, const ur::Package& p) {
+  SetupRequest request;
+  request.outputs = p.type == PackageType::kSetupOutputs;
+  request.kind = request.outputs ? "output" : "input";
+  request.v1 = s.protocol == ur::kRtdeProtocolVersion1;
+  const std::string_view payload_names{reinterpret_cast<const char*>(p.payload.data()), p.payload.size()};
+  if (request.outputs && request.v1) {
     // Version 1 has no frequency: outputs at the CB3's 125 Hz (the control rate if lower).
-    frequency_hz = std::min(125.0, config.control_rate_hz);
-    names = {reinterpret_cast<const char*>(p.payload.data()), p.payload.size()};
-  } else if (outputs) {
+    request.frequency_hz = std::min(125.0, config.control_rate_hz);
+    request.names = payload_names;
+  } else if (request.outputs) {
     const auto r = ur::parse_setup_outputs_request(p.payload);
     if (r.ok()) {
-      frequency_hz = r->frequency_hz;
-      names = r->names_csv;
+      request.frequency_hz = r->frequency_hz;
+      request.names = r->names_csv;
     }
   } else {
-    names = {reinterpret_cast<const char*>(p.payload.data()), p.payload.size()};
+    request.names = payload_names;
   }
-  auto reply = [&](std::uint8_t id, std::string_view types) {
-    const auto n = outputs && v1 ? ur::encode_setup_outputs_reply_v1(impl.reply, types)
-                                 : ur::encode_setup_reply(impl.reply, p.type, id, types);
-    if (n.ok()) queue(s, {impl.reply.data(), n.value()});
-  };
-  auto refuse_empty = [&] { reply(0, {}); };
-  if (outputs && !v1 && p.payload.size() < 8) {
-    queue_message(impl, s, ur::MessageLevel::kError, "setup outputs of %zu bytes: the frequency (8 bytes) is missing",
-                  p.payload.size());
-    return refuse_empty();
-  }
-  if (names.size() > ur::kRtdeMaxSetupNameBytes) {
-    queue_message(impl, s, ur::MessageLevel::kError, "%s recipe of %zu bytes of names: at most %zu are allowed", kind,
-                  names.size(), ur::kRtdeMaxSetupNameBytes);
-    return refuse_empty();
-  }
+  return request;
+}
+
+// The session-level conditions of a setup, each failure told to the client; true when all hold.
+static bool setup_allowed(UrSimController::Impl& impl, const UrSimConfig& config, RtdeSession& s,
+                          const SetupRequest& request, const std::vector<Recipe>& recipes, bool replaces) {
   bool valid = true;
   if (!s.negotiated) {
-    queue_message(impl, s, ur::MessageLevel::kError, "%s setup before the protocol version request ('V')", kind);
+    queue_message(impl, s, ur::MessageLevel::kError, "%s setup before the protocol version request ('V')", request.kind);
     valid = false;
   }
   if (s.started) {
-    queue_message(impl, s, ur::MessageLevel::kError, "%s setup refused while synchronisation runs: pause first", kind);
+    queue_message(impl, s, ur::MessageLevel::kError, "%s setup refused while synchronisation runs: pause first",
+                  request.kind);
     valid = false;
   }
-  std::vector<Recipe>& recipes = outputs ? s.outputs : s.inputs;
-  const bool replaces = outputs && v1;  // version 1 has one output recipe: a setup replaces it
   if (!replaces && recipes.size() == kMaxRecipesPerSession) {
     queue_message(impl, s, ur::MessageLevel::kError, "%s setup refused: this client already holds %zu %s recipes",
-                  kind, kMaxRecipesPerSession, kind);
+                  request.kind, kMaxRecipesPerSession, request.kind);
     valid = false;
   }
-  if (outputs && !(frequency_hz > 0.0 && frequency_hz <= config.control_rate_hz)) {
-    queue_message(impl, s, ur::MessageLevel::kError, "output frequency %g Hz outside (0, %g]", frequency_hz,
+  if (request.outputs && !(request.frequency_hz > 0.0 && request.frequency_hz <= config.control_rate_hz)) {
+    queue_message(impl, s, ur::MessageLevel::kError, "output frequency %g Hz outside (0, %g]", request.frequency_hz,
                   config.control_rate_hz);
     valid = false;
   }
+  return valid;
+}
+
+// The request's names looked up: their types in impl.types_csv (csv_bytes long), the fields
+// found in the recipe; each refusal (unknown names, inputs in use, too many fields) is told to
+// the client. True when the recipe can be granted as far as its names go.
+static bool type_recipe_names(UrSimController::Impl& impl, const UrSimConfig& config, RtdeSession& s,
+                              const SetupRequest& request, Recipe& recipe, std::size_t& csv_bytes) {
   // Names of at most 2048 bytes are at most 2049 items of at most 13 type characters and a comma.
-  Recipe recipe;
-  std::size_t csv_bytes = 0;
+  csv_bytes = 0;
   std::size_t unknown = 0;
   std::size_t in_use = 0;
   std::string_view first_unknown;
   std::string_view first_in_use;
-  ur::for_each_csv_item(names, [&](std::string_view name) {
-    RtdeFieldRef v = outputs ? find_rtde_output(name, config.profile) : find_rtde_input(name, config.profile);
-    if (!outputs && v.found()) {
+  ur::for_each_csv_item(request.names, [&](std::string_view name) {
+    RtdeFieldRef v = request.outputs ? find_rtde_output(name, config.profile) : find_rtde_input(name, config.profile);
+    if (!request.outputs && v.found()) {
       const int owner = impl.owner[owner_slot(v)];
       if (owner != 0 && owner != s.id) v.type = DataType::kInUse;
     }
@@ -409,9 +415,11 @@ static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config,
     }
     ++recipe.setup.field_count;
   });
+  bool valid = true;
   if (unknown > 0) {
-    queue_message(impl, s, ur::MessageLevel::kError, "%s recipe refused: %zu unknown name(s), the first '%.*s'", kind,
-                  unknown, static_cast<int>(std::min<std::size_t>(first_unknown.size(), 64)), first_unknown.data());
+    queue_message(impl, s, ur::MessageLevel::kError, "%s recipe refused: %zu unknown name(s), the first '%.*s'",
+                  request.kind, unknown, static_cast<int>(std::min<std::size_t>(first_unknown.size(), 64)),
+                  first_unknown.data());
     valid = false;
   }
   if (in_use > 0) {
@@ -421,24 +429,116 @@ static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config,
     valid = false;
   }
   if (recipe.setup.field_count > ur::kRtdeMaxRecipeFields) {
-    queue_message(impl, s, ur::MessageLevel::kError, "%s recipe of %zu fields: at most %zu are allowed", kind,
+    queue_message(impl, s, ur::MessageLevel::kError, "%s recipe of %zu fields: at most %zu are allowed", request.kind,
                   recipe.setup.field_count, ur::kRtdeMaxRecipeFields);
     valid = false;
   }
-  std::uint8_t id = 0;
-  if (valid) {
-    id = impl.next_recipe_id;
-    impl.next_recipe_id = impl.next_recipe_id == 255 ? 1 : impl.next_recipe_id + 1;
-    recipe.setup.recipe_id = id;
-    if (replaces) recipes.clear();
-    if (outputs) {
-      recipe.period_s = 1.0 / frequency_hz;
-    } else {
-      for (std::size_t i = 0; i < recipe.setup.field_count; ++i) impl.owner[owner_slot(recipe.vars[i])] = s.id;
-    }
-    recipes.push_back(recipe);
+  return valid;
+}
+
+// A granted recipe gets the next id (1..255, wrapping) and, for inputs, owns its fields.
+static std::uint8_t grant_recipe(UrSimController::Impl& impl, RtdeSession& s, const SetupRequest& request,
+                                 Recipe& recipe, std::vector<Recipe>& recipes, bool replaces) {
+  const std::uint8_t id = impl.next_recipe_id;
+  impl.next_recipe_id = impl.next_recipe_id == 255 ? 1 : impl.next_recipe_id + 1;
+  recipe.setup.recipe_id = id;
+  if (replaces) recipes.clear();
+  if (request.outputs) {
+    recipe.period_s = 1.0 / request.frequency_hz;
+  } else {
+    for (std::size_t i = 0; i < recipe.setup.field_count; ++i) impl.owner[owner_slot(recipe.vars[i])] = s.id;
   }
+  recipes.push_back(recipe);
+  return id;
+}
+
+// A setup request ('O' or 'I'): the reply lists every name's type; the recipe gets an id only
+// when every name is known (and, for inputs, free) and the request is otherwise valid.
+static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config, RtdeSession& s,
+                         const ur::Package& p) {
+  const SetupRequest request = read_setup_request(config, s, p);
+  auto reply = [&](std::uint8_t id, std::string_view types) {
+    const auto n = request.outputs && request.v1 ? ur::encode_setup_outputs_reply_v1(impl.reply, types)
+                                                 : ur::encode_setup_reply(impl.reply, p.type, id, types);
+    if (n.ok()) queue(s, {impl.reply.data(), n.value()});
+  };
+  if (request.outputs && !request.v1 && p.payload.size() < 8) {
+    queue_message(impl, s, ur::MessageLevel::kError, "setup outputs of %zu bytes: the frequency (8 bytes) is missing",
+                  p.payload.size());
+    return reply(0, {});
+  }
+  if (request.names.size() > ur::kRtdeMaxSetupNameBytes) {
+    queue_message(impl, s, ur::MessageLevel::kError, "%s recipe of %zu bytes of names: at most %zu are allowed",
+                  request.kind, request.names.size(), ur::kRtdeMaxSetupNameBytes);
+    return reply(0, {});
+  }
+  std::vector<Recipe>& recipes = request.outputs ? s.outputs : s.inputs;
+  const bool replaces = request.outputs && request.v1;  // version 1 has one output recipe: a setup replaces it
+  const bool allowed = setup_allowed(impl, config, s, request, recipes, replaces);
+  Recipe recipe;
+  std::size_t csv_bytes = 0;
+  const bool typed = type_recipe_names(impl, config, s, request, recipe, csv_bytes);
+  const std::uint8_t id = allowed && typed ? grant_recipe(impl, s, request, recipe, recipes, replaces) : 0;
   reply(id, {impl.types_csv.data(), csv_bytes});
+}
+
+static void handle_version_request(UrSimController::Impl& impl, RtdeSession& s, const ur::Package& p) {
+  const auto v = ur::parse_request_protocol_version(p.payload);
+  const bool known = v.ok() && (v.value() == ur::kRtdeProtocolVersion || v.value() == ur::kRtdeProtocolVersion1);
+  const bool ok = known && !s.started;
+  if (!known) {
+    queue_message(impl, s, ur::MessageLevel::kError, "protocol version %d not supported: 1 or 2",
+                  v.ok() ? static_cast<int>(v.value()) : -1);
+  } else if (!ok) {
+    queue_message(impl, s, ur::MessageLevel::kError, "protocol version change refused while synchronisation runs");
+  } else {
+    s.protocol = v.value();
+    s.negotiated = true;
+  }
+  const auto n = ur::encode_protocol_version_reply(impl.reply, ok);
+  if (n.ok()) queue(s, {impl.reply.data(), n.value()});
+}
+
+static void handle_start(UrSimController::Impl& impl, RtdeSession& s) {
+  const bool ok = s.negotiated && (!s.outputs.empty() || !s.inputs.empty());
+  if (!s.negotiated) {
+    queue_message(impl, s, ur::MessageLevel::kError, "start before the protocol version request ('V')");
+  } else if (!ok) {
+    queue_message(impl, s, ur::MessageLevel::kError, "start refused: no output or input recipe is set up");
+  }
+  if (ok && !s.started) {
+    // The first package goes out at this tick's publish, after the robot steps.
+    for (auto& r : s.outputs) r.next_due_s = impl.time_s + impl.dt_s;
+  }
+  s.started = s.started || ok;
+  const auto n = ur::encode_accepted_reply(impl.reply, PackageType::kStart, ok);
+  if (n.ok()) queue(s, {impl.reply.data(), n.value()});
+}
+
+// An input data package; false when it is malformed and the session must be closed.
+static bool handle_input_package(UrSimController::Impl& impl, RtdeSession& s, const ur::Package& p) {
+  if (!s.started) {
+    queue_message(impl, s, ur::MessageLevel::kWarning, "input data package while not synchronising: ignored");
+    return true;
+  }
+  const auto it = p.payload.empty() ? s.inputs.end()
+                                    : std::find_if(s.inputs.begin(), s.inputs.end(), [&](const Recipe& r) {
+                                        return r.setup.recipe_id == p.payload[0];
+                                      });
+  if (it == s.inputs.end()) {
+    queue_message(impl, s, ur::MessageLevel::kWarning, "input data package for recipe %d, not one of this client's",
+                  p.payload.empty() ? -1 : p.payload[0]);
+    return true;
+  }
+  ur::DataPackageReader r(p.payload, it->setup);
+  if (!r.status().ok()) {
+    queue_message(impl, s, ur::MessageLevel::kError, "closing: input data package of %zu bytes for recipe %u, "
+                  "it needs %zu", p.payload.size(), it->setup.recipe_id, 1 + it->setup.payload_bytes());
+    return false;
+  }
+  apply_inputs(impl, *it, r);
+  ++impl.counters.input_packages_applied;
+  return true;
 }
 
 // The server side of one RTDE request. Returns false when the session must be closed.
@@ -449,22 +549,9 @@ static bool handle_rtde(UrSimController::Impl& impl, const UrSimConfig& config, 
     if (n.ok()) queue(s, {out.data(), n.value()});
   };
   switch (p.type) {
-    case PackageType::kRequestProtocolVersion: {
-      const auto v = ur::parse_request_protocol_version(p.payload);
-      const bool known = v.ok() && (v.value() == ur::kRtdeProtocolVersion || v.value() == ur::kRtdeProtocolVersion1);
-      const bool ok = known && !s.started;
-      if (!known) {
-        queue_message(impl, s, ur::MessageLevel::kError, "protocol version %d not supported: 1 or 2",
-                      v.ok() ? static_cast<int>(v.value()) : -1);
-      } else if (!ok) {
-        queue_message(impl, s, ur::MessageLevel::kError, "protocol version change refused while synchronisation runs");
-      } else {
-        s.protocol = v.value();
-        s.negotiated = true;
-      }
-      send(ur::encode_protocol_version_reply(out, ok));
+    case PackageType::kRequestProtocolVersion:
+      handle_version_request(impl, s, p);
       return true;
-    }
     case PackageType::kGetUrControlVersion:
       send(ur::encode_urcontrol_version_reply(out, config.version));
       return true;
@@ -472,49 +559,15 @@ static bool handle_rtde(UrSimController::Impl& impl, const UrSimConfig& config, 
     case PackageType::kSetupInputs:
       handle_setup(impl, config, s, p);
       return true;
-    case PackageType::kStart: {
-      const bool ok = s.negotiated && (!s.outputs.empty() || !s.inputs.empty());
-      if (!s.negotiated) {
-        queue_message(impl, s, ur::MessageLevel::kError, "start before the protocol version request ('V')");
-      } else if (!ok) {
-        queue_message(impl, s, ur::MessageLevel::kError, "start refused: no output or input recipe is set up");
-      }
-      if (ok && !s.started) {
-        // The first package goes out at this tick's publish, after the robot steps.
-        for (auto& r : s.outputs) r.next_due_s = impl.time_s + impl.dt_s;
-      }
-      s.started = s.started || ok;
-      send(ur::encode_accepted_reply(out, PackageType::kStart, ok));
+    case PackageType::kStart:
+      handle_start(impl, s);
       return true;
-    }
     case PackageType::kPause:
       s.started = false;
       send(ur::encode_accepted_reply(out, PackageType::kPause, true));
       return true;
-    case PackageType::kDataPackage: {
-      if (!s.started) {
-        queue_message(impl, s, ur::MessageLevel::kWarning, "input data package while not synchronising: ignored");
-        return true;
-      }
-      const auto it = p.payload.empty() ? s.inputs.end()
-                                        : std::find_if(s.inputs.begin(), s.inputs.end(), [&](const Recipe& r) {
-                                            return r.setup.recipe_id == p.payload[0];
-                                          });
-      if (it == s.inputs.end()) {
-        queue_message(impl, s, ur::MessageLevel::kWarning, "input data package for recipe %d, not one of this client's",
-                      p.payload.empty() ? -1 : p.payload[0]);
-        return true;
-      }
-      ur::DataPackageReader r(p.payload, it->setup);
-      if (!r.status().ok()) {
-        queue_message(impl, s, ur::MessageLevel::kError, "closing: input data package of %zu bytes for recipe %u, "
-                      "it needs %zu", p.payload.size(), it->setup.recipe_id, 1 + it->setup.payload_bytes());
-        return false;
-      }
-      apply_inputs(impl, *it, r);
-      ++impl.counters.input_packages_applied;
-      return true;
-    }
+    case PackageType::kDataPackage:
+      return handle_input_package(impl, s, p);
     case PackageType::kTextMessage: {
       const auto m = s.protocol == ur::kRtdeProtocolVersion1 ? ur::parse_text_message_v1(p.payload)
                                                               : ur::parse_text_message(p.payload);
@@ -654,6 +707,8 @@ std::uint32_t safety_status_bits(std::int32_t safety_mode) noexcept {
   }
 }
 
+// One flat case per RTDE output field: split up, the switch would lose the compiler's check
+// that every field is handled.
 void put_field(ur::DataPackageWriter& w, const UrSimController::Impl& impl, const RtdeFieldRef& v) {
   const Ur5KinematicModel& m = impl.model;
   const bool powered = impl.robot_mode != static_cast<std::int32_t>(ur::RobotMode::kPowerOff);
