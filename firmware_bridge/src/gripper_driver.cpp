@@ -568,19 +568,17 @@ Status GripperDriver::start_user_download(std::uint16_t index, std::uint8_t sub,
   return Status::ok_status();
 }
 
-Status GripperDriver::process(std::uint32_t elapsed_us) noexcept {
-  if (lifecycle_ != hal::LifecycleState::kActive) {
-    return Status(ErrorCode::kFailedPrecondition, "gripper driver: not active");
-  }
-  now_us_ += elapsed_us;
+Status GripperDriver::drain_bus() noexcept {
   CanFrame frame;
   for (;;) {
     CGRASP_ASSIGN_OR_RETURN(const bool got, bus_.receive(frame));
     if (!got) break;
     on_frame(frame);
   }
-  CGRASP_RETURN_IF_ERROR(bus_.flush());
+  return bus_.flush();
+}
 
+bool GripperDriver::track_bus_off() noexcept {
   const hal::can::CanBusState bus_state = bus_.bus_state();
   if (bus_state == hal::can::CanBusState::kBusOff) {
     if (phase_ != DriverPhase::kBusOff) {
@@ -589,18 +587,16 @@ Status GripperDriver::process(std::uint32_t elapsed_us) noexcept {
       enter(DriverPhase::kBusOff);
     }
     heartbeat_box_.full = tpdo1_box_.full = tpdo2_box_.full = false;
-    return Status::ok_status();  // a bus-off controller sends nothing
+    return true;
   }
   if (phase_ == DriverPhase::kBusOff) {
     // The controller restarted: what the node did meanwhile is unknown, so start over.
     enter(DriverPhase::kResetting);
   }
+  return false;
+}
 
-  handle_heartbeat();
-  handle_emcy();
-  sdo_.process(elapsed_us);
-  handle_pdos();
-
+void GripperDriver::check_heartbeat_timeout() noexcept {
   // While configuring, the consumer waits for 0x1017 to be written: before it, the node (a CiA
   // 301 default is 0, off) need not produce heartbeats, e.g. while the boot-up check pauses.
   const bool consuming = (phase_ == DriverPhase::kConfiguring && heartbeat_configured_) || phase_ == DriverPhase::kStarting ||
@@ -610,52 +606,81 @@ Status GripperDriver::process(std::uint32_t elapsed_us) noexcept {
     raise_fault(GripperFault::kHeartbeatLost);
     enter(DriverPhase::kResetting);
   }
+}
 
+void GripperDriver::step_resetting() noexcept {
+  if (now_us_ - phase_since_us_ >= config_.boot_timeout_us && now_us_ >= retry_after_us_) {
+    if (!status_.fault) raise_fault(GripperFault::kNotResponding);
+    send(canopen::encode_nmt(canopen::NmtCommand::kResetCommunication, config_.node_id));
+    phase_since_us_ = now_us_;
+  }
+}
+
+void GripperDriver::step_starting() noexcept {
+  if (tpdo1_seen_ || node_nmt_ == NmtState::kOperational) {
+    enter(DriverPhase::kEnabling);
+    step_enabling();
+  } else if (now_us_ - phase_since_us_ >= config_.state_timeout_us) {
+    send(canopen::encode_nmt(canopen::NmtCommand::kStart, config_.node_id));
+    phase_since_us_ = now_us_;
+  }
+}
+
+void GripperDriver::step_ready() noexcept {
+  if (user_sdo_active_ && sdo_.state() != SdoClient::State::kBusy) {
+    user_sdo_state_ = sdo_.state();
+    user_sdo_value_ = sdo_.value();
+    user_sdo_abort_ = sdo_.abort_code();
+    sdo_.reset();
+    user_sdo_active_ = false;
+  }
+  if (drive_state_ != DriveState::kOperationEnabled) {
+    if (drive_state_ == DriveState::kFault || drive_state_ == DriveState::kFaultReactionActive) {
+      raise_fault(GripperFault::kDeviceFault);
+    }
+    enter(DriverPhase::kEnabling);
+    return;
+  }
+  step_command();
+}
+
+void GripperDriver::step_phase() noexcept {
   switch (phase_) {
     case DriverPhase::kResetting:
-      if (now_us_ - phase_since_us_ >= config_.boot_timeout_us && now_us_ >= retry_after_us_) {
-        if (!status_.fault) raise_fault(GripperFault::kNotResponding);
-        send(canopen::encode_nmt(canopen::NmtCommand::kResetCommunication, config_.node_id));
-        phase_since_us_ = now_us_;
-      }
+      step_resetting();
       break;
     case DriverPhase::kConfiguring:
       step_configuring();
       break;
     case DriverPhase::kStarting:
-      if (tpdo1_seen_ || node_nmt_ == NmtState::kOperational) {
-        enter(DriverPhase::kEnabling);
-        step_enabling();
-      } else if (now_us_ - phase_since_us_ >= config_.state_timeout_us) {
-        send(canopen::encode_nmt(canopen::NmtCommand::kStart, config_.node_id));
-        phase_since_us_ = now_us_;
-      }
+      step_starting();
       break;
     case DriverPhase::kEnabling:
       step_enabling();
       break;
     case DriverPhase::kReady:
-      if (user_sdo_active_ && sdo_.state() != SdoClient::State::kBusy) {
-        user_sdo_state_ = sdo_.state();
-        user_sdo_value_ = sdo_.value();
-        user_sdo_abort_ = sdo_.abort_code();
-        sdo_.reset();
-        user_sdo_active_ = false;
-      }
-      if (drive_state_ != DriveState::kOperationEnabled) {
-        if (drive_state_ == DriveState::kFault || drive_state_ == DriveState::kFaultReactionActive) {
-          raise_fault(GripperFault::kDeviceFault);
-        }
-        enter(DriverPhase::kEnabling);
-        break;
-      }
-      step_command();
+      step_ready();
       break;
     case DriverPhase::kInactive:
     case DriverPhase::kBusOff:
     case DriverPhase::kRefused:
       break;
   }
+}
+
+Status GripperDriver::process(std::uint32_t elapsed_us) noexcept {
+  if (lifecycle_ != hal::LifecycleState::kActive) {
+    return Status(ErrorCode::kFailedPrecondition, "gripper driver: not active");
+  }
+  now_us_ += elapsed_us;
+  CGRASP_RETURN_IF_ERROR(drain_bus());
+  if (track_bus_off()) return Status::ok_status();  // a bus-off controller sends nothing
+  handle_heartbeat();
+  handle_emcy();
+  sdo_.process(elapsed_us);
+  handle_pdos();
+  check_heartbeat_timeout();
+  step_phase();
   return bus_.flush();
 }
 

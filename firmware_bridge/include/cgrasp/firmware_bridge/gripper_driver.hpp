@@ -133,6 +133,14 @@ class GripperDriver final : public hal::Gripper {
   static constexpr std::size_t kEmcyQueue = 4;
 
   void on_frame(const hal::can::CanFrame& frame) noexcept;
+  lib::Status drain_bus() noexcept;
+  // True while the controller is bus-off (nothing else runs this cycle).
+  bool track_bus_off() noexcept;
+  void check_heartbeat_timeout() noexcept;
+  void step_phase() noexcept;
+  void step_resetting() noexcept;
+  void step_starting() noexcept;
+  void step_ready() noexcept;
   void enter(DriverPhase phase) noexcept;
   void raise_fault(hal::GripperFault reason) noexcept;
   void send(const hal::can::CanFrame& frame) noexcept;
