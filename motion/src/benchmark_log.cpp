@@ -173,17 +173,31 @@ int index_of_any(const std::vector<Property>& properties, std::string_view a, st
   return i >= 0 ? i : index_of(properties, b);
 }
 
-// One planner's block, from its name line to its "." line.
-lib::Status read_planner(Lines& lines, long index, long count, PlannerRuns& out) {
+// Where the values read from a run are among the run properties (-1: not recorded).
+struct RunColumns {
+  std::vector<Property> properties;
+  int solved = -1;
+  int approximate = -1;
+  int time = -1;
+  int length = -1;
+  int simplified = -1;
+};
+
+// The planner's name line; OMPL's "geometric_" prefix is dropped.
+lib::Status read_planner_name(Lines& lines, long index, long count, std::string& name) {
   std::string line;
   char what[64];
   std::snprintf(what, sizeof what, "planner %ld of %ld", index + 1, count);
   CGRASP_RETURN_IF_ERROR(lines.require(line, what));
-  std::string name(trim(line));
+  name = std::string(trim(line));
   if (name.empty() || name == ".") return lines.error("expected the name of %s, got '%s'", what, line.c_str());
   if (name.rfind("geometric_", 0) == 0) name = name.substr(10);
-  out.planner = name;
+  return lib::Status::ok_status();
+}
 
+// "N common properties" and its N "name = value" lines, which no figure uses.
+lib::Status skip_common_properties(Lines& lines, const std::string& name) {
+  std::string line;
   CGRASP_RETURN_IF_ERROR(lines.require(line, "the 'N common properties' line"));
   const auto common = count_of(line, "common properties");
   if (!common) return lines.error("%s: expected 'N common properties', got '%s'", name.c_str(), line.c_str());
@@ -194,12 +208,17 @@ lib::Status read_planner(Lines& lines, long index, long count, PlannerRuns& out)
                          line.c_str());
     }
   }
+  return lib::Status::ok_status();
+}
 
+// "N properties for each run" and its N "name TYPE" lines; solved and time must be among them.
+lib::Status read_run_properties(Lines& lines, const std::string& name, RunColumns& columns) {
+  std::string line;
   CGRASP_RETURN_IF_ERROR(lines.require(line, "the 'N properties for each run' line"));
   const auto nprops = count_of(line, "properties for each run");
   if (!nprops) return lines.error("%s: expected 'N properties for each run', got '%s'", name.c_str(), line.c_str());
   const int props_line = lines.number();
-  std::vector<Property> properties;
+  std::vector<Property>& properties = columns.properties;
   for (long i = 0; i < *nprops; ++i) {
     CGRASP_RETURN_IF_ERROR(lines.require(line, "the end of the run properties"));
     const std::string_view p = trim(line);
@@ -210,76 +229,108 @@ lib::Status read_planner(Lines& lines, long index, long count, PlannerRuns& out)
     }
     properties.push_back({std::string(p), std::string(p.substr(space + 1))});
   }
-  const int solved_i = index_of(properties, "solved BOOLEAN");
-  const int approximate_i = index_of(properties, "approximate solution BOOLEAN");
-  const int time_i = index_of(properties, "time REAL");
-  const int length_i = index_of_any(properties, "solution length REAL", "path_plan_length REAL");
-  const int simplified_i = index_of_any(properties, "simplified solution length REAL", "path_simplify_length REAL");
-  if (solved_i < 0 || time_i < 0) {
+  columns.solved = index_of(properties, "solved BOOLEAN");
+  columns.approximate = index_of(properties, "approximate solution BOOLEAN");
+  columns.time = index_of(properties, "time REAL");
+  columns.length = index_of_any(properties, "solution length REAL", "path_plan_length REAL");
+  columns.simplified = index_of_any(properties, "simplified solution length REAL", "path_simplify_length REAL");
+  if (columns.solved < 0 || columns.time < 0) {
     return lines.error_at(props_line, "%s: the run properties have no '%s'", name.c_str(),
-                          solved_i < 0 ? "solved BOOLEAN" : "time REAL");
-  }
-
-  CGRASP_RETURN_IF_ERROR(lines.require(line, "the 'N runs' line"));
-  const auto runs = count_of(line, "runs");
-  if (!runs) return lines.error("%s: expected 'N runs', got '%s'", name.c_str(), line.c_str());
-  std::vector<double> values(properties.size());
-  for (long r = 0; r < *runs; ++r) {
-    CGRASP_RETURN_IF_ERROR(lines.require(line, "the last run"));
-    if (trim(line) == ".") {
-      return lines.error("%s: '.' where run %ld of %ld should be (run count too large?)", name.c_str(), r + 1, *runs);
-    }
-    // One "value; " per property: OMPL ends every value, the last one too, with "; ".
-    std::vector<std::string_view> fields;
-    for (std::string_view rest = trim(line); !rest.empty();) {
-      const std::size_t semi = rest.find(';');
-      fields.push_back(trim(rest.substr(0, semi)));
-      if (semi == std::string_view::npos) break;
-      rest.remove_prefix(semi + 1);
-    }
-    if (fields.size() != properties.size()) {
-      return lines.error("%s: run %ld has %zu values, expected %zu", name.c_str(), r + 1, fields.size(),
-                         properties.size());
-    }
-    for (std::size_t i = 0; i < properties.size(); ++i) {
-      if (!is_number_type(properties[i].type)) continue;
-      const std::optional<double> v = value_of(fields[i], properties[i].type);
-      if (!v) {
-        const std::string value(fields[i]);
-        return lines.error("%s: run %ld: '%s' is not a %s value of '%s'", name.c_str(), r + 1, value.c_str(),
-                           properties[i].type.c_str(), properties[i].key.c_str());
-      }
-      values[i] = *v;
-    }
-    const bool solved = values[static_cast<std::size_t>(solved_i)] != 0 &&
-                        (approximate_i < 0 || values[static_cast<std::size_t>(approximate_i)] == 0);
-    out.solved.push_back(solved);
-    out.time_s.push_back(values[static_cast<std::size_t>(time_i)]);
-    if (!solved) continue;
-    const auto add = [&](int i, std::vector<double>& to) {
-      if (i < 0 || fields[static_cast<std::size_t>(i)].empty()) return;
-      if (std::isfinite(values[static_cast<std::size_t>(i)])) to.push_back(values[static_cast<std::size_t>(i)]);
-    };
-    add(length_i, out.length_rad);
-    add(simplified_i, out.simplified_length_rad);
-  }
-
-  CGRASP_RETURN_IF_ERROR(lines.require(line, "the '.' that ends a planner"));
-  if (trim(line) != ".") {
-    const auto progress = count_of(line, "progress properties for each run");
-    if (!progress) {
-      return lines.error("%s: expected '.' after %ld runs, got '%s' (run count too small?)", name.c_str(), *runs,
-                         line.c_str());
-    }
-    CGRASP_RETURN_IF_ERROR(skip(lines, *progress, "the end of the progress properties"));
-    CGRASP_RETURN_IF_ERROR(lines.require(line, "the progress 'N runs' line"));
-    const auto progress_runs = count_of(line, "runs");
-    if (!progress_runs) return lines.error("%s: expected 'N runs' of progress data, got '%s'", name.c_str(), line.c_str());
-    CGRASP_RETURN_IF_ERROR(skip(lines, *progress_runs, "the end of the progress data"));
-    CGRASP_RETURN_IF_ERROR(lines.require(line, "the '.' that ends a planner"));
-    if (trim(line) != ".") return lines.error("%s: expected '.', got '%s'", name.c_str(), line.c_str());
+                          columns.solved < 0 ? "solved BOOLEAN" : "time REAL");
   }
   return lib::Status::ok_status();
+}
+
+// One run's line: one "value; " per property (OMPL ends every value, the last one too, with
+// "; "); the solved flag, the time and, of a solved run, the finite path lengths go to `out`.
+lib::Status read_run(Lines& lines, const std::string& line, const std::string& name, long run,
+                     const RunColumns& columns, std::vector<double>& values, PlannerRuns& out) {
+  const std::vector<Property>& properties = columns.properties;
+  std::vector<std::string_view> fields;
+  for (std::string_view rest = trim(line); !rest.empty();) {
+    const std::size_t semi = rest.find(';');
+    fields.push_back(trim(rest.substr(0, semi)));
+    if (semi == std::string_view::npos) break;
+    rest.remove_prefix(semi + 1);
+  }
+  if (fields.size() != properties.size()) {
+    return lines.error("%s: run %ld has %zu values, expected %zu", name.c_str(), run + 1, fields.size(),
+                       properties.size());
+  }
+  for (std::size_t i = 0; i < properties.size(); ++i) {
+    if (!is_number_type(properties[i].type)) continue;
+    const std::optional<double> v = value_of(fields[i], properties[i].type);
+    if (!v) {
+      const std::string value(fields[i]);
+      return lines.error("%s: run %ld: '%s' is not a %s value of '%s'", name.c_str(), run + 1, value.c_str(),
+                         properties[i].type.c_str(), properties[i].key.c_str());
+    }
+    values[i] = *v;
+  }
+  const bool solved = values[static_cast<std::size_t>(columns.solved)] != 0 &&
+                      (columns.approximate < 0 || values[static_cast<std::size_t>(columns.approximate)] == 0);
+  out.solved.push_back(solved);
+  out.time_s.push_back(values[static_cast<std::size_t>(columns.time)]);
+  if (!solved) return lib::Status::ok_status();
+  const auto add = [&](int i, std::vector<double>& to) {
+    if (i < 0 || fields[static_cast<std::size_t>(i)].empty()) return;
+    if (std::isfinite(values[static_cast<std::size_t>(i)])) to.push_back(values[static_cast<std::size_t>(i)]);
+  };
+  add(columns.length, out.length_rad);
+  add(columns.simplified, out.simplified_length_rad);
+  return lib::Status::ok_status();
+}
+
+// "N runs" and the N run lines; the run count read goes to `runs`.
+lib::Status read_runs(Lines& lines, const std::string& name, const RunColumns& columns, long& runs,
+                      PlannerRuns& out) {
+  std::string line;
+  CGRASP_RETURN_IF_ERROR(lines.require(line, "the 'N runs' line"));
+  const auto count = count_of(line, "runs");
+  if (!count) return lines.error("%s: expected 'N runs', got '%s'", name.c_str(), line.c_str());
+  runs = *count;
+  std::vector<double> values(columns.properties.size());
+  for (long r = 0; r < runs; ++r) {
+    CGRASP_RETURN_IF_ERROR(lines.require(line, "the last run"));
+    if (trim(line) == ".") {
+      return lines.error("%s: '.' where run %ld of %ld should be (run count too large?)", name.c_str(), r + 1, runs);
+    }
+    CGRASP_RETURN_IF_ERROR(read_run(lines, line, name, r, columns, values, out));
+  }
+  return lib::Status::ok_status();
+}
+
+// The "." that ends a planner, after the progress properties and data if the log has them.
+lib::Status read_planner_end(Lines& lines, const std::string& name, long runs) {
+  std::string line;
+  CGRASP_RETURN_IF_ERROR(lines.require(line, "the '.' that ends a planner"));
+  if (trim(line) == ".") return lib::Status::ok_status();
+  const auto progress = count_of(line, "progress properties for each run");
+  if (!progress) {
+    return lines.error("%s: expected '.' after %ld runs, got '%s' (run count too small?)", name.c_str(), runs,
+                       line.c_str());
+  }
+  CGRASP_RETURN_IF_ERROR(skip(lines, *progress, "the end of the progress properties"));
+  CGRASP_RETURN_IF_ERROR(lines.require(line, "the progress 'N runs' line"));
+  const auto progress_runs = count_of(line, "runs");
+  if (!progress_runs) return lines.error("%s: expected 'N runs' of progress data, got '%s'", name.c_str(), line.c_str());
+  CGRASP_RETURN_IF_ERROR(skip(lines, *progress_runs, "the end of the progress data"));
+  CGRASP_RETURN_IF_ERROR(lines.require(line, "the '.' that ends a planner"));
+  if (trim(line) != ".") return lines.error("%s: expected '.', got '%s'", name.c_str(), line.c_str());
+  return lib::Status::ok_status();
+}
+
+// One planner's block, from its name line to its "." line.
+lib::Status read_planner(Lines& lines, long index, long count, PlannerRuns& out) {
+  std::string name;
+  CGRASP_RETURN_IF_ERROR(read_planner_name(lines, index, count, name));
+  out.planner = name;
+  CGRASP_RETURN_IF_ERROR(skip_common_properties(lines, name));
+  RunColumns columns;
+  CGRASP_RETURN_IF_ERROR(read_run_properties(lines, name, columns));
+  long runs = 0;
+  CGRASP_RETURN_IF_ERROR(read_runs(lines, name, columns, runs, out));
+  return read_planner_end(lines, name, runs);
 }
 
 }  // namespace
