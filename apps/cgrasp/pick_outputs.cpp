@@ -123,8 +123,7 @@ void print_budget_table(const pipeline::PickReport& report) {
   std::fprintf(stderr, "\n");
 }
 
-nlohmann::json pick_report_json(const pipeline::PickReport& r, const pipeline::SimCell& cell,
-                                const std::filesystem::path& config_file) {
+nlohmann::json stages_json(const pipeline::PickReport& r) {
   nlohmann::json stages = nlohmann::json::array();
   for (const pipeline::StageRecord& s : r.stages) {
     stages.push_back({{"name", s.name},
@@ -135,10 +134,75 @@ nlohmann::json pick_report_json(const pipeline::PickReport& r, const pipeline::S
                       {"status", std::string(lib::to_string(s.status.code()))},
                       {"message", std::string(s.status.message())}});
   }
+  return stages;
+}
+
+nlohmann::json scene_objects_json(const hal::sim::Scene& scene) {
+  nlohmann::json objects = nlohmann::json::array();
+  for (const hal::sim::SceneObject& o : scene.objects()) {
+    objects.push_back({{"kind", std::string(hal::sim::to_string(o.truth.kind))},
+                       {"position_W_m", vec(o.truth.X_WO.translation())},
+                       {"width_m", o.truth.width_m},
+                       {"depth_m", o.truth.depth_m},
+                       {"height_m", o.truth.height_m}});
+  }
+  return objects;
+}
+
+nlohmann::json camera_json(const pipeline::SimCell& cell) {
+  const Eigen::Quaterniond q_WC(cell.X_WC().linear());
+  return {{"position_W_m", vec(cell.X_WC().translation())},
+          {"orientation_W_xyzw", {q_WC.x(), q_WC.y(), q_WC.z(), q_WC.w()}}};
+}
+
+template <typename Placement>
+nlohmann::json capture_placement_json(const Placement& placed) {
+  const Eigen::Quaterniond q_WF(placed.X_WF.linear());
+  return {{"X_WF_position_m", vec(placed.X_WF.translation())},
+          {"X_WF_orientation_xyzw", {q_WF.x(), q_WF.y(), q_WF.z(), q_WF.w()}},
+          {"sensor_F_m", vec(placed.p_sensor_F)},
+          {"sensor_estimated", placed.sensor_estimated},
+          {"why_not_sensor", placed.why_not_sensor},
+          {"table", placed.has_table},
+          {"objects", placed.objects},
+          {"object_centroid_F_m", vec(placed.object_centroid_F)}};
+}
+
+// Precondition: r.grasp is set.
+nlohmann::json grasp_report_json(const pipeline::PickReport& r) {
+  const Eigen::Quaterniond q(r.X_WG.linear());
+  return {{"position_W_m", vec(r.X_WG.translation())},
+          {"orientation_W_xyzw", {q.x(), q.y(), q.z(), q.w()}},
+          {"approach_W", vec(r.X_WG.linear().col(2))},
+          {"rank", r.grasp_rank},
+          {"ranked", r.grasps_ranked},
+          {"tried", r.grasps_tried},
+          {"object_index", r.grasp->object_index},
+          {"objects_found", r.objects_found},
+          {"objects_tried", r.objects_tried},
+          {"width_m", r.grasp->grasp.width_m},
+          {"score", r.grasp->grasp.score_sigma},
+          {"object_points", r.grasp->points.object},
+          {"timing_ms", {{"total", r.grasp->times.total_ms}, {"search", r.grasp->times.search_ms}}}};
+}
+
+nlohmann::json path_json(const pipeline::PickReport& r) {
+  nlohmann::json path = nlohmann::json::array();
+  for (const motion::JointVector& q : r.path) path.push_back(joints(q));
+  return {{"waypoints_rad", path},
+          {"length_rad", r.path_length_rad},
+          {"plan_time_s", r.plan_time_s},
+          {"validity_checks", r.validity_checks},
+          {"approach_duration_s", r.approach.duration_s},
+          {"lift_duration_s", r.lift.duration_s}};
+}
+
+nlohmann::json pick_report_json(const pipeline::PickReport& r, const pipeline::SimCell& cell,
+                                const std::filesystem::path& config_file) {
   nlohmann::json doc = {
       {"status", std::string(lib::to_string(r.outcome.code()))},
       {"config", config_file.string()},
-      {"stages", stages},
+      {"stages", stages_json(r)},
       {"perceive_to_trajectory_ms", r.perceive_to_trajectory_ms},
       {"total_ms", r.total_ms},
       {"points", {{"frame", r.frame_points}, {"integrated", r.integration.points_in}}},
@@ -153,59 +217,11 @@ nlohmann::json pick_report_json(const pipeline::PickReport& r, const pipeline::S
       {"lift_execution", execution_json(r.lift_execution)},
   };
   if (!r.outcome.ok()) doc["error"] = std::string(r.outcome.message());
-  if (const hal::sim::Scene* scene = cell.scene()) {
-    nlohmann::json objects = nlohmann::json::array();
-    for (const hal::sim::SceneObject& o : scene->objects()) {
-      objects.push_back({{"kind", std::string(hal::sim::to_string(o.truth.kind))},
-                         {"position_W_m", vec(o.truth.X_WO.translation())},
-                         {"width_m", o.truth.width_m},
-                         {"depth_m", o.truth.depth_m},
-                         {"height_m", o.truth.height_m}});
-    }
-    doc["scene_objects"] = objects;
-  }
-  {
-    const Eigen::Quaterniond q_WC(cell.X_WC().linear());
-    doc["camera"] = {{"position_W_m", vec(cell.X_WC().translation())},
-                     {"orientation_W_xyzw", {q_WC.x(), q_WC.y(), q_WC.z(), q_WC.w()}}};
-  }
-  if (const auto& placed = cell.capture_placement()) {
-    const Eigen::Quaterniond q_WF(placed->X_WF.linear());
-    doc["capture_placement"] = {{"X_WF_position_m", vec(placed->X_WF.translation())},
-                                {"X_WF_orientation_xyzw", {q_WF.x(), q_WF.y(), q_WF.z(), q_WF.w()}},
-                                {"sensor_F_m", vec(placed->p_sensor_F)},
-                                {"sensor_estimated", placed->sensor_estimated},
-                                {"why_not_sensor", placed->why_not_sensor},
-                                {"table", placed->has_table},
-                                {"objects", placed->objects},
-                                {"object_centroid_F_m", vec(placed->object_centroid_F)}};
-  }
-  if (r.grasp) {
-    const Eigen::Quaterniond q(r.X_WG.linear());
-    doc["grasp"] = {{"position_W_m", vec(r.X_WG.translation())},
-                    {"orientation_W_xyzw", {q.x(), q.y(), q.z(), q.w()}},
-                    {"approach_W", vec(r.X_WG.linear().col(2))},
-                    {"rank", r.grasp_rank},
-                    {"ranked", r.grasps_ranked},
-                    {"tried", r.grasps_tried},
-                    {"object_index", r.grasp->object_index},
-                    {"objects_found", r.objects_found},
-                    {"objects_tried", r.objects_tried},
-                    {"width_m", r.grasp->grasp.width_m},
-                    {"score", r.grasp->grasp.score_sigma},
-                    {"object_points", r.grasp->points.object},
-                    {"timing_ms", {{"total", r.grasp->times.total_ms}, {"search", r.grasp->times.search_ms}}}};
-  }
-  if (!r.path.empty()) {
-    nlohmann::json path = nlohmann::json::array();
-    for (const motion::JointVector& q : r.path) path.push_back(joints(q));
-    doc["path"] = {{"waypoints_rad", path},
-                   {"length_rad", r.path_length_rad},
-                   {"plan_time_s", r.plan_time_s},
-                   {"validity_checks", r.validity_checks},
-                   {"approach_duration_s", r.approach.duration_s},
-                   {"lift_duration_s", r.lift.duration_s}};
-  }
+  if (const hal::sim::Scene* scene = cell.scene()) doc["scene_objects"] = scene_objects_json(*scene);
+  doc["camera"] = camera_json(cell);
+  if (const auto& placed = cell.capture_placement()) doc["capture_placement"] = capture_placement_json(*placed);
+  if (r.grasp) doc["grasp"] = grasp_report_json(r);
+  if (!r.path.empty()) doc["path"] = path_json(r);
   return doc;
 }
 

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <memory>
 #include <numbers>
-#include <optional>
 #include <string>
 
 #include "cgrasp/hal/camera/openni2_xtion.hpp"
@@ -43,6 +42,29 @@ struct RenderOptions {
   bool json = false;
 };
 
+// The scene of --kind (random, seeded) or the named --scene.
+lib::Result<hal::sim::Scene> render_scene(const RenderOptions& o) {
+  if (!o.kind.empty()) {
+    CGRASP_ASSIGN_OR_RETURN(const auto kind, hal::sim::parse_object_kind(o.kind));
+    return hal::sim::make_scene(kind, o.seed);
+  }
+  return hal::sim::make_named_scene(o.scene.empty() ? "default" : o.scene);
+}
+
+// The frame as an organised PCD, in the world frame (viewpoint X_WC) or the camera frame.
+lib::Status save_frame(const std::string& file, const hal::CameraFrame& frame, bool in_world,
+                       const lib::Isometry3& X_WC) {
+  std::vector<Eigen::Vector3f> points = frame.points_C;
+  if (in_world) {
+    const Eigen::Isometry3f X = X_WC.cast<float>();
+    for (auto& p : points) {
+      if (p.allFinite()) p = X * p;  // NaN holes stay NaN
+    }
+  }
+  const lib::Isometry3 viewpoint = in_world ? X_WC : lib::Isometry3::Identity();
+  return hal::save_pcd(file, points, {}, frame.width, frame.height, viewpoint);
+}
+
 int run_render(const RenderOptions& o) {
   constexpr std::string_view kCommand = "camera render";
   if (!o.scene.empty() && !o.kind.empty()) {
@@ -53,16 +75,9 @@ int run_render(const RenderOptions& o) {
     return app::report_error(kCommand, lib::Status(lib::ErrorCode::kInvalidArgument, "--frame must be world or camera"),
                              o.json);
   }
-  std::optional<lib::Result<hal::sim::Scene>> scene;
-  if (!o.kind.empty()) {
-    auto kind = hal::sim::parse_object_kind(o.kind);
-    if (!kind.ok()) return app::report_error(kCommand, kind.status(), o.json);
-    scene.emplace(hal::sim::make_scene(*kind, o.seed));
-  } else {
-    scene.emplace(hal::sim::make_named_scene(o.scene.empty() ? "default" : o.scene));
-  }
-  if (!scene->ok()) return app::report_error(kCommand, scene->status(), o.json);
-  const hal::sim::Scene& s = scene->value();
+  auto scene = render_scene(o);
+  if (!scene.ok()) return app::report_error(kCommand, scene.status(), o.json);
+  const hal::sim::Scene& s = *scene;
 
   constexpr double kDeg = std::numbers::pi / 180.0;
   auto X_WC = hal::orbit_camera(s.object_bounds_W().center(), o.distance_m, o.elevation_deg * kDeg, o.azimuth_deg * kDeg);
@@ -82,17 +97,7 @@ int run_render(const RenderOptions& o) {
   for (const auto& p : frame.points_C) finite += p.allFinite() ? 1 : 0;
   const bool in_world = o.frame == "world";
   if (!o.out.empty()) {
-    std::vector<Eigen::Vector3f> points = frame.points_C;
-    if (in_world) {
-      const Eigen::Isometry3f X = X_WC->cast<float>();
-      for (auto& p : points) {
-        if (p.allFinite()) p = X * p;  // NaN holes stay NaN
-      }
-    }
-    const lib::Isometry3 viewpoint = in_world ? *X_WC : lib::Isometry3::Identity();
-    if (auto st = hal::save_pcd(o.out, points, {}, frame.width, frame.height, viewpoint); !st.ok()) {
-      return app::report_error(kCommand, st, o.json);
-    }
+    if (auto st = save_frame(o.out, frame, in_world, *X_WC); !st.ok()) return app::report_error(kCommand, st, o.json);
   }
   const hal::sim::ObjectTruth& t = s.object();
   const double yaw = std::atan2(t.X_WO.linear()(1, 0), t.X_WO.linear()(0, 0));

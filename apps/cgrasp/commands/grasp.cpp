@@ -160,62 +160,56 @@ nlohmann::json objects_json(std::span<const cgrasp::grasp::ObjectOutcome> object
   return list;
 }
 
-int run(const Options& o) {
-  const char* cmd = "grasp";
-  auto cloud = cgrasp::hal::load_pcd(o.file);
-  if (!cloud.ok()) return cgrasp::app::report_error(cmd, cloud.status(), o.json);
+// The search configuration: --config, then --gripper over it, sized for the cloud.
+cgrasp::lib::Result<cgrasp::grasp::GraspConfig> load_config(const Options& o, std::size_t cloud_points) {
   cgrasp::grasp::GraspConfig config;
   if (!o.config.empty()) {
-    auto c = cgrasp::grasp::load_grasp_config(o.config);
-    if (!c.ok()) return cgrasp::app::report_error(cmd, c.status(), o.json);
-    config = *c;
+    CGRASP_ASSIGN_OR_RETURN(config, cgrasp::grasp::load_grasp_config(o.config));
   }
   if (!o.gripper.empty()) {
-    auto g = cgrasp::grasp::load_gripper(o.gripper);
-    if (!g.ok()) return cgrasp::app::report_error(cmd, g.status(), o.json);
-    config.gripper = *g;
+    CGRASP_ASSIGN_OR_RETURN(config.gripper, cgrasp::grasp::load_gripper(o.gripper));
   }
-  config.max_input_points = std::max(config.max_input_points, cloud->points.size());
+  config.max_input_points = std::max(config.max_input_points, cloud_points);
   if (!(o.budget_ms > 0.0) || !std::isfinite(o.budget_ms)) {
-    return cgrasp::app::report_error(cmd, cgrasp::lib::make_error(ErrorCode::kInvalidArgument, "--budget-ms must be > 0"), o.json);
+    return cgrasp::lib::make_error(ErrorCode::kInvalidArgument, "--budget-ms must be > 0");
   }
-  auto planner = cgrasp::grasp::GraspPlanner::create(config);
-  if (!planner.ok()) return cgrasp::app::report_error(cmd, planner.status(), o.json);
+  return config;
+}
 
+cgrasp::grasp::GraspInput grasp_input(const Options& o, const cgrasp::hal::PcdCloud& cloud) {
   cgrasp::grasp::GraspInput in;
-  in.points_F = cloud->points;
-  in.width = cloud->organized() ? cloud->width : 0;
-  in.height = cloud->organized() ? cloud->height : 1;
+  in.points_F = cloud.points;
+  in.width = cloud.organized() ? cloud.width : 0;
+  in.height = cloud.organized() ? cloud.height : 1;
   // A --camera is the sensor; a VIEWPOINT may be a frame origin (the planner then estimates one).
   in.camera_is_measured = o.camera.size() == 3;
   in.p_camera_F = in.camera_is_measured ? Eigen::Vector3d(o.camera[0], o.camera[1], o.camera[2])
-                                        : Eigen::Vector3d(cloud->viewpoint.translation());
+                                        : Eigen::Vector3d(cloud.viewpoint.translation());
   if (o.target.size() == 3) in.target_F = Eigen::Vector3d(o.target[0], o.target[1], o.target[2]);
   in.search_every_object = !o.first_object_only;
-  const auto deadline = cgrasp::lib::Deadline::after(
-      std::chrono::duration_cast<cgrasp::lib::Nanoseconds>(std::chrono::duration<double, std::milli>(o.budget_ms)));
-  // CPU of the whole process (all threads the search uses), beside the stages' wall times.
-  const double cpu_before_ms = cgrasp::lib::process_cpu_ms();
-  auto result = (*planner)->plan(in, deadline);
-  const double cpu_ms = cgrasp::lib::process_cpu_ms() - cpu_before_ms;
-  const cgrasp::grasp::GraspResult& seen = (*planner)->last();
-  const nlohmann::json scene = {{"viewpoint", viewpoint_json(seen.viewpoint, in)}, {"objects", objects_json(seen.objects)}};
-  if (seen.viewpoint.estimated) {
-    const Eigen::Vector3d& c = seen.viewpoint.p_camera_F;
-    std::fprintf(stderr, "cgrasp grasp: %.*s: not the sensor; using an estimated sensor at (%.3f, %.3f, %.3f), %.2f m above the points"
-                         " (--camera X Y Z gives the real one)\n",
-                 static_cast<int>(seen.viewpoint.why_not_sensor.message().size()), seen.viewpoint.why_not_sensor.message().data(),
-                 c.x(), c.y(), c.z(), config.estimated_camera_distance_m);
+  return in;
+}
+
+void warn_estimated_viewpoint(const cgrasp::grasp::ViewpointUsed& v, const cgrasp::grasp::GraspConfig& config) {
+  const Eigen::Vector3d& c = v.p_camera_F;
+  std::fprintf(stderr, "cgrasp grasp: %.*s: not the sensor; using an estimated sensor at (%.3f, %.3f, %.3f), %.2f m above the points"
+                       " (--camera X Y Z gives the real one)\n",
+               static_cast<int>(v.why_not_sensor.message().size()), v.why_not_sensor.message().data(),
+               c.x(), c.y(), c.z(), config.estimated_camera_distance_m);
+}
+
+// A failed search's error; one about the viewpoint says --camera gives it when no table was found.
+Status search_error(const Status& error, const cgrasp::grasp::GraspInput& in, const cgrasp::grasp::GraspResult& seen) {
+  if (!in.camera_is_measured && seen.points.planes == 0 && error.code() == ErrorCode::kInvalidArgument &&
+      error.message().find("viewpoint") != std::string_view::npos) {
+    return cgrasp::lib::make_error(error.code(), "%.*s (--camera X Y Z)", static_cast<int>(error.message().size()),
+                                   error.message().data());
   }
-  if (!result.ok()) {
-    Status st = result.status();
-    if (!in.camera_is_measured && seen.points.planes == 0 && st.code() == ErrorCode::kInvalidArgument &&
-        st.message().find("viewpoint") != std::string_view::npos) {
-      st = cgrasp::lib::make_error(st.code(), "%.*s (--camera X Y Z)", static_cast<int>(st.message().size()), st.message().data());
-    }
-    return cgrasp::app::report_error(cmd, st, o.json, scene);
-  }
-  const auto& r = *result;
+  return error;
+}
+
+nlohmann::json result_json(const cgrasp::grasp::GraspResult& r, const cgrasp::grasp::GraspConfig& config,
+                           const nlohmann::json& scene, double cpu_ms) {
   const Eigen::Quaterniond q(r.grasp.X_FG.linear());
   nlohmann::json ranked = nlohmann::json::array();  // alternatives for a motion planner, best first
   for (const cgrasp::grasp::Grasp& g : r.ranked) ranked.push_back(grasp_json(g));
@@ -248,14 +242,12 @@ int run(const Options& o) {
        {{"normals_tried", r.search.normals_tried}, {"rotations", r.search.rotations},
         {"collisions", r.search.collisions}, {"neighbour_hits", r.search.neighbour_hits}, {"valid", r.search.valid}}}};
   doc["ranked"] = std::move(ranked);
-  if (!o.out.empty()) {
-    const Status st = write_outputs(o.out, *cloud, r, config.gripper, r.viewpoint.p_camera_F);
-    if (!st.ok()) return cgrasp::app::report_error(cmd, st, o.json);
-  }
-  if (o.json) {
-    cgrasp::app::print_json(doc);
-    return 0;
-  }
+  return doc;
+}
+
+void print_result(const Options& o, const cgrasp::grasp::GraspResult& r, const cgrasp::grasp::GraspConfig& config,
+                  double cpu_ms) {
+  const Eigen::Quaterniond q(r.grasp.X_FG.linear());
   const Eigen::Vector3d p = r.grasp.X_FG.translation();
   std::printf("grasp (%s) on %s\n", config.gripper.name.c_str(), o.file.c_str());
   std::printf("  position_m        %.4f %.4f %.4f\n", p.x(), p.y(), p.z());
@@ -280,6 +272,39 @@ int run(const Options& o) {
               r.times.crop_ms, r.times.voxel_ms, r.times.planes_ms, r.times.cluster_ms, r.times.unseen_ms,
               r.times.normals_ms, r.times.search_ms, r.times.total_ms, cpu_ms);
   if (!o.out.empty()) std::printf("  wrote             %s/grasp.png, %s/grasp.pcd\n", o.out.c_str(), o.out.c_str());
+}
+
+int run(const Options& o) {
+  const char* cmd = "grasp";
+  auto cloud = cgrasp::hal::load_pcd(o.file);
+  if (!cloud.ok()) return cgrasp::app::report_error(cmd, cloud.status(), o.json);
+  auto config = load_config(o, cloud->points.size());
+  if (!config.ok()) return cgrasp::app::report_error(cmd, config.status(), o.json);
+  auto planner = cgrasp::grasp::GraspPlanner::create(*config);
+  if (!planner.ok()) return cgrasp::app::report_error(cmd, planner.status(), o.json);
+
+  const cgrasp::grasp::GraspInput in = grasp_input(o, *cloud);
+  const auto deadline = cgrasp::lib::Deadline::after(
+      std::chrono::duration_cast<cgrasp::lib::Nanoseconds>(std::chrono::duration<double, std::milli>(o.budget_ms)));
+  // CPU of the whole process (all threads the search uses), beside the stages' wall times.
+  const double cpu_before_ms = cgrasp::lib::process_cpu_ms();
+  auto result = (*planner)->plan(in, deadline);
+  const double cpu_ms = cgrasp::lib::process_cpu_ms() - cpu_before_ms;
+  const cgrasp::grasp::GraspResult& seen = (*planner)->last();
+  const nlohmann::json scene = {{"viewpoint", viewpoint_json(seen.viewpoint, in)}, {"objects", objects_json(seen.objects)}};
+  if (seen.viewpoint.estimated) warn_estimated_viewpoint(seen.viewpoint, *config);
+  if (!result.ok()) return cgrasp::app::report_error(cmd, search_error(result.status(), in, seen), o.json, scene);
+  const auto& r = *result;
+  const nlohmann::json doc = result_json(r, *config, scene, cpu_ms);
+  if (!o.out.empty()) {
+    const Status st = write_outputs(o.out, *cloud, r, config->gripper, r.viewpoint.p_camera_F);
+    if (!st.ok()) return cgrasp::app::report_error(cmd, st, o.json);
+  }
+  if (o.json) {
+    cgrasp::app::print_json(doc);
+    return 0;
+  }
+  print_result(o, r, *config, cpu_ms);
   return 0;
 }
 

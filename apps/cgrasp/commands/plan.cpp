@@ -63,6 +63,103 @@ struct OnceOptions {
   bool json = false;
 };
 
+// The world: empty, a comparison scene, or an MBM scene file's primitives.
+lib::Result<std::vector<ScenePrimitive>> scene_primitives(const OnceOptions& o, const RobotModel& robot,
+                                                          const CollisionModel& model) {
+  if (o.scene == "narrow" || o.scene == "long") {
+    CGRASP_ASSIGN_OR_RETURN(auto s, make_comparison_scene(o.scene, robot, model, o.voxel_m));
+    return s.primitives;
+  }
+  if (o.scene != "none") {
+    CGRASP_ASSIGN_OR_RETURN(auto s, load_mbm_scene(o.scene));
+    return s.primitives;
+  }
+  return std::vector<ScenePrimitive>{};
+}
+
+// The planner over the scene's checker; `stretches` says whether it uses the checker's
+// certified free stretches (from the clearance grid PlanningScene builds).
+lib::Result<std::unique_ptr<Planner>> make_planner(const OnceOptions& o, const RobotModel& robot,
+                                                   const CollisionChecker& checker, bool stretches) {
+  PlannerConfig pc;
+  pc.planner = o.planner;
+  pc.parallel_searches = o.searches;
+  pc.sweep_radius_m = checker.sweep_radius_m();
+  if (stretches) {
+    pc.free_stretch = [&checker](const JointVector& q, const JointVector& d, double cap, double floor) {
+      return checker.free_stretch(q, d, cap, floor);
+    };
+  }
+  return Planner::create(robot.limits(), [&checker](const JointVector& q) { return checker.is_valid(q); }, pc);
+}
+
+// The path planned to --to or, through a pre-grasp, to --grasp; `extra` holds the grasp's joints.
+struct PlannedPath {
+  JointPath path;
+  PlanResult transit;
+  json extra = json::object();
+};
+
+lib::Result<PlannedPath> plan_path(const OnceOptions& o, Planner& planner, const RobotModel& robot,
+                                   const JointVector& start) {
+  PlanOptions po;
+  po.time_limit_s = o.time_limit_s;
+  PlannedPath planned;
+  if (!o.to.empty()) {
+    CGRASP_ASSIGN_OR_RETURN(const auto to, numbers(o.to, 6, "--to"));
+    CGRASP_ASSIGN_OR_RETURN(planned.transit, planner.plan(start, Eigen::Map<const JointVector>(to.data()), po));
+    planned.path = planned.transit.path;
+    return planned;
+  }
+  CGRASP_ASSIGN_OR_RETURN(const auto v, numbers(o.grasp, 7, "--grasp"));
+  CGRASP_ASSIGN_OR_RETURN(const auto X_WT, lib::pose_from_position_quaternion({v[0], v[1], v[2]}, v[3], v[4], v[5], v[6]));
+  GraspApproach approach;
+  approach.pre_grasp_distances_m = {o.pre_grasp_m};
+  CGRASP_ASSIGN_OR_RETURN(auto g, plan_to_grasp(planner, robot, start, X_WT, approach, po));
+  planned.path = g.path;
+  planned.extra = {{"pre_grasp", joints(g.pre_grasp)}, {"grasp", joints(g.grasp)},
+                   {"approach_deviation_m", g.approach_deviation_m}};
+  planned.transit = std::move(g.transit);
+  return planned;
+}
+
+void print_plan_json(const OnceOptions& o, const PlannedPath& planned, const Trajectory& traj, bool stretches) {
+  const JointPath& path = planned.path;
+  const PlanResult& transit = planned.transit;
+  json waypoints = json::array();
+  for (const auto& q : path) waypoints.push_back(joints(q));
+  json doc = {{"status", "ok"},
+              {"planner", o.planner},
+              {"plan_time_ms", transit.plan_time_s * 1e3},
+              {"simplify_time_ms", transit.simplify_time_s * 1e3},
+              {"raw_length_rad", transit.raw_length_rad},
+              {"length_rad", path_length_rad(path)},
+              {"validity_checks", transit.validity_checks},
+              {"free_stretches", stretches},
+              {"stretch_checks", transit.stretch_checks},
+              {"margin_checks", transit.margin_checks},
+              {"direct", transit.direct},
+              {"peak_states", transit.peak_states},
+              {"waypoints", waypoints},
+              {"trajectory", {{"period_s", traj.period_s}, {"duration_s", traj.duration_s}, {"samples", traj.size()}}}};
+  doc.update(planned.extra);
+  app::print_json(doc);
+}
+
+void print_plan_text(const OnceOptions& o, const PlannedPath& planned, const Trajectory& traj) {
+  const JointPath& path = planned.path;
+  const PlanResult& transit = planned.transit;
+  std::printf("%s: %zu waypoints, %.3f rad, plan %.2f ms + simplify %.2f ms, %zu checks (%zu free stretches) + "
+              "%zu margin checks%s\n",
+              o.planner.c_str(), path.size(), path_length_rad(path), transit.plan_time_s * 1e3,
+              transit.simplify_time_s * 1e3, transit.validity_checks, transit.stretch_checks, transit.margin_checks,
+              transit.direct ? " (straight segment)" : "");
+  for (const auto& q : path) {
+    std::printf("  %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f\n", q[0], q[1], q[2], q[3], q[4], q[5]);
+  }
+  std::printf("trajectory: %.3f s, %zu samples at %.0f Hz\n", traj.duration_s, traj.size(), 1.0 / traj.period_s);
+}
+
 int plan_once(const OnceOptions& o) {
   const char* cmd = "plan";
   auto robot = RobotModel::from_yaml(o.robot);
@@ -75,96 +172,27 @@ int plan_once(const OnceOptions& o) {
     return app::report_error(cmd, lib::Status(lib::ErrorCode::kInvalidArgument, "give exactly one of --to and --grasp"),
                              o.json);
   }
-  // The world: empty, a comparison scene, or an MBM scene file's primitives.
-  std::vector<ScenePrimitive> primitives;
-  if (o.scene == "narrow" || o.scene == "long") {
-    auto s = make_comparison_scene(o.scene, *robot, *model, o.voxel_m);
-    if (!s.ok()) return app::report_error(cmd, s.status(), o.json);
-    primitives = s->primitives;
-  } else if (o.scene != "none") {
-    auto s = load_mbm_scene(o.scene);
-    if (!s.ok()) return app::report_error(cmd, s.status(), o.json);
-    primitives = s->primitives;
-  }
+  auto primitives = scene_primitives(o, *robot, *model);
+  if (!primitives.ok()) return app::report_error(cmd, primitives.status(), o.json);
   PlanningSceneConfig sc;
   sc.voxel_m = o.voxel_m;
-  auto scene = PlanningScene::create(*robot, *model, primitives, sc);
+  auto scene = PlanningScene::create(*robot, *model, *primitives, sc);
   if (!scene.ok()) return app::report_error(cmd, scene.status(), o.json);
   const CollisionChecker& checker = (*scene)->checker();
-  PlannerConfig pc;
-  pc.planner = o.planner;
-  pc.parallel_searches = o.searches;
-  pc.sweep_radius_m = checker.sweep_radius_m();
-  // Certified free stretches from the scene's clearance grid (PlanningScene builds it).
   const bool stretches = !o.no_free_stretches && checker.has_clearance();
-  if (stretches) {
-    pc.free_stretch = [&checker](const JointVector& q, const JointVector& d, double cap, double floor) {
-      return checker.free_stretch(q, d, cap, floor);
-    };
-  }
-  auto planner = Planner::create(robot->limits(), [&checker](const JointVector& q) { return checker.is_valid(q); }, pc);
+  auto planner = make_planner(o, *robot, checker, stretches);
   if (!planner.ok()) return app::report_error(cmd, planner.status(), o.json);
-  JointVector start = Eigen::Map<const JointVector>(from->data());
-  PlanOptions po;
-  po.time_limit_s = o.time_limit_s;
-  JointPath path;
-  PlanResult transit;
-  json extra = json::object();
-  if (!o.to.empty()) {
-    auto to = numbers(o.to, 6, "--to");
-    if (!to.ok()) return app::report_error(cmd, to.status(), o.json);
-    auto r = (*planner)->plan(start, Eigen::Map<const JointVector>(to->data()), po);
-    if (!r.ok()) return app::report_error(cmd, r.status(), o.json);
-    path = r->path;
-    transit = std::move(*r);
-  } else {
-    auto pose = numbers(o.grasp, 7, "--grasp");
-    if (!pose.ok()) return app::report_error(cmd, pose.status(), o.json);
-    const auto& v = *pose;
-    auto X_WT = lib::pose_from_position_quaternion({v[0], v[1], v[2]}, v[3], v[4], v[5], v[6]);
-    if (!X_WT.ok()) return app::report_error(cmd, X_WT.status(), o.json);
-    GraspApproach approach;
-    approach.pre_grasp_distances_m = {o.pre_grasp_m};
-    auto g = plan_to_grasp(**planner, *robot, start, *X_WT, approach, po);
-    if (!g.ok()) return app::report_error(cmd, g.status(), o.json);
-    path = g->path;
-    extra = {{"pre_grasp", joints(g->pre_grasp)}, {"grasp", joints(g->grasp)},
-             {"approach_deviation_m", g->approach_deviation_m}};
-    transit = std::move(g->transit);
-  }
+  const JointVector start = Eigen::Map<const JointVector>(from->data());
+  auto planned = plan_path(o, **planner, *robot, start);
+  if (!planned.ok()) return app::report_error(cmd, planned.status(), o.json);
   TimeParameterizationOptions to;
   to.period_s = o.period_s;
-  auto traj = time_parameterize(path, robot->limits(), to);
+  auto traj = time_parameterize(planned->path, robot->limits(), to);
   if (!traj.ok()) return app::report_error(cmd, traj.status(), o.json);
   if (o.json) {
-    json waypoints = json::array();
-    for (const auto& q : path) waypoints.push_back(joints(q));
-    json doc = {{"status", "ok"},
-                {"planner", o.planner},
-                {"plan_time_ms", transit.plan_time_s * 1e3},
-                {"simplify_time_ms", transit.simplify_time_s * 1e3},
-                {"raw_length_rad", transit.raw_length_rad},
-                {"length_rad", path_length_rad(path)},
-                {"validity_checks", transit.validity_checks},
-                {"free_stretches", stretches},
-                {"stretch_checks", transit.stretch_checks},
-                {"margin_checks", transit.margin_checks},
-                {"direct", transit.direct},
-                {"peak_states", transit.peak_states},
-                {"waypoints", waypoints},
-                {"trajectory", {{"period_s", traj->period_s}, {"duration_s", traj->duration_s}, {"samples", traj->size()}}}};
-    doc.update(extra);
-    app::print_json(doc);
+    print_plan_json(o, *planned, *traj, stretches);
   } else {
-    std::printf("%s: %zu waypoints, %.3f rad, plan %.2f ms + simplify %.2f ms, %zu checks (%zu free stretches) + "
-                "%zu margin checks%s\n",
-                o.planner.c_str(), path.size(), path_length_rad(path), transit.plan_time_s * 1e3,
-                transit.simplify_time_s * 1e3, transit.validity_checks, transit.stretch_checks, transit.margin_checks,
-                transit.direct ? " (straight segment)" : "");
-    for (const auto& q : path) {
-      std::printf("  %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f\n", q[0], q[1], q[2], q[3], q[4], q[5]);
-    }
-    std::printf("trajectory: %.3f s, %zu samples at %.0f Hz\n", traj->duration_s, traj->size(), 1.0 / traj->period_s);
+    print_plan_text(o, *planned, *traj);
   }
   return 0;
 }
