@@ -646,25 +646,14 @@ void GripperDriver::step_ready() noexcept {
 
 void GripperDriver::step_phase() noexcept {
   switch (phase_) {
-    case DriverPhase::kResetting:
-      step_resetting();
-      break;
-    case DriverPhase::kConfiguring:
-      step_configuring();
-      break;
-    case DriverPhase::kStarting:
-      step_starting();
-      break;
-    case DriverPhase::kEnabling:
-      step_enabling();
-      break;
-    case DriverPhase::kReady:
-      step_ready();
-      break;
+    case DriverPhase::kResetting: step_resetting(); break;
+    case DriverPhase::kConfiguring: step_configuring(); break;
+    case DriverPhase::kStarting: step_starting(); break;
+    case DriverPhase::kEnabling: step_enabling(); break;
+    case DriverPhase::kReady: step_ready(); break;
     case DriverPhase::kInactive:
     case DriverPhase::kBusOff:
-    case DriverPhase::kRefused:
-      break;
+    case DriverPhase::kRefused: break;
   }
 }
 

@@ -282,8 +282,7 @@ lib::Status read_run(Lines& lines, const std::string& line, const std::string& n
 }
 
 // "N runs" and the N run lines; the run count read goes to `runs`.
-lib::Status read_runs(Lines& lines, const std::string& name, const RunColumns& columns, long& runs,
-                      PlannerRuns& out) {
+lib::Status read_runs(Lines& lines, const std::string& name, const RunColumns& columns, long& runs, PlannerRuns& out) {
   std::string line;
   CGRASP_RETURN_IF_ERROR(lines.require(line, "the 'N runs' line"));
   const auto count = count_of(line, "runs");
@@ -313,7 +312,8 @@ lib::Status read_planner_end(Lines& lines, const std::string& name, long runs) {
   CGRASP_RETURN_IF_ERROR(skip(lines, *progress, "the end of the progress properties"));
   CGRASP_RETURN_IF_ERROR(lines.require(line, "the progress 'N runs' line"));
   const auto progress_runs = count_of(line, "runs");
-  if (!progress_runs) return lines.error("%s: expected 'N runs' of progress data, got '%s'", name.c_str(), line.c_str());
+  if (!progress_runs)
+    return lines.error("%s: expected 'N runs' of progress data, got '%s'", name.c_str(), line.c_str());
   CGRASP_RETURN_IF_ERROR(skip(lines, *progress_runs, "the end of the progress data"));
   CGRASP_RETURN_IF_ERROR(lines.require(line, "the '.' that ends a planner"));
   if (trim(line) != ".") return lines.error("%s: expected '.', got '%s'", name.c_str(), line.c_str());

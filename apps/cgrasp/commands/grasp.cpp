@@ -192,10 +192,12 @@ cgrasp::grasp::GraspInput grasp_input(const Options& o, const cgrasp::hal::PcdCl
 
 void warn_estimated_viewpoint(const cgrasp::grasp::ViewpointUsed& v, const cgrasp::grasp::GraspConfig& config) {
   const Eigen::Vector3d& c = v.p_camera_F;
-  std::fprintf(stderr, "cgrasp grasp: %.*s: not the sensor; using an estimated sensor at (%.3f, %.3f, %.3f), %.2f m above the points"
-                       " (--camera X Y Z gives the real one)\n",
-               static_cast<int>(v.why_not_sensor.message().size()), v.why_not_sensor.message().data(),
-               c.x(), c.y(), c.z(), config.estimated_camera_distance_m);
+  std::fprintf(
+      stderr,
+      "cgrasp grasp: %.*s: not the sensor; using an estimated sensor at (%.3f, %.3f, %.3f), %.2f m above the points"
+      " (--camera X Y Z gives the real one)\n",
+      static_cast<int>(v.why_not_sensor.message().size()), v.why_not_sensor.message().data(), c.x(), c.y(), c.z(),
+      config.estimated_camera_distance_m);
 }
 
 // A failed search's error; one about the viewpoint says --camera gives it when no table was found.
@@ -291,7 +293,8 @@ int run(const Options& o) {
   auto result = (*planner)->plan(in, deadline);
   const double cpu_ms = cgrasp::lib::process_cpu_ms() - cpu_before_ms;
   const cgrasp::grasp::GraspResult& seen = (*planner)->last();
-  const nlohmann::json scene = {{"viewpoint", viewpoint_json(seen.viewpoint, in)}, {"objects", objects_json(seen.objects)}};
+  const nlohmann::json scene = {{"viewpoint", viewpoint_json(seen.viewpoint, in)},
+                                {"objects", objects_json(seen.objects)}};
   if (seen.viewpoint.estimated) warn_estimated_viewpoint(seen.viewpoint, *config);
   if (!result.ok()) return cgrasp::app::report_error(cmd, search_error(result.status(), in, seen), o.json, scene);
   const auto& r = *result;

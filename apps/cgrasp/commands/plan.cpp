@@ -90,7 +90,8 @@ lib::Result<std::unique_ptr<Planner>> make_planner(const OnceOptions& o, const R
       return checker.free_stretch(q, d, cap, floor);
     };
   }
-  return Planner::create(robot.limits(), [&checker](const JointVector& q) { return checker.is_valid(q); }, pc);
+  const StateValidityFn is_valid = [&checker](const JointVector& q) { return checker.is_valid(q); };
+  return Planner::create(robot.limits(), is_valid, pc);
 }
 
 // The path planned to --to or, through a pre-grasp, to --grasp; `extra` holds the grasp's joints.
@@ -112,13 +113,14 @@ lib::Result<PlannedPath> plan_path(const OnceOptions& o, Planner& planner, const
     return planned;
   }
   CGRASP_ASSIGN_OR_RETURN(const auto v, numbers(o.grasp, 7, "--grasp"));
-  CGRASP_ASSIGN_OR_RETURN(const auto X_WT, lib::pose_from_position_quaternion({v[0], v[1], v[2]}, v[3], v[4], v[5], v[6]));
+  CGRASP_ASSIGN_OR_RETURN(const auto X_WT,
+                          lib::pose_from_position_quaternion({v[0], v[1], v[2]}, v[3], v[4], v[5], v[6]));
   GraspApproach approach;
   approach.pre_grasp_distances_m = {o.pre_grasp_m};
   CGRASP_ASSIGN_OR_RETURN(auto g, plan_to_grasp(planner, robot, start, X_WT, approach, po));
   planned.path = g.path;
-  planned.extra = {{"pre_grasp", joints(g.pre_grasp)}, {"grasp", joints(g.grasp)},
-                   {"approach_deviation_m", g.approach_deviation_m}};
+  planned.extra = {
+      {"pre_grasp", joints(g.pre_grasp)}, {"grasp", joints(g.grasp)}, {"approach_deviation_m", g.approach_deviation_m}};
   planned.transit = std::move(g.transit);
   return planned;
 }
@@ -149,11 +151,12 @@ void print_plan_json(const OnceOptions& o, const PlannedPath& planned, const Tra
 void print_plan_text(const OnceOptions& o, const PlannedPath& planned, const Trajectory& traj) {
   const JointPath& path = planned.path;
   const PlanResult& transit = planned.transit;
-  std::printf("%s: %zu waypoints, %.3f rad, plan %.2f ms + simplify %.2f ms, %zu checks (%zu free stretches) + "
-              "%zu margin checks%s\n",
-              o.planner.c_str(), path.size(), path_length_rad(path), transit.plan_time_s * 1e3,
-              transit.simplify_time_s * 1e3, transit.validity_checks, transit.stretch_checks, transit.margin_checks,
-              transit.direct ? " (straight segment)" : "");
+  std::printf(
+      "%s: %zu waypoints, %.3f rad, plan %.2f ms + simplify %.2f ms, %zu checks (%zu free stretches) + "
+      "%zu margin checks%s\n",
+      o.planner.c_str(), path.size(), path_length_rad(path), transit.plan_time_s * 1e3, transit.simplify_time_s * 1e3,
+      transit.validity_checks, transit.stretch_checks, transit.margin_checks,
+      transit.direct ? " (straight segment)" : "");
   for (const auto& q : path) {
     std::printf("  %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f\n", q[0], q[1], q[2], q[3], q[4], q[5]);
   }

@@ -86,8 +86,8 @@ struct FieldLines {
 using Words = std::vector<std::string_view>;
 
 bool is_known_keyword(std::string_view key) {
-  return key == "VERSION" || key == "FIELDS" || key == "SIZE" || key == "TYPE" || key == "COUNT" ||
-         key == "WIDTH" || key == "HEIGHT" || key == "POINTS" || key == "VIEWPOINT" || key == "DATA";
+  return key == "VERSION" || key == "FIELDS" || key == "SIZE" || key == "TYPE" || key == "COUNT" || key == "WIDTH" ||
+         key == "HEIGHT" || key == "POINTS" || key == "VIEWPOINT" || key == "DATA";
 }
 
 // Each parse_*_line returns nullptr when the line is good, otherwise what is wrong with it;
@@ -170,10 +170,15 @@ const char* parse_viewpoint_line(const Words& words, Header& h) {
 const char* parse_data_line(const Words& words, Header& h) {
   constexpr const char* kExpected = "expected ascii, binary or binary_compressed";
   if (words.size() != 2) return kExpected;
-  if (words[1] == "ascii") h.data = DataKind::kAscii;
-  else if (words[1] == "binary") h.data = DataKind::kBinary;
-  else if (words[1] == "binary_compressed") h.data = DataKind::kBinaryCompressed;
-  else return kExpected;
+  if (words[1] == "ascii") {
+    h.data = DataKind::kAscii;
+  } else if (words[1] == "binary") {
+    h.data = DataKind::kBinary;
+  } else if (words[1] == "binary_compressed") {
+    h.data = DataKind::kBinaryCompressed;
+  } else {
+    return kExpected;
+  }
   return nullptr;
 }
 
@@ -239,8 +244,8 @@ lib::Status parse_header(const std::filesystem::path& file, std::string_view tex
     if (!is_known_keyword(key) && !seen_keyword) return parse_error(file, "not a PCD file (no PCD header)");
     const char* what = is_known_keyword(key) ? parse_keyword_line(words, h, lines) : "unknown header keyword";
     if (what != nullptr) {
-      return parse_error(file, "header line " + std::to_string(line_number) + " (" + std::string(key.substr(0, 32)) +
-                                   "): " + what);
+      return parse_error(
+          file, "header line " + std::to_string(line_number) + " (" + std::string(key.substr(0, 32)) + "): " + what);
     }
     seen_keyword = true;
     if (key == "DATA") {

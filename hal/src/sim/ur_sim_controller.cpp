@@ -359,7 +359,8 @@ static bool setup_allowed(UrSimController::Impl& impl, const UrSimConfig& config
                           const SetupRequest& request, const std::vector<Recipe>& recipes, bool replaces) {
   bool valid = true;
   if (!s.negotiated) {
-    queue_message(impl, s, ur::MessageLevel::kError, "%s setup before the protocol version request ('V')", request.kind);
+    queue_message(impl, s, ur::MessageLevel::kError, "%s setup before the protocol version request ('V')",
+                  request.kind);
     valid = false;
   }
   if (s.started) {
@@ -454,8 +455,7 @@ static std::uint8_t grant_recipe(UrSimController::Impl& impl, RtdeSession& s, co
 
 // A setup request ('O' or 'I'): the reply lists every name's type; the recipe gets an id only
 // when every name is known (and, for inputs, free) and the request is otherwise valid.
-static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config, RtdeSession& s,
-                         const ur::Package& p) {
+static void handle_setup(UrSimController::Impl& impl, const UrSimConfig& config, RtdeSession& s, const ur::Package& p) {
   const SetupRequest request = read_setup_request(config, s, p);
   auto reply = [&](std::uint8_t id, std::string_view types) {
     const auto n = request.outputs && request.v1 ? ur::encode_setup_outputs_reply_v1(impl.reply, types)
@@ -522,9 +522,8 @@ static bool handle_input_package(UrSimController::Impl& impl, RtdeSession& s, co
     return true;
   }
   const auto it = p.payload.empty() ? s.inputs.end()
-                                    : std::find_if(s.inputs.begin(), s.inputs.end(), [&](const Recipe& r) {
-                                        return r.setup.recipe_id == p.payload[0];
-                                      });
+                                    : std::find_if(s.inputs.begin(), s.inputs.end(),
+                                                   [&](const Recipe& r) { return r.setup.recipe_id == p.payload[0]; });
   if (it == s.inputs.end()) {
     queue_message(impl, s, ur::MessageLevel::kWarning, "input data package for recipe %d, not one of this client's",
                   p.payload.empty() ? -1 : p.payload[0]);
@@ -532,8 +531,10 @@ static bool handle_input_package(UrSimController::Impl& impl, RtdeSession& s, co
   }
   ur::DataPackageReader r(p.payload, it->setup);
   if (!r.status().ok()) {
-    queue_message(impl, s, ur::MessageLevel::kError, "closing: input data package of %zu bytes for recipe %u, "
-                  "it needs %zu", p.payload.size(), it->setup.recipe_id, 1 + it->setup.payload_bytes());
+    queue_message(impl, s, ur::MessageLevel::kError,
+                  "closing: input data package of %zu bytes for recipe %u, "
+                  "it needs %zu",
+                  p.payload.size(), it->setup.recipe_id, 1 + it->setup.payload_bytes());
     return false;
   }
   apply_inputs(impl, *it, r);
@@ -549,9 +550,7 @@ static bool handle_rtde(UrSimController::Impl& impl, const UrSimConfig& config, 
     if (n.ok()) queue(s, {out.data(), n.value()});
   };
   switch (p.type) {
-    case PackageType::kRequestProtocolVersion:
-      handle_version_request(impl, s, p);
-      return true;
+    case PackageType::kRequestProtocolVersion: handle_version_request(impl, s, p); return true;
     case PackageType::kGetUrControlVersion:
       send(ur::encode_urcontrol_version_reply(out, config.version));
       return true;
@@ -559,15 +558,12 @@ static bool handle_rtde(UrSimController::Impl& impl, const UrSimConfig& config, 
     case PackageType::kSetupInputs:
       handle_setup(impl, config, s, p);
       return true;
-    case PackageType::kStart:
-      handle_start(impl, s);
-      return true;
+    case PackageType::kStart: handle_start(impl, s); return true;
     case PackageType::kPause:
       s.started = false;
       send(ur::encode_accepted_reply(out, PackageType::kPause, true));
       return true;
-    case PackageType::kDataPackage:
-      return handle_input_package(impl, s, p);
+    case PackageType::kDataPackage: return handle_input_package(impl, s, p);
     case PackageType::kTextMessage: {
       const auto m = s.protocol == ur::kRtdeProtocolVersion1 ? ur::parse_text_message_v1(p.payload)
                                                               : ur::parse_text_message(p.payload);
