@@ -110,9 +110,10 @@ struct SimCell::Impl {
     if (ur_sim) ur_sim->stop();
   }
 
-  // A replayed capture's place in the cell (capture_placement.hpp); unknown space counts as
-  // occupied only over the part of the workspace box the capture looked at (its points' x-y
-  // bounds): beyond them the capture tells nothing, and the cell holds nothing else.
+  // A replayed capture's place in the cell (capture_placement.hpp). Under
+  // kOccupiedInWorkspace, unknown space counts as occupied only over the part of the workspace
+  // box the capture looked at (its points' x-y bounds, up to its objects' top): beyond them the
+  // capture tells nothing, and the cell holds nothing else. The shadow policy needs no crop.
   Status place_replayed_capture(const CellInput& input) {
     if (!input.cloud_file) return Status::ok_status();
     auto cloud = hal::load_pcd(*input.cloud_file);
@@ -127,6 +128,13 @@ struct SimCell::Impl {
       CGRASP_LOG_WARN("sim_cell", "%s: %s, not its sensor; using an estimated sensor at (%.3f, %.3f, %.3f) in the file's frame",
                       input.cloud_file->c_str(), placement->why_not_sensor.c_str(), p.x(), p.y(), p.z());
     }
+    world::WorldConfig& w = config.world;
+    if (w.unknown_policy == world::UnknownPolicy::kOccupiedInShadows) {
+      CGRASP_LOG_INFO("sim_cell", "%s: unknown space counts as occupied within %.2f m behind what it saw",
+                      input.cloud_file->c_str(), w.shadow_depth_m);
+      return Status::ok_status();
+    }
+    if (w.unknown_policy == world::UnknownPolicy::kFree) return Status::ok_status();
     lib::Vector3 lo = lib::Vector3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
     for (const Eigen::Vector3f& p : cloud->points) {
       if (!p.allFinite()) continue;
@@ -134,7 +142,6 @@ struct SimCell::Impl {
       lo = lo.cwiseMin(p_W);
       hi = hi.cwiseMax(p_W);
     }
-    world::WorldConfig& w = config.world;
     for (int axis = 0; axis < 2; ++axis) {
       w.workspace_min_W(axis) = std::max(w.workspace_min_W(axis), lo(axis));
       w.workspace_max_W(axis) = std::min(w.workspace_max_W(axis), hi(axis));

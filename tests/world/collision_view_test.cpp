@@ -24,9 +24,10 @@ bool collides(const OctreeCollisionView& view, const lib::Vector3& centre_W, dou
   return result.isCollision();
 }
 
-std::unique_ptr<WorldModel> scene_model(UnknownPolicy policy) {
+std::unique_ptr<WorldModel> scene_model(UnknownPolicy policy, double shadow_depth_m = 0.3) {
   WorldConfig c;
   c.unknown_policy = policy;
+  c.shadow_depth_m = shadow_depth_m;
   auto model = std::move(WorldModel::create(c)).value();
   const SyntheticScene scene = SyntheticScene::render();
   EXPECT_TRUE(model->integrate(scene.points_C, scene.X_WC).ok());
@@ -150,6 +151,55 @@ TEST(CollisionView, EmptyMapWithFreePolicyIsEmpty) {
   c.unknown_policy = UnknownPolicy::kFree;
   auto model = std::move(WorldModel::create(c)).value();
   EXPECT_TRUE(model->collision_view().empty());
+}
+
+TEST(CollisionView, ShadowPolicyBlocksWhatObservedSurfacesHideUpToTheDepth) {
+  auto model = scene_model(UnknownPolicy::kOccupiedInShadows, 0.3);
+  EXPECT_GT(model->last_stats().shadow_voxels, 0u);
+  const OctreeCollisionView view = model->collision_view();
+  EXPECT_FALSE(view.unknown_is_occupied);
+  EXPECT_NE(view.octree.get(), &model->octree());
+  EXPECT_TRUE(collides(view, {0.05, 0.0, 0.6}, 0.02));    // the sphere's visible surface
+  EXPECT_TRUE(collides(view, {0.2, 0.0, 0.6}, 0.03));     // its hidden inside, 0.15 m behind it
+  EXPECT_FALSE(collides(view, {0.7, 0.0, 0.6}, 0.03));    // 0.65 m behind the front: past the depth
+  EXPECT_TRUE(collides(view, {0.95, 0.45, 0.6}, 0.005));  // behind the wall
+  EXPECT_FALSE(collides(view, {-0.95, 0.0, 0.6}, 0.02));  // behind the camera: no surface hides it
+  EXPECT_FALSE(collides(view, {-0.3, 0.0, 0.6}, 0.05));   // observed free
+
+  // The same frame again marks nothing new; clear() forgets the shadows with the map.
+  const SyntheticScene scene = SyntheticScene::render();
+  ASSERT_TRUE(model->integrate(scene.points_C, scene.X_WC).ok());
+  EXPECT_EQ(model->last_stats().shadow_voxels, 0u);
+  model->clear();
+  EXPECT_TRUE(model->collision_view().empty());
+}
+
+TEST(CollisionView, ShadowSeenFreeFromAnotherViewpointNoLongerBlocks) {
+  auto model = scene_model(UnknownPolicy::kOccupiedInShadows, 0.6);
+  // Probes at voxel centres (odd multiples of 1 cm), so that each touches one voxel.
+  EXPECT_TRUE(collides(model->collision_view(), {0.61, 0.01, 0.61}, 0.005));  // 0.56 m behind the front
+  // A second camera at (0.61, -0.79, 0.61) looking along W +y sees a point at y = 0.51 through it.
+  lib::Isometry3 X_WC = lib::Isometry3::Identity();
+  X_WC.linear() << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // C x = W x, C y = -W z, C z = W y
+  X_WC.translation() = lib::Vector3(0.61, -0.79, 0.61);
+  const std::vector<Eigen::Vector3f> points_C = {{0.0f, 0.0f, 1.3f}};
+  ASSERT_TRUE(model->integrate(points_C, X_WC).ok());
+  EXPECT_EQ(model->occupancy({0.61, 0.01, 0.61}), Occupancy::kFree);
+  EXPECT_FALSE(collides(model->collision_view(), {0.61, 0.01, 0.61}, 0.005));
+  EXPECT_TRUE(collides(model->collision_view(), {0.61, 0.61, 0.61}, 0.005));  // the new point's shadow
+}
+
+TEST(CollisionView, ShadowPolicyLeavesTheTargetsHiddenPartOut) {
+  auto model = scene_model(UnknownPolicy::kOccupiedInShadows, 0.3);
+  const Eigen::AlignedBox3d object(Eigen::Vector3d(0.03, -0.17, 0.43), Eigen::Vector3d(0.37, 0.17, 0.77));
+  const Eigen::AlignedBox3d shadow(Eigen::Vector3d(0.03, -0.5, 0.43), Eigen::Vector3d(0.97, 0.5, 0.62));
+  ASSERT_TRUE(model->set_target_box(object).ok());
+  ASSERT_TRUE(model->set_target_shadow_box(shadow).ok());
+  EXPECT_FALSE(collides(model->collision_view(TargetInView::kLeftOut), {0.2, 0.0, 0.6}, 0.03));
+  EXPECT_FALSE(collides(model->collision_view(TargetInView::kLeftOut), {0.5, 0.0, 0.55}, 0.01));
+  EXPECT_TRUE(collides(model->collision_view(TargetInView::kObstacle), {0.2, 0.0, 0.6}, 0.03));
+  // Behind the wall, above the shadow box.
+  EXPECT_TRUE(collides(model->collision_view(TargetInView::kLeftOut), {0.95, 0.45, 0.69}, 0.005));
 }
 
 }  // namespace

@@ -328,5 +328,22 @@ TEST(WorldConfig, LoadsFromYaml) {
   EXPECT_NE(st.message().find("unknown_policy"), std::string_view::npos) << st.to_string();
 }
 
+TEST(WorldConfig, ShadowPolicyAndDepthAreReadAndRangeChecked) {
+  auto reader = lib::ConfigReader::from_string("unknown_policy: occupied_in_shadows\nshadow_depth_m: 0.2\n",
+                                               "world.yaml");
+  ASSERT_TRUE(reader.ok());
+  WorldConfig c;
+  ASSERT_TRUE(read_world_config(*reader, c).ok());
+  EXPECT_EQ(c.unknown_policy, UnknownPolicy::kOccupiedInShadows);
+  EXPECT_DOUBLE_EQ(c.shadow_depth_m, 0.2);
+  EXPECT_EQ(to_string(c.unknown_policy), "occupied_in_shadows");
+  auto too_deep = lib::ConfigReader::from_string("shadow_depth_m: 3\n", "world.yaml");
+  ASSERT_TRUE(too_deep.ok());
+  WorldConfig d;
+  const lib::Status st = read_world_config(*too_deep, d);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message().find("shadow_depth_m"), std::string_view::npos) << st.to_string();
+}
+
 }  // namespace
 }  // namespace cgrasp::world

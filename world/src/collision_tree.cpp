@@ -47,6 +47,7 @@ class Builder {
     } else {
       visit_children(src, false, 0.0f, 0, all, top);
     }
+    if (spec_.shadows != nullptr) add_shadows();
     if (out_.nodeHasChildren(root)) {
       if (!out_.pruneNode(root)) root->updateOccupancyChildren();
     }
@@ -164,6 +165,25 @@ class Builder {
       Pending child{&here, i, nullptr};
       visit(child_src, leaf_above, leaf_value, depth + 1, sub, child);
     }
+  }
+
+  // Shadow voxels the map has not observed since they were marked, minus the excluded regions.
+  // The first pass left unknown space out (unknown_occupied is false under shadows), so each
+  // lands in an empty part of the out-tree; inner values and pruning are redone once after.
+  void add_shadows() {
+    bool added = false;
+    spec_.shadows->for_each_shadow([&](const octomap::OcTreeKey& key) {
+      if (map_.search(key) != nullptr) return;
+      const Cube c{{key[0], key[1], key[2]}, 1};
+      if (spec_.unknown_target && relate(c, *spec_.unknown_target) != Relation::kDisjoint) return;
+      if (voxel_excluded(c)) return;
+      out_.setNodeValue(key, full_log_odds_, /*lazy_eval=*/true);
+      add_bounds(c);
+      added = true;
+    });
+    if (!added) return;
+    out_.updateInnerOccupancy();
+    out_.prune();
   }
 
   // The cube collides as a whole: a leaf at its depth.

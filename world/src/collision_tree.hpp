@@ -1,6 +1,6 @@
 // Builds the octree the collision view hands to FCL when it is not the live map itself:
-// occupied voxels, plus never-observed voxels inside the workspace (kOccupiedInWorkspace),
-// minus excluded regions (the target object's box, the never-observed voxels of its shadow
+// occupied voxels, plus never-observed voxels inside the workspace (kOccupiedInWorkspace) or
+// the never-observed voxels of the shadow bitmap (kOccupiedInShadows), minus excluded regions (the target object's box, the never-observed voxels of its shadow
 // box, and the robot's self-filter capsules).
 // Large uniform regions become single coarse leaves, so the cost follows the map's node count,
 // not the workspace volume. Also gives the tight bounds of the occupied voxels of a map.
@@ -12,6 +12,8 @@
 
 #include <Eigen/Geometry>
 #include <octomap/OcTree.h>
+
+#include "frame_voxels.hpp"
 
 namespace cgrasp::world::detail {
 
@@ -58,6 +60,7 @@ struct CollisionTreeSpec {
   std::optional<KeyBox> target;
   std::optional<KeyBox> unknown_target;  // only never-observed voxels in it are excluded
   std::span<const CapsuleF> capsules;
+  const FrameVoxels* shadows = nullptr;  // its shadow voxels still unknown in map collide
 };
 
 // Fills out (empty, same resolution as the map) and returns the bounds of what collides.

@@ -21,7 +21,7 @@ std::uint64_t morton_encode(const octomap::OcTreeKey& key) noexcept {
   return spread3(key[0]) | (spread3(key[1]) << 1) | (spread3(key[2]) << 2);
 }
 
-void FrameVoxels::init(const octomap::OcTreeKey& min_key, const octomap::OcTreeKey& max_key) {
+void FrameVoxels::init(const octomap::OcTreeKey& min_key, const octomap::OcTreeKey& max_key, bool with_shadows) {
   min_key_ = min_key;
   max_key_ = max_key;
   for (int a = 0; a < 3; ++a) {
@@ -57,11 +57,24 @@ void FrameVoxels::init(const octomap::OcTreeKey& min_key, const octomap::OcTreeK
   const std::size_t words = block_count_ * kBlockWords;
   occupied_ = std::make_unique<std::atomic<std::uint64_t>[]>(words);
   free_ = std::make_unique<std::atomic<std::uint64_t>[]>(words);
+  if (with_shadows) {
+    shadow_ = std::make_unique<std::atomic<std::uint64_t>[]>(words);
+  } else {
+    shadow_.reset();
+  }
   clear();
+  clear_shadows();
+}
+
+std::size_t FrameVoxels::bitmap_bytes(const octomap::OcTreeKey& min_key, const octomap::OcTreeKey& max_key) noexcept {
+  std::size_t blocks = 1;
+  for (int a = 0; a < 3; ++a) blocks *= (max_key[a] >> kBlockBits) - (min_key[a] >> kBlockBits) + 1;
+  return blocks * kBlockWords * sizeof(std::uint64_t);
 }
 
 std::size_t FrameVoxels::bytes() const noexcept {
-  return 2 * block_count_ * kBlockWords * sizeof(std::uint64_t) +
+  const std::size_t bitmaps = shadow_ ? 3 : 2;
+  return bitmaps * block_count_ * kBlockWords * sizeof(std::uint64_t) +
          block_count_ * (sizeof(std::uint32_t) + sizeof(std::uint64_t) + 3 * sizeof(std::uint16_t));
 }
 
@@ -71,6 +84,12 @@ void FrameVoxels::clear() noexcept {
     occupied_[i].store(0, std::memory_order_relaxed);
     free_[i].store(0, std::memory_order_relaxed);
   }
+}
+
+void FrameVoxels::clear_shadows() noexcept {
+  if (!shadow_) return;
+  const std::size_t words = block_count_ * kBlockWords;
+  for (std::size_t i = 0; i < words; ++i) shadow_[i].store(0, std::memory_order_relaxed);
 }
 
 }  // namespace cgrasp::world::detail

@@ -1,6 +1,8 @@
 // FrameVoxels: the voxels one frame touches, as two bitmaps (occupied endpoints, free) over
 // the workspace's key box, laid out so that reading them in memory order yields keys in
-// ascending Morton order, i.e. the octree's own depth-first order.
+// ascending Morton order, i.e. the octree's own depth-first order. With shadows, a third bitmap
+// in the same layout keeps the voxels behind observed surfaces (UnknownPolicy::
+// kOccupiedInShadows) across frames: only clear_shadows() empties it.
 //
 // Layout: the key box is cut into aligned blocks of 32^3 voxels; blocks are ranked by the
 // Morton code of their block coordinates and a voxel's bit inside its block is the Morton code
@@ -29,9 +31,12 @@ class FrameVoxels {
   static constexpr std::size_t kBlockVoxels = std::size_t{1} << (3 * kBlockBits);
   static constexpr std::size_t kBlockWords = kBlockVoxels / 64;
 
-  // Covers keys in [min_key, max_key] (inclusive, per axis). Allocates.
-  void init(const octomap::OcTreeKey& min_key, const octomap::OcTreeKey& max_key);
+  // Covers keys in [min_key, max_key] (inclusive, per axis); with_shadows adds the shadow
+  // bitmap. Allocates.
+  void init(const octomap::OcTreeKey& min_key, const octomap::OcTreeKey& max_key, bool with_shadows);
   [[nodiscard]] std::size_t bytes() const noexcept;
+  // Bytes of one bitmap over the key box, before init (for sizing against a memory cap).
+  [[nodiscard]] static std::size_t bitmap_bytes(const octomap::OcTreeKey& min_key, const octomap::OcTreeKey& max_key) noexcept;
 
   [[nodiscard]] bool contains(const octomap::OcTreeKey& k) const noexcept {
     return k[0] >= min_key_[0] && k[0] <= max_key_[0] && k[1] >= min_key_[1] &&
@@ -54,14 +59,21 @@ class FrameVoxels {
   [[nodiscard]] bool occupied(std::size_t bit) const noexcept {
     return (occupied_[bit / 64].load(std::memory_order_relaxed) >> (bit % 64)) & 1u;
   }
+  // Precondition: init() with shadows.
+  bool claim_shadow(std::size_t bit) noexcept { return claim(shadow_.get(), bit); }
+  [[nodiscard]] bool has_shadows() const noexcept { return shadow_ != nullptr; }
 
   // Calls fn(morton, key, is_occupied) for every marked voxel in ascending Morton order;
   // free bits also set in the occupied map are skipped (endpoints win). With clear_after, the
   // bitmaps are zeroed as they are read.
   template <typename Fn>
   void for_each(Fn&& fn, bool clear_after);
-  // Zeroes whatever was marked.
+  // Zeroes whatever was marked (not the shadows).
   void clear() noexcept;
+  // Calls fn(key) for every shadow voxel (nothing without shadows).
+  template <typename Fn>
+  void for_each_shadow(Fn&& fn) const;
+  void clear_shadows() noexcept;
 
  private:
   static bool claim(std::atomic<std::uint64_t>* words, std::size_t bit) noexcept {
@@ -80,6 +92,7 @@ class FrameVoxels {
   std::vector<std::uint16_t> block_coord_[3];     // rank -> absolute block coordinate
   std::unique_ptr<std::atomic<std::uint64_t>[]> occupied_;
   std::unique_ptr<std::atomic<std::uint64_t>[]> free_;
+  std::unique_ptr<std::atomic<std::uint64_t>[]> shadow_;  // nullptr without shadows
   unsigned spread_[kBlockEdge] = {};               // 5 bits -> every third bit
 };
 
@@ -119,6 +132,28 @@ void FrameVoxels::for_each(Fn&& fn, bool clear_after) {
                                      static_cast<octomap::key_type>(base[1] | compact3(local >> 1)),
                                      static_cast<octomap::key_type>(base[2] | compact3(local >> 2)));
         fn(block_code | local, key, ((o >> b) & 1u) != 0);
+      }
+    }
+  }
+}
+
+template <typename Fn>
+void FrameVoxels::for_each_shadow(Fn&& fn) const {
+  if (!shadow_) return;
+  for (std::size_t rank = 0; rank < block_count_; ++rank) {
+    const std::atomic<std::uint64_t>* words = shadow_.get() + rank * kBlockWords;
+    const unsigned base[3] = {unsigned(block_coord_[0][rank]) << kBlockBits,
+                              unsigned(block_coord_[1][rank]) << kBlockBits,
+                              unsigned(block_coord_[2][rank]) << kBlockBits};
+    for (std::size_t w = 0; w < kBlockWords; ++w) {
+      std::uint64_t bits = words[w].load(std::memory_order_relaxed);
+      while (bits != 0) {
+        const unsigned b = static_cast<unsigned>(__builtin_ctzll(bits));
+        bits &= bits - 1;
+        const unsigned local = static_cast<unsigned>(w * 64 + b);
+        fn(octomap::OcTreeKey(static_cast<octomap::key_type>(base[0] | compact3(local)),
+                              static_cast<octomap::key_type>(base[1] | compact3(local >> 1)),
+                              static_cast<octomap::key_type>(base[2] | compact3(local >> 2))));
       }
     }
   }

@@ -1,6 +1,7 @@
 #include "cgrasp/world/world_config.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 namespace cgrasp::world {
@@ -9,6 +10,22 @@ namespace {
 bool is_probability(double p) noexcept { return std::isfinite(p) && p > 0.0 && p < 1.0; }
 
 }  // namespace
+
+std::string_view to_string(UnknownPolicy policy) noexcept {
+  switch (policy) {
+    case UnknownPolicy::kOccupiedInWorkspace: return "occupied_in_workspace";
+    case UnknownPolicy::kFree: return "free";
+    case UnknownPolicy::kOccupiedInShadows: return "occupied_in_shadows";
+  }
+  return "occupied_in_workspace";
+}
+
+std::optional<UnknownPolicy> unknown_policy_from_string(std::string_view name) noexcept {
+  for (UnknownPolicy p : {UnknownPolicy::kOccupiedInWorkspace, UnknownPolicy::kOccupiedInShadows, UnknownPolicy::kFree}) {
+    if (name == to_string(p)) return p;
+  }
+  return std::nullopt;
+}
 
 lib::Status validate(const WorldConfig& c) noexcept {
   using lib::ErrorCode;
@@ -47,6 +64,8 @@ lib::Status validate(const WorldConfig& c) noexcept {
                            c.occupancy_threshold);
   if (!std::isfinite(c.self_filter_padding_m) || c.self_filter_padding_m < 0.0)
     return lib::make_error(ErrorCode::kInvalidArgument, "self_filter_padding_m must be >= 0");
+  if (!std::isfinite(c.shadow_depth_m) || c.shadow_depth_m < 0.01 || c.shadow_depth_m > 2.0)
+    return lib::make_error(ErrorCode::kInvalidArgument, "shadow_depth_m %g: must be in [0.01, 2]", c.shadow_depth_m);
   return lib::Status::ok_status();
 }
 
@@ -54,7 +73,7 @@ lib::Status read_world_config(lib::ConfigReader& reader, WorldConfig& c) {
   std::uint64_t cap = c.memory_cap_bytes;
   std::uint64_t max_points = c.max_points_per_frame;
   std::uint64_t max_shapes = c.max_robot_shapes;
-  std::string policy = c.unknown_policy == UnknownPolicy::kFree ? "free" : "occupied_in_workspace";
+  std::string policy(to_string(c.unknown_policy));
   reader.optional_in("resolution_m", c.resolution_m, 0.001, 1.0)
       .optional_in("workspace_min_W", c.workspace_min_W, -1000.0, 1000.0)
       .optional_in("workspace_max_W", c.workspace_max_W, -1000.0, 1000.0)
@@ -71,12 +90,14 @@ lib::Status read_world_config(lib::ConfigReader& reader, WorldConfig& c) {
       .optional("unknown_policy", policy)
       .optional_in("max_robot_shapes", max_shapes, std::uint64_t{0}, kMaxRobotShapes)
       .optional_in("self_filter_padding_m", c.self_filter_padding_m, 0.0, 1.0)
-      .check(policy == "free" || policy == "occupied_in_workspace", "unknown_policy",
-             "expected 'occupied_in_workspace' or 'free'");
+      .optional_in("shadow_depth_m", c.shadow_depth_m, 0.01, 2.0);
+  const std::optional<UnknownPolicy> parsed = unknown_policy_from_string(policy);
+  reader.check(parsed.has_value(), "unknown_policy",
+               "expected 'occupied_in_workspace', 'occupied_in_shadows' or 'free'");
   c.memory_cap_bytes = static_cast<std::size_t>(cap);
   c.max_points_per_frame = static_cast<std::size_t>(max_points);
   c.max_robot_shapes = static_cast<std::size_t>(max_shapes);
-  c.unknown_policy = policy == "free" ? UnknownPolicy::kFree : UnknownPolicy::kOccupiedInWorkspace;
+  if (parsed) c.unknown_policy = *parsed;
   CGRASP_RETURN_IF_ERROR(reader.finish());
   const lib::Status valid = validate(c);
   if (!valid.ok())

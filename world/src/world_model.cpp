@@ -30,7 +30,7 @@ constexpr std::size_t kChunkPoints = 2048;
 
 struct ThreadCounts {
   std::uint64_t nan = 0, infinite = 0, behind_camera = 0, self_filtered = 0, beyond_range = 0,
-                outside_workspace = 0, endpoints = 0, endpoint_voxels = 0, rays = 0;
+                outside_workspace = 0, endpoints = 0, endpoint_voxels = 0, rays = 0, shadow_voxels = 0;
 };
 
 // Entry and exit parameters of the segment o + t (e - o), t in [0, 1], in an axis-aligned box.
@@ -100,6 +100,7 @@ struct WorldModel::Impl {
     octomap::OcTreeKey origin_key;
     bool origin_inside = false;
     float max_range = 0.0f;
+    float shadow_depth = 0.0f;  // 0: no shadows marked
     bool outside_clear = true;
     std::atomic<std::size_t> next{0};
     ThreadCounts counts[2];
@@ -127,6 +128,23 @@ struct WorldModel::Impl {
     }
     detail::for_each_ray_voxel(tree, start, start_key, stop, stop_key, [&](const octomap::OcTreeKey& k) {
       if (voxels.contains(k)) voxels.claim_free(voxels.bit_of(k));
+    });
+  }
+
+  // Marks the voxels within job.shadow_depth behind an observed point (a voxel centre inside
+  // the workspace), away from the sensor, clipped to the workspace.
+  void mark_shadow(const octomap::OcTree& tree, const Eigen::Vector3f& end, const octomap::OcTreeKey& end_key,
+                   ThreadCounts& n) {
+    const Eigen::Vector3f ray = end - job.p_WC;
+    const float length = ray.norm();
+    if (!(length > 0.0f)) return;
+    Eigen::Vector3f stop = end + ray * (job.shadow_depth / length);
+    float t0 = 0.0f, t1 = 1.0f;
+    if (!clip_segment(end, stop, clip_f, t0, t1)) return;
+    if (t1 < 1.0f) stop = end + t1 * (stop - end);
+    const octomap::OcTreeKey stop_key = tree.coordToKey(octomap::point3d(stop.x(), stop.y(), stop.z()));
+    detail::for_each_ray_voxel(tree, end, end_key, stop, stop_key, [&](const octomap::OcTreeKey& k) {
+      if (voxels.contains(k) && voxels.claim_shadow(voxels.bit_of(k))) ++n.shadow_voxels;
     });
   }
 
@@ -174,6 +192,7 @@ struct WorldModel::Impl {
           ++n.rays;
           const octomap::point3d c = tree.keyToCoord(key);
           cast_ray(tree, Eigen::Vector3f(c.x(), c.y(), c.z()), key, true);
+          if (job.shadow_depth > 0.0f) mark_shadow(tree, Eigen::Vector3f(c.x(), c.y(), c.z()), key, n);
           continue;
         }
         if (!job.outside_clear && !self) continue;  // stock bounding-box behaviour: ray dropped
@@ -183,7 +202,10 @@ struct WorldModel::Impl {
         if (!seen_ends.insert(detail::morton_encode(key))) continue;
         ++n.rays;
         const octomap::point3d c = tree.keyToCoord(key);
-        cast_ray(tree, Eigen::Vector3f(c.x(), c.y(), c.z()), key, voxels.contains(key) && !beyond);
+        const bool end_inside = voxels.contains(key) && !beyond;
+        cast_ray(tree, Eigen::Vector3f(c.x(), c.y(), c.z()), key, end_inside);
+        // The robot hides what is behind it as any surface does.
+        if (self && end_inside && job.shadow_depth > 0.0f) mark_shadow(tree, Eigen::Vector3f(c.x(), c.y(), c.z()), key, n);
       }
     }
   }
@@ -222,7 +244,9 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
               (impl.workspace_keys.min[a] >> detail::FrameVoxels::kBlockBits) + 1;
     voxels *= std::size_t(impl.workspace_keys.max[a] - impl.workspace_keys.min[a]) + 1;
   }
-  const std::size_t bitmap_bytes = blocks * detail::FrameVoxels::kBlockVoxels / 4;
+  const bool shadows = config.unknown_policy == UnknownPolicy::kOccupiedInShadows;
+  const std::size_t bitmap_bytes =
+      (shadows ? 3 : 2) * detail::FrameVoxels::bitmap_bytes(impl.workspace_keys.min, impl.workspace_keys.max);
   const std::size_t end_sets = config.outside_points_clear || config.max_robot_shapes > 0 ? std::size_t(config.threads) : 0;
   std::size_t planned = bitmap_bytes +
                         end_sets * detail::KeySet::slots_for(config.max_points_per_frame) * sizeof(std::uint64_t) +
@@ -232,7 +256,7 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
     return lib::make_error(ErrorCode::kCapacityExceeded,
                            "memory_cap_bytes %zu is below the model's own buffers (%zu bytes for a %zu-voxel workspace)",
                            config.memory_cap_bytes, planned, voxels);
-  impl.voxels.init(impl.workspace_keys.min, impl.workspace_keys.max);
+  impl.voxels.init(impl.workspace_keys.min, impl.workspace_keys.max, shadows);
   for (std::size_t t = 0; t < end_sets; ++t) impl.ends[t].init(config.max_points_per_frame);
   impl.capsules.reserve(config.max_robot_shapes);
   impl.live_geometry = std::make_shared<const fcl::OcTree<double>>(
@@ -268,6 +292,7 @@ lib::Status WorldModel::integrate(std::span<const Eigen::Vector3f> points_C, con
                            X_WC.translation().x(), X_WC.translation().y(), X_WC.translation().z());
   job.origin_inside = impl.clip_f.contains(job.p_WC);
   job.max_range = static_cast<float>(config_.max_range_m);
+  job.shadow_depth = impl.voxels.has_shadows() ? static_cast<float>(config_.shadow_depth_m) : 0.0f;
   job.outside_clear = config_.outside_points_clear;
   job.next.store(0, std::memory_order_relaxed);
   job.counts[0] = ThreadCounts{};
@@ -285,6 +310,7 @@ lib::Status WorldModel::integrate(std::span<const Eigen::Vector3f> points_C, con
     stats_.endpoints += n.endpoints;
     stats_.endpoint_voxels += n.endpoint_voxels;
     stats_.rays += n.rays;
+    stats_.shadow_voxels += n.shadow_voxels;
   }
   stats_.cast_ms = elapsed_ms(t_start);
   const lib::Status applied = apply_marked();
@@ -348,7 +374,7 @@ lib::Status WorldModel::apply_marked() {
   tree_bytes_ = detail::octree_bytes(tree_->size(), impl.inner_nodes);
   stats_.tree_bytes_delta = static_cast<std::int64_t>(tree_bytes_) - static_cast<std::int64_t>(bytes_before);
   stats_.apply_ms = elapsed_ms(t);
-  if (free_voxels > 0 || stats_.endpoint_voxels > 0) ++generation_;
+  if (free_voxels > 0 || stats_.endpoint_voxels > 0 || stats_.shadow_voxels > 0) ++generation_;
   return lib::Status::ok_status();
 }
 
@@ -497,7 +523,8 @@ OctreeCollisionView WorldModel::collision_view(TargetInView target) const {
   view.resolution_m = config_.resolution_m;
   view.map_generation = generation_;
   view.unknown_is_occupied = config_.unknown_policy == UnknownPolicy::kOccupiedInWorkspace;
-  if (!view.unknown_is_occupied && (!impl.target_keys || !leave_target_out) && impl.capsules.empty()) {
+  if (!view.unknown_is_occupied && !impl.voxels.has_shadows() && (!impl.target_keys || !leave_target_out) &&
+      impl.capsules.empty()) {
     view.octree = tree_;
     view.geometry = impl.live_geometry;
     view.occupied_bounds_W = detail::occupied_bounds(*tree_);
@@ -514,6 +541,7 @@ OctreeCollisionView WorldModel::collision_view(TargetInView target) const {
       spec.unknown_target = impl.shadow_keys;
     }
     spec.capsules = impl.capsules;
+    if (impl.voxels.has_shadows()) spec.shadows = &impl.voxels;
     view.occupied_bounds_W = detail::build_collision_tree(spec, *derived);
     view.octree = derived;
     view.geometry = std::make_shared<const fcl::OcTree<double>>(std::static_pointer_cast<const octomap::OcTree>(derived));
@@ -545,6 +573,7 @@ lib::Status WorldModel::load_bt(const std::filesystem::path& file) {
   if (!in || !loaded.readBinary(in))
     return lib::make_error(ErrorCode::kParseError, "%s: OctoMap could not read the .bt data", file.c_str());
   tree_->swapContent(loaded);
+  impl_->voxels.clear_shadows();  // a .bt holds no sensor origins
   impl_->inner_nodes = detail::count_inner_nodes(*tree_);
   tree_bytes_ = detail::octree_bytes(tree_->size(), impl_->inner_nodes);
   ++generation_;
@@ -553,6 +582,7 @@ lib::Status WorldModel::load_bt(const std::filesystem::path& file) {
 
 void WorldModel::clear() noexcept {
   tree_->clear();
+  impl_->voxels.clear_shadows();
   impl_->inner_nodes = 0;
   tree_bytes_ = detail::octree_bytes(0, 0);
   ++generation_;

@@ -10,6 +10,9 @@
 // transit may meet no true object, the approach and the lift none but the one the fingers hold.
 // Usage: bench_pipeline_pick [picks (default 56)] [cell file ("" = the shipped one)]
 //                            [rtde timeout cycles] [--clutter=N (default 10)]
+//                            [--unknown-policy=occupied_in_workspace|occupied_in_shadows|free]
+//                            [--shadow-depth-m=D]
+// The last two override the cell's world (world_config.hpp), for the unknown-space study.
 // The timeout overrides the cell's RTDE link timeout (2 cycles in the shipped cell, the spec's
 // value): on a loaded shared machine a scheduling stall longer than two periods ends the link,
 // which measures the machine, not the pick; the table says which value ran.
@@ -251,9 +254,27 @@ int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   std::vector<std::string> args;
   int clutter_scenes = 10;
+  std::optional<cgrasp::world::UnknownPolicy> unknown_policy;
+  std::optional<double> shadow_depth_m;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a.starts_with("--clutter=")) {
+    if (a.starts_with("--unknown-policy=")) {
+      unknown_policy = cgrasp::world::unknown_policy_from_string(a.substr(17));
+      if (!unknown_policy) {
+        std::fprintf(stderr, "bench_pipeline_pick: --unknown-policy takes occupied_in_workspace, "
+                             "occupied_in_shadows or free, not '%s'\n", a.c_str() + 17);
+        return 1;
+      }
+    } else if (a.starts_with("--shadow-depth-m=")) {
+      char* end = nullptr;
+      const double d = std::strtod(a.c_str() + 17, &end);
+      if (end == a.c_str() + 17 || *end != '\0' || !(d >= 0.01 && d <= 2.0)) {
+        std::fprintf(stderr, "bench_pipeline_pick: --shadow-depth-m takes metres in [0.01, 2], not '%s'\n",
+                     a.c_str() + 17);
+        return 1;
+      }
+      shadow_depth_m = d;
+    } else if (a.starts_with("--clutter=")) {
       char* end = nullptr;
       const long n = std::strtol(a.c_str() + 10, &end, 10);
       if (end == a.c_str() + 10 || *end != '\0' || n < 0 || n > 100000) {
@@ -276,6 +297,8 @@ int main(int argc, char** argv) {
   }
   if (args.size() > 2) config->rtde_timeout_cycles = std::max(1, std::atoi(args[2].c_str()));
   if (std::getenv("CGRASP_BENCH_NO_STRETCHES") != nullptr) config->pick.free_stretches = false;
+  if (unknown_policy) config->world.unknown_policy = *unknown_policy;
+  if (shadow_depth_m) config->world.shadow_depth_m = *shadow_depth_m;
   Bench bench;
   bench.config = *config;
   bench.plan_only = std::getenv("CGRASP_BENCH_PLAN_ONLY") != nullptr;
@@ -316,6 +339,10 @@ int main(int argc, char** argv) {
               singles.ran, cgrasp::hal::sim::named_scenes().size() - 1, clouds.size(), clutter.ran, cell_file.c_str());
   std::printf("load average before: %s, after: %s; RTDE link timeout %d cycles at %.0f Hz\n", load_before.c_str(),
               load_average().c_str(), config->rtde_timeout_cycles, config->control_rate_hz);
+  std::printf("unknown space: %s", std::string(cgrasp::world::to_string(config->world.unknown_policy)).c_str());
+  if (config->world.unknown_policy == cgrasp::world::UnknownPolicy::kOccupiedInShadows)
+    std::printf(", shadow depth %.2f m", config->world.shadow_depth_m);
+  std::printf("\n");
   if (singles.ran > 0) {
     std::printf("\nsingle objects and real clouds (%d picks)\n", singles.ran);
     print_tally(singles, bench.plan_only, config->pick.free_stretches);

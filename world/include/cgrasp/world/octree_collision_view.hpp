@@ -2,7 +2,8 @@
 //
 // Frames: everything in W. geometry is an fcl::OcTree<double> whose cells are obstacles for the
 // planner: occupied voxels, plus (UnknownPolicy::kOccupiedInWorkspace) every never-observed
-// voxel inside the workspace box, minus the target-object region and the current self-filter
+// voxel inside the workspace box or (kOccupiedInShadows) every never-observed voxel in the
+// shadow of an observed point, minus the target-object region and the current self-filter
 // shapes (so the robot's own volume and the object being grasped do not block the plan).
 // With kFree and no target region set, geometry wraps the live map itself (no derived tree).
 //

@@ -9,6 +9,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <string_view>
 
 #include "cgrasp/lib/config.hpp"
 #include "cgrasp/lib/frames.hpp"
@@ -21,7 +23,16 @@ namespace cgrasp::world {
 enum class UnknownPolicy : std::uint8_t {
   kOccupiedInWorkspace,  // unknown voxels inside the workspace collide (the default: unknown is not free)
   kFree,                 // only occupied voxels collide (FCL's native behaviour; no derived tree)
+  // Unknown voxels collide only in the shadows of observed surfaces: within shadow_depth_m
+  // behind an observed point (the robot's own points included), along the ray from the sensor
+  // that saw it. The hidden back of an object lies there; unknown space no ray came near
+  // (beside the field of view, behind the sensor) does not collide.
+  kOccupiedInShadows,
 };
+
+// The config file's names: "occupied_in_workspace", "free", "occupied_in_shadows".
+[[nodiscard]] std::string_view to_string(UnknownPolicy policy) noexcept;
+[[nodiscard]] std::optional<UnknownPolicy> unknown_policy_from_string(std::string_view name) noexcept;
 
 // Upper bounds of the sizes read from configuration (each sizes buffers at init).
 inline constexpr std::size_t kMaxPointsPerFrame = std::size_t{1} << 22;  // 13 full 640x480 frames
@@ -48,23 +59,27 @@ struct WorldConfig {
   double clamping_max = 0.971;
   double occupancy_threshold = 0.5;
   UnknownPolicy unknown_policy = UnknownPolicy::kOccupiedInWorkspace;
+  double shadow_depth_m = 0.3;                         // kOccupiedInShadows: how far a shadow reaches
   std::size_t max_robot_shapes = 64;                   // self-filter capacity (capsules)
   double self_filter_padding_m = 0.02;                 // added to every capsule radius
 };
 
 // kInvalidArgument naming the field: resolution in [1 mm, 1 m], workspace min < max and finite,
 // range > 0, probabilities in (0,1) with clamping_min < 0.5 < clamping_max, threads 1 or 2,
-// max_points_per_frame in [1, kMaxPointsPerFrame], max_robot_shapes <= kMaxRobotShapes.
+// max_points_per_frame in [1, kMaxPointsPerFrame], max_robot_shapes <= kMaxRobotShapes,
+// shadow_depth_m in [0.01, 2].
 [[nodiscard]] lib::Status validate(const WorldConfig& config) noexcept;
 
 // Reads the keys of WorldConfig from a YAML map (names as the fields; workspace_min_W /
-// workspace_max_W as [x, y, z]; unknown_policy "occupied_in_workspace" | "free").
+// workspace_max_W as [x, y, z]; unknown_policy "occupied_in_workspace" | "occupied_in_shadows" |
+// "free").
 // Missing keys keep their defaults; unknown keys and invalid values are errors naming the key.
 // Ranges checked as read: resolution_m [0.001, 1], workspace corners [-1000, 1000] m,
 // max_range_m [0.01, 100], memory_cap_bytes [kMinMemoryCapBytes, kMaxMemoryCapBytes],
 // max_points_per_frame [1, kMaxPointsPerFrame], threads [1, 2], prob_hit and clamping_max
 // [0.5, 1], prob_miss and clamping_min [0, 0.5], occupancy_threshold [0, 1], max_robot_shapes
-// [0, kMaxRobotShapes], self_filter_padding_m [0, 1]; validate() then the open bounds.
+// [0, kMaxRobotShapes], self_filter_padding_m [0, 1], shadow_depth_m [0.01, 2]; validate() then
+// the open bounds.
 [[nodiscard]] lib::Status read_world_config(lib::ConfigReader& reader, WorldConfig& config);
 [[nodiscard]] lib::Result<WorldConfig> load_world_config(const std::filesystem::path& file);
 

@@ -4,7 +4,10 @@
 // sensor origin is X_WC.translation(). Everything the model stores lies in the workspace box.
 // Occupied, free and unknown stay distinct in the map (OctoMap log-odds with clamping);
 // what the planner treats unknown as is WorldConfig::unknown_policy (see
-// octree_collision_view.hpp).
+// octree_collision_view.hpp). Under kOccupiedInShadows the model also keeps, across frames, a
+// bitmap of the voxels behind each frame's observed points (up to shadow_depth_m along the
+// sensor's ray); clear() and load_bt() empty it (a .bt file holds no sensor origins, so a
+// loaded map has no shadows until frames are integrated).
 //
 // integrate() does what OctoMap's insertPointCloud(discretize) does, restricted to the
 // workspace and range, in a fraction of the time: endpoints are discretized to voxels and
@@ -80,6 +83,7 @@ struct IntegrationStats {
   std::uint64_t endpoints = 0;           // points whose voxel is marked occupied
   std::uint64_t endpoint_voxels = 0;     // unique occupied voxels
   std::uint64_t rays = 0;                // rays cast (one per unique endpoint voxel)
+  std::uint64_t shadow_voxels = 0;       // kOccupiedInShadows: voxels newly marked as in a shadow
   std::uint64_t free_voxels = 0;         // unique free voxels updated
   std::uint64_t predicted_bytes = 0;     // growth bound computed before applying
   std::int64_t tree_bytes_delta = 0;     // actual growth (pruning can make it negative)
@@ -128,7 +132,7 @@ class WorldModel {
   // The target's shadow: never-observed voxels in this box (W) count as the target's hidden
   // part and are left out of the collision view like the target box; observed voxels in it
   // (occupied or free) keep their state, so a table or another object seen there still
-  // collides. Only matters under UnknownPolicy::kOccupiedInWorkspace. clear_target() clears
+  // collides. Matters where unknown collides (kOccupiedInWorkspace, kOccupiedInShadows). clear_target() clears
   // it too. kInvalidArgument for an empty or non-finite box.
   lib::Status set_target_shadow_box(const Eigen::AlignedBox3d& box_W);
   void clear_target() noexcept;
