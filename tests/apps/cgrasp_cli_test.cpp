@@ -179,6 +179,25 @@ TEST_F(CgraspCli, AClosedCloudWithoutTableOrSensorNamesTheCameraFlag) {
   EXPECT_EQ(given.exit_code, 0) << given.err;
 }
 
+TEST_F(CgraspCli, CameraRenderClutterWritesEveryObjectsTruth) {
+  const fs::path pcd = dir_ / "clutter.pcd";
+  const ToolRun r = run("camera render --kind clutter --seed 2003 --out '" + pcd.string() + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_FALSE(doc.is_discarded()) << r.out;
+  EXPECT_EQ(doc["scene"]["kind"], "clutter");
+  const auto& objects = doc["scene"]["objects"];
+  ASSERT_TRUE(objects.is_array());
+  EXPECT_GE(objects.size(), 3u);
+  EXPECT_LE(objects.size(), 6u);
+  for (const auto& o : objects) EXPECT_GT(o["height_m"].get<double>(), 0.0) << o.dump();
+  EXPECT_GT(doc["points"]["finite"].get<int>(), 1000);
+  EXPECT_TRUE(fs::exists(pcd));
+  const ToolRun bad = run("camera render --kind cluter --json");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.out.find("or clutter"), std::string::npos) << bad.out;
+}
+
 TEST_F(CgraspCli, GrabWithoutAnXtionSaysSoQuickly) {
   const ToolRun r = run("camera grab --json");
   EXPECT_EQ(r.exit_code, 10) << r.err;  // unavailable: no device, or a build without OpenNI2

@@ -42,11 +42,16 @@ struct RenderOptions {
   bool json = false;
 };
 
-// The scene of --kind (random, seeded) or the named --scene.
+// The scene of --kind (random or clutter, seeded) or the named --scene.
 lib::Result<hal::sim::Scene> render_scene(const RenderOptions& o) {
+  if (o.kind == "clutter") return hal::sim::make_clutter_scene(o.seed);
   if (!o.kind.empty()) {
-    CGRASP_ASSIGN_OR_RETURN(const auto kind, hal::sim::parse_object_kind(o.kind));
-    return hal::sim::make_scene(kind, o.seed);
+    auto kind = hal::sim::parse_object_kind(o.kind);
+    if (!kind.ok()) {
+      return lib::Status(kind.status().code(),
+                         std::string("--kind: ") + std::string(kind.status().message()) + " or clutter");
+    }
+    return hal::sim::make_scene(*kind, o.seed);
   }
   return hal::sim::make_named_scene(o.scene.empty() ? "default" : o.scene);
 }
@@ -99,21 +104,28 @@ int run_render(const RenderOptions& o) {
   if (!o.out.empty()) {
     if (auto st = save_frame(o.out, frame, in_world, *X_WC); !st.ok()) return app::report_error(kCommand, st, o.json);
   }
-  const hal::sim::ObjectTruth& t = s.object();
-  const double yaw = std::atan2(t.X_WO.linear()(1, 0), t.X_WO.linear()(0, 0));
+  const auto yaw_of = [](const hal::sim::ObjectTruth& t) {
+    return std::atan2(t.X_WO.linear()(1, 0), t.X_WO.linear()(0, 0));
+  };
   if (o.json) {
+    json objects = json::array();
+    for (const hal::sim::SceneObject& object : s.objects()) {
+      const hal::sim::ObjectTruth& t = object.truth;
+      objects.push_back({{"kind", std::string(hal::sim::to_string(t.kind))},
+                         {"object_pose_W", pose_json(t.X_WO)},
+                         {"yaw_rad", yaw_of(t)},
+                         {"width_m", t.width_m},
+                         {"depth_m", t.depth_m},
+                         {"height_m", t.height_m}});
+    }
     app::print_json({{"status", "ok"},
                      {"file", o.out.empty() ? json(nullptr) : json(o.out)},
                      {"frame", o.frame},
                      {"scene",
                       {{"name", o.kind.empty() ? json(o.scene.empty() ? "default" : o.scene) : json(nullptr)},
-                       {"kind", std::string(hal::sim::to_string(t.kind))},
+                       {"kind", o.kind == "clutter" ? json("clutter") : json(std::string(hal::sim::to_string(s.object().kind)))},
                        {"seed", o.kind.empty() ? json(nullptr) : json(o.seed)},
-                       {"object_pose_W", pose_json(t.X_WO)},
-                       {"yaw_rad", yaw},
-                       {"width_m", t.width_m},
-                       {"depth_m", t.depth_m},
-                       {"height_m", t.height_m},
+                       {"objects", objects},
                        {"table_top_z_m", s.table_top_z_m()},
                        {"bounds_min_m", vector_json(s.object_bounds_W().min())},
                        {"bounds_max_m", vector_json(s.object_bounds_W().max())}}},
@@ -121,10 +133,13 @@ int run_render(const RenderOptions& o) {
                      {"points", {{"width", frame.width}, {"height", frame.height}, {"finite", finite}}},
                      {"render_ms", render_ms}});
   } else {
-    std::printf("%s (w %.3f d %.3f h %.3f m) at (%.3f, %.3f) yaw %.2f rad; camera at (%.3f, %.3f, %.3f)\n",
-                std::string(hal::sim::to_string(t.kind)).c_str(), t.width_m, t.depth_m, t.height_m,
-                t.X_WO.translation().x(), t.X_WO.translation().y(), yaw, X_WC->translation().x(),
-                X_WC->translation().y(), X_WC->translation().z());
+    for (const hal::sim::SceneObject& object : s.objects()) {
+      const hal::sim::ObjectTruth& t = object.truth;
+      std::printf("%s (w %.3f d %.3f h %.3f m) at (%.3f, %.3f) yaw %.2f rad\n", std::string(hal::sim::to_string(t.kind)).c_str(),
+                  t.width_m, t.depth_m, t.height_m, t.X_WO.translation().x(), t.X_WO.translation().y(), yaw_of(t));
+    }
+    std::printf("camera at (%.3f, %.3f, %.3f)\n", X_WC->translation().x(), X_WC->translation().y(),
+                X_WC->translation().z());
     std::printf("%dx%d frame, %zu finite points, rendered in %.1f ms%s%s\n", frame.width, frame.height, finite,
                 render_ms, o.out.empty() ? "" : ", written to ", o.out.c_str());
   }
@@ -226,7 +241,8 @@ const cgrasp::app::CommandRegistration kCamera{"camera", [](CLI::App& root) {
   auto render = std::make_shared<RenderOptions>();
   auto* r = cmd->add_subcommand("render", "Render a simulated Xtion frame (640x480, noise, ground truth) to a PCD");
   r->add_option("--scene", render->scene, "Named scene: default, cylinder, box, sphere, bottle, mug, wine_glass, drill");
-  r->add_option("--kind", render->kind, "Random scene of this kind (sizes and pose drawn from --seed)");
+  r->add_option("--kind", render->kind,
+                "Random scene of this kind (sizes and pose drawn from --seed), or clutter: 3 to 6 objects of random kinds");
   r->add_option("--seed", render->seed, "Seed of the random scene and of the depth noise")->capture_default_str();
   r->add_option("--out", render->out, "Write the frame as an organized binary PCD (VIEWPOINT = camera pose)");
   r->add_option("--frame", render->frame, "Frame of the written points: world (VIEWPOINT = X_WC) or camera")
