@@ -329,8 +329,8 @@ TEST(WorldConfig, LoadsFromYaml) {
 }
 
 TEST(WorldConfig, ShadowPolicyAndDepthAreReadAndRangeChecked) {
-  auto reader = lib::ConfigReader::from_string("unknown_policy: occupied_in_shadows\nshadow_depth_m: 0.2\n",
-                                               "world.yaml");
+  auto reader =
+      lib::ConfigReader::from_string("unknown_policy: occupied_in_shadows\nshadow_depth_m: 0.2\n", "world.yaml");
   ASSERT_TRUE(reader.ok());
   WorldConfig c;
   ASSERT_TRUE(read_world_config(*reader, c).ok());

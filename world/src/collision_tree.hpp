@@ -1,10 +1,11 @@
 // Builds the octree the collision view hands to FCL when it is not the live map itself:
 // occupied voxels, plus never-observed voxels inside the workspace (kOccupiedInWorkspace) or
-// the never-observed voxels of the shadow bitmap (kOccupiedInShadows), minus excluded regions (the target object's box, the never-observed voxels of its shadow
-// box, and the robot's self-filter capsules).
-// Large uniform regions become single coarse leaves, so the cost follows the map's node count,
-// not the workspace volume. Also gives the tight bounds of the occupied voxels of a map.
-// Allocates (a new tree); called when the map changed since the last view.
+// the never-observed voxels of the shadow bitmap (kOccupiedInShadows), minus excluded regions
+// (the target object's box, the never-observed voxels of its shadow box, and the robot's
+// self-filter capsules). Large uniform regions become single coarse leaves, so the cost
+// follows the map's node count, not the workspace volume. Also gives the tight bounds of the
+// occupied voxels of a map. Allocates (a new tree); called when the map changed since the
+// last view.
 #pragma once
 
 #include <optional>

@@ -36,7 +36,8 @@ class FrameVoxels {
   void init(const octomap::OcTreeKey& min_key, const octomap::OcTreeKey& max_key, bool with_shadows);
   [[nodiscard]] std::size_t bytes() const noexcept;
   // Bytes of one bitmap over the key box, before init (for sizing against a memory cap).
-  [[nodiscard]] static std::size_t bitmap_bytes(const octomap::OcTreeKey& min_key, const octomap::OcTreeKey& max_key) noexcept;
+  [[nodiscard]] static std::size_t bitmap_bytes(const octomap::OcTreeKey& min_key,
+                                                const octomap::OcTreeKey& max_key) noexcept;
 
   [[nodiscard]] bool contains(const octomap::OcTreeKey& k) const noexcept {
     return k[0] >= min_key_[0] && k[0] <= max_key_[0] && k[1] >= min_key_[1] &&

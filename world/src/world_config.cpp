@@ -21,7 +21,8 @@ std::string_view to_string(UnknownPolicy policy) noexcept {
 }
 
 std::optional<UnknownPolicy> unknown_policy_from_string(std::string_view name) noexcept {
-  for (UnknownPolicy p : {UnknownPolicy::kOccupiedInWorkspace, UnknownPolicy::kOccupiedInShadows, UnknownPolicy::kFree}) {
+  for (UnknownPolicy p :
+       {UnknownPolicy::kOccupiedInWorkspace, UnknownPolicy::kOccupiedInShadows, UnknownPolicy::kFree}) {
     if (name == to_string(p)) return p;
   }
   return std::nullopt;

@@ -29,8 +29,8 @@ namespace {
 constexpr std::size_t kChunkPoints = 2048;
 
 struct ThreadCounts {
-  std::uint64_t nan = 0, infinite = 0, behind_camera = 0, self_filtered = 0, beyond_range = 0,
-                outside_workspace = 0, endpoints = 0, endpoint_voxels = 0, rays = 0, shadow_voxels = 0;
+  std::uint64_t nan = 0, infinite = 0, behind_camera = 0, self_filtered = 0, beyond_range = 0, outside_workspace = 0,
+                endpoints = 0, endpoint_voxels = 0, rays = 0, shadow_voxels = 0;
 };
 
 // Entry and exit parameters of the segment o + t (e - o), t in [0, 1], in an axis-aligned box.
@@ -205,7 +205,8 @@ struct WorldModel::Impl {
         const bool end_inside = voxels.contains(key) && !beyond;
         cast_ray(tree, Eigen::Vector3f(c.x(), c.y(), c.z()), key, end_inside);
         // The robot hides what is behind it as any surface does.
-        if (self && end_inside && job.shadow_depth > 0.0f) mark_shadow(tree, Eigen::Vector3f(c.x(), c.y(), c.z()), key, n);
+        if (self && end_inside && job.shadow_depth > 0.0f)
+          mark_shadow(tree, Eigen::Vector3f(c.x(), c.y(), c.z()), key, n);
       }
     }
   }

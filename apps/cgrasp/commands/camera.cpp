@@ -118,25 +118,27 @@ int run_render(const RenderOptions& o) {
                          {"depth_m", t.depth_m},
                          {"height_m", t.height_m}});
     }
-    app::print_json({{"status", "ok"},
-                     {"file", o.out.empty() ? json(nullptr) : json(o.out)},
-                     {"frame", o.frame},
-                     {"scene",
-                      {{"name", o.kind.empty() ? json(o.scene.empty() ? "default" : o.scene) : json(nullptr)},
-                       {"kind", o.kind == "clutter" ? json("clutter") : json(std::string(hal::sim::to_string(s.object().kind)))},
-                       {"seed", o.kind.empty() ? json(nullptr) : json(o.seed)},
-                       {"objects", objects},
-                       {"table_top_z_m", s.table_top_z_m()},
-                       {"bounds_min_m", vector_json(s.object_bounds_W().min())},
-                       {"bounds_max_m", vector_json(s.object_bounds_W().max())}}},
-                     {"camera", pose_json(*X_WC)},
-                     {"points", {{"width", frame.width}, {"height", frame.height}, {"finite", finite}}},
-                     {"render_ms", render_ms}});
+    app::print_json(
+        {{"status", "ok"},
+         {"file", o.out.empty() ? json(nullptr) : json(o.out)},
+         {"frame", o.frame},
+         {"scene",
+          {{"name", o.kind.empty() ? json(o.scene.empty() ? "default" : o.scene) : json(nullptr)},
+           {"kind", o.kind == "clutter" ? json("clutter") : json(std::string(hal::sim::to_string(s.object().kind)))},
+           {"seed", o.kind.empty() ? json(nullptr) : json(o.seed)},
+           {"objects", objects},
+           {"table_top_z_m", s.table_top_z_m()},
+           {"bounds_min_m", vector_json(s.object_bounds_W().min())},
+           {"bounds_max_m", vector_json(s.object_bounds_W().max())}}},
+         {"camera", pose_json(*X_WC)},
+         {"points", {{"width", frame.width}, {"height", frame.height}, {"finite", finite}}},
+         {"render_ms", render_ms}});
   } else {
     for (const hal::sim::SceneObject& object : s.objects()) {
       const hal::sim::ObjectTruth& t = object.truth;
-      std::printf("%s (w %.3f d %.3f h %.3f m) at (%.3f, %.3f) yaw %.2f rad\n", std::string(hal::sim::to_string(t.kind)).c_str(),
-                  t.width_m, t.depth_m, t.height_m, t.X_WO.translation().x(), t.X_WO.translation().y(), yaw_of(t));
+      std::printf("%s (w %.3f d %.3f h %.3f m) at (%.3f, %.3f) yaw %.2f rad\n",
+                  std::string(hal::sim::to_string(t.kind)).c_str(), t.width_m, t.depth_m, t.height_m,
+                  t.X_WO.translation().x(), t.X_WO.translation().y(), yaw_of(t));
     }
     std::printf("camera at (%.3f, %.3f, %.3f)\n", X_WC->translation().x(), X_WC->translation().y(),
                 X_WC->translation().z());
@@ -241,8 +243,9 @@ const cgrasp::app::CommandRegistration kCamera{"camera", [](CLI::App& root) {
   auto render = std::make_shared<RenderOptions>();
   auto* r = cmd->add_subcommand("render", "Render a simulated Xtion frame (640x480, noise, ground truth) to a PCD");
   r->add_option("--scene", render->scene, "Named scene: default, cylinder, box, sphere, bottle, mug, wine_glass, drill");
-  r->add_option("--kind", render->kind,
-                "Random scene of this kind (sizes and pose drawn from --seed), or clutter: 3 to 6 objects of random kinds");
+  r->add_option(
+      "--kind", render->kind,
+      "Random scene of this kind (sizes and pose drawn from --seed), or clutter: 3 to 6 objects of random kinds");
   r->add_option("--seed", render->seed, "Seed of the random scene and of the depth noise")->capture_default_str();
   r->add_option("--out", render->out, "Write the frame as an organized binary PCD (VIEWPOINT = camera pose)");
   r->add_option("--frame", render->frame, "Frame of the written points: world (VIEWPOINT = X_WC) or camera")

@@ -261,8 +261,10 @@ int main(int argc, char** argv) {
     if (a.starts_with("--unknown-policy=")) {
       unknown_policy = cgrasp::world::unknown_policy_from_string(a.substr(17));
       if (!unknown_policy) {
-        std::fprintf(stderr, "bench_pipeline_pick: --unknown-policy takes occupied_in_workspace, "
-                             "occupied_in_shadows or free, not '%s'\n", a.c_str() + 17);
+        std::fprintf(stderr,
+                     "bench_pipeline_pick: --unknown-policy takes occupied_in_workspace, "
+                     "occupied_in_shadows or free, not '%s'\n",
+                     a.c_str() + 17);
         return 1;
       }
     } else if (a.starts_with("--shadow-depth-m=")) {
