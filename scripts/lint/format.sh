@@ -3,13 +3,13 @@
 #   scripts/lint/format.sh [BASE]     (BASE: main by default)
 # Prints the layout clang-format-14 wants for the C++ lines changed since BASE (committed or
 # not) and exits non-zero when there is any; --fix applies it instead. The tree as a whole is
-# not reformatted: the lines nobody touches keep their layout (docs/lint.md).
+# not reformatted: the lines nobody touches keep their layout (README.md, Lint).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 fix=0
 if [ "${1:-}" = "--fix" ]; then fix=1; shift; fi
 base=${1:-main}
-command -v git-clang-format-14 >/dev/null || { echo "format: git-clang-format-14 missing (apt-get install clang-format)" >&2; exit 2; }
+./scripts/install-packages.sh scripts/packages/lint.txt
 git rev-parse --verify --quiet "$base^{commit}" >/dev/null || { echo "format: no commit '$base'" >&2; exit 2; }
 args=(--binary clang-format-14 --extensions cpp,hpp,h,cc --style file "$base")
 if [ "$fix" = 1 ]; then
