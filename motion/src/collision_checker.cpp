@@ -4,14 +4,17 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <octomap/OcTree.h>
 
+#include "cgrasp/lib/invariant.hpp"
 #include "cgrasp/world/octree_collision_view.hpp"
 #include "clearance_grid.hpp"
 #include "exact_geometry.hpp"
@@ -34,15 +37,15 @@ namespace {
 
 // Bodies per arm; per-check scratch lives on the stack in arrays of this size.
 constexpr int kMaxBodies = 32;
+constexpr std::size_t kMaxSelfPairs = kMaxBodies * (kMaxBodies - 1) / 2;
+// Obstacles per packet pass of the box cull (CollisionChecker::Impl::first_object_hit).
+constexpr std::size_t kObjectLanes = 8;
 // octomap's key space: 16 levels below the root.
 constexpr int kTreeDepth = 16;
 
 struct StaticObstacle {
-  enum class Shape { kBox, kCylinder } shape;
-  lib::Isometry3 X_WO;
-  detail::Obb obb;  // the box, or the cylinder's bounding box (for the AABB cull)
-  double radius_m = 0.0;
-  double length_m = 0.0;
+  CollisionObject object;
+  detail::Obb obb;  // the box, or the cylinder's or sphere's bounding box
   Eigen::AlignedBox3d aabb_W;
   std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
 };
@@ -51,7 +54,8 @@ struct StaticObstacle {
 struct PosedBody {
   detail::Capsule capsule;
   detail::Obb box;
-  lib::Isometry3 X_WS;
+  lib::Vector3 core_a;  // the body's clearance core in W (a capsule's own segment)
+  lib::Vector3 core_b;
   lib::Vector3 lo;  // world AABB
   lib::Vector3 hi;
 };
@@ -176,6 +180,8 @@ struct CollisionChecker::Impl {
     robot.link_poses(JointVector::Zero(), X_BL);
     body_sweep_m.assign(model.bodies.size(), JointVector::Zero());
     core.assign(model.bodies.size(), Core{});
+    core_a_L.assign(model.bodies.size(), lib::Vector3::Zero());
+    core_b_L.assign(model.bodies.size(), lib::Vector3::Zero());
     core_rate_m.assign(model.bodies.size(), JointVector::Zero());
     sweep_radius_m.setZero();
     const double pad = model.padding_m;
@@ -204,6 +210,8 @@ struct CollisionChecker::Impl {
         c.b_S = h[axis] * lib::Vector3::Unit(axis);
         c.radius_m = std::sqrt(h.squaredNorm() - h[axis] * h[axis]);
       }
+      core_a_L[i] = b.X_LS * c.a_S;
+      core_b_L[i] = b.X_LS * c.b_S;
       body_sweep_m[i] = axis_distance_bounds(X_BL, b.link, points, grow);
       sweep_radius_m = sweep_radius_m.cwiseMax(body_sweep_m[i]);
       core_rate_m[i] = axis_distance_bounds(X_BL, b.link, {b.X_LS * c.a_S, b.X_LS * c.b_S}, 0.0);
@@ -246,10 +254,10 @@ struct CollisionChecker::Impl {
   static constexpr int kPieces = 8;
   // Point p of 0..kPieces along body i's core (shape frame).
   [[nodiscard]] lib::Vector3 piece_point(std::size_t i, int p) const noexcept {
-    static constexpr std::array<double, kPieces + 1> kAt = {0.0, 1.0 / 16, 1.0 / 8, 1.0 / 4, 1.0 / 2,
-                                                           3.0 / 4, 7.0 / 8, 15.0 / 16, 1.0};
-    return core[i].a_S + (core[i].b_S - core[i].a_S) * kAt[static_cast<std::size_t>(p)];
+    return core[i].a_S + (core[i].b_S - core[i].a_S) * kPieceAt[static_cast<std::size_t>(p)];
   }
+  static constexpr std::array<double, kPieces + 1> kPieceAt = {0.0, 1.0 / 16, 1.0 / 8, 1.0 / 4, 1.0 / 2,
+                                                              3.0 / 4, 7.0 / 8, 15.0 / 16, 1.0};
 
   // A body's clearance core: a segment (shape frame) and radius enclosing the body.
   struct Core {
@@ -258,6 +266,8 @@ struct CollisionChecker::Impl {
     double radius_m = 0.0;
   };
   std::vector<Core> core;
+  std::vector<lib::Vector3> core_a_L;  // per body: its core's ends in its link frame
+  std::vector<lib::Vector3> core_b_L;
   std::vector<JointVector> core_rate_m;  // per body, per joint: how fast its core moves (m/rad)
   std::vector<JointVector> pair_rate_m;  // per self pair: how fast the pair can close (m/rad)
   std::vector<JointVector> pair_mask;    // per self pair: 1 for the joints that move it, else 0
@@ -270,10 +280,48 @@ struct CollisionChecker::Impl {
     if (clearance.empty()) return false;
     const Core& c = core[static_cast<std::size_t>(i)];
     // Jumps may stop a micrometre above what the answer needs.
-    return clearance.segment_bound_m(p.X_WS * c.a_S, p.X_WS * c.b_S, c.radius_m + 1e-6) - c.radius_m > kBoundSlack_m;
+    return clearance.segment_bound_m(p.core_a, p.core_b, c.radius_m + 1e-6) - c.radius_m > kBoundSlack_m;
   }
 
   std::vector<StaticObstacle> obstacles;
+  // The obstacles' world boxes as arrays (structure of arrays, padded to kObjectLanes with
+  // boxes at infinity), so one body's gaps to all of them are a few packet operations.
+  std::array<std::vector<double, Eigen::aligned_allocator<double>>, 3> object_lo;
+  std::array<std::vector<double, Eigen::aligned_allocator<double>>, 3> object_hi;
+
+  void add_object_box(const Eigen::AlignedBox3d& box_W) {
+    const std::size_t k = obstacles.size() - 1;
+    if (k % kObjectLanes == 0) {
+      for (int a = 0; a < 3; ++a) {
+        object_lo[a].resize(k + kObjectLanes, std::numeric_limits<double>::infinity());
+        object_hi[a].resize(k + kObjectLanes, -std::numeric_limits<double>::infinity());
+      }
+    }
+    for (int a = 0; a < 3; ++a) {
+      object_lo[a][k] = box_W.min()[a];
+      object_hi[a][k] = box_W.max()[a];
+    }
+  }
+
+  // The first obstacle that body i touches, or -1: the body's box gaps to every obstacle's box
+  // in chunks of kObjectLanes, then the exact test where a gap is not positive.
+  int first_object_hit(int i, const PosedBody& p) const noexcept {
+    using Chunk = Eigen::Array<double, kObjectLanes, 1>;
+    using Map = Eigen::Map<const Chunk, Eigen::Aligned16>;
+    const std::size_t count = obstacles.size();
+    for (std::size_t base = 0; base < count; base += kObjectLanes) {
+      Chunk gap = (Map(&object_lo[0][base]) - p.hi.x()).max(p.lo.x() - Map(&object_hi[0][base]));
+      gap = gap.max(Map(&object_lo[1][base]) - p.hi.y()).max(p.lo.y() - Map(&object_hi[1][base]));
+      gap = gap.max(Map(&object_lo[2][base]) - p.hi.z()).max(p.lo.z() - Map(&object_hi[2][base]));
+      if (gap.minCoeff() > 0.0) continue;
+      for (std::size_t k = base; k < std::min(count, base + kObjectLanes); ++k) {
+        if (gap[static_cast<Eigen::Index>(k - base)] <= 0.0 && static_collides(i, p, obstacles[k])) {
+          return static_cast<int>(k);
+        }
+      }
+    }
+    return -1;
+  }
   mutable std::atomic<std::uint64_t> checks{0};  // atomics: safe to bump from const checks
   mutable std::atomic<std::uint64_t> collisions{0};
 
@@ -290,14 +338,15 @@ struct CollisionChecker::Impl {
       const double pad = model.padding_m + (extra_m != nullptr ? extra_m[i] : 0.0);
       const CollisionBody& b = model.bodies[i];
       PosedBody& p = posed[i];
-      p.X_WS = X_WL[b.link] * b.X_LS;
+      const lib::Isometry3& X_WL_i = X_WL[b.link];
+      p.core_a = X_WL_i * core_a_L[i];
+      p.core_b = X_WL_i * core_b_L[i];
       if (b.shape == CollisionBody::Shape::kCapsule) {
-        const lib::Vector3 half = p.X_WS.linear().col(2) * (0.5 * b.length_m);
-        p.capsule = {p.X_WS.translation() - half, p.X_WS.translation() + half, b.radius_m + pad};
+        p.capsule = {p.core_a, p.core_b, b.radius_m + pad};
         p.lo = p.capsule.a.cwiseMin(p.capsule.b).array() - p.capsule.radius_m;
         p.hi = p.capsule.a.cwiseMax(p.capsule.b).array() + p.capsule.radius_m;
       } else {
-        p.box = {p.X_WS.translation(), p.X_WS.linear(), 0.5 * b.size_m.array() + pad};
+        p.box = {X_WL_i * b.X_LS.translation(), X_WL_i.linear() * b.X_LS.linear(), 0.5 * b.size_m.array() + pad};
         const lib::Vector3 extent = p.box.R.cwiseAbs() * p.box.half_m;
         p.lo = p.box.center - extent;
         p.hi = p.box.center + extent;
@@ -325,13 +374,17 @@ struct CollisionChecker::Impl {
   bool static_collides(int i, const PosedBody& p, const StaticObstacle& o) const noexcept {
     if (!aabb_overlap(p.lo, p.hi, o.aabb_W.min(), o.aabb_W.max())) return false;
     const bool capsule = model.bodies[i].shape == CollisionBody::Shape::kCapsule;
-    if (o.shape == StaticObstacle::Shape::kBox) {
+    if (o.object.shape == CollisionObject::Shape::kBox) {
       return capsule ? detail::capsule_obb_overlap(p.capsule, o.obb)
                      : detail::obb_obb_overlap(p.box, o.obb);
     }
+    if (o.object.shape == CollisionObject::Shape::kSphere) {
+      return capsule ? detail::capsule_sphere_overlap(p.capsule, o.obb.center, o.object.radius_m)
+                     : detail::obb_sphere_overlap(p.box, o.obb.center, o.object.radius_m);
+    }
     // Cylinders: our certificate GJK (FCL's allocates per call).
-    const detail::Cylinder cylinder{o.X_WO.translation(), o.X_WO.linear().col(2), o.radius_m,
-                                    0.5 * o.length_m};
+    const detail::Cylinder cylinder{o.object.X_WO.translation(), o.object.X_WO.linear().col(2), o.object.radius_m,
+                                    0.5 * o.object.length_m};
     return capsule ? detail::capsule_cylinder_overlap(p.capsule, cylinder)
                    : detail::obb_cylinder_overlap(p.box, cylinder);
   }
@@ -443,34 +496,46 @@ lib::Result<CollisionChecker> CollisionChecker::create(const RobotModel& robot,
   return CollisionChecker(std::move(impl));
 }
 
-lib::Status CollisionChecker::add_static_box(const lib::Isometry3& X_WO, const lib::Vector3& size_m) {
-  if (!X_WO.matrix().allFinite() || !size_m.allFinite() || !(size_m.minCoeff() > 0.0)) {
-    return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                           "static box: pose must be finite and sizes > 0");
+lib::Status CollisionChecker::add_object(const CollisionObject& object) {
+  CGRASP_RETURN_IF_ERROR(object.validate());
+  StaticObstacle o;
+  o.object = object;
+  const lib::Isometry3& X_WO = object.X_WO;
+  switch (object.shape) {
+    case CollisionObject::Shape::kBox:
+      o.obb = {X_WO.translation(), X_WO.linear(), 0.5 * object.size_m};
+      o.geometry = std::make_shared<fcl::Box<double>>(object.size_m);
+      break;
+    case CollisionObject::Shape::kCylinder:
+      o.obb = {X_WO.translation(), X_WO.linear(),
+               lib::Vector3(object.radius_m, object.radius_m, 0.5 * object.length_m)};
+      o.geometry = std::make_shared<fcl::Cylinder<double>>(object.radius_m, object.length_m);
+      break;
+    case CollisionObject::Shape::kSphere:
+      o.obb = {X_WO.translation(), lib::Matrix3::Identity(), lib::Vector3::Constant(object.radius_m)};
+      o.geometry = std::make_shared<fcl::Sphere<double>>(object.radius_m);
+      break;
   }
-  StaticObstacle o{StaticObstacle::Shape::kBox, X_WO, {}, 0.0, 0.0, {}, nullptr};
-  o.obb = {X_WO.translation(), X_WO.linear(), 0.5 * size_m};
   const lib::Vector3 extent = o.obb.R.cwiseAbs() * o.obb.half_m;
   o.aabb_W = Eigen::AlignedBox3d(o.obb.center - extent, o.obb.center + extent);
-  o.geometry = std::make_shared<fcl::Box<double>>(size_m);
   impl_->obstacles.push_back(std::move(o));
+  impl_->add_object_box(impl_->obstacles.back().aabb_W);
   return lib::Status::ok_status();
+}
+
+lib::Status CollisionChecker::add_static_box(const lib::Isometry3& X_WO, const lib::Vector3& size_m) {
+  return add_object(CollisionObject::box("box " + std::to_string(impl_->obstacles.size()), X_WO, size_m));
 }
 
 lib::Status CollisionChecker::add_static_cylinder(const lib::Isometry3& X_WO, double radius_m,
                                                   double length_m) {
-  if (!X_WO.matrix().allFinite() || !(radius_m > 0.0) || !(length_m > 0.0) ||
-      !std::isfinite(radius_m) || !std::isfinite(length_m)) {
-    return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                           "static cylinder: pose must be finite, radius and length > 0");
-  }
-  StaticObstacle o{StaticObstacle::Shape::kCylinder, X_WO, {}, radius_m, length_m, {}, nullptr};
-  o.obb = {X_WO.translation(), X_WO.linear(), lib::Vector3(radius_m, radius_m, 0.5 * length_m)};
-  const lib::Vector3 extent = o.obb.R.cwiseAbs() * o.obb.half_m;
-  o.aabb_W = Eigen::AlignedBox3d(o.obb.center - extent, o.obb.center + extent);
-  o.geometry = std::make_shared<fcl::Cylinder<double>>(radius_m, length_m);
-  impl_->obstacles.push_back(std::move(o));
-  return lib::Status::ok_status();
+  return add_object(CollisionObject::cylinder("cylinder " + std::to_string(impl_->obstacles.size()), X_WO,
+                                              radius_m, length_m));
+}
+
+const CollisionObject& CollisionChecker::object(std::size_t k) const noexcept {
+  CGRASP_INVARIANT(k < impl_->obstacles.size(), "collision object index out of range");
+  return impl_->obstacles[k].object;
 }
 
 std::size_t CollisionChecker::static_obstacle_count() const noexcept {
@@ -507,18 +572,24 @@ CheckResult CollisionChecker::Impl::check(const JointVector& q, const double* ex
     // Self pairs first (a few AABB and segment tests, far cheaper than an octree descent), then
     // the world. Measured on uniform states (bench_motion_collision, same run as plain FCL):
     // 12.8x plain FCL in this order, 11.1x with the world first and distal bodies first.
-    for (std::size_t k = 0; k < m.model.self_pairs.size() && r.free(); ++k) {
+    // Both culls first compute every box gap without a branch (most pairs are apart, and a
+    // branch per pair mispredicts), then test exactly only where the boxes meet.
+    const std::size_t pairs = m.model.self_pairs.size();
+    std::array<double, kMaxSelfPairs> pair_gap;
+    for (std::size_t k = 0; k < pairs; ++k) {
+      const PosedBody& a = posed[m.model.self_pairs[k].first];
+      const PosedBody& b = posed[m.model.self_pairs[k].second];
+      pair_gap[k] = (b.lo - a.hi).cwiseMax(a.lo - b.hi).maxCoeff();
+    }
+    for (std::size_t k = 0; k < pairs && r.free(); ++k) {
+      if (pair_gap[k] > 0.0) continue;
       const auto [i, j] = m.model.self_pairs[k];
       if (m.self_pair_collides(i, j, posed[i], posed[j])) r = {StateVerdict::kSelfCollision, i, j};
     }
     for (int i = 0; i < n && r.free(); ++i) {
       if (!m.model.bodies[i].check_world) continue;
-      for (std::size_t k = 0; k < m.obstacles.size(); ++k) {
-        if (m.static_collides(i, posed[i], m.obstacles[k])) {
-          r = {StateVerdict::kStaticObstacle, i, static_cast<int>(k)};
-          break;
-        }
-      }
+      const int hit = m.first_object_hit(i, posed[i]);
+      if (hit >= 0) r = {StateVerdict::kStaticObstacle, i, hit};
       if (r.free() && m.has_octree &&
           aabb_overlap(posed[i].lo, posed[i].hi, m.occupied_lo, m.occupied_hi) &&
           (extra_m != nullptr || !m.octree_clear_by_bounds(i, posed[i])) && m.octree_collides(i, posed[i])) {
@@ -562,8 +633,8 @@ double CollisionChecker::free_stretch(const JointVector& q, const JointVector& d
     if (rate > 0.0) tau = std::min(tau, std::max(0.0, d - kBoundSlack_m) / rate);
     if (tau < floor || tau <= 0.0) exact_only = true;
   };
-  const auto core_a = [&](int i) { return posed[i].X_WS * m.core[static_cast<std::size_t>(i)].a_S; };
-  const auto core_b = [&](int i) { return posed[i].X_WS * m.core[static_cast<std::size_t>(i)].b_S; };
+  const auto core_a = [&](int i) -> const lib::Vector3& { return posed[i].core_a; };
+  const auto core_b = [&](int i) -> const lib::Vector3& { return posed[i].core_b; };
   // The world first, distal bodies first: the gripper meets obstacles first and, moving
   // fastest, limits tau most, so what follows needs less of a bound (the grid jumps further,
   // most pairs pass on their boxes' gap).
@@ -629,9 +700,13 @@ double CollisionChecker::free_stretch(const JointVector& q, const JointVector& d
       const lib::Vector3 la = core_a(low);
       const lib::Vector3 lb = core_b(low);
       double pieces = std::numeric_limits<double>::infinity();
-      lib::Vector3 from = posed[high].X_WS * m.piece_point(hs, 0);
+      // Piece points along the core in W (the core is a segment, so they are its affine images).
+      const auto piece_W = [&](int p) {
+        return lib::Vector3(core_a(high) + (core_b(high) - core_a(high)) * Impl::kPieceAt[static_cast<std::size_t>(p)]);
+      };
+      lib::Vector3 from = piece_W(0);
       for (int p = 0; p < Impl::kPieces && pieces > (d - kBoundSlack_m) / rate; ++p) {
-        const lib::Vector3 to = posed[high].X_WS * m.piece_point(hs, p + 1);
+        const lib::Vector3 to = piece_W(p + 1);
         const double dp = std::sqrt(detail::segment_segment_distance_sq(from, to, la, lb)) - radii - kBoundSlack_m;
         const double rp = m.piece_rate_m[hs][static_cast<std::size_t>(p)].cwiseProduct(m.pair_mask[k]).dot(speed);
         if (dp <= 0.0) pieces = 0.0;
@@ -673,7 +748,7 @@ CheckResult CollisionChecker::check_plain_fcl(const JointVector& q) const {
   for (int i = 0; i < n; ++i) {
     if (!m.model.bodies[i].check_world) continue;
     for (std::size_t k = 0; k < m.obstacles.size(); ++k) {
-      if (collide(m.body_geometry[i].get(), X_WS[i], m.obstacles[k].geometry.get(), m.obstacles[k].X_WO)) {
+      if (collide(m.body_geometry[i].get(), X_WS[i], m.obstacles[k].geometry.get(), m.obstacles[k].object.X_WO)) {
         return {StateVerdict::kStaticObstacle, i, static_cast<int>(k)};
       }
     }

@@ -160,6 +160,17 @@ bool obb_obb_overlap(const Obb& A, const Obb& B) noexcept {
   return true;
 }
 
+bool capsule_sphere_overlap(const Capsule& c, const lib::Vector3& p_center, double radius_m) noexcept {
+  const double r = c.radius_m + radius_m;
+  return segment_segment_distance_sq(c.a, c.b, p_center, p_center) <= r * r;
+}
+
+bool obb_sphere_overlap(const Obb& box, const lib::Vector3& p_center, double radius_m) noexcept {
+  const lib::Vector3 local = box.R.transpose() * (p_center - box.center);
+  const lib::Vector3 outside = (local.cwiseAbs() - box.half_m).cwiseMax(0.0);
+  return outside.squaredNorm() <= radius_m * radius_m;
+}
+
 bool obb_aabb_overlap(const Obb& a, const lib::Vector3& lo, const lib::Vector3& hi) noexcept {
   const Obb cube{0.5 * (lo + hi), lib::Matrix3::Identity(), 0.5 * (hi - lo)};
   return obb_obb_overlap(cube, a);

@@ -42,6 +42,9 @@ struct Cylinder {
 [[nodiscard]] bool capsule_capsule_overlap(const Capsule& c1, const Capsule& c2) noexcept;
 [[nodiscard]] bool capsule_obb_overlap(const Capsule& c, const Obb& box) noexcept;
 [[nodiscard]] bool obb_obb_overlap(const Obb& a, const Obb& b) noexcept;
+// Against a ball of radius_m around p_center: the closest point of the segment, of the box.
+[[nodiscard]] bool capsule_sphere_overlap(const Capsule& c, const lib::Vector3& p_center, double radius_m) noexcept;
+[[nodiscard]] bool obb_sphere_overlap(const Obb& box, const lib::Vector3& p_center, double radius_m) noexcept;
 // An oriented box against an axis-aligned box (a cube of the octree).
 [[nodiscard]] bool obb_aabb_overlap(const Obb& a, const lib::Vector3& lo,
                                     const lib::Vector3& hi) noexcept;

@@ -466,4 +466,15 @@ lib::Status sample_primitive_surfaces(const MbmScene& scene, double spacing_m, s
   return lib::Status::ok_status();
 }
 
+CollisionObject to_collision_object(const ScenePrimitive& primitive) {
+  switch (primitive.shape) {
+    case PrimitiveShape::kBox: return CollisionObject::box(primitive.object_id, primitive.X_WP, primitive.size_m);
+    case PrimitiveShape::kCylinder:
+      return CollisionObject::cylinder(primitive.object_id, primitive.X_WP, primitive.size_m.y(), primitive.size_m.x());
+    case PrimitiveShape::kSphere:
+      return CollisionObject::sphere(primitive.object_id, primitive.X_WP.translation(), primitive.size_m.x());
+  }
+  return CollisionObject::box(primitive.object_id, primitive.X_WP, primitive.size_m);
+}
+
 }  // namespace cgrasp::motion

@@ -1,5 +1,7 @@
 #include "cgrasp/motion/ur_kinematics.hpp"
 
+#include "sincos.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -67,16 +69,22 @@ void ur_dh_frames(const UrDhParameters& dh, const JointVector& theta_rad,
                   std::array<lib::Isometry3, 7>& X_0i, const lib::Isometry3& X_A0) noexcept {
   const auto d = d_of(dh);
   const auto a = a_of(dh);
-  // sin and cos of all six angles first: the compiler vectorises this loop.
-  std::array<double, kNumJoints> s{};
-  std::array<double, kNumJoints> c{};
-  for (int i = 0; i < kNumJoints; ++i) {
-    s[i] = std::sin(theta_rad[i]);
-    c[i] = std::cos(theta_rad[i]);
-  }
   X_0i[0] = X_A0;
   for (int i = 0; i < kNumJoints; ++i) {
-    X_0i[i + 1] = X_0i[i] * dh_transform_sc(i, s[i], c[i], d[i], a[i]);
+    double s = 0.0;
+    double c = 0.0;
+    detail::sincos_rad(theta_rad[i], s, c);
+    // X_0i[i] A_i with A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha) written out by columns (r0, r1, r2
+    // of X_0i[i]'s rotation): a third of the flops of a general transform product.
+    const auto& R = X_0i[i].linear();
+    const lib::Vector3 c0 = c * R.col(0) + s * R.col(1);
+    const lib::Vector3 perp = c * R.col(1) - s * R.col(0);
+    auto& out = X_0i[i + 1].matrix();
+    out.block<3, 1>(0, 0) = c0;
+    out.block<3, 1>(0, 1) = kCosAlpha[i] * perp + kSinAlpha[i] * R.col(2);
+    out.block<3, 1>(0, 2) = kCosAlpha[i] * R.col(2) - kSinAlpha[i] * perp;
+    out.block<3, 1>(0, 3) = X_0i[i].translation() + a[i] * c0 + d[i] * R.col(2);
+    out.row(3) << 0.0, 0.0, 0.0, 1.0;
   }
 }
 

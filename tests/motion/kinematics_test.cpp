@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "../../motion/src/sincos.hpp"
 #include "cgrasp/lib/alloc_probe.hpp"
 #include "cgrasp/motion/robot_model.hpp"
 #include "cgrasp/motion/urdf_robot.hpp"
@@ -71,6 +72,36 @@ Stats run_fk_ik(const RobotModel& robot, int n, std::uint64_t seed) {
     if (count > 0) s.worst_original_rad = std::max(s.worst_original_rad, closest);
   }
   return s;
+}
+
+// The forward kinematics' own sine and cosine against libm: within 2 ulp of 1 (4.5e-16) on
+// angles up to 2^20 rad, exact at the quadrant points, NaN for NaN.
+TEST(Kinematics, SincosMatchesLibm) {
+  std::mt19937_64 rng(40);
+  double worst = 0.0;
+  for (const double range : {1.0, 10.0, 1000.0, 1048576.0}) {
+    std::uniform_real_distribution<double> u(-range, range);
+    for (int i = 0; i < 200000; ++i) {
+      const double x = u(rng);
+      double s = 0.0;
+      double c = 0.0;
+      detail::sincos_rad(x, s, c);
+      worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
+    }
+  }
+  EXPECT_LE(worst, 4.5e-16);
+  for (int k = -8; k <= 8; ++k) {
+    double s = 0.0;
+    double c = 0.0;
+    const double x = k * std::numbers::pi / 2.0;
+    detail::sincos_rad(x, s, c);
+    EXPECT_NEAR(s, std::sin(x), 1e-15) << k;
+    EXPECT_NEAR(c, std::cos(x), 1e-15) << k;
+  }
+  double s = 0.0;
+  double c = 0.0;
+  detail::sincos_rad(std::numeric_limits<double>::quiet_NaN(), s, c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
 }
 
 TEST(Kinematics, Ur5FkIkRoundTripOn20kConfigurations) {

@@ -3,7 +3,9 @@
 //
 // Geometry: CollisionModel bodies (capsules and boxes on the link frames) posed by one FK pass,
 // in W through X_WB. World: an octree (occupied leaves are cubes; unknown and free cells never
-// collide, as in fcl::OcTree) plus static boxes and cylinders in W.
+// collide, as in fcl::OcTree) plus collision objects (boxes, cylinders, spheres) in W.
+// Objects: every body's box against all objects' boxes a packet at a time (Eigen arrays), the
+// exact test only where they meet.
 // Fast path (is_valid): per body a world AABB, culled against the octree's occupied bounds,
 // then a descent of the octomap tree that skips subtrees whose maximum occupancy is below the
 // threshold or whose cube is farther from the body than zero (exact segment-box distance for
@@ -31,6 +33,7 @@
 #include "cgrasp/lib/frames.hpp"
 #include "cgrasp/lib/result.hpp"
 #include "cgrasp/motion/collision_model.hpp"
+#include "cgrasp/motion/collision_object.hpp"
 #include "cgrasp/motion/joint_types.hpp"
 #include "cgrasp/motion/robot_model.hpp"
 
@@ -90,12 +93,19 @@ class CollisionChecker {
   CollisionChecker& operator=(CollisionChecker&&) noexcept;
   ~CollisionChecker();
 
-  // Static obstacles in W (init time, not thread-safe): a box of full edge lengths size_m
-  // centred on X_WO, a cylinder of radius and length along O's z centred on X_WO.
-  // kInvalidArgument for non-finite poses or non-positive sizes.
+  // Collision objects in W (init time, not thread-safe): checked exactly, closed form against
+  // capsules (segment distances: Ericson 5.1.9, and the segment-box distance) and boxes
+  // (separating axes; a sphere by its closest box point), cylinders by the certificate GJK of
+  // exact_geometry.hpp. Object k's verdict is kStaticObstacle with other = k.
+  // The object's validate() errors (kInvalidArgument).
+  lib::Status add_object(const CollisionObject& object);
+  // The same for an unnamed box of full edge lengths size_m centred on X_WO, a cylinder of
+  // radius and length along O's z centred on X_WO.
   lib::Status add_static_box(const lib::Isometry3& X_WO, const lib::Vector3& size_m);
   lib::Status add_static_cylinder(const lib::Isometry3& X_WO, double radius_m, double length_m);
   [[nodiscard]] std::size_t static_obstacle_count() const noexcept;
+  // Object k (k < static_obstacle_count(), else abort).
+  [[nodiscard]] const CollisionObject& object(std::size_t k) const noexcept;
 
   // True when q is finite, within the limits and collision free. Const, thread-safe, no heap.
   [[nodiscard]] bool is_valid(const JointVector& q) const noexcept;

@@ -22,6 +22,7 @@
 
 #include "cgrasp/lib/frames.hpp"
 #include "cgrasp/lib/result.hpp"
+#include "cgrasp/motion/collision_object.hpp"
 #include "cgrasp/motion/joint_types.hpp"
 
 namespace cgrasp::motion {
@@ -34,6 +35,9 @@ struct ScenePrimitive {
   lib::Vector3 size_m = lib::Vector3::Zero();  // box: x y z; cylinder: height radius 0; sphere: r 0 0
   lib::Isometry3 X_WP = lib::Isometry3::Identity();
 };
+
+// The primitive as a collision object of the same shape, pose and name (its object_id).
+[[nodiscard]] CollisionObject to_collision_object(const ScenePrimitive& primitive);
 
 struct MbmScene {
   std::vector<ScenePrimitive> primitives;

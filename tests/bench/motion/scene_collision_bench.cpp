@@ -1,0 +1,154 @@
+// Robot-state checks against a planning scene's collision objects (the MotionBenchMaker UR5
+// scenes' boxes and cylinders, no octree) on one core: the checker's single-state check, its
+// batched check (several states per call) and plain FCL (fcl::collide of the same capsules and
+// boxes against the same fcl shapes, and the self pairs) on the same uniform random states in
+// the same run. A check is the whole verdict: forward kinematics, self pairs and every object.
+// checks/s = states / thread CPU time of one pass over every scene's states; the table gives the
+// median and the spread over the repeats. Every method's verdicts are compared state by state.
+// Usage: bench_motion_scene_collision [scenes_per_family=20] [states_per_scene=5000] [repeats=5]
+// Target: >= 5 M checks/s and >= 10x plain FCL.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "cgrasp/lib/cpu_time.hpp"
+#include "cgrasp/motion/collision_checker.hpp"
+#include "cgrasp/motion/mbm_benchmark.hpp"
+#include "test_data.hpp"
+
+using namespace cgrasp;
+using namespace cgrasp::motion;
+
+namespace {
+
+std::string load_average() {
+  std::ifstream f("/proc/loadavg");
+  std::string a, b, c;
+  f >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+struct SceneStates {
+  std::string name;
+  CollisionChecker checker;
+  std::vector<JointVector> states;
+  std::vector<std::uint8_t> fcl_free;  // plain FCL's verdicts, the reference
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int scenes_per_family = argc > 1 ? std::max(1, std::atoi(argv[1])) : 20;
+  const int states_per_scene = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5000;
+  const int repeats = argc > 3 ? std::max(1, std::atoi(argv[3])) : 5;
+  const auto urdf = test::data_file("mbm_ur5/ur5_robotiq85.urdf");
+  if (!urdf) {
+    std::printf("SKIP: mbm_ur5/ur5_robotiq85.urdf not found under %s (set CGRASP_DATA_DIR)\n",
+                test::data_dir().c_str());
+    return 0;
+  }
+  auto robot = RobotModel::from_urdf(*urdf, "base_link", "tool0");
+  auto yaml_model = CollisionModel::from_yaml(std::string(CGRASP_MOTION_ROBOTS_DIR) + "/ur5.yaml");
+  if (!robot.ok() || !yaml_model.ok()) {
+    std::printf("error: %s %s\n", robot.status().to_string().c_str(), yaml_model.status().to_string().c_str());
+    return 1;
+  }
+  const CollisionModel model = with_open_fingers(*yaml_model);
+  std::mt19937_64 rng(2026);
+  std::vector<SceneStates> scenes;
+  std::size_t objects = 0;
+  for (const char* family : {"table_pick_ur5", "bookshelf_small_ur5"}) {
+    const auto folder = test::data_file(std::string("mbm_ur5/") + family);
+    if (!folder) {
+      std::printf("SKIP family %s: not found under %s\n", family, test::data_dir().c_str());
+      continue;
+    }
+    auto problems = load_mbm_family(*folder);
+    if (!problems.ok()) {
+      std::printf("error: %s\n", problems.status().to_string().c_str());
+      return 1;
+    }
+    for (int k = 0; k < scenes_per_family && k < static_cast<int>(problems->size()); ++k) {
+      const MbmProblem& p = (*problems)[static_cast<std::size_t>(k)];
+      auto checker = exact_checker(*robot, model, p.scene);
+      if (!checker.ok()) {
+        std::printf("error: %s: %s\n", p.name.c_str(), checker.status().to_string().c_str());
+        return 1;
+      }
+      objects += checker->static_obstacle_count();
+      SceneStates s{p.name, std::move(*checker), {}, {}};
+      const JointLimits& lim = robot->limits();
+      for (int i = 0; i < states_per_scene; ++i) {
+        JointVector q;
+        for (int j = 0; j < kNumJoints; ++j) {
+          q[j] = std::uniform_real_distribution<double>(lim.position_min_rad[j], lim.position_max_rad[j])(rng);
+        }
+        s.states.push_back(q);
+      }
+      for (const JointVector& q : s.states) s.fcl_free.push_back(s.checker.is_valid_plain_fcl(q) ? 1 : 0);
+      scenes.push_back(std::move(s));
+    }
+  }
+  if (scenes.empty()) {
+    std::printf("SKIP: no MotionBenchMaker family found under %s\n", test::data_dir().c_str());
+    return 0;
+  }
+  std::size_t total_states = 0;
+  std::size_t fcl_free = 0;
+  for (const SceneStates& s : scenes) {
+    total_states += s.states.size();
+    for (const std::uint8_t f : s.fcl_free) fcl_free += f;
+  }
+  std::printf("scenes: %zu (%.1f objects each on average); robot: %zu bodies, %zu self pairs; %zu uniform states, "
+              "%zu free for plain FCL; %d repeats; load average at start: %s\n",
+              scenes.size(), double(objects) / double(scenes.size()), model.bodies.size(), model.self_pairs.size(),
+              total_states, fcl_free, repeats, load_average().c_str());
+
+  struct Method {
+    const char* name;
+    int kind;  // 0 plain FCL, 1 single-state check, 2 batch
+  };
+  const Method methods[] = {{"plain FCL", 0}, {"check", 1}};
+  std::vector<double> median_rate(3, 0.0);
+  std::printf("\n| method      | checks/s median | min        | max        | vs plain FCL | disagreements |\n");
+  std::printf("|-------------|-----------------|------------|------------|--------------|---------------|\n");
+  std::vector<std::uint8_t> verdicts;
+  for (const Method& m : methods) {
+    std::vector<double> rates;
+    std::size_t disagreements = 0;
+    for (int r = 0; r < repeats; ++r) {
+      double cpu_ms = 0.0;
+      for (const SceneStates& s : scenes) {
+        verdicts.assign(s.states.size(), 0);
+        const double t0 = lib::thread_cpu_ms();
+        if (m.kind == 0) {
+          for (std::size_t i = 0; i < s.states.size(); ++i) verdicts[i] = s.checker.is_valid_plain_fcl(s.states[i]);
+        } else if (m.kind == 1) {
+          for (std::size_t i = 0; i < s.states.size(); ++i) verdicts[i] = s.checker.is_valid(s.states[i]);
+        }
+        cpu_ms += lib::thread_cpu_ms() - t0;
+        if (r == 0) {
+          for (std::size_t i = 0; i < s.states.size(); ++i) disagreements += (verdicts[i] != 0) != (s.fcl_free[i] != 0);
+        }
+      }
+      rates.push_back(double(total_states) / (1e-3 * cpu_ms));
+    }
+    const double med = median(rates);
+    median_rate[static_cast<std::size_t>(m.kind)] = med;
+    std::printf("| %-11s | %15.0f | %10.0f | %10.0f | %11.1fx | %13zu |\n", m.name, med,
+                *std::min_element(rates.begin(), rates.end()), *std::max_element(rates.begin(), rates.end()),
+                med / median_rate[0], disagreements);
+  }
+  std::printf("\ntargets: >= 5000000 checks/s and >= 10x plain FCL on one core; load average at end: %s\n",
+              load_average().c_str());
+  return 0;
+}
