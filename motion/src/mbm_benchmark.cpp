@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "cgrasp/lib/cpu_time.hpp"
 #include "cgrasp/lib/time.hpp"
@@ -10,8 +11,11 @@
 namespace cgrasp::motion {
 namespace {
 
-// "start: in self-collision (forearm - wrist_2)", for the first of start and goal that is not free.
-std::string describe(const CollisionModel& model, const CheckResult& start, const CheckResult& goal) {
+// "start: in self-collision (forearm - wrist_2)", "goal: against a collision object (wrist_3 -
+// Cube_2)", for the first of start and goal that is not free; objects are named from the
+// checker that found them (null: not named).
+std::string describe(const CollisionModel& model, const CheckResult& start, const CheckResult& goal,
+                     const CollisionChecker* objects = nullptr) {
   const CheckResult& bad = !start.free() ? start : goal;
   std::string out = std::string(!start.free() ? "start: " : "goal: ") + to_string(bad.verdict);
   const auto name = [&model](int body) { return model.bodies[static_cast<std::size_t>(body)].name; };
@@ -20,6 +24,9 @@ std::string describe(const CollisionModel& model, const CheckResult& start, cons
     if (bad.verdict == StateVerdict::kSelfCollision && bad.other >= 0 &&
         static_cast<std::size_t>(bad.other) < model.bodies.size()) {
       out += " - " + name(bad.other);
+    } else if (bad.verdict == StateVerdict::kStaticObstacle && objects != nullptr && bad.other >= 0 &&
+               static_cast<std::size_t>(bad.other) < objects->static_obstacle_count()) {
+      out += " - " + objects->object(static_cast<std::size_t>(bad.other)).name;
     }
     out += ")";
   }
@@ -30,20 +37,7 @@ std::string describe(const CollisionModel& model, const CheckResult& start, cons
 
 lib::Result<CollisionChecker> exact_checker(const RobotModel& robot, const CollisionModel& model, const MbmScene& scene) {
   CGRASP_ASSIGN_OR_RETURN(CollisionChecker checker, CollisionChecker::create(robot, model, OctreeObstacles{}));
-  for (const ScenePrimitive& p : scene.primitives) {
-    switch (p.shape) {
-      case PrimitiveShape::kBox:
-        CGRASP_RETURN_IF_ERROR(checker.add_static_box(p.X_WP, p.size_m));
-        break;
-      case PrimitiveShape::kCylinder:
-        CGRASP_RETURN_IF_ERROR(checker.add_static_cylinder(p.X_WP, p.size_m.y(), p.size_m.x()));
-        break;
-      case PrimitiveShape::kSphere:
-        // The checker has no sphere; its bounding cube keeps "free" answers true.
-        CGRASP_RETURN_IF_ERROR(checker.add_static_box(p.X_WP, lib::Vector3::Constant(2.0 * p.size_m.x())));
-        break;
-    }
-  }
+  for (const ScenePrimitive& p : scene.primitives) CGRASP_RETURN_IF_ERROR(checker.add_object(to_collision_object(p)));
   return checker;
 }
 
@@ -118,12 +112,23 @@ lib::Result<MbmOutcome> MbmRunner::run_with(const MbmProblem& problem, bool plai
   MbmOutcome out;
   out.name = problem.name;
   const lib::TimePoint t0 = lib::SteadyClock::now();
-  CGRASP_ASSIGN_OR_RETURN(std::unique_ptr<PlanningScene> scene,
-                          PlanningScene::create(robot_, model_, problem.scene.primitives, config_.scene));
+  std::unique_ptr<PlanningScene> scene;
+  std::optional<CollisionChecker> objects;
+  if (config_.voxel) {
+    CGRASP_ASSIGN_OR_RETURN(scene, PlanningScene::create(robot_, model_, problem.scene.primitives, config_.scene));
+  } else {
+    CGRASP_ASSIGN_OR_RETURN(CollisionChecker c, exact_checker(robot_, model_, problem.scene));
+    objects.emplace(std::move(c));
+  }
   out.scene_build_s = std::chrono::duration<double>(lib::SteadyClock::now() - t0).count();
-  const CollisionChecker& checker = scene->checker();
+  const CollisionChecker& checker = config_.voxel ? scene->checker() : *objects;
   const CheckResult start = checker.check(problem.request.start_rad);
   const CheckResult goal = checker.check(problem.request.goal_rad);
+  if (!config_.voxel && (!start.free() || !goal.free())) {
+    out.invalid_reason = describe(model_, start, goal, &checker);
+    out.invalid_exact = true;
+    return out;
+  }
   if (!start.free() || !goal.free()) {
     out.invalid_reason = describe(model_, start, goal);
     // The same states against the primitives themselves: separates what the voxels' growth
@@ -132,7 +137,7 @@ lib::Result<MbmOutcome> MbmRunner::run_with(const MbmProblem& problem, bool plai
     const CheckResult exact_start = exact.check(problem.request.start_rad);
     const CheckResult exact_goal = exact.check(problem.request.goal_rad);
     out.invalid_exact = !exact_start.free() || !exact_goal.free();
-    out.invalid_reason += out.invalid_exact ? "; exact primitives: " + describe(model_, exact_start, exact_goal)
+    out.invalid_reason += out.invalid_exact ? "; exact primitives: " + describe(model_, exact_start, exact_goal, &exact)
                                             : "; free against the exact primitives (voxel growth)";
     return out;
   }

@@ -88,6 +88,7 @@ TEST(MbmBenchmark, InvalidProblemsNameVoxelsOrModel) {
   ASSERT_NE(problems, nullptr);
   MbmRunConfig config;
   config.open_fingers = false;          // mbm->model has them already
+  config.voxel = true;
   config.scene.voxel_m = 0.01;
   config.scene.clearance_cell_m = 0.0;  // validity only: no clearance grid
   auto runner = MbmRunner::create(mbm->robot, mbm->model, config);
@@ -114,6 +115,40 @@ TEST(MbmBenchmark, InvalidProblemsNameVoxelsOrModel) {
   EXPECT_EQ(invalid, 8u);  // at 1 cm the finger pads sit within a voxel of the objects (41 of 100)
 }
 
+// With the primitives as exact collision objects (the runner's default) every table_pick start
+// and goal is free, and the only bookshelf problems refused are the three goals our capsules
+// put in self-collision, named so by the runner.
+TEST(MbmBenchmark, ExactObjectsRefuseOnlyTheModelsOwnCollisions) {
+  CGRASP_REQUIRE_DATA(urdf, "mbm_ur5/ur5_robotiq85.urdf");
+  CGRASP_REQUIRE_DATA(table, "mbm_ur5/table_pick_ur5");
+  CGRASP_REQUIRE_DATA(shelf, "mbm_ur5/bookshelf_small_ur5");
+  const auto mbm = load(urdf);
+  ASSERT_TRUE(mbm.has_value());
+  MbmRunConfig config;
+  config.open_fingers = false;
+  auto runner = MbmRunner::create(mbm->robot, mbm->model, config);
+  ASSERT_TRUE(runner.ok());
+  std::set<std::string> refused;
+  for (const auto& folder : {table, shelf}) {
+    const std::vector<MbmProblem>* problems = family(folder);
+    ASSERT_NE(problems, nullptr);
+    for (const MbmProblem& p : *problems) {
+      auto exact = exact_checker(mbm->robot, mbm->model, p.scene);
+      ASSERT_TRUE(exact.ok());
+      if (exact->is_valid(p.request.start_rad) && exact->is_valid(p.request.goal_rad)) continue;
+      refused.insert(p.name);
+      auto outcome = (*runner)->run(p);
+      ASSERT_TRUE(outcome.ok());
+      EXPECT_FALSE(outcome->valid) << p.name;
+      EXPECT_TRUE(outcome->invalid_exact) << p.name;
+      EXPECT_EQ(outcome->invalid_reason, "goal: in self-collision (forearm_tube - wrist_3)") << p.name;
+    }
+  }
+  const std::set<std::string> expected = {"bookshelf_small_ur5/0015", "bookshelf_small_ur5/0022",
+                                          "bookshelf_small_ur5/0042"};
+  EXPECT_EQ(refused, expected);
+}
+
 // The six bookshelf problems no planner solved with the single 0.05 m forearm capsule (their
 // goals lie beyond wrist 2 passing over the forearm) are planned now.
 TEST(MbmBenchmark, BookshelfGoalsBeyondTheForearmArePlanned) {
@@ -125,6 +160,7 @@ TEST(MbmBenchmark, BookshelfGoalsBeyondTheForearmArePlanned) {
   ASSERT_NE(problems, nullptr);
   MbmRunConfig config;
   config.open_fingers = false;
+  config.voxel = true;
   config.scene.voxel_m = 0.01;
   config.plan.time_limit_s = 20.0;  // typically milliseconds; generous for ASan and a loaded machine
   auto runner = MbmRunner::create(mbm->robot, mbm->model, config);

@@ -205,6 +205,7 @@ struct MbmOptions {
   std::string urdf;
   std::string collision = default_robot();
   std::string planner = "BiTRRT";
+  bool voxel = false;  // --voxel given: the octree of the primitives instead of the primitives
   double voxel_m = 0.01;
   double time_limit_s = 2.0;
   int searches = 1;
@@ -227,6 +228,7 @@ int plan_mbm(const MbmOptions& o) {
   config.planner.planner = o.planner;
   config.planner.parallel_searches = o.searches;
   config.plan.time_limit_s = o.time_limit_s;
+  config.voxel = o.voxel;
   config.scene.voxel_m = o.voxel_m;
   auto runner = MbmRunner::create(*robot, *model, config);
   if (!runner.ok()) return app::report_error(cmd, runner.status(), o.json);
@@ -256,14 +258,16 @@ int plan_mbm(const MbmOptions& o) {
   }
   const MbmSummary s = summarize(outcomes);
   if (o.json) {
-    app::print_json({{"status", "ok"}, {"planner", o.planner}, {"voxel_m", o.voxel_m}, {"problems", s.problems},
+    app::print_json({{"status", "ok"}, {"planner", o.planner}, {"scene", o.voxel ? "voxel" : "objects"},
+                     {"voxel_m", o.voxel ? json(o.voxel_m) : json(nullptr)}, {"problems", s.problems},
                      {"valid", s.valid}, {"invalid", s.problems - s.valid}, {"solved", s.solved},
                      {"plan_median_ms", s.plan_median_ms}, {"plan_p95_ms", s.plan_p95_ms},
                      {"total_median_ms", s.total_median_ms}, {"total_p95_ms", s.total_p95_ms}, {"runs", rows}});
   } else {
-    std::printf("%zu problems, %zu invalid under our geometry (not counted), %zu/%zu valid solved; plan median %.2f ms "
-                "p95 %.2f ms; plan+simplify median %.2f ms p95 %.2f ms\n",
-                s.problems, s.problems - s.valid, s.solved, s.valid, s.plan_median_ms, s.plan_p95_ms, s.total_median_ms,
+    std::printf("%s: %zu problems, %zu invalid under our geometry (not counted), %zu/%zu valid solved; plan median "
+                "%.2f ms p95 %.2f ms; plan+simplify median %.2f ms p95 %.2f ms\n",
+                o.voxel ? "octree of the primitives" : "primitives as exact collision objects", s.problems,
+                s.problems - s.valid, s.solved, s.valid, s.plan_median_ms, s.plan_p95_ms, s.total_median_ms,
                 s.total_p95_ms);
   }
   return 0;
@@ -389,11 +393,17 @@ const cgrasp::app::CommandRegistration kPlan{"plan", [](CLI::App& root) {
   mbm->add_option("--urdf", mo->urdf, "Robot URDF (default: DIR/../ur5_robotiq85.urdf)");
   mbm->add_option("--collision", mo->collision, "Robot YAML whose collision section models the arm");
   mbm->add_option("--planner", mo->planner, "OMPL planner name");
-  mbm->add_option("--voxel", mo->voxel_m, "Octree voxel size (m)")->check(app::number_in(0.001, 1.0));
+  auto* voxel = mbm->add_option("--voxel", mo->voxel_m,
+                                "Plan against an octree of the primitives at this voxel size (m) instead of the "
+                                "primitives themselves")
+                    ->check(app::number_in(0.001, 1.0));
   mbm->add_option("--time-limit", mo->time_limit_s, "Planning time limit per problem (s)")->check(app::number_in(0.001, 3600.0));
   mbm->add_option("--searches", mo->searches, "Searches racing on their own threads (the first path wins)")->check(CLI::Range(1, kMaxParallelSearches));
   mbm->add_flag("--json", mo->json, "Print as JSON on stdout");
-  mbm->callback([mo] { cgrasp::app::set_exit_code(plan_mbm(*mo)); });
+  mbm->callback([mo, voxel] {
+    mo->voxel = voxel->count() > 0;
+    cgrasp::app::set_exit_code(plan_mbm(*mo));
+  });
 
   auto* bench = cmd->add_subcommand("bench", "The paper's planner comparison (OMPL benchmark log + PNG plots)");
   auto bo = std::make_shared<BenchOptions>();

@@ -4,7 +4,10 @@
 // RRTConnect, each with the joint-step baseline (every 0.01 rad checked, search always), the
 // default (sweep steps, certified free stretches on the scene's clearance grid, straight
 // segment first) and the default with two searches racing on the two cores (race2). The scene
-// build (octree, clearance grid) is not planning time; its median is printed. Invalid problems (start or goal colliding under our geometry) are counted apart,
+// build (octree, clearance grid) is not planning time; its median is printed. Scenes: octree (the
+// primitives voxelised, the default before collision objects), objects (the primitives as exact
+// collision objects, `cgrasp plan mbm`'s default) and plain FCL (the same objects, every check by
+// fcl::collide). Invalid problems (start or goal colliding under our geometry) are counted apart,
 // split into those free against the exact primitives (the voxels' growth) and those the robot
 // model itself refuses, which are named with their reason. RRTConnect runs with
 // MbmRunConfig::rrtconnect_range_rad. CGRASP_BENCH_RETRY_S=T plans every unsolved problem of the default variants
@@ -63,7 +66,8 @@ int main(int argc, char** argv) {
               "wins. Times over solved problems; plan/total = search / search + simplify (wall), call = the whole\n"
               "plan() call (wall, and CPU of every thread); checks = median exact checks of a query (both searches'),\n"
               "simpl = median of those the simplification made.\n");
-  std::printf("%-20s %-10s %-7s %5s %6s %6s %5s %15s %15s %9s %15s %7s %6s %6s %7s\n", "family", "planner", "checks",
+  std::printf("%-20s %-10s %-7s %-9s %5s %6s %6s %5s %15s %15s %9s %15s %7s %6s %6s %7s\n", "family", "planner", "checks",
+              "scene",
               "valid", "solved", "%", "direct", "plan med/p95", "total med/p95", "call wall", "call cpu med/p95",
               "checks", "simpl", "len", "build");
   for (const char* family : {"table_pick_ur5", "bookshelf_small_ur5"}) {
@@ -78,10 +82,17 @@ int main(int argc, char** argv) {
       const char* planner;
       bool faster;  // sweep steps + straight segment first; off = the joint-step baseline
       int searches = 1;  // PlannerConfig::parallel_searches ("race2": two racing searches)
+      bool voxel = true;  // the octree of the primitives; false: the primitives as collision objects
+      bool plain_fcl = false;  // checks by plain fcl::collide (MbmRunner::run_plain_fcl)
     };
-    const Variant variants[] = {Variant{"BiTRRT", false}, Variant{"BiTRRT", true}, Variant{"BiTRRT", true, 2},
-                                Variant{"RRTConnect", false}, Variant{"RRTConnect", true},
-                                Variant{"RRTConnect", true, 2}};
+    const Variant variants[] = {Variant{"BiTRRT", false},
+                                Variant{"BiTRRT", true},
+                                Variant{"BiTRRT", true, 1, false},
+                                Variant{"BiTRRT", true, 1, false, true},
+                                Variant{"BiTRRT", true, 2, false},
+                                Variant{"RRTConnect", true},
+                                Variant{"RRTConnect", true, 1, false},
+                                Variant{"RRTConnect", true, 2, false}};
     for (const Variant& v : variants) {
       const char* planner = v.planner;
       MbmRunConfig config;
@@ -93,6 +104,7 @@ int main(int argc, char** argv) {
       config.sweep_steps = v.faster;
       config.free_stretches = v.faster;
       config.scene.voxel_m = voxel_m;
+      config.voxel = v.voxel;
       auto runner = MbmRunner::create(*robot, *model, config);
       if (!runner.ok()) {
         std::printf("error: %s\n", runner.status().to_string().c_str());
@@ -104,13 +116,13 @@ int main(int argc, char** argv) {
       for (std::size_t k = 0; k < problems->size() * std::size_t(repeats); ++k) {
         const MbmProblem& p = (*problems)[k % problems->size()];
         const bool first_run = k < problems->size();
-        auto o = (*runner)->run(p);
+        auto o = v.plain_fcl ? (*runner)->run_plain_fcl(p) : (*runner)->run(p);
         if (!o.ok()) {
           std::printf("error: %s: %s\n", p.name.c_str(), o.status().to_string().c_str());
           return 1;
         }
         // Invalid for the robot model itself (not only for the voxels): always named, once per family.
-        if (!o->valid && first_run && ((o->invalid_exact && &v == &variants[0]) || std::getenv("CGRASP_BENCH_VERBOSE"))) {
+        if (!o->valid && first_run && ((o->invalid_exact && &v == &variants[2]) || std::getenv("CGRASP_BENCH_VERBOSE"))) {
           std::printf("  invalid %s: %s\n", o->name.c_str(), o->invalid_reason.c_str());
         }
         if (o->valid && !o->status.ok()) {
@@ -143,8 +155,13 @@ int main(int argc, char** argv) {
                     "  (free against the exact primitives), %zu against the exact primitives too (named above)\n",
                     family, (s.problems - s.valid) / r, s.problems / r, (s.problems - s.valid - exact) / r, exact / r);
       }
-      std::printf("%-20s %-10s %-7s %5zu %6zu %5.1f%% %5zu %7.2f/%7.1f %7.2f/%7.1f %8.2fms %7.2f/%7.1f %7.0f %6.0f %6.2f %5.0fms\n",
-                  family, planner, v.searches > 1 ? "race2" : v.faster ? "stretch" : "joint", s.valid, s.solved,
+      if (&v == &variants[2]) {
+        std::printf("  %s, objects: %zu of %zu invalid (start or goal collides with the primitives or itself, named above)\n",
+                    family, (s.problems - s.valid) / std::size_t(repeats), s.problems / std::size_t(repeats));
+      }
+      std::printf("%-20s %-10s %-7s %-9s %5zu %6zu %5.1f%% %5zu %7.2f/%7.1f %7.2f/%7.1f %8.2fms %7.2f/%7.1f %7.0f %6.0f %6.2f %5.0fms\n",
+                  family, planner, v.searches > 1 ? "race2" : v.faster ? "stretch" : "joint",
+                  v.voxel ? "octree" : v.plain_fcl ? "plain FCL" : "objects", s.valid, s.solved,
                   s.valid ? 100.0 * s.solved / s.valid : 0.0, direct, s.plan_median_ms, s.plan_p95_ms,
                   s.total_median_ms, s.total_p95_ms, s.call_wall_median_ms, s.call_cpu_median_ms, s.call_cpu_p95_ms,
                   s.checks_median, s.simplify_checks_median, s.length_median_rad, percentile(build_ms, 0.5));

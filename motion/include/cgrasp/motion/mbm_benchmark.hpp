@@ -1,7 +1,8 @@
 // Plans MotionBenchMaker problems (mbm_problem.hpp) the way `cgrasp plan mbm` and
-// tests/bench/motion/mbm_bench.cpp report them: per problem, build the scene's octree, check
-// the start and goal under our geometry (colliding ones make the problem invalid: counted,
-// not failures), plan with the named planner, simplify, and time both.
+// tests/bench/motion/mbm_bench.cpp report them: per problem, build the scene's checker (its
+// primitives as exact collision objects, or in voxel mode an octree of them), check the start
+// and goal under our geometry (colliding ones make the problem invalid, named with the reason:
+// counted, not failures), plan with the named planner, simplify, and time both.
 // Init/per-request code: allocates (scene, OMPL).
 #pragma once
 
@@ -25,8 +26,8 @@ namespace cgrasp::motion {
 // inherit the block's self-collision pairs. Unchanged when there is no body named "fingers".
 [[nodiscard]] CollisionModel with_open_fingers(const CollisionModel& model, double pad_m = 0.02);
 
-// A checker of the robot against the scene's primitives themselves (static boxes and cylinders,
-// no octree, no voxel growth); a sphere enters as its bounding cube (so "free" stays true).
+// A checker of the robot against the scene's primitives themselves as collision objects (boxes,
+// cylinders, spheres; no octree, no voxel growth).
 // For telling invalid problems that the voxels make invalid from those the robot model makes
 // invalid. Init time: allocates.
 [[nodiscard]] lib::Result<CollisionChecker> exact_checker(const RobotModel& robot, const CollisionModel& model,
@@ -42,7 +43,10 @@ struct MbmRunConfig {
   // (0.3 rad: 2,433; 1 rad: 3,029 and 2 unsolved). BiTRRT's automatic range here is 0.539 rad.
   double rrtconnect_range_rad = 0.5;
   PlanOptions plan;                 // time limit, simplification
-  PlanningSceneConfig scene;        // voxel size
+  // The scene's primitives as collision objects, checked exactly (the default); true: as an
+  // octree of scene.voxel_m voxels (PlanningScene), which grows every obstacle by up to a voxel.
+  bool voxel = false;
+  PlanningSceneConfig scene;        // voxel size (voxel mode)
   // Segment steps scaled by how far the arm moves (PlannerConfig::sweep_radius_m from the
   // robot and its bodies); off = steps of motion_resolution_rad in joint space.
   bool sweep_steps = true;
@@ -58,9 +62,11 @@ struct MbmRunConfig {
 struct MbmOutcome {
   std::string name;
   bool valid = false;               // start and goal free under our geometry
-  // "goal: against the map (finger_left); free against the exact primitives (voxel growth)",
-  // "goal: in self-collision (forearm_tube - wrist_3); exact primitives: ..." (same states
-  // checked against the scene's primitives themselves, exact_checker()).
+  // Exact mode: "start: in self-collision (forearm_tube - wrist_3)", "goal: against a collision
+  // object (finger_left - Cube_3)". Voxel mode:
+  //   "goal: against the map (finger_left); free against the exact primitives (voxel growth)",
+  //   "goal: in self-collision (forearm_tube - wrist_3); exact primitives: ..." (same states
+  //   checked against the scene's primitives themselves, exact_checker()).
   std::string invalid_reason;
   bool invalid_exact = false;       // start or goal collides with the exact primitives too
   lib::Status status;               // of plan() when valid
