@@ -256,8 +256,8 @@ struct CollisionChecker::Impl {
   [[nodiscard]] lib::Vector3 piece_point(std::size_t i, int p) const noexcept {
     return core[i].a_S + (core[i].b_S - core[i].a_S) * kPieceAt[static_cast<std::size_t>(p)];
   }
-  static constexpr std::array<double, kPieces + 1> kPieceAt = {0.0, 1.0 / 16, 1.0 / 8, 1.0 / 4, 1.0 / 2,
-                                                              3.0 / 4, 7.0 / 8, 15.0 / 16, 1.0};
+  static constexpr std::array<double, kPieces + 1> kPieceAt = {0.0,     1.0 / 16, 1.0 / 8,   1.0 / 4, 1.0 / 2,
+                                                               3.0 / 4, 7.0 / 8,  15.0 / 16, 1.0};
 
   // A body's clearance core: a segment (shape frame) and radius enclosing the body.
   struct Core {
@@ -529,8 +529,8 @@ lib::Status CollisionChecker::add_static_box(const lib::Isometry3& X_WO, const l
 
 lib::Status CollisionChecker::add_static_cylinder(const lib::Isometry3& X_WO, double radius_m,
                                                   double length_m) {
-  return add_object(CollisionObject::cylinder("cylinder " + std::to_string(impl_->obstacles.size()), X_WO,
-                                              radius_m, length_m));
+  return add_object(
+      CollisionObject::cylinder("cylinder " + std::to_string(impl_->obstacles.size()), X_WO, radius_m, length_m));
 }
 
 const CollisionObject& CollisionChecker::object(std::size_t k) const noexcept {

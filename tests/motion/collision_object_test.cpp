@@ -133,8 +133,8 @@ TEST(CollisionObject, CheckAllocatesNothing) {
   // More objects than one packet pass holds, so the chunked cull runs more than once.
   for (int k = 0; k < 20; ++k) {
     const double a = 0.3 * k;
-    ASSERT_TRUE(checker->add_object(CollisionObject::sphere("ball", {0.6 * std::cos(a), 0.6 * std::sin(a), 0.3}, 0.05))
-                    .ok());
+    ASSERT_TRUE(
+        checker->add_object(CollisionObject::sphere("ball", {0.6 * std::cos(a), 0.6 * std::sin(a), 0.3}, 0.05)).ok());
   }
   std::mt19937_64 rng(33);
   std::vector<JointVector> states(2000);

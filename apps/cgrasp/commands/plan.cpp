@@ -258,17 +258,25 @@ int plan_mbm(const MbmOptions& o) {
   }
   const MbmSummary s = summarize(outcomes);
   if (o.json) {
-    app::print_json({{"status", "ok"}, {"planner", o.planner}, {"scene", o.voxel ? "voxel" : "objects"},
-                     {"voxel_m", o.voxel ? json(o.voxel_m) : json(nullptr)}, {"problems", s.problems},
-                     {"valid", s.valid}, {"invalid", s.problems - s.valid}, {"solved", s.solved},
-                     {"plan_median_ms", s.plan_median_ms}, {"plan_p95_ms", s.plan_p95_ms},
-                     {"total_median_ms", s.total_median_ms}, {"total_p95_ms", s.total_p95_ms}, {"runs", rows}});
+    app::print_json({{"status", "ok"},
+                     {"planner", o.planner},
+                     {"scene", o.voxel ? "voxel" : "objects"},
+                     {"voxel_m", o.voxel ? json(o.voxel_m) : json(nullptr)},
+                     {"problems", s.problems},
+                     {"valid", s.valid},
+                     {"invalid", s.problems - s.valid},
+                     {"solved", s.solved},
+                     {"plan_median_ms", s.plan_median_ms},
+                     {"plan_p95_ms", s.plan_p95_ms},
+                     {"total_median_ms", s.total_median_ms},
+                     {"total_p95_ms", s.total_p95_ms},
+                     {"runs", rows}});
   } else {
-    std::printf("%s: %zu problems, %zu invalid under our geometry (not counted), %zu/%zu valid solved; plan median "
-                "%.2f ms p95 %.2f ms; plan+simplify median %.2f ms p95 %.2f ms\n",
-                o.voxel ? "octree of the primitives" : "primitives as exact collision objects", s.problems,
-                s.problems - s.valid, s.solved, s.valid, s.plan_median_ms, s.plan_p95_ms, s.total_median_ms,
-                s.total_p95_ms);
+    std::printf(
+        "%s: %zu problems, %zu invalid under our geometry (not counted), %zu/%zu valid solved; plan median "
+        "%.2f ms p95 %.2f ms; plan+simplify median %.2f ms p95 %.2f ms\n",
+        o.voxel ? "octree of the primitives" : "primitives as exact collision objects", s.problems,
+        s.problems - s.valid, s.solved, s.valid, s.plan_median_ms, s.plan_p95_ms, s.total_median_ms, s.total_p95_ms);
   }
   return 0;
 }

@@ -66,10 +66,9 @@ int main(int argc, char** argv) {
               "wins. Times over solved problems; plan/total = search / search + simplify (wall), call = the whole\n"
               "plan() call (wall, and CPU of every thread); checks = median exact checks of a query (both searches'),\n"
               "simpl = median of those the simplification made.\n");
-  std::printf("%-20s %-10s %-7s %-9s %5s %6s %6s %5s %15s %15s %9s %15s %7s %6s %6s %7s\n", "family", "planner", "checks",
-              "scene",
-              "valid", "solved", "%", "direct", "plan med/p95", "total med/p95", "call wall", "call cpu med/p95",
-              "checks", "simpl", "len", "build");
+  std::printf("%-20s %-10s %-7s %-9s %5s %6s %6s %5s %15s %15s %9s %15s %7s %6s %6s %7s\n", "family", "planner",
+              "checks", "scene", "valid", "solved", "%", "direct", "plan med/p95", "total med/p95", "call wall",
+              "call cpu med/p95", "checks", "simpl", "len", "build");
   for (const char* family : {"table_pick_ur5", "bookshelf_small_ur5"}) {
     const auto folder = test::data_file(std::string("mbm_ur5/") + family);
     if (!folder) continue;
@@ -82,7 +81,7 @@ int main(int argc, char** argv) {
       const char* planner;
       bool faster;  // sweep steps + straight segment first; off = the joint-step baseline
       int searches = 1;  // PlannerConfig::parallel_searches ("race2": two racing searches)
-      bool voxel = true;  // the octree of the primitives; false: the primitives as collision objects
+      bool voxel = true;       // the octree of the primitives; false: the primitives as collision objects
       bool plain_fcl = false;  // checks by plain fcl::collide (MbmRunner::run_plain_fcl)
     };
     const Variant variants[] = {Variant{"BiTRRT", false},
@@ -122,7 +121,8 @@ int main(int argc, char** argv) {
           return 1;
         }
         // Invalid for the robot model itself (not only for the voxels): always named, once per family.
-        if (!o->valid && first_run && ((o->invalid_exact && &v == &variants[2]) || std::getenv("CGRASP_BENCH_VERBOSE"))) {
+        if (!o->valid && first_run &&
+            ((o->invalid_exact && &v == &variants[2]) || std::getenv("CGRASP_BENCH_VERBOSE"))) {
           std::printf("  invalid %s: %s\n", o->name.c_str(), o->invalid_reason.c_str());
         }
         if (o->valid && !o->status.ok()) {
@@ -156,15 +156,23 @@ int main(int argc, char** argv) {
                     family, (s.problems - s.valid) / r, s.problems / r, (s.problems - s.valid - exact) / r, exact / r);
       }
       if (&v == &variants[2]) {
-        std::printf("  %s, objects: %zu of %zu invalid (start or goal collides with the primitives or itself, named above)\n",
-                    family, (s.problems - s.valid) / std::size_t(repeats), s.problems / std::size_t(repeats));
+        std::printf(
+            "  %s, objects: %zu of %zu invalid (start or goal collides with the primitives or itself, named above)\n",
+            family, (s.problems - s.valid) / std::size_t(repeats), s.problems / std::size_t(repeats));
       }
-      std::printf("%-20s %-10s %-7s %-9s %5zu %6zu %5.1f%% %5zu %7.2f/%7.1f %7.2f/%7.1f %8.2fms %7.2f/%7.1f %7.0f %6.0f %6.2f %5.0fms\n",
-                  family, planner, v.searches > 1 ? "race2" : v.faster ? "stretch" : "joint",
-                  v.voxel ? "octree" : v.plain_fcl ? "plain FCL" : "objects", s.valid, s.solved,
-                  s.valid ? 100.0 * s.solved / s.valid : 0.0, direct, s.plan_median_ms, s.plan_p95_ms,
-                  s.total_median_ms, s.total_p95_ms, s.call_wall_median_ms, s.call_cpu_median_ms, s.call_cpu_p95_ms,
-                  s.checks_median, s.simplify_checks_median, s.length_median_rad, percentile(build_ms, 0.5));
+      std::printf(
+          "%-20s %-10s %-7s %-9s %5zu %6zu %5.1f%% %5zu %7.2f/%7.1f %7.2f/%7.1f %8.2fms %7.2f/%7.1f %7.0f %6.0f %6.2f "
+          "%5.0fms\n",
+          family, planner,
+          v.searches > 1 ? "race2"
+          : v.faster     ? "stretch"
+                         : "joint",
+          v.voxel       ? "octree"
+          : v.plain_fcl ? "plain FCL"
+                        : "objects",
+          s.valid, s.solved, s.valid ? 100.0 * s.solved / s.valid : 0.0, direct, s.plan_median_ms, s.plan_p95_ms,
+          s.total_median_ms, s.total_p95_ms, s.call_wall_median_ms, s.call_cpu_median_ms, s.call_cpu_p95_ms,
+          s.checks_median, s.simplify_checks_median, s.length_median_rad, percentile(build_ms, 0.5));
       std::fflush(stdout);
     }
   }

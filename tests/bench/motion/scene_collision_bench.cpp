@@ -108,10 +108,11 @@ int main(int argc, char** argv) {
     total_states += s.states.size();
     for (const std::uint8_t f : s.fcl_free) fcl_free += f;
   }
-  std::printf("scenes: %zu (%.1f objects each on average); robot: %zu bodies, %zu self pairs; %zu uniform states, "
-              "%zu free for plain FCL; %d repeats; load average at start: %s\n",
-              scenes.size(), double(objects) / double(scenes.size()), model.bodies.size(), model.self_pairs.size(),
-              total_states, fcl_free, repeats, load_average().c_str());
+  std::printf(
+      "scenes: %zu (%.1f objects each on average); robot: %zu bodies, %zu self pairs; %zu uniform states, "
+      "%zu free for plain FCL; %d repeats; load average at start: %s\n",
+      scenes.size(), double(objects) / double(scenes.size()), model.bodies.size(), model.self_pairs.size(),
+      total_states, fcl_free, repeats, load_average().c_str());
 
   struct Method {
     const char* name;

@@ -46,7 +46,7 @@ struct MbmRunConfig {
   // The scene's primitives as collision objects, checked exactly (the default); true: as an
   // octree of scene.voxel_m voxels (PlanningScene), which grows every obstacle by up to a voxel.
   bool voxel = false;
-  PlanningSceneConfig scene;        // voxel size (voxel mode)
+  PlanningSceneConfig scene;  // voxel size (voxel mode)
   // Segment steps scaled by how far the arm moves (PlannerConfig::sweep_radius_m from the
   // robot and its bodies); off = steps of motion_resolution_rad in joint space.
   bool sweep_steps = true;
