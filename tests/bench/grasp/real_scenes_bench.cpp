@@ -3,7 +3,10 @@
 // estimate), judged against the full-resolution points and their labels where the file has
 // them (tests/common/grasp_judge.hpp). Per scene: objects found, the verdict, and the median
 // and p99 wall time of plan() over the runs, stopping at the first object with a grasp (as a
-// pick does), beside the same plan() searching every object (as the tool lists them).
+// pick does), beside the same plan() searching every object (as the tool lists them). A second
+// table gives the median CPU time of each stage of the first-object plan() (GraspPlanner's
+// cpu_times: what a stage cost while it held a core, so it shows where the time goes also
+// while other work shares the machine), its total and its wall total.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -45,6 +48,11 @@ int main(int argc, char** argv) {
               "every ms", "ratio", "verdict");
   std::size_t held = 0, labelled = 0, labelled_held = 0;
   std::vector<double> medians;
+  struct StageRow {
+    std::string scene;
+    double crop, voxel, planes, cluster, unseen, normals, search, cpu, wall;
+  };
+  std::vector<StageRow> stage_rows;
   for (const auto& file : files) {
     auto cloud = hal::load_pcd(file);
     if (!cloud.ok()) {
@@ -61,12 +69,24 @@ int main(int argc, char** argv) {
     in.height = cloud->organized() ? cloud->height : 1;
     in.p_camera_F = cloud->viewpoint.translation();
     in.camera_is_measured = false;
-    std::vector<double> first_ms, every_ms;
+    std::vector<double> first_ms, every_ms, cpu_ms;
+    std::vector<double> crop_ms, voxel_ms, planes_ms, cluster_ms, unseen_ms, normals_ms, search_ms;
     bool first_found = false, every_found = false;
     for (int run = 0; run <= runs; ++run) {
       in.search_every_object = false;
       first_found = (*planner)->plan(in, lib::Deadline::never()).ok();
-      if (run > 0) first_ms.push_back((*planner)->last().times.total_ms);
+      if (run > 0) {
+        const grasp::StageTimes& t = (*planner)->last().cpu_times;
+        first_ms.push_back((*planner)->last().times.total_ms);
+        cpu_ms.push_back(t.total_ms);
+        crop_ms.push_back(t.crop_ms);
+        voxel_ms.push_back(t.voxel_ms);
+        planes_ms.push_back(t.planes_ms);
+        cluster_ms.push_back(t.cluster_ms);
+        unseen_ms.push_back(t.unseen_ms);
+        normals_ms.push_back(t.normals_ms);
+        search_ms.push_back(t.search_ms);
+      }
       in.search_every_object = true;
       every_found = (*planner)->plan(in, lib::Deadline::never()).ok();  // the same grasp when found (re-searched)
       if (run > 0) every_ms.push_back((*planner)->last().times.total_ms);
@@ -90,13 +110,28 @@ int main(int argc, char** argv) {
     labelled_held += has_labels && ok;
     const double med = quantile(first_ms, 0.5), every = quantile(every_ms, 0.5);
     medians.push_back(med);
+    stage_rows.push_back({file.filename().string(), quantile(crop_ms, 0.5), quantile(voxel_ms, 0.5),
+                          quantile(planes_ms, 0.5), quantile(cluster_ms, 0.5), quantile(unseen_ms, 0.5),
+                          quantile(normals_ms, 0.5), quantile(search_ms, 0.5), quantile(cpu_ms, 0.5), med});
     std::printf("%-42s %7zu %5zu %4s %-9s %9.2f %9.2f %10.2f %6.2f  %s%s\n", file.filename().c_str(), cloud->points.size(),
                 last.objects.size(), r.ok() ? std::to_string(last.object_index).c_str() : "-",
                 last.viewpoint.estimated ? "estimated" : "given", med, quantile(first_ms, 0.99), every,
                 med > 0 ? every / med : 0.0, has_labels ? "[labelled] " : "", verdict.c_str());
   }
-  std::printf("held: %zu of %zu captures (%.0f%%), %zu of %zu labelled; median of the scene medians %.2f ms\n", held,
-              files.size(), 100.0 * static_cast<double>(held) / static_cast<double>(files.size()), labelled_held, labelled,
-              quantile(medians, 0.5));
+  std::printf(
+      "\nmedian CPU ms per stage of the first-object plan() (unseen: unseen parts and obstacle index), its CPU and "
+      "wall total\n");
+  std::printf("%-42s %6s %6s %6s %6s %6s %6s %6s %7s %7s\n", "scene", "crop", "voxel", "planes", "clust", "unseen",
+              "normal", "search", "cpu", "wall");
+  for (const StageRow& s : stage_rows) {
+    std::printf("%-42s %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %7.2f %7.2f\n", s.scene.c_str(), s.crop, s.voxel,
+                s.planes, s.cluster, s.unseen, s.normals, s.search, s.cpu, s.wall);
+  }
+  std::vector<double> cpu_medians;
+  for (const StageRow& s : stage_rows) cpu_medians.push_back(s.cpu);
+  std::printf(
+      "held: %zu of %zu captures (%.0f%%), %zu of %zu labelled; median of the scene medians %.2f ms (CPU %.2f ms)\n",
+      held, files.size(), 100.0 * static_cast<double>(held) / static_cast<double>(files.size()), labelled_held,
+      labelled, quantile(medians, 0.5), quantile(cpu_medians, 0.5));
   return 0;
 }
