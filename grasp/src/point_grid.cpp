@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <limits>
 
 namespace cgrasp::grasp {
 
@@ -10,13 +11,15 @@ CellHash::CellHash(std::size_t max_cells)
     : max_cells_(std::max<std::size_t>(max_cells, 1)) {
   table_size_ = std::bit_ceil(2 * max_cells_);
   slots_ = std::make_unique<Slot[]>(table_size_);
-  used_slots_ = std::make_unique<std::uint32_t[]>(max_cells_);
   mask_ = table_size_ - 1;
   limit_ = max_cells_;
 }
 
 void CellHash::reset(std::size_t expected_cells) noexcept {
-  for (std::size_t i = 0; i < size_; ++i) slots_[used_slots_[i]].value = -1;  // only the slots used
+  if (++generation_ == 0) {  // after 2^32 - 1 resets: clear once, so that no old slot matches
+    for (std::size_t i = 0; i < table_size_; ++i) slots_[i].generation = 0;
+    generation_ = 1;
+  }
   size_ = 0;
   limit_ = std::clamp<std::size_t>(expected_cells, 1, max_cells_);
   mask_ = std::min(table_size_, std::bit_ceil(2 * limit_)) - 1;  // load factor <= 1/2
@@ -25,11 +28,9 @@ void CellHash::reset(std::size_t expected_cells) noexcept {
 std::int32_t CellHash::find_or_insert(std::uint64_t key) noexcept {
   for (std::size_t s = home(key);; s = (s + 1) & mask_) {
     Slot& slot = slots_[s];
-    if (slot.value < 0) {
+    if (slot.generation != generation_) {
       if (size_ == limit_) return -1;
-      slot.key = key;
-      slot.value = static_cast<std::int32_t>(size_);
-      used_slots_[size_] = static_cast<std::uint32_t>(s);
+      slot = Slot{key, static_cast<std::int32_t>(size_), generation_};
       return static_cast<std::int32_t>(size_++);
     }
     if (slot.key == key) return slot.value;
@@ -38,14 +39,19 @@ std::int32_t CellHash::find_or_insert(std::uint64_t key) noexcept {
 
 PointGrid::PointGrid(std::size_t max_points)
     : hash_(max_points),
-      dense_(std::make_unique<std::int32_t[]>(std::max<std::size_t>(kDenseCellsPerPoint * max_points, 1))),
-      dense_capacity_(kDenseCellsPerPoint * max_points),
+      // Entries are indexed by 32 bits (dense_written_).
+      dense_capacity_(
+          std::min<std::size_t>(kDenseCellsPerPoint * max_points, std::numeric_limits<std::uint32_t>::max())),
+      dense_(std::make_unique<std::int32_t[]>(std::max<std::size_t>(dense_capacity_, 1))),
+      dense_written_(std::make_unique<std::uint32_t[]>(std::max<std::size_t>(max_points, 1))),
       cell_ijk_(std::make_unique<Eigen::Vector3i[]>(std::max<std::size_t>(max_points, 1))),
       point_cell_(std::make_unique<std::uint32_t[]>(std::max<std::size_t>(max_points, 1))),
       cell_start_(std::make_unique<std::uint32_t[]>(max_points + 2)),
       sorted_(std::make_unique<std::uint32_t[]>(std::max<std::size_t>(max_points, 1))),
       sorted_points_(std::make_unique<Eigen::Vector3f[]>(std::max<std::size_t>(max_points, 1))),
-      max_points_(max_points) {}
+      max_points_(max_points) {
+  std::fill(dense_.get(), dense_.get() + dense_capacity_, -1);
+}
 
 namespace {
 lib::Status grid_timeout() {
@@ -56,6 +62,11 @@ lib::Status grid_timeout() {
 lib::Status PointGrid::build(std::span<const Eigen::Vector3f> points, float cell_m, lib::Deadline deadline) noexcept {
   points_ = {};
   dense_active_ = false;
+  // The dense table holds -1 outside the entries the last build wrote: clearing those costs
+  // one store per cell, where filling the box (up to kDenseCellsPerPoint * max_points entries,
+  // megabytes for a frame's points above the table) cost more than the clustering itself.
+  for (std::size_t c = 0; c < dense_written_count_; ++c) dense_[dense_written_[c]] = -1;
+  dense_written_count_ = 0;
   if (points.size() > max_points_) {
     hash_.reset(0);
     return lib::make_error(lib::ErrorCode::kCapacityExceeded, "point grid: %zu points > capacity %zu",
@@ -96,13 +107,16 @@ lib::Status PointGrid::build(std::span<const Eigen::Vector3f> points, float cell
     const std::size_t box = static_cast<std::size_t>(size.x()) * static_cast<std::size_t>(size.y()) *
                             static_cast<std::size_t>(size.z());
     if (box <= dense_capacity_) {
-      std::fill(dense_.get(), dense_.get() + box, -1);
       for (std::size_t c = 0; c < cells; ++c) {
         const Eigen::Vector3i d = cell_ijk_[c] - lo;
-        dense_[(static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(size.y()) + static_cast<std::size_t>(d.y())) *
-                   static_cast<std::size_t>(size.z()) +
-               static_cast<std::size_t>(d.z())] = static_cast<std::int32_t>(c);
+        const std::size_t entry =
+            (static_cast<std::size_t>(d.x()) * static_cast<std::size_t>(size.y()) + static_cast<std::size_t>(d.y())) *
+                static_cast<std::size_t>(size.z()) +
+            static_cast<std::size_t>(d.z());
+        dense_[entry] = static_cast<std::int32_t>(c);
+        dense_written_[c] = static_cast<std::uint32_t>(entry);  // entry < box <= dense_capacity_ < 2^32
       }
+      dense_written_count_ = cells;
       dense_lo_ = lo;
       dense_size_ = size;
       dense_active_ = true;
@@ -139,12 +153,32 @@ lib::Result<std::size_t> VoxelFilter::filter(std::span<const Eigen::Vector3f> in
       return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired during voxel down-sampling");
     }
     const std::size_t count = std::min(kBlock, in.size() - begin);
+    // voxel_of() and pack_voxel() without a branch per point: floor as a truncation corrected
+    // by one where it rounded up (exact below kVoxelLimit), a coordinate out of range replaced
+    // by 0 before the conversion and reported after the block.
+    const Eigen::Vector3f* block = in.data() + begin;
+    int out_of_range = 0;
     for (std::size_t j = 0; j < count; ++j) {
-      Eigen::Vector3i ijk;
-      if (!voxel_of(in[begin + j], inv, ijk)) {
-        return lib::make_error(lib::ErrorCode::kInvalidArgument, "voxel filter: point %zu is not finite or too far", begin + j);
+      const float sx = block[j].x() * inv, sy = block[j].y() * inv, sz = block[j].z() * inv;
+      const int bad = (std::fabs(sx) < kVoxelLimit ? 0 : 1) | (std::fabs(sy) < kVoxelLimit ? 0 : 1) |
+                      (std::fabs(sz) < kVoxelLimit ? 0 : 1);
+      out_of_range |= bad;
+      const float cx = bad == 0 ? sx : 0.f, cy = bad == 0 ? sy : 0.f, cz = bad == 0 ? sz : 0.f;
+      const int tx = static_cast<int>(cx), ty = static_cast<int>(cy), tz = static_cast<int>(cz);
+      const std::int64_t ix = tx - (cx < static_cast<float>(tx) ? 1 : 0);
+      const std::int64_t iy = ty - (cy < static_cast<float>(ty) ? 1 : 0);
+      const std::int64_t iz = tz - (cz < static_cast<float>(tz) ? 1 : 0);
+      keys[j] = (static_cast<std::uint64_t>(ix + kVoxelOffset) << 42) |
+                (static_cast<std::uint64_t>(iy + kVoxelOffset) << 21) | static_cast<std::uint64_t>(iz + kVoxelOffset);
+    }
+    if (out_of_range != 0) {
+      for (std::size_t j = 0; j < count; ++j) {
+        Eigen::Vector3i ijk;
+        if (!voxel_of(block[j], inv, ijk)) {
+          return lib::make_error(lib::ErrorCode::kInvalidArgument, "voxel filter: point %zu is not finite or too far",
+                                 begin + j);
+        }
       }
-      keys[j] = pack_voxel(ijk);
     }
     for (std::size_t j = 0; j < count; ++j) {
       if (j + kAhead < count) {

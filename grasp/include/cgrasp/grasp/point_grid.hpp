@@ -26,6 +26,8 @@ class CellHash {
   // (twice that many slots): a table sized for the 200k voxels of a full frame is 8 MB, and
   // every probe into it misses the cache, while a few thousand cells fit in L1/L2. Dense
   // indices follow insertion order whatever the table size, so results do not depend on it.
+  // Emptying is one increment (a slot holds a cell only while it carries the current
+  // generation), not a store into every slot used, each a cache miss on a full frame.
   void reset(std::size_t expected_cells) noexcept;
   // Slot of a key, for a prefetch ahead of find_or_insert().
   [[nodiscard]] const void* slot_address(std::uint64_t key) const noexcept { return &slots_[home(key)]; }
@@ -36,7 +38,7 @@ class CellHash {
   [[nodiscard]] std::int32_t find(std::uint64_t key) const noexcept {
     for (std::size_t s = home(key);; s = (s + 1) & mask_) {
       const Slot& slot = slots_[s];
-      if (slot.value < 0) return -1;
+      if (slot.generation != generation_) return -1;
       if (slot.key == key) return slot.value;
     }
   }
@@ -47,6 +49,7 @@ class CellHash {
   struct Slot {
     std::uint64_t key = 0;
     std::int32_t value = -1;
+    std::uint32_t generation = 0;  // the slot holds a cell when it equals generation_
   };
   [[nodiscard]] std::size_t home(std::uint64_t key) const noexcept {
     key ^= key >> 33;
@@ -55,33 +58,36 @@ class CellHash {
     return static_cast<std::size_t>(key) & mask_;
   }
   std::unique_ptr<Slot[]> slots_;
-  std::unique_ptr<std::uint32_t[]> used_slots_;
   std::size_t table_size_ = 0;
   std::size_t mask_ = 0;
   std::size_t max_cells_ = 0;
   std::size_t limit_ = 0;  // cells allowed until the next reset()
   std::size_t size_ = 0;
+  std::uint32_t generation_ = 1;
 };
+
+inline constexpr float kVoxelLimit = 1048000.f;  // voxel coordinates stay just under 2^20 in magnitude
+inline constexpr std::int64_t kVoxelOffset = 1 << 20;
 
 // Integer voxel coordinates packed into 63 bits; false when a coordinate is out of range.
 [[nodiscard]] inline bool voxel_of(const Eigen::Vector3f& p, float inv_cell, Eigen::Vector3i& ijk) noexcept {
-  constexpr float kLimit = 1048000.f;  // just under 2^20
   const Eigen::Vector3f s = p * inv_cell;
-  if (!(std::fabs(s.x()) < kLimit && std::fabs(s.y()) < kLimit && std::fabs(s.z()) < kLimit)) return false;
+  if (!(std::fabs(s.x()) < kVoxelLimit && std::fabs(s.y()) < kVoxelLimit && std::fabs(s.z()) < kVoxelLimit))
+    return false;
   ijk = Eigen::Vector3i(static_cast<int>(std::floor(s.x())), static_cast<int>(std::floor(s.y())),
                         static_cast<int>(std::floor(s.z())));
   return true;
 }
 [[nodiscard]] inline std::uint64_t pack_voxel(const Eigen::Vector3i& ijk) noexcept {
-  constexpr std::int64_t kOffset = 1 << 20;
-  return (static_cast<std::uint64_t>(ijk.x() + kOffset) << 42) |
-         (static_cast<std::uint64_t>(ijk.y() + kOffset) << 21) | static_cast<std::uint64_t>(ijk.z() + kOffset);
+  return (static_cast<std::uint64_t>(ijk.x() + kVoxelOffset) << 42) |
+         (static_cast<std::uint64_t>(ijk.y() + kVoxelOffset) << 21) |
+         static_cast<std::uint64_t>(ijk.z() + kVoxelOffset);
 }
 
 class PointGrid {
  public:
   // Sizes every buffer for max_points points, among them a dense cell table of
-  // kDenseCellsPerPoint * max_points cells (4 bytes each).
+  // kDenseCellsPerPoint * max_points cells (4 bytes each, at most 2^32 - 1).
   explicit PointGrid(std::size_t max_points);
   static constexpr std::size_t kDenseCellsPerPoint = 8;
 
@@ -157,8 +163,10 @@ class PointGrid {
   // Dense cell table over the box of occupied cells (x, then y, then z fastest), used by
   // for_each_cell_near() instead of hash probes when that box holds at most dense_capacity_
   // cells (an object cloud; not a full frame's spread-out points).
-  std::unique_ptr<std::int32_t[]> dense_;
   std::size_t dense_capacity_ = 0;
+  std::unique_ptr<std::int32_t[]> dense_;           // -1 but for the entries in dense_written_
+  std::unique_ptr<std::uint32_t[]> dense_written_;  // the entries the last build() set, one per cell
+  std::size_t dense_written_count_ = 0;
   bool dense_active_ = false;
   Eigen::Vector3i dense_lo_ = Eigen::Vector3i::Zero();
   Eigen::Vector3i dense_size_ = Eigen::Vector3i::Zero();
