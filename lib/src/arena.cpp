@@ -19,9 +19,10 @@ void* FixedArena::try_allocate(std::size_t bytes, std::size_t alignment) noexcep
     ++failed_allocations_;
     return nullptr;
   }
+  std::byte* const p = storage_.get() + used_bytes_ + padding;  // a pointer from the storage, not from an integer
   used_bytes_ += padding + bytes;
   if (used_bytes_ > peak_bytes_) peak_bytes_ = used_bytes_;
-  return reinterpret_cast<void*>(aligned);
+  return p;
 }
 
 void* FixedArena::do_allocate(std::size_t bytes, std::size_t alignment) {

@@ -778,7 +778,7 @@ void put_field(ur::DataPackageWriter& w, const UrSimController::Impl& impl, cons
     case F::kEuromap67OutputBits: w.put_uint32(0); break;
     case F::kEuromap6724VVoltage:
     case F::kEuromap6724VCurrent: w.put_double(0.0); break;
-    case F::kToolMode: w.put_uint32(0); break;
+    case F::kToolMode:
     case F::kToolAnalogInputTypes: w.put_uint32(0); break;
     case F::kToolAnalogInput0:
     case F::kToolAnalogInput1: w.put_double(0.0); break;

@@ -144,7 +144,7 @@ class GripperDriver final : public hal::Gripper {
   void enter(DriverPhase phase) noexcept;
   void raise_fault(hal::GripperFault reason) noexcept;
   void send(const hal::can::CanFrame& frame) noexcept;
-  void send_controlword(std::uint16_t cw) noexcept;
+  void send_controlword(std::uint16_t controlword) noexcept;
   void handle_heartbeat() noexcept;
   void handle_pdos() noexcept;
   void handle_emcy() noexcept;

@@ -52,9 +52,12 @@ class [[nodiscard]] Result {
 // Declares `lhs` from the value of the Result `expr`, or returns its Status.
 #define CGRASP_CONCAT_INNER_(a, b) a##b
 #define CGRASP_CONCAT_(a, b) CGRASP_CONCAT_INNER_(a, b)
+// lhs is a declaration ("const auto x") that parentheses would break.
+// NOLINTBEGIN(bugprone-macro-parentheses)
 #define CGRASP_ASSIGN_OR_RETURN(lhs, expr) \
   CGRASP_ASSIGN_OR_RETURN_IMPL_(CGRASP_CONCAT_(cgrasp_result_, __LINE__), lhs, expr)
 #define CGRASP_ASSIGN_OR_RETURN_IMPL_(tmp, lhs, expr) \
   auto tmp = (expr);                                  \
   if (!tmp.ok()) return tmp.status();                 \
   lhs = std::move(tmp).value()
+// NOLINTEND(bugprone-macro-parentheses)

@@ -67,8 +67,8 @@ struct UrSimConfig {
   int max_script_clients = 4;
   double rtde_idle_timeout_s = 10.0;   // robot time; a synchronising client is never idle
   double script_idle_timeout_s = 5.0;  // robot time without a byte on a script connection
-  std::size_t max_script_bytes = 64 * 1024;
-  std::size_t rtde_read_budget_bytes = 16 * 1024;  // per client per tick
+  std::size_t max_script_bytes = std::size_t{64} * 1024;
+  std::size_t rtde_read_budget_bytes = std::size_t{16} * 1024;  // per client per tick
   int rtde_packages_per_tick = 32;                 // per client per tick
   // SCHED_FIFO priority for the server thread (a real controller is hard real-time); 0 = do not
   // ask. Benchmarks set it so a loaded machine does not starve the "robot".
