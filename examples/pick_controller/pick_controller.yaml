@@ -35,12 +35,14 @@ planner:
   max_states: 200000
 world:
   resolution_m: 0.02
-  # Unknown voxels in the table's region count as occupied for the planner.
+  # The table's region; unknown voxels in it count as occupied for the planner within
+  # shadow_depth_m behind what the camera saw.
   workspace_min_W: [0.15, -0.45, -0.06]
   workspace_max_W: [0.95, 0.45, 0.22]
   max_range_m: 3.0
   memory_cap_bytes: 67108864
-  unknown_policy: occupied_in_workspace
+  unknown_policy: occupied_in_shadows
+  shadow_depth_m: 0.3
 pick:
   # Hard caps per stage; the grasp cap is far above its idle time so that a loaded machine
   # does not cut the search before its first grasp.

@@ -30,14 +30,16 @@ planner:
   parallel_searches: 1
 world:
   resolution_m: 0.02
-  # The table's region up to just above the objects: unknown voxels inside it count as
-  # occupied for the planner (the object's hidden side, the table's underside). Above it the
-  # single fixed view leaves the arm's side in shadow, and the arm plans through it as free.
+  # The table's region up to just above the objects: what the map stores. Unknown voxels in it
+  # count as occupied for the planner where they lie within shadow_depth_m behind a surface the
+  # camera saw (the objects' hidden sides, the table's underside); docs/pipeline.md has the
+  # measurements behind this choice.
   workspace_min_W: [0.15, -0.45, -0.06]
   workspace_max_W: [0.95, 0.45, 0.22]
   max_range_m: 3.0
   memory_cap_bytes: 67108864
-  unknown_policy: occupied_in_workspace
+  unknown_policy: occupied_in_shadows
+  shadow_depth_m: 0.3
 pick:
   # Hard caps per stage (the anytime grasp search returns its best within its cap); the
   # speed targets themselves are measured by tests/bench/pipeline, not enforced here. The

@@ -132,9 +132,9 @@ TEST(PickPipeline, OtherSyntheticScenesArePicked) {
 }
 
 // Every shared real capture, placed by its own table (capture_placement.hpp). The floor is
-// below what the pick reaches now (12 of the 18; a loaded machine loses the odd RTDE sample):
-// a regression fails it. The target is 80% (docs/pipeline.md lists the failures).
-constexpr double kMinPickedFraction = 0.55;
+// issue 13's target, 80% (15 of the 18), one below what the pick reaches (16: a loaded machine
+// loses the odd RTDE sample); docs/pipeline.md lists the failures.
+constexpr double kMinPickedFraction = 0.8;
 
 TEST(PickPipeline, RealCapturesArePlacedByTheirTableAndPicked) {
   std::vector<std::filesystem::path> files;

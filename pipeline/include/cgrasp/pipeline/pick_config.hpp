@@ -36,7 +36,7 @@ struct PickConfig {
   // The object's own shadow: never-observed voxels in the box of the object's points and the
   // grasp search's unseen part (grown by target_margin_m, not below the object's lowest
   // point) count as the object's hidden part for the planner; observed voxels there still
-  // collide (world_model.hpp, set_target_shadow_box). false: unknown there is occupied.
+  // collide (world_model.hpp, set_target_shadow_box). false: unknown there counts like any other.
   bool target_shadow = true;
   // The grasp search sees only the frame's points inside the world's workspace box grown by
   // grasp_crop_margin_m (the rest set to NaN); false: the whole frame.

@@ -23,7 +23,8 @@ world:
   workspace_max_W: [0.95, 0.45, 0.22]
   max_range_m: 3.0
   memory_cap_bytes: 67108864
-  unknown_policy: occupied_in_workspace
+  unknown_policy: occupied_in_shadows
+  shadow_depth_m: 0.3
 pick:
   budgets_ms:
     perceive: 100

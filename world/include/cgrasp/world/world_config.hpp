@@ -21,12 +21,13 @@ namespace cgrasp::world {
 // What the collision view treats never-observed voxels as. The map itself always keeps
 // unknown distinct from free; this only shapes OctreeCollisionView::geometry.
 enum class UnknownPolicy : std::uint8_t {
-  kOccupiedInWorkspace,  // unknown voxels inside the workspace collide (the default: unknown is not free)
+  kOccupiedInWorkspace,  // unknown voxels inside the workspace collide (unknown is never free)
   kFree,                 // only occupied voxels collide (FCL's native behaviour; no derived tree)
   // Unknown voxels collide only in the shadows of observed surfaces: within shadow_depth_m
   // behind an observed point (the robot's own points included), along the ray from the sensor
   // that saw it. The hidden back of an object lies there; unknown space no ray came near
-  // (beside the field of view, behind the sensor) does not collide.
+  // (beside the field of view, behind the sensor) does not collide. The default: on the pick
+  // benchmark it picks as often as kFree and keeps hidden sides as obstacles (docs/pipeline.md).
   kOccupiedInShadows,
 };
 
@@ -58,7 +59,7 @@ struct WorldConfig {
   double clamping_min = 0.1192;
   double clamping_max = 0.971;
   double occupancy_threshold = 0.5;
-  UnknownPolicy unknown_policy = UnknownPolicy::kOccupiedInWorkspace;
+  UnknownPolicy unknown_policy = UnknownPolicy::kOccupiedInShadows;
   double shadow_depth_m = 0.3;                         // kOccupiedInShadows: how far a shadow reaches
   std::size_t max_robot_shapes = 64;                   // self-filter capacity (capsules)
   double self_filter_padding_m = 0.02;                 // added to every capsule radius
