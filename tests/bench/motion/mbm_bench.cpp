@@ -22,23 +22,16 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <string>
 
 #include "cgrasp/motion/mbm_benchmark.hpp"
+#include "load_average.hpp"
 #include "test_data.hpp"
+
+using cgrasp::test::load_average;
 
 using namespace cgrasp;
 using namespace cgrasp::motion;
-
-namespace {
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  f >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);

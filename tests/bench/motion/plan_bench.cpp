@@ -28,7 +28,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -44,18 +43,14 @@
 #include "cgrasp/motion/mbm_benchmark.hpp"
 #include "cgrasp/motion/planner_benchmark.hpp"
 #include "cgrasp/motion/planner_registry.hpp"
+#include "load_average.hpp"
+
+using cgrasp::test::load_average;
 
 using namespace cgrasp;
 using namespace cgrasp::motion;
 
 namespace {
-
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  f >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
 
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> out;

@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,19 +17,15 @@
 #include "cgrasp/lib/cpu_time.hpp"
 #include "cgrasp/motion/collision_checker.hpp"
 #include "cgrasp/motion/mbm_benchmark.hpp"
+#include "load_average.hpp"
 #include "test_data.hpp"
+
+using cgrasp::test::load_average;
 
 using namespace cgrasp;
 using namespace cgrasp::motion;
 
 namespace {
-
-std::string load_average() {
-  std::ifstream f("/proc/loadavg");
-  std::string a, b, c;
-  f >> a >> b >> c;
-  return a + " " + b + " " + c;
-}
 
 struct SceneStates {
   std::string name;

@@ -28,7 +28,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <string>
@@ -41,7 +40,10 @@
 #include "cgrasp/lib/stage_stats.hpp"
 #include "cgrasp/pipeline/sim_cell.hpp"
 #include "cgrasp/pipeline/true_obstacle_check.hpp"
+#include "load_average.hpp"
 #include "test_data.hpp"
+
+using cgrasp::test::load_average;
 
 namespace {
 
@@ -69,13 +71,6 @@ void print_row(const char* name, std::vector<double> v, double budget_ms, const 
   std::printf("%-16s %6zu %10.2f %10.2f %10.2f %10.0f %10.2f %10.2f\n", name, v.size(),
               quantile_of_sorted(v.data(), v.size(), 0.5), quantile_of_sorted(v.data(), v.size(), 0.99), v.back(),
               budget_ms, median(process_cpu), median(thread_cpu));
-}
-
-std::string load_average() {
-  std::ifstream in("/proc/loadavg");
-  std::string a, b, c;
-  in >> a >> b >> c;
-  return a + " " + b + " " + c;
 }
 
 // The i-th scene: the named ones ("default" once: "mug" is the same scene), the real clouds,
