@@ -12,11 +12,10 @@
 #include "cgrasp/motion/collision_checker.hpp"
 #include "cgrasp/motion/collision_object.hpp"
 #include "cluttered_scene.hpp"
+#include "ur5_fixture.hpp"
 
 namespace cgrasp::motion {
 namespace {
-
-const std::filesystem::path kRobots = CGRASP_MOTION_ROBOTS_DIR;
 
 #if defined(__SANITIZE_ADDRESS__)
 constexpr int kRandomStates = 4000;  // plain FCL under ASan is ~10x slower
@@ -26,16 +25,8 @@ constexpr int kRandomStates = 40000;
 constexpr int kContacts = 150;
 #endif
 
-struct Ur5 {
-  RobotModel robot;
-  CollisionModel model;
-};
-Ur5 load_ur5() {
-  auto robot = RobotModel::from_yaml(kRobots / "ur5.yaml");
-  auto model = CollisionModel::from_yaml(kRobots / "ur5.yaml");
-  if (!robot.ok() || !model.ok()) std::abort();
-  return {std::move(robot).value(), std::move(model).value()};
-}
+using test::load_ur5;
+using test::Ur5;
 
 lib::Isometry3 pose(const lib::Vector3& p_W, double angle_rad, const lib::Vector3& axis) {
   lib::Isometry3 X = lib::Isometry3::Identity();

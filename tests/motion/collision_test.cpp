@@ -22,22 +22,15 @@
 #include "cgrasp/motion/collision_checker.hpp"
 #include "cgrasp/world/octree_collision_view.hpp"
 #include "cluttered_scene.hpp"
+#include "ur5_fixture.hpp"
 
 namespace cgrasp::motion {
 namespace {
 
 const std::filesystem::path kRobots = CGRASP_MOTION_ROBOTS_DIR;
 
-struct Ur5 {
-  RobotModel robot;
-  CollisionModel model;
-};
-Ur5 load_ur5() {
-  auto robot = RobotModel::from_yaml(kRobots / "ur5.yaml");
-  auto model = CollisionModel::from_yaml(kRobots / "ur5.yaml");
-  if (!robot.ok() || !model.ok()) std::abort();
-  return {std::move(robot).value(), std::move(model).value()};
-}
+using test::load_ur5;
+using test::Ur5;
 
 #if defined(__SANITIZE_ADDRESS__)
 constexpr int kExactnessStates = 10000;  // plain FCL under ASan is ~10x slower
