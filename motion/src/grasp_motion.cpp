@@ -64,14 +64,9 @@ const JointVector* nearest_on_branch(std::span<const JointVector> candidates, co
   return best;
 }
 
-struct Goal {
-  JointVector pre, grasp, lift;
-  double deviation_m = 0.0;
-};
-
 // The goals one pre-grasp distance gives, or why it gives none.
 struct DistanceOutcome {
-  std::vector<Goal> goals;
+  std::vector<GraspGoal> goals;
   Status why;
 };
 
@@ -118,7 +113,7 @@ DistanceOutcome goals_at(const RobotModel& robot, const ViewOps& transit, const 
         continue;
       }
     }
-    out.goals.push_back(Goal{p, *g, *l, deviation});
+    out.goals.push_back(GraspGoal{p, *g, *l, deviation});
   }
   if (!out.goals.empty()) return out;
   if (pre_free == 0) {
@@ -134,9 +129,8 @@ DistanceOutcome goals_at(const RobotModel& robot, const ViewOps& transit, const 
   return out;
 }
 
-lib::Result<GraspMotion> plan_with(Planner& planner, const RobotModel& robot, const ViewOps& transit,
-                                   const ViewOps& approach_view, const JointVector& start, const lib::Isometry3& X_WT,
-                                   const GraspApproach& a, const PlanOptions& options) {
+lib::Result<GraspGoals> find_goals(const RobotModel& robot, const ViewOps& transit, const ViewOps& approach_view,
+                                   const JointVector& start, const lib::Isometry3& X_WT, const GraspApproach& a) {
   if (!X_WT.matrix().allFinite()) return make_error(ErrorCode::kInvalidArgument, "grasp: pose is not finite");
   CGRASP_RETURN_IF_ERROR(lib::rigid_transform_from_matrix(X_WT.matrix()).status());
   if (a.pre_grasp_distances_m.empty()) {
@@ -183,27 +177,31 @@ lib::Result<GraspMotion> plan_with(Planner& planner, const RobotModel& robot, co
   Status first_why;
   for (double distance_m : a.pre_grasp_distances_m) {
     DistanceOutcome at = goals_at(robot, transit, approach_view, start, X_WT, a, grasp_q, lift_q, distance_m);
-    if (at.goals.empty()) {
-      if (first_why.ok()) first_why = at.why;
-      continue;
-    }
-    std::vector<JointVector> pre;
-    pre.reserve(at.goals.size());
-    for (const Goal& g : at.goals) pre.push_back(g.pre);
-    CGRASP_ASSIGN_OR_RETURN(PlanResult plan, planner.plan(start, pre, options));
-    const Goal& chosen = at.goals[plan.goal_index];
-    GraspMotion out;
-    out.pre_grasp = chosen.pre;
-    out.grasp = chosen.grasp;
-    out.lift = chosen.lift;
-    out.pre_grasp_distance_m = distance_m;
-    out.approach_deviation_m = chosen.deviation_m;
-    out.path = plan.path;
-    out.path.push_back(chosen.grasp);
-    out.transit = std::move(plan);
-    return out;
+    if (!at.goals.empty()) return GraspGoals{std::move(at.goals), distance_m};
+    if (first_why.ok()) first_why = at.why;
   }
   return first_why;
+}
+
+ViewOps checker_ops(const GraspCheckView& v, double segment_step_m) {
+  ViewOps o;
+  const CollisionChecker* checker = v.checker;
+  o.valid = [checker](const JointVector& q) { return checker->is_valid(q); };
+  o.segment_free = [checker, segment_step_m](const JointVector& a, const JointVector& b) {
+    return segment_free(*checker, a, b, segment_step_m);
+  };
+  o.explain = [&v](const IkSolutions& s, int n, const char* what) { return explain_with_checker(v, s, n, what); };
+  return o;
+}
+
+Status check_views(const GraspMotionViews& views) {
+  if (views.transit.checker == nullptr || views.approach.checker == nullptr) {
+    return make_error(ErrorCode::kInvalidArgument, "grasp: both views need a collision checker");
+  }
+  if (!(views.segment_step_m > 0.0) || !std::isfinite(views.segment_step_m)) {
+    return make_error(ErrorCode::kInvalidArgument, "grasp: segment step %g m must be > 0", views.segment_step_m);
+  }
+  return Status::ok_status();
 }
 
 }  // namespace
@@ -231,6 +229,26 @@ bool segment_free(const CollisionChecker& checker, const JointVector& a, const J
   return true;
 }
 
+lib::Result<GraspMotion> plan_to_grasp_goals(Planner& planner, const GraspGoals& goals, const JointVector& start,
+                                             const PlanOptions& options) {
+  if (goals.goals.empty()) return make_error(ErrorCode::kInvalidArgument, "grasp: no goal to plan to");
+  std::vector<JointVector> pre;
+  pre.reserve(goals.goals.size());
+  for (const GraspGoal& g : goals.goals) pre.push_back(g.pre_grasp);
+  CGRASP_ASSIGN_OR_RETURN(PlanResult plan, planner.plan(start, pre, options));
+  const GraspGoal& chosen = goals.goals[plan.goal_index];
+  GraspMotion out;
+  out.pre_grasp = chosen.pre_grasp;
+  out.grasp = chosen.grasp;
+  out.lift = chosen.lift;
+  out.pre_grasp_distance_m = goals.pre_grasp_distance_m;
+  out.approach_deviation_m = chosen.approach_deviation_m;
+  out.path = plan.path;
+  out.path.push_back(chosen.grasp);
+  out.transit = std::move(plan);
+  return out;
+}
+
 lib::Result<GraspMotion> plan_to_grasp(Planner& planner, const RobotModel& robot, const JointVector& start,
                                        const lib::Isometry3& X_WT, const GraspApproach& approach,
                                        const PlanOptions& options) {
@@ -240,29 +258,23 @@ lib::Result<GraspMotion> plan_to_grasp(Planner& planner, const RobotModel& robot
   view.explain = [](const IkSolutions&, int n, const char* what) {
     return make_error(ErrorCode::kInvalidArgument, "grasp: %s in collision for all %d IK solutions", what, n);
   };
-  return plan_with(planner, robot, view, view, start, X_WT, approach, options);
+  CGRASP_ASSIGN_OR_RETURN(GraspGoals goals, find_goals(robot, view, view, start, X_WT, approach));
+  return plan_to_grasp_goals(planner, goals, start, options);
+}
+
+lib::Result<GraspGoals> find_grasp_goals(const RobotModel& robot, const GraspMotionViews& views,
+                                         const JointVector& start, const lib::Isometry3& X_WT,
+                                         const GraspApproach& approach) {
+  CGRASP_RETURN_IF_ERROR(check_views(views));
+  return find_goals(robot, checker_ops(views.transit, views.segment_step_m),
+                    checker_ops(views.approach, views.segment_step_m), start, X_WT, approach);
 }
 
 lib::Result<GraspMotion> plan_to_grasp(Planner& planner, const RobotModel& robot, const GraspMotionViews& views,
                                        const JointVector& start, const lib::Isometry3& X_WT,
                                        const GraspApproach& approach, const PlanOptions& options) {
-  if (views.transit.checker == nullptr || views.approach.checker == nullptr) {
-    return make_error(ErrorCode::kInvalidArgument, "grasp: both views need a collision checker");
-  }
-  if (!(views.segment_step_m > 0.0) || !std::isfinite(views.segment_step_m)) {
-    return make_error(ErrorCode::kInvalidArgument, "grasp: segment step %g m must be > 0", views.segment_step_m);
-  }
-  const auto ops = [&views](const GraspCheckView& v) {
-    ViewOps o;
-    const CollisionChecker* checker = v.checker;
-    o.valid = [checker](const JointVector& q) { return checker->is_valid(q); };
-    o.segment_free = [checker, step = views.segment_step_m](const JointVector& a, const JointVector& b) {
-      return segment_free(*checker, a, b, step);
-    };
-    o.explain = [&v](const IkSolutions& s, int n, const char* what) { return explain_with_checker(v, s, n, what); };
-    return o;
-  };
-  return plan_with(planner, robot, ops(views.transit), ops(views.approach), start, X_WT, approach, options);
+  CGRASP_ASSIGN_OR_RETURN(GraspGoals goals, find_grasp_goals(robot, views, start, X_WT, approach));
+  return plan_to_grasp_goals(planner, goals, start, options);
 }
 
 }  // namespace cgrasp::motion

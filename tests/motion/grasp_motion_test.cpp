@@ -286,6 +286,49 @@ TEST_F(Ur5PlannerTest, TwoViewFailuresNameTheBodyAndWhatItMeets) {
             lib::ErrorCode::kInvalidArgument);
 }
 
+// The goals found without the planner are what a plan then reaches, and a pose without goals
+// gets, before any planner query, the error plan_to_grasp gives.
+TEST_F(Ur5PlannerTest, GoalsFoundBeforePlanningAreWhatThePlanReaches) {
+  auto ur5 = load_ur5();
+  ASSERT_TRUE(ur5.has_value());
+  auto cell = two_view_cell(*ur5);
+  ASSERT_TRUE(cell.has_value());
+  const CollisionChecker& transit = cell->transit->checker();
+  const CollisionChecker& approach = cell->approach->checker();
+  const GraspMotionViews views = cell->views();
+  const GraspApproach request{.pre_grasp_distances_m = {1.5, 0.10}, .lift_height_m = 0.08};
+  auto goals = find_grasp_goals(ur5->robot, views, cell->start, cell->X_WT, request);
+  ASSERT_TRUE(goals.ok()) << goals.status().to_string();
+  EXPECT_EQ(goals->pre_grasp_distance_m, 0.10);  // 1.5 m is out of reach
+  ASSERT_FALSE(goals->goals.empty());
+  for (const GraspGoal& g : goals->goals) {
+    EXPECT_TRUE(transit.is_valid(g.pre_grasp));
+    EXPECT_TRUE(approach.is_valid(g.grasp));
+    EXPECT_TRUE(segment_free(approach, g.pre_grasp, g.grasp, views.segment_step_m));
+    EXPECT_TRUE(segment_free(approach, g.grasp, g.lift, views.segment_step_m));
+    EXPECT_LE(g.approach_deviation_m, request.max_approach_deviation_m);
+  }
+  auto planner = Planner::create(ur5->robot.limits(), [&](const JointVector& q) { return transit.is_valid(q); });
+  ASSERT_TRUE(planner.ok());
+  auto motion = plan_to_grasp_goals(**planner, *goals, cell->start, {.time_limit_s = 2.0});
+  ASSERT_TRUE(motion.ok()) << motion.status().to_string();
+  const GraspGoal& reached = goals->goals[motion->transit.goal_index];
+  EXPECT_TRUE(motion->pre_grasp == reached.pre_grasp);
+  EXPECT_TRUE(motion->path.back() == reached.grasp);
+  EXPECT_TRUE(motion->lift == reached.lift);
+  EXPECT_EQ(motion->pre_grasp_distance_m, 0.10);
+
+  lib::Isometry3 into_table = cell->X_WT;
+  into_table.translation() = lib::Vector3(0.30, -0.20, 0.07);
+  auto none = find_grasp_goals(ur5->robot, views, cell->start, into_table);
+  ASSERT_FALSE(none.ok());
+  const auto planned = plan_to_grasp(**planner, ur5->robot, views, cell->start, into_table);
+  EXPECT_EQ(none.status().code(), planned.status().code());
+  EXPECT_EQ(none.status().message(), planned.status().message());
+  EXPECT_EQ(plan_to_grasp_goals(**planner, GraspGoals{}, cell->start).status().code(),
+            lib::ErrorCode::kInvalidArgument);
+}
+
 // The pre-grasp distances are tried in order: one beyond the arm's reach falls back to the next.
 TEST_F(Ur5PlannerTest, PreGraspDistancesAreTriedInOrder) {
   auto ur5 = load_ur5();

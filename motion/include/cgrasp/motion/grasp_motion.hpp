@@ -48,6 +48,22 @@ struct GraspApproach {
   double max_branch_jump_rad = 1.0;        // grasp and pre-grasp solutions further apart are other branches
 };
 
+// One goal of a grasp pose: a free pre-grasp IK solution with the grasp and lift solutions on
+// its branch, the approach between them free and straight.
+struct GraspGoal {
+  JointVector pre_grasp = JointVector::Zero();
+  JointVector grasp = JointVector::Zero();
+  JointVector lift = JointVector::Zero();  // = grasp when no lift was asked for
+  double approach_deviation_m = 0.0;
+};
+
+// The goals of the first pre-grasp distance (GraspApproach::pre_grasp_distances_m, in order)
+// that gives any: the planner's goal states for the transit.
+struct GraspGoals {
+  std::vector<GraspGoal> goals;
+  double pre_grasp_distance_m = 0.0;
+};
+
 struct GraspMotion {
   JointPath path;               // start ... pre-grasp, grasp (the last segment is the approach)
   JointVector pre_grasp = JointVector::Zero();
@@ -88,7 +104,21 @@ struct GraspMotionViews {
                                                      const lib::Isometry3& X_WT, const GraspApproach& approach = {},
                                                      const PlanOptions& options = {});
 
-// Two views: transit (the planner's) and approach (views.approach), see the header comment.
+// Two views, everything but the planner query: the goals of X_WT, or the error plan_to_grasp
+// would give before planning. Cheap next to a plan (IK and the checks of a few segments), so a
+// caller can rank or drop grasps by reachability first. Const on the checkers; allocates.
+[[nodiscard]] lib::Result<GraspGoals> find_grasp_goals(const RobotModel& robot, const GraspMotionViews& views,
+                                                       const JointVector& start, const lib::Isometry3& X_WT,
+                                                       const GraspApproach& approach = {});
+
+// The planner query from start to goals (as find_grasp_goals gave them for the same start and
+// the planner's view): the transit path, then the approach to the chosen goal's grasp.
+// kInvalidArgument for no goal; the planner's errors otherwise.
+[[nodiscard]] lib::Result<GraspMotion> plan_to_grasp_goals(Planner& planner, const GraspGoals& goals,
+                                                           const JointVector& start, const PlanOptions& options = {});
+
+// Two views: transit (the planner's) and approach (views.approach), see the header comment;
+// find_grasp_goals then plan_to_grasp_goals.
 // kInvalidArgument when a view's checker is missing or segment_step_m is not > 0.
 [[nodiscard]] lib::Result<GraspMotion> plan_to_grasp(Planner& planner, const RobotModel& robot,
                                                      const GraspMotionViews& views, const JointVector& start,
