@@ -149,6 +149,7 @@ GraspPlanner::GraspPlanner(const GraspConfig& c)
       enveloped_F_(c.max_object_points),
       order_(c.max_candidates),
       ranked_entries_(static_cast<std::size_t>(c.max_ranked_grasps)),
+      rejected_entries_(kMaxFilterRejects),
       ranked_(static_cast<std::size_t>(c.max_ranked_grasps)),
       objects_(c.max_clusters) {
   const CShape& g = shape_;
@@ -514,12 +515,12 @@ bool GraspPlanner::near_held_approach(std::uint32_t idx) const noexcept {
   const Eigen::Vector3f approach = -normals_.normals()[idx];
   const float cos_limit = static_cast<float>(std::cos(config_.ranked_min_angle_rad));
   const float d2_limit = static_cast<float>(config_.ranked_min_separation_m * config_.ranked_min_separation_m);
-  for (const detail::RankedEntry& e : ranked_entries_) {
-    if (approach.dot(e.grasp.approach_F.cast<float>()) >= cos_limit && (object[idx] - object[e.idx]).squaredNorm() <= d2_limit) {
-      return true;
-    }
-  }
-  return false;
+  const auto near = [&](const detail::RankedEntry& e) {
+    return approach.dot(e.grasp.approach_F.cast<float>()) >= cos_limit &&
+           (object[idx] - object[e.idx]).squaredNorm() <= d2_limit;
+  };
+  return std::any_of(ranked_entries_.begin(), ranked_entries_.end(), near) ||
+         std::any_of(rejected_entries_.begin(), rejected_entries_.end(), near);
 }
 
 void GraspPlanner::rank(const detail::RankedEntry& candidate) noexcept {
@@ -627,6 +628,11 @@ lib::Status GraspPlanner::no_grasp_error(bool expired) const noexcept {
     return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: %zu of %zu normals tried",
                            last_.search.normals_tried, order_.size());
   }
+  if (last_.search.filter_rejects > 0 && last_.search.valid > 0) {
+    return lib::make_error(lib::ErrorCode::kNoSolution,
+                           "%zu grasps on %zu normals, all rejected by the caller's GraspInput::filter",
+                           last_.search.filter_rejects, last_.search.normals_tried);
+  }
   // Why the rotations were rejected, for either error below.
   char rejects[192];
   std::snprintf(rejects, sizeof rejects, "%zu collisions, %zu neighbour, %zu table, %zu too few points, %zu width, %zu variance",
@@ -668,6 +674,7 @@ lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> can
   std::array<Plane, kMaxPlanes> planes_N{};
   const std::span<const Plane> planes_F = config_.avoid_planes ? object_.planes() : std::span<const Plane>();
   ranked_entries_.clear();
+  rejected_entries_.clear();
   ranked_.clear();
   int successful_normals = 0;
   int extra_normals = -1;  // normals tried after the paper's stop rule fired; -1: not yet
@@ -684,11 +691,11 @@ lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> can
       ++last_.search.degenerate_normals;  // too few or collinear neighbours: no approach
       continue;
     }
-    if (extra_normals >= 0) {
-      // Collecting alternatives: a normal at a held grasp's approach point (same limits as
-      // distinct_grasps) would mostly give that grasp again; skipping it halves the cost.
+    if (extra_normals >= 0 || !rejected_entries_.empty()) {
+      // Collecting alternatives: a normal at a held (or rejected) grasp's approach point (same
+      // limits as distinct_grasps) would mostly give that grasp again; skipping it halves the cost.
       if (near_held_approach(idx)) continue;
-      ++extra_normals;
+      if (extra_normals >= 0) ++extra_normals;
     }
     ++last_.search.normals_tried;
     load_local(idx, R_NF);
@@ -699,9 +706,18 @@ lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> can
     }
     Rotation best;  // of this normal: its rotations share the approach, so only one is ranked
     float best_angle = 0.f;
-    const bool normal_success =
+    bool normal_success =
         best_rotation(std::span<const Plane>(planes_N.data(), planes_F.size()), deadline, best, best_angle, expired);
-    if (normal_success) rank(ranked_entry(idx, R_NF, best, best_angle));
+    if (normal_success) {
+      const detail::RankedEntry entry = ranked_entry(idx, R_NF, best, best_angle);
+      if (filter_ == nullptr || filter_->accepts(entry.grasp)) {
+        rank(entry);
+      } else {
+        normal_success = false;
+        ++last_.search.filter_rejects;
+        if (!rejected_entries_.push_back(entry).ok()) break;  // kMaxFilterRejects: this object's search ends
+      }
+    }
     if (expired) break;
     if (normal_success && extra_normals < 0 && ++successful_normals >= config_.successful_normals_to_compare) extra_normals = 0;
   }
@@ -735,6 +751,7 @@ lib::Result<GraspResult> GraspPlanner::plan(const GraspInput& in, lib::Deadline 
       if (!stopped) stop();
     }
   } total{last_, t_start, cpu_start};
+  filter_ = in.filter;
   CGRASP_RETURN_IF_ERROR(check_input(in));
   CGRASP_RETURN_IF_ERROR(segment(in, deadline));
   const Eigen::Vector3f view = last_.viewpoint.p_camera_F.cast<float>();
@@ -912,6 +929,7 @@ lib::Result<GraspResult> GraspPlanner::search_object(std::size_t k, const Eigen:
   last_.times.unseen_ms += wall_ms;
   last_.cpu_times.unseen_ms += cpu_ms;
   if (!unseen.ok()) return unseen;
+  if (filter_ != nullptr) CGRASP_RETURN_IF_ERROR(filter_->begin_object(object, last_.unseen_F));
   if (deadline.expired()) return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired before the normals");
 
   lib::Status grid = object_grid_.build(object, static_cast<float>(config_.normal_radius_m), deadline);

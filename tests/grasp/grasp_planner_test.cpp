@@ -2,14 +2,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "cgrasp/lib/alloc_probe.hpp"
@@ -247,6 +251,92 @@ TEST(GraspPlanner, FirstObjectSkipsTheEarlierObjectsOfTheOrder) {
   in.first_object = 2;
   auto past = p->plan(in, lib::Deadline::never());
   EXPECT_EQ(past.status().code(), lib::ErrorCode::kNotFound) << past.status().to_string();
+}
+
+// A caller's filter (reachability, in a pick) that accepts a grasp when accept(grasp) says so,
+// and records what it was told and asked.
+class RecordingFilter final : public GraspFilter {
+ public:
+  explicit RecordingFilter(std::function<bool(const Grasp&)> accept) : accept_(std::move(accept)) {}
+  lib::Status begin_object(std::span<const Eigen::Vector3f> object_F,
+                           std::span<const Eigen::Vector3f> unseen_F) override {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (const Eigen::Vector3f& p : object_F) sum += p;
+    begun_centroids.push_back(sum / static_cast<float>(object_F.size()));
+    unseen_sizes.push_back(unseen_F.size());
+    return lib::Status::ok_status();
+  }
+  bool accepts(const Grasp& grasp) override {
+    const bool ok = accept_(grasp);
+    (ok ? accepted : rejected).push_back(grasp);
+    return ok;
+  }
+  std::vector<Eigen::Vector3f> begun_centroids;
+  std::vector<std::size_t> unseen_sizes;
+  std::vector<Grasp> accepted, rejected;
+
+ private:
+  std::function<bool(const Grasp&)> accept_;
+};
+
+// The filter is asked of every grasp before it is ranked: a rejected best grasp makes the
+// search go on to other approaches on the same object, an object whose every grasp is rejected
+// gives way to the next one, and when nothing is accepted the error says so.
+TEST(GraspPlanner, AFilterDecidesWhichGraspsAreRankedAndTheSearchGoesOnPastItsRejects) {
+  test::Cylinder a, b;
+  b.cx = 0.3f;
+  b.radius_m = 0.025f;
+  auto cloud = test::cylinder_scene(a, kCamera, true);
+  const auto second = test::cylinder_scene(b, kCamera, false);
+  cloud.insert(cloud.end(), second.begin(), second.end());
+  auto p = planner();
+  GraspInput in = input_of(cloud);
+  auto plain = p->plan(in, lib::Deadline::never());
+  ASSERT_TRUE(plain.ok()) << plain.status().to_string();
+  ASSERT_EQ(plain->object_index, 0u);
+  const Grasp unfiltered_best = plain->grasp;
+
+  // Not the unfiltered best's approach: other approaches on the first cylinder.
+  const double min_angle_rad = 0.5;
+  RecordingFilter other_approach([&](const Grasp& g) {
+    return std::acos(std::clamp(g.approach_F.dot(unfiltered_best.approach_F), -1.0, 1.0)) > min_angle_rad;
+  });
+  in.filter = &other_approach;
+  auto r = p->plan(in, lib::Deadline::never());
+  ASSERT_TRUE(r.ok()) << r.status().to_string();
+  EXPECT_EQ(r->object_index, 0u);
+  ASSERT_EQ(other_approach.begun_centroids.size(), 1u);
+  EXPECT_NEAR(other_approach.begun_centroids[0].x(), 0.0f, 0.03f);
+  EXPECT_GT(other_approach.unseen_sizes[0], 0u);
+  EXPECT_GE(other_approach.rejected.size(), 1u);
+  EXPECT_EQ(r->search.filter_rejects, other_approach.rejected.size());
+  for (const Grasp& g : r->ranked) {
+    EXPECT_GT(std::acos(std::clamp(g.approach_F.dot(unfiltered_best.approach_F), -1.0, 1.0)), min_angle_rad);
+    const auto asked = std::find_if(other_approach.accepted.begin(), other_approach.accepted.end(),
+                                    [&g](const Grasp& x) { return x.X_FG.isApprox(g.X_FG); });
+    EXPECT_NE(asked, other_approach.accepted.end()) << "a ranked grasp the filter was not asked of";
+  }
+  expect_valid(r->grasp, a, p->config());
+
+  // Nothing on the first cylinder (x near 0): the second is searched and its grasp returned.
+  RecordingFilter second_only([](const Grasp& g) { return g.X_FG.translation().x() > 0.15; });
+  in.filter = &second_only;
+  auto on_second = p->plan(in, lib::Deadline::never());
+  ASSERT_TRUE(on_second.ok()) << on_second.status().to_string();
+  EXPECT_EQ(on_second->object_index, 1u);
+  ASSERT_EQ(second_only.begun_centroids.size(), 2u);
+  EXPECT_NEAR(second_only.begun_centroids[1].x(), 0.3f, 0.03f);
+  EXPECT_EQ(on_second->objects[0].status.code(), lib::ErrorCode::kNoSolution);
+  EXPECT_NE(on_second->objects[0].status.message().find("rejected"), std::string_view::npos)
+      << on_second->objects[0].status.to_string();
+  EXPECT_LE(second_only.rejected.size(), 2 * kMaxFilterRejects);
+
+  RecordingFilter none([](const Grasp&) { return false; });
+  in.filter = &none;
+  auto nothing = p->plan(in, lib::Deadline::never());
+  EXPECT_EQ(nothing.status().code(), lib::ErrorCode::kNoSolution);
+  EXPECT_NE(nothing.status().message().find("rejected"), std::string_view::npos) << nothing.status().to_string();
+  EXPECT_EQ(none.begun_centroids.size(), 2u);
 }
 
 TEST(GraspPlanner, TheHandNeitherHitsNorClosesOnANeighbour) {

@@ -17,7 +17,9 @@
 // its fingers (III.G, eq. 1; c_shape.hpp); rejection when the grasp sides' variance exceeds the threshold (III.H); the
 // force-balance sigma ranks the rest (III.I; grasp_sides.hpp). The search stops after
 // successful_normals_to_compare normals produced grasps (1 = the paper), then tries up to
-// ranked_extra_normals more to collect distinct alternatives (GraspResult::ranked).
+// ranked_extra_normals more to collect distinct alternatives (GraspResult::ranked). A
+// caller's GraspFilter (GraspInput::filter) may reject grasps before they are ranked, for what
+// the search cannot see (a pick's arm reach); the search then goes on past them.
 //
 // Viewpoint: the unseen part and the normals' orientation need the sensor position. A measured
 // one (GraspInput::camera_is_measured) is used as given, and one that lies within
@@ -73,6 +75,30 @@
 
 namespace cgrasp::grasp {
 
+struct Grasp;
+
+// A caller's test of the grasps the search finds, for what the search cannot see (e.g. whether
+// the arm reaches a grasp). begin_object() is told each object before its normals are searched
+// (its points and its unseen part, in F; an error is that object's outcome, as "no grasp"
+// would be); accepts() is asked of
+// every grasp the search would rank. A rejected grasp is not ranked, does not count for the
+// stop rule, and normals near its approach are skipped (as near a held one), so the search
+// goes on to other normals and then to the next object; after kMaxFilterRejects rejects on one
+// object the object's search ends. The calls run inside plan() and count against its
+// deadline; they may allocate (plan() itself does not).
+class GraspFilter {
+ public:
+  GraspFilter() = default;
+  GraspFilter(const GraspFilter&) = delete;
+  GraspFilter& operator=(const GraspFilter&) = delete;
+  virtual ~GraspFilter() = default;
+  virtual lib::Status begin_object(std::span<const Eigen::Vector3f> object_F,
+                                   std::span<const Eigen::Vector3f> unseen_F) = 0;
+  virtual bool accepts(const Grasp& grasp) = 0;
+};
+
+inline constexpr std::size_t kMaxFilterRejects = 32;
+
 struct GraspInput {
   std::span<const Eigen::Vector3f> points_F;  // NaN allowed (holes of an organized cloud)
   int width = 0;   // 0: unorganized (points_F.size() x 1)
@@ -89,6 +115,7 @@ struct GraspInput {
   // Without target_F: objects before this index of the search order are listed but not
   // searched (a pick whose earlier objects had no reachable grasp); kNotFound past the last.
   std::size_t first_object = 0;
+  GraspFilter* filter = nullptr;  // optional, not owned (GraspFilter above)
 };
 
 // The view the search used.
@@ -133,9 +160,9 @@ struct PointCounts {
 struct SearchCounts {
   // table_lifts: rotations whose hand stopped short of the first contact to clear the table.
   std::size_t normals_tried = 0, rotations = 0, collisions = 0, neighbour_hits = 0, table_hits = 0, table_lifts = 0,
-              pulled_back = 0,
-              too_few_points = 0, width_rejects = 0, variance_rejects = 0, valid = 0,
+              pulled_back = 0, too_few_points = 0, width_rejects = 0, variance_rejects = 0, valid = 0,
               degenerate_normals = 0;  // candidates skipped: no normal (III.D.1 degenerate)
+  std::size_t filter_rejects = 0;      // grasps GraspInput::filter rejected
 };
 
 // One object of the scene and what the search made of it.
@@ -292,6 +319,8 @@ class GraspPlanner {
   lib::FixedVector<Eigen::Vector3f> enveloped_F_;
   lib::FixedVector<std::uint32_t> order_;
   lib::FixedVector<detail::RankedEntry> ranked_entries_;
+  lib::FixedVector<detail::RankedEntry> rejected_entries_;  // of the filter, this object's
+  GraspFilter* filter_ = nullptr;                           // GraspInput::filter during plan()
   lib::FixedVector<Grasp> ranked_;
   lib::FixedVector<ObjectOutcome> objects_;
   std::array<Eigen::Vector3f, 96> hand_samples_G_{};  // outline of the hand, for the table test
