@@ -113,12 +113,14 @@ void print_budget_table(const pipeline::PickReport& report) {
   std::fprintf(stderr, "%-14s %12.2f  (integrate + grasp + plan + parameterise)\n%-14s %12.2f\n", "perceive..traj",
                report.perceive_to_trajectory_ms, "total", report.total_ms);
   if (report.grasp_rank >= 0) {
-    std::fprintf(stderr, "grasp rank %d of %zu ranked on object %zu of %zu (%zu grasps tried on %zu objects)\n",
+    std::fprintf(stderr,
+                 "grasp rank %d of %zu ranked on object %zu of %zu (%zu grasps tried, %zu unreachable dropped, on %zu "
+                 "objects)\n",
                  report.grasp_rank, report.grasps_ranked, report.grasp->object_index, report.objects_found,
-                 report.grasps_tried, report.objects_tried);
-  } else if (report.grasps_tried > 0) {
-    std::fprintf(stderr, "no reachable grasp among %zu tried on %zu of %zu objects\n", report.grasps_tried,
-                 report.objects_tried, report.objects_found);
+                 report.grasps_tried, report.grasps_unreachable, report.objects_tried);
+  } else if (report.grasps_tried + report.grasps_unreachable > 0) {
+    std::fprintf(stderr, "no reachable grasp: %zu tried and %zu unreachable dropped on %zu of %zu objects\n",
+                 report.grasps_tried, report.grasps_unreachable, report.objects_tried, report.objects_found);
   }
   std::fprintf(stderr, "\n");
 }
@@ -177,6 +179,7 @@ nlohmann::json grasp_report_json(const pipeline::PickReport& r) {
           {"rank", r.grasp_rank},
           {"ranked", r.grasps_ranked},
           {"tried", r.grasps_tried},
+          {"unreachable", r.grasps_unreachable},
           {"object_index", r.grasp->object_index},
           {"objects_found", r.objects_found},
           {"objects_tried", r.objects_tried},

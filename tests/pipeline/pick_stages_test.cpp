@@ -197,6 +197,65 @@ TEST(PickStages, AFailingReplacementStopsTheLaterStages) {
   }
 }
 
+// The grasp stage hands the plan stage only grasps the arm reaches: each candidate comes with
+// goals whose pre-grasp is free in the transit view and whose grasp and lift are free in the
+// approach view, found from the arm's joints at the frame.
+TEST(PickStages, GraspCandidatesComeWithTheirReachableGoals) {
+  auto config = plan_only_config();
+  ASSERT_TRUE(config.ok()) << config.status().to_string();
+  auto cell = SimCell::create(*config, CellInput{});
+  ASSERT_TRUE(cell.ok()) << cell.status().to_string();
+  PickPipeline& pipeline = (*cell)->pipeline();
+  std::size_t goals_checked = 0;
+  ASSERT_TRUE(pipeline
+                  .insert_stage("plan", {make_stage("check_goals",
+                                                    [&](PickContext& c, const lib::Budget&) -> lib::Status {
+                                                      EXPECT_EQ(c.candidate_goals.size(), c.candidates.size());
+                                                      for (std::size_t k = 0; k < c.candidate_goals.size(); ++k) {
+                                                        const CandidateGoals& g = c.candidate_goals[k];
+                                                        EXPECT_TRUE(g.X_FG.isApprox(c.candidates[k].X_FG));
+                                                        EXPECT_TRUE(g.q_start == c.arm_state.q_rad);
+                                                        EXPECT_FALSE(g.goals.goals.empty());
+                                                        for (const motion::GraspGoal& goal : g.goals.goals) {
+                                                          EXPECT_TRUE(c.planning.checker->is_valid(goal.pre_grasp));
+                                                          EXPECT_TRUE(
+                                                              c.planning.approach_checker->is_valid(goal.grasp));
+                                                          EXPECT_TRUE(c.planning.approach_checker->is_valid(goal.lift));
+                                                          ++goals_checked;
+                                                        }
+                                                      }
+                                                      return lib::Status::ok_status();
+                                                    }),
+                                         50.0})
+                  .ok());
+  const PickReport report = pipeline.run({}, {}, RunMode::kPlanOnly);
+  ASSERT_TRUE(report.outcome.ok()) << report.outcome.to_string();
+  EXPECT_GT(goals_checked, 0u);
+  EXPECT_EQ(report.grasp_rank, 0);  // the best reachable grasp is planned to first
+}
+
+// A pre-grasp distance beyond the arm's reach makes every grasp unreachable: the grasp stage
+// fails with the reason (the plan stage never runs), and counts what it dropped.
+TEST(PickStages, UnreachableGraspsAreDroppedInTheGraspStageWithTheirReason) {
+  auto config = plan_only_config();
+  ASSERT_TRUE(config.ok()) << config.status().to_string();
+  config->pick.pregrasp_distances_m = {2.0};
+  auto cell = SimCell::create(*config, CellInput{});
+  ASSERT_TRUE(cell.ok()) << cell.status().to_string();
+  const PickReport report = (*cell)->pipeline().run({}, {}, RunMode::kPlanOnly);
+  ASSERT_FALSE(report.outcome.ok());
+  EXPECT_EQ(report.outcome.code(), lib::ErrorCode::kNoSolution) << report.outcome.to_string();
+  EXPECT_NE(report.outcome.message().find("arm reaches"), std::string_view::npos) << report.outcome.to_string();
+  EXPECT_NE(report.outcome.message().find("unreachable"), std::string_view::npos) << report.outcome.to_string();
+  ASSERT_GE(report.stages.size(), 4u);
+  EXPECT_EQ(report.stages[2].name, "grasp");
+  EXPECT_EQ(report.stages[2].outcome, StageOutcome::kFailed);
+  EXPECT_EQ(report.stages[3].outcome, StageOutcome::kSkipped);
+  EXPECT_GT(report.grasps_unreachable, 0u);
+  EXPECT_EQ(report.grasp_failures.size(), report.grasps_unreachable);
+  EXPECT_EQ(report.grasps_tried, 0u);
+}
+
 // A stage before plan that moves every candidate of the first object 5 m away, out of the
 // arm's reach; the later objects' candidates are left as the grasp stage gives them.
 PickStageSlot out_of_reach_first_object(int& runs) {

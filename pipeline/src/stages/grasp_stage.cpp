@@ -1,28 +1,16 @@
 #include <algorithm>
+#include <cstddef>
 #include <limits>
 #include <span>
 #include <vector>
 
+#include "cgrasp/motion/grasp_motion.hpp"
 #include "cgrasp/pipeline/pick_pipeline.hpp"
 #include "cgrasp/pipeline/pick_stages.hpp"
+#include "stages/reach_filter.hpp"
 
 namespace cgrasp::pipeline {
 namespace {
-
-// The box of the object's points and of its unseen part (the grasp search's rays behind the
-// silhouette, in C), grown by margin_m except downward: it stops at the object's lowest
-// observed point, so the space under the object's foot (the table) is not the object's.
-Eigen::AlignedBox3d shadow_box_W(std::span<const Eigen::Vector3f> object_W, std::span<const Eigen::Vector3f> unseen_C,
-                                 const Eigen::Isometry3f& X_WC, double margin_m) {
-  Eigen::AlignedBox3d box;
-  for (const Eigen::Vector3f& p : object_W) box.extend(p.cast<double>());
-  const double floor_z = box.min().z();
-  for (const Eigen::Vector3f& p : unseen_C) box.extend((X_WC * p).cast<double>());
-  box.min().array() -= margin_m;
-  box.max().array() += margin_m;
-  box.min().z() = std::max(box.min().z(), floor_z);
-  return box;
-}
 
 // The frame's points for the grasp search: only what lies in the workspace box (grown by the
 // margin) can be the object to pick, so the floor, walls and the table beyond the box are set
@@ -43,49 +31,67 @@ std::span<const Eigen::Vector3f> crop_to_workspace(PickContext& context) {
   return cropped;
 }
 
-// Searches the frame's objects from first_object of the grasp planner's order on, stopping at
-// the first with a grasp: its ranked grasps become context.candidates, its points and shadow
-// the world's target, and the report's grasp fields are its. On an error nothing is changed.
+// The report's fields of the object whose grasps are the candidates.
+void report_object(PickContext& context, const grasp::GraspResult& result) {
+  const PickConfig& c = context.config;
+  PickReport& report = context.report;
+  report.object_C.assign(result.object_F.begin(), result.object_F.end());
+  report.enveloped_C.assign(result.enveloped_F.begin(), result.enveloped_F.end());
+  report.grasp = result;
+  report.grasp->object_F = {};
+  report.grasp->unseen_F = {};
+  report.grasp->enveloped_F = {};
+  report.grasp->ranked = {};
+  report.grasp->objects = {};
+  report.objects_found = result.objects.size();
+  report.grasps_ranked = context.candidates.size();
+  report.ranked_X_WG.clear();
+  for (const grasp::Grasp& g : context.candidates) report.ranked_X_WG.push_back(context.X_WC * g.X_FG);
+  report.X_WG = context.X_WC * result.grasp.X_FG;
+  report.X_WT = report.X_WG * c.X_GT;
+}
+
+// Searches the frame's objects from first_object of the grasp planner's order on, with the
+// reach filter (reach_filter.hpp), until one has a grasp the arm can reach: its reachable
+// grasps become the candidates (with their goals), its points and shadow the world's target,
+// and the report's grasp fields are its. The grasps the filter rejected are in the report's
+// grasp_failures. The planner's error when no object has one (kNotFound past the last), with
+// the first unreachable grasp's reason when the filter rejected any.
 lib::Status grasp_objects_from(PickContext& context, std::size_t first_object, lib::Deadline deadline) {
   const PickConfig& c = context.config;
   PickParts& parts = context.parts;
   PickReport& report = context.report;
+  detail::ReachFilter reach(context);
   grasp::GraspInput in;
   in.points_F = c.grasp_crop_to_workspace ? crop_to_workspace(context) : parts.frame->points_C;
   in.width = parts.frame->organized() ? parts.frame->width : 0;
   in.height = parts.frame->organized() ? parts.frame->height : 1;
   in.p_camera_F = parts.frame->p_CV;
   in.first_object = first_object;
+  in.filter = &reach;
   auto result = parts.grasp->plan(in, deadline);
-  if (!result.ok()) return result.status();
-  // The object's points in W: the collision view leaves them (and a margin) out, and the
-  // never-observed part of the box around them and their unseen part (pick_config.hpp).
-  std::vector<Eigen::Vector3f> object_W;
-  object_W.reserve(result->object_F.size());
-  const Eigen::Isometry3f X_WCf = context.X_WC.cast<float>();
-  for (const Eigen::Vector3f& p : result->object_F) object_W.push_back(X_WCf * p);
-  CGRASP_RETURN_IF_ERROR(parts.world->set_target_points(object_W, c.target_margin_m));
-  if (c.target_shadow) {
-    CGRASP_RETURN_IF_ERROR(
-        parts.world->set_target_shadow_box(shadow_box_W(object_W, result->unseen_F, X_WCf, c.target_margin_m)));
+  report.grasp_failures.insert(report.grasp_failures.end(), reach.rejections().begin(), reach.rejections().end());
+  report.grasps_unreachable += reach.rejections().size();
+  // Objects begun whose grasps were all unreachable (the one with a reachable grasp is counted
+  // by the plan stage that tries it).
+  report.objects_tried += reach.objects_begun() - (result.ok() && reach.objects_begun() > 0 ? 1 : 0);
+  if (!result.ok()) {
+    if (reach.rejections().empty()) return result.status();
+    const lib::Status& first = reach.rejections().front();
+    return lib::make_error(result.status().code(), "no grasp the arm reaches: %.*s; the first: %.*s",
+                           static_cast<int>(result.status().message().size()), result.status().message().data(),
+                           static_cast<int>(first.message().size()), first.message().data());
   }
-  std::vector<grasp::Grasp>& candidates = context.candidates;
-  candidates.assign(result->ranked.begin(), result->ranked.end());
-  if (candidates.empty()) candidates.push_back(result->grasp);
-  report.object_C.assign(result->object_F.begin(), result->object_F.end());
-  report.enveloped_C.assign(result->enveloped_F.begin(), result->enveloped_F.end());
-  report.grasp = *result;
-  report.grasp->object_F = {};
-  report.grasp->unseen_F = {};
-  report.grasp->enveloped_F = {};
-  report.grasp->ranked = {};
-  report.grasp->objects = {};
-  report.objects_found = result->objects.size();
-  report.grasps_ranked = candidates.size();
-  report.ranked_X_WG.clear();
-  for (const grasp::Grasp& g : candidates) report.ranked_X_WG.push_back(context.X_WC * g.X_FG);
-  report.X_WG = context.X_WC * result->grasp.X_FG;
-  report.X_WT = report.X_WG * c.X_GT;
+  context.candidates.assign(result->ranked.begin(), result->ranked.end());
+  if (context.candidates.empty()) context.candidates.push_back(result->grasp);
+  context.candidate_goals.clear();
+  for (const grasp::Grasp& g : context.candidates) {
+    const auto same_pose = [&g](const CandidateGoals& a) { return a.X_FG.matrix() == g.X_FG.matrix(); };
+    const auto found = std::find_if(reach.accepted().begin(), reach.accepted().end(), same_pose);
+    if (found == reach.accepted().end()) break;  // the plan stage finds the goals of the rest itself
+    context.candidate_goals.push_back(*found);
+  }
+  report_object(context, *result);
   return lib::Status::ok_status();
 }
 

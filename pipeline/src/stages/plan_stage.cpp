@@ -1,6 +1,7 @@
-// The plan stage: the grasp stage's ranked grasps in rank order, each planned to with
-// motion::plan_to_grasp over two views of the map, until one is reachable; when none of an
-// object's is, the next object's (PickContext::next_object).
+// The plan stage: the grasp stage's reachable grasps in rank order, each planned to over two
+// views of the map (to the goals the grasp stage found while they still hold, else with
+// motion::plan_to_grasp), until one is reached; when none of an object's is, the next
+// object's (PickContext::next_object).
 #include <algorithm>
 #include <memory>
 
@@ -8,7 +9,7 @@
 #include "cgrasp/motion/grasp_motion.hpp"
 #include "cgrasp/pipeline/pick_pipeline.hpp"
 #include "cgrasp/pipeline/pick_stages.hpp"
-#include "map_contact.hpp"
+#include "stages/grasp_checkers.hpp"
 
 namespace cgrasp::pipeline {
 namespace {
@@ -17,35 +18,6 @@ using lib::ErrorCode;
 using lib::Status;
 
 double ms_to_s(double ms) { return ms / 1000.0; }
-
-using ViewPtr = std::shared_ptr<const world::OctreeCollisionView>;
-
-// Two views of the map (grasp_motion.hpp): the transit treats the object and its shadow as
-// obstacles, the approach, grasp and lift leave them out; a checker over each, kept in the
-// planning state (the planner reads the transit one).
-Status build_checkers(PickContext& context, ViewPtr& transit_view, ViewPtr& approach_view) {
-  const PickConfig& c = context.config;
-  PickParts& parts = context.parts;
-  PickPlanningState& m = context.planning;
-  transit_view =
-      std::make_shared<const world::OctreeCollisionView>(parts.world->collision_view(world::TargetInView::kObstacle));
-  approach_view =
-      std::make_shared<const world::OctreeCollisionView>(parts.world->collision_view(world::TargetInView::kLeftOut));
-  auto transit = motion::CollisionChecker::create(*parts.robot, *parts.collision_model, transit_view);
-  if (!transit.ok()) return transit.status();
-  auto approach = motion::CollisionChecker::create(*parts.robot, *parts.collision_model, approach_view);
-  if (!approach.ok()) return approach.status();
-  m.checker.emplace(std::move(transit).value());
-  m.approach_checker.emplace(std::move(approach).value());
-  if (c.free_stretches) {
-    // Only the planner's view: its motion validation is where the checks are (the approach
-    // and lift are a few short segments).
-    const lib::Budget clearance(lib::Nanoseconds::max());
-    context.report.clearance_built = m.checker->build_clearance(c.clearance_cell_m, c.clearance_margin_m);
-    context.report.clearance_ms = lib::to_ms(clearance.elapsed());
-  }
-  return Status::ok_status();
-}
 
 class PlanStage final : public PickStage {
  public:
@@ -89,27 +61,20 @@ class PlanStage final : public PickStage {
     PickPlanningState& m = context.planning;
     PickReport& report = context.report;
     const std::vector<grasp::Grasp>& candidates = context.candidates;
-    ViewPtr transit_view;
-    ViewPtr approach_view;
-    CGRASP_RETURN_IF_ERROR(build_checkers(context, transit_view, approach_view));
+    CGRASP_RETURN_IF_ERROR(detail::build_grasp_checkers(context));
+    if (c.free_stretches) {
+      // Only the planner's view: its motion validation is where the checks are (the approach
+      // and lift are a few short segments).
+      const lib::Budget clearance(lib::Nanoseconds::max());
+      report.clearance_built = m.checker->build_clearance(c.clearance_cell_m, c.clearance_margin_m);
+      report.clearance_ms = lib::to_ms(clearance.elapsed());
+    }
     const motion::JointVector q_start = context.arm_state.q_rad;
     if (!m.checker->is_valid(q_start)) {
       return Status(ErrorCode::kFailedPrecondition, "the arm's measured joints are in collision with the map");
     }
-    // Failure reasons say what a colliding body meets in that view's map (map_contact.hpp).
-    const auto contact_in = [&](const world::OctreeCollisionView& view) {
-      return [&parts, &view](const motion::JointVector& q, const motion::CheckResult& why) {
-        return detail::describe(detail::map_contact(
-            *parts.robot, parts.collision_model->bodies[static_cast<std::size_t>(why.body)], q, *parts.world, view));
-      };
-    };
-    motion::GraspMotionViews views;
-    views.transit = {&*m.checker, contact_in(*transit_view)};
-    views.approach = {&*m.approach_checker, contact_in(*approach_view)};
-    views.segment_step_m = m.segment_step_m;
-    motion::GraspApproach approach_request;
-    approach_request.pre_grasp_distances_m = c.pregrasp_distances_m;
-    approach_request.lift_height_m = c.lift_height_m;
+    const motion::GraspMotionViews views = detail::grasp_motion_views(context);
+    const motion::GraspApproach approach_request = detail::grasp_approach(c);
     // Ranks in order; each query may use half of what is left (the last one of the last
     // object 80 %), so a planner timeout on one grasp still leaves time for the next.
     Status object_failure;
@@ -121,8 +86,13 @@ class PlanStage final : public PickStage {
       motion::PlanOptions options;
       options.time_limit_s = std::max(1e-3, share * ms_to_s(lib::to_ms(budget.remaining())));
       options.simplify_time_limit_s = c.simplify_time_limit_s;
+      // The grasp stage's goals while they are still this candidate's, else found here.
+      const bool goals_hold = k < context.candidate_goals.size() &&
+                              context.candidate_goals[k].X_FG.matrix() == candidates[k].X_FG.matrix() &&
+                              context.candidate_goals[k].q_start == q_start;
       auto motion_to_grasp =
-          motion::plan_to_grasp(*m.planner, *parts.robot, views, q_start, X_WT, approach_request, options);
+          goals_hold ? motion::plan_to_grasp_goals(*m.planner, context.candidate_goals[k].goals, q_start, options)
+                     : motion::plan_to_grasp(*m.planner, *parts.robot, views, q_start, X_WT, approach_request, options);
       ++report.grasps_tried;
       if (!motion_to_grasp.ok()) {
         report.grasp_failures.push_back(motion_to_grasp.status());

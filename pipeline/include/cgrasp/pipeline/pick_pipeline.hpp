@@ -86,12 +86,17 @@ struct PickReport {
   std::vector<Eigen::Vector3f> object_C;     // the grasp's object (camera frame)
   std::vector<Eigen::Vector3f> enveloped_C;  // the points its best-ranked grasp envelops
   std::size_t objects_found = 0;     // objects the grasp planner found on the table
-  std::size_t objects_tried = 0;     // of them, whose grasps the plan stage tried
-  std::size_t grasps_ranked = 0;     // alternatives the grasp planner returned for the object (best first)
+  std::size_t objects_tried = 0;     // of them, whose grasps were searched with the reach filter or planned to
+  // Alternatives the grasp planner returned for the object (best first), each with free IK
+  // solutions for its pre-grasp, approach and lift: the search's reach filter dropped the others.
+  std::size_t grasps_ranked = 0;
+  std::size_t grasps_unreachable = 0;  // grasps the reach filter dropped, over every object searched
   std::size_t grasps_tried = 0;      // grasps tried by the plan stage, over every object tried
   int grasp_rank = -1;               // rank of the grasp planned to (0 = best); -1 when none
   std::vector<lib::Isometry3> ranked_X_WG;  // the object's ranked grasps in W, best first
-  std::vector<lib::Status> grasp_failures;  // why each grasp tried before it (or all) was not reachable
+  // Why each grasp the reach filter dropped, then each the plan stage tried before the one
+  // planned to (or every one), was not reachable.
+  std::vector<lib::Status> grasp_failures;
   lib::Isometry3 X_WG = lib::Isometry3::Identity();
   lib::Isometry3 X_WT = lib::Isometry3::Identity();
   double pregrasp_distance_m = 0.0;  // of PickConfig::pregrasp_distances_m, the one used

@@ -24,9 +24,11 @@
 #include "cgrasp/lib/status.hpp"
 #include "cgrasp/lib/time.hpp"
 #include "cgrasp/motion/collision_checker.hpp"
+#include "cgrasp/motion/grasp_motion.hpp"
 #include "cgrasp/motion/joint_types.hpp"
 #include "cgrasp/motion/planner.hpp"
 #include "cgrasp/pipeline/pick_config.hpp"
+#include "cgrasp/world/octree_collision_view.hpp"
 
 namespace cgrasp::pipeline {
 
@@ -40,6 +42,8 @@ struct PickPlanningState {
   std::optional<motion::CollisionChecker> checker;
   // The same map with the target left out: the approach, grasp and lift (grasp_motion.hpp).
   std::optional<motion::CollisionChecker> approach_checker;
+  std::shared_ptr<const world::OctreeCollisionView> transit_view;  // the checkers' maps
+  std::shared_ptr<const world::OctreeCollisionView> approach_view;
   std::unique_ptr<motion::Planner> planner;
   // The planner's bound on how far an arm point moves between checked states, also used for
   // the approach and lift segments (m).
@@ -47,6 +51,14 @@ struct PickPlanningState {
   // The frame as the grasp search sees it: points outside the crop box set to NaN (same
   // layout, so an organized frame stays organized). Sized to the frame's capacity at create().
   std::vector<Eigen::Vector3f> grasp_points_C;
+};
+
+// A grasp candidate's goals (motion::find_grasp_goals) and what they were found for: the plan
+// stage plans to them while the candidate's pose and the start are still these.
+struct CandidateGoals {
+  lib::Isometry3 X_FG = lib::Isometry3::Identity();
+  motion::JointVector q_start = motion::JointVector::Zero();
+  motion::GraspGoals goals;
 };
 
 struct PickContext {
@@ -63,13 +75,16 @@ struct PickContext {
   // perceive: the camera frame is in parts.frame; the arm's joints at it and the camera pose.
   hal::JointState arm_state;
   lib::Isometry3 X_WC = lib::Isometry3::Identity();
-  // grasp: the grasp planner's ranked grasps (in C, best first), copied: its views last only
-  // until its next plan().
+  // grasp: the grasp planner's ranked grasps (in C, best first), each with free IK solutions
+  // for its pre-grasp, approach and lift from arm_state (the search's reach filter), copied:
+  // the planner's views last only until its next plan(). candidate_goals holds their goals
+  // (motion::find_grasp_goals), in the same order.
   std::vector<grasp::Grasp> candidates;
-  // grasp: moves on to the next object of the grasp planner's order that has a grasp,
-  // replacing candidates, the world's target and the report's grasp (kNotFound when no object
-  // is left); the plan stage calls it once no candidate of the current object is reachable.
-  // Empty: no other object is offered.
+  std::vector<CandidateGoals> candidate_goals;
+  // grasp: moves on to the next object of the grasp planner's order that has a reachable
+  // grasp, replacing candidates, the world's target and the report's grasp (kNotFound when no
+  // object is left); the plan stage calls it once no candidate of the current object is
+  // planned to. Empty: no other object is offered.
   std::function<lib::Status(PickContext&, lib::Deadline)> next_object;
   // plan: the joints at the grasp and at the end of the lift (report.path ends at q_grasp).
   motion::JointVector q_grasp = motion::JointVector::Zero();

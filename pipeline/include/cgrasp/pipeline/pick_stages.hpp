@@ -5,10 +5,13 @@
 //                 context.arm_state (the arm's joints at the frame)
 //   integrate     the frame into parts.world, self-filtered by the arm's capsules at
 //                 arm_state; report.integration, report.octree_bytes
-//   grasp         parts.grasp on the frame (cropped to the workspace box): context.candidates
-//                 (ranked, best first); the object and its shadow set as the world's target;
-//                 report.grasp, report.ranked_X_WG, report.X_WG/X_WT of the best
-//   plan          the ranked grasps in order until one is reachable (plan_stage.cpp):
+//   grasp         parts.grasp on the frame (cropped to the workspace box), object by object
+//                 in its order until one has a grasp whose pre-grasp, approach and lift have
+//                 free IK solutions from arm_state (motion::find_grasp_goals, inside this
+//                 stage's budget): context.candidates (those, best first) and their goals;
+//                 the object and its shadow set as the world's target; report.grasp,
+//                 report.ranked_X_WG, report.X_WG/X_WT of the best reachable
+//   plan          the candidates in order until one is planned to (plan_stage.cpp):
 //                 report.path, context.q_grasp, context.q_lift, report.grasp_rank, ...
 //   parameterise  report.approach and report.lift from the path, at context.period_s
 //   execute       opens the gripper, streams report.approach            (moves hardware)

@@ -1,0 +1,50 @@
+#include "stages/grasp_checkers.hpp"
+
+#include <memory>
+#include <string>
+
+#include "cgrasp/pipeline/pick_pipeline.hpp"
+#include "map_contact.hpp"
+
+namespace cgrasp::pipeline::detail {
+
+lib::Status build_grasp_checkers(PickContext& context) {
+  PickParts& parts = context.parts;
+  PickPlanningState& m = context.planning;
+  m.transit_view =
+      std::make_shared<const world::OctreeCollisionView>(parts.world->collision_view(world::TargetInView::kObstacle));
+  m.approach_view =
+      std::make_shared<const world::OctreeCollisionView>(parts.world->collision_view(world::TargetInView::kLeftOut));
+  auto transit = motion::CollisionChecker::create(*parts.robot, *parts.collision_model, m.transit_view);
+  if (!transit.ok()) return transit.status();
+  auto approach = motion::CollisionChecker::create(*parts.robot, *parts.collision_model, m.approach_view);
+  if (!approach.ok()) return approach.status();
+  m.checker.emplace(std::move(transit).value());
+  m.approach_checker.emplace(std::move(approach).value());
+  return lib::Status::ok_status();
+}
+
+motion::GraspMotionViews grasp_motion_views(PickContext& context) {
+  PickParts& parts = context.parts;
+  PickPlanningState& m = context.planning;
+  const auto contact_in = [&parts](const world::OctreeCollisionView& view) {
+    return [&parts, &view](const motion::JointVector& q, const motion::CheckResult& why) {
+      return describe(map_contact(*parts.robot, parts.collision_model->bodies[static_cast<std::size_t>(why.body)], q,
+                                  *parts.world, view));
+    };
+  };
+  motion::GraspMotionViews views;
+  views.transit = {&*m.checker, contact_in(*m.transit_view)};
+  views.approach = {&*m.approach_checker, contact_in(*m.approach_view)};
+  views.segment_step_m = m.segment_step_m;
+  return views;
+}
+
+motion::GraspApproach grasp_approach(const PickConfig& config) {
+  motion::GraspApproach approach;
+  approach.pre_grasp_distances_m = config.pregrasp_distances_m;
+  approach.lift_height_m = config.lift_height_m;
+  return approach;
+}
+
+}  // namespace cgrasp::pipeline::detail

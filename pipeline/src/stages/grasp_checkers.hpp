@@ -1,0 +1,26 @@
+// The pick's two views of the map and a collision checker over each (grasp_motion.hpp): the
+// transit treats the target object and its shadow as obstacles, the approach, grasp and lift
+// leave them out. The grasp stage builds them once the target is set, to check its candidates'
+// reachability; the plan stage builds them again (cheap: the world model keeps its collision
+// tree while the map and target are unchanged), so a replaced grasp stage need not.
+// Per-request code: allocates (the checkers).
+#pragma once
+
+#include "cgrasp/lib/status.hpp"
+#include "cgrasp/motion/grasp_motion.hpp"
+#include "cgrasp/pipeline/pick_stage.hpp"
+
+namespace cgrasp::pipeline::detail {
+
+// context.planning's checker (transit) and approach_checker, and their views, over the world's
+// current map and target.
+[[nodiscard]] lib::Status build_grasp_checkers(PickContext& context);
+
+// The views over the checkers build_grasp_checkers made (valid until the next build); a failure
+// reason says what the colliding body meets in that view's map (map_contact.hpp).
+[[nodiscard]] motion::GraspMotionViews grasp_motion_views(PickContext& context);
+
+// The pick's approach request: the config's pre-grasp distances and lift height.
+[[nodiscard]] motion::GraspApproach grasp_approach(const PickConfig& config);
+
+}  // namespace cgrasp::pipeline::detail

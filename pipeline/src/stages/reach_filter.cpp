@@ -1,0 +1,66 @@
+#include "stages/reach_filter.hpp"
+
+#include <algorithm>
+#include <utility>
+
+#include "cgrasp/pipeline/pick_pipeline.hpp"
+#include "stages/grasp_checkers.hpp"
+
+namespace cgrasp::pipeline::detail {
+namespace {
+
+// The box of the object's points and of its unseen part (the grasp search's rays behind the
+// silhouette, in C), grown by margin_m except downward: it stops at the object's lowest
+// observed point, so the space under the object's foot (the table) is not the object's.
+Eigen::AlignedBox3d shadow_box_W(std::span<const Eigen::Vector3f> object_W, std::span<const Eigen::Vector3f> unseen_C,
+                                 const Eigen::Isometry3f& X_WC, double margin_m) {
+  Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3f& p : object_W) box.extend(p.cast<double>());
+  const double floor_z = box.min().z();
+  for (const Eigen::Vector3f& p : unseen_C) box.extend((X_WC * p).cast<double>());
+  box.min().array() -= margin_m;
+  box.max().array() += margin_m;
+  box.min().z() = std::max(box.min().z(), floor_z);
+  return box;
+}
+
+}  // namespace
+
+lib::Status ReachFilter::begin_object(std::span<const Eigen::Vector3f> object_F,
+                                      std::span<const Eigen::Vector3f> unseen_F) {
+  const PickConfig& c = context_.config;
+  world::WorldModel& world = *context_.parts.world;
+  ++objects_begun_;
+  accepted_.clear();
+  // The object's points in W: the collision view leaves them (and a margin) out, and the
+  // never-observed part of the box around them and their unseen part (pick_config.hpp).
+  const Eigen::Isometry3f X_WCf = context_.X_WC.cast<float>();
+  object_W_.clear();
+  object_W_.reserve(object_F.size());
+  for (const Eigen::Vector3f& p : object_F) object_W_.push_back(X_WCf * p);
+  CGRASP_RETURN_IF_ERROR(world.set_target_points(object_W_, c.target_margin_m));
+  if (c.target_shadow) {
+    CGRASP_RETURN_IF_ERROR(world.set_target_shadow_box(shadow_box_W(object_W_, unseen_F, X_WCf, c.target_margin_m)));
+  }
+  CGRASP_RETURN_IF_ERROR(build_grasp_checkers(context_));
+  if (!context_.planning.checker->is_valid(context_.arm_state.q_rad)) {
+    return lib::Status(lib::ErrorCode::kFailedPrecondition, "the arm's measured joints are in collision with the map");
+  }
+  views_ = grasp_motion_views(context_);
+  approach_ = grasp_approach(c);
+  return lib::Status::ok_status();
+}
+
+bool ReachFilter::accepts(const grasp::Grasp& grasp) {
+  const motion::JointVector& q_start = context_.arm_state.q_rad;
+  const lib::Isometry3 X_WT = context_.X_WC * grasp.X_FG * context_.config.X_GT;
+  auto goals = motion::find_grasp_goals(*context_.parts.robot, views_, q_start, X_WT, approach_);
+  if (!goals.ok()) {
+    rejections_.push_back(goals.status());
+    return false;
+  }
+  accepted_.push_back(CandidateGoals{grasp.X_FG, q_start, std::move(goals).value()});
+  return true;
+}
+
+}  // namespace cgrasp::pipeline::detail
