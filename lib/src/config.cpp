@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -135,6 +136,12 @@ namespace {
 
 // Nodes visited when looking for duplicate keys: aliases can make a small file a huge tree.
 constexpr std::size_t kMaxYamlNodes = 1'000'000;
+// Nesting depth: configs nest a few levels; an alias inside its own anchor ("a: &a [*a]") is a
+// cycle that a walk would follow until the stack overflows.
+constexpr std::size_t kMaxYamlDepth = 64;
+// Maps with more keys than this find a repeated key through a hash index, not a linear scan
+// (a 40000-key map took 13 s).
+constexpr std::size_t kLinearKeyScan = 16;
 
 // One step of the path from the root to a node: a map key or a sequence index.
 struct PathStep {
@@ -164,6 +171,13 @@ Status find_duplicate_key(const YAML::Node& node, std::string_view source, std::
     return make_error(ErrorCode::kCapacityExceeded, "%.*s: more than %zu YAML nodes (aliases?)",
                       static_cast<int>(source.size()), source.data(), kMaxYamlNodes);
   }
+  if (path.size() > kMaxYamlDepth) {
+    const std::string full = dotted(path);
+    return make_error(ErrorCode::kParseError,
+                      "%.*s:%d:%d: nested deeper than %zu levels (an alias inside its own anchor?) at key '%.60s...'",
+                      static_cast<int>(source.size()), source.data(), node.Mark().line + 1, node.Mark().column + 1,
+                      kMaxYamlDepth, full.c_str());
+  }
   if (node.IsSequence()) {
     std::size_t i = 0;
     for (const YAML::Node& child : node) {
@@ -173,22 +187,65 @@ Status find_duplicate_key(const YAML::Node& node, std::string_view source, std::
     }
   } else if (node.IsMap()) {
     std::vector<std::pair<const std::string*, int>> keys;  // key, line (1-based)
+    std::unordered_map<std::string_view, int> index;       // the same, once keys is long
     for (const auto& entry : node) {
-      if (!entry.first.IsScalar()) continue;
+      if (!entry.first.IsScalar()) {
+        return make_error(ErrorCode::kParseError, "%.*s:%d:%d: a %s as a map key: keys are plain names",
+                          static_cast<int>(source.size()), source.data(), entry.first.Mark().line + 1,
+                          entry.first.Mark().column + 1,
+                          entry.first.IsSequence() ? "list"
+                          : entry.first.IsMap()    ? "map"
+                                                   : "null");
+      }
       const std::string& key = entry.first.Scalar();
       const int line = entry.first.Mark().line + 1;
-      for (const auto& [seen, seen_line] : keys) {
-        if (*seen == key) {
-          path.push_back({&key, 0});
-          const std::string full = dotted(path);
-          return make_error(ErrorCode::kParseError, "%.*s:%d:%d: key '%s': given twice (lines %d and %d)",
-                            static_cast<int>(source.size()), source.data(), line, entry.first.Mark().column + 1,
-                            full.c_str(), seen_line, line);
+      int seen_line = 0;
+      if (keys.size() < kLinearKeyScan) {
+        for (const auto& [seen, l] : keys) {
+          if (*seen == key) seen_line = l;
         }
+        keys.emplace_back(&key, line);
+        if (keys.size() == kLinearKeyScan && seen_line == 0) {
+          for (const auto& [k, l] : keys) index.emplace(*k, l);
+        }
+      } else if (const auto [it, inserted] = index.emplace(key, line); !inserted) {
+        seen_line = it->second;
       }
-      keys.emplace_back(&key, line);
+      if (seen_line != 0) {
+        path.push_back({&key, 0});
+        const std::string full = dotted(path);
+        return make_error(ErrorCode::kParseError, "%.*s:%d:%d: key '%s': given twice (lines %d and %d)",
+                          static_cast<int>(source.size()), source.data(), line, entry.first.Mark().column + 1,
+                          full.c_str(), seen_line, line);
+      }
       path.push_back({&key, 0});
       CGRASP_RETURN_IF_ERROR(find_duplicate_key(entry.second, source, path, visited));
+      path.pop_back();
+    }
+  }
+  return Status::ok_status();
+}
+
+// The first map value anywhere under node that is null ("k:" or "k: ~"): in a config a key is
+// given with its value or left out, so a missing value is an error rather than the default.
+Status find_null_value(const YAML::Node& node, std::string_view source, std::vector<PathStep>& path) {
+  if (node.IsSequence()) {
+    std::size_t i = 0;
+    for (const YAML::Node& child : node) {
+      path.push_back({nullptr, i++});
+      CGRASP_RETURN_IF_ERROR(find_null_value(child, source, path));
+      path.pop_back();
+    }
+  } else if (node.IsMap()) {
+    for (const auto& entry : node) {
+      path.push_back({&entry.first.Scalar(), 0});
+      if (entry.second.IsNull()) {
+        const std::string full = dotted(path);
+        return make_error(ErrorCode::kParseError, "%.*s:%d:%d: key '%s': no value (null): give one or leave the key out",
+                          static_cast<int>(source.size()), source.data(), entry.first.Mark().line + 1,
+                          entry.first.Mark().column + 1, full.c_str());
+      }
+      CGRASP_RETURN_IF_ERROR(find_null_value(entry.second, source, path));
       path.pop_back();
     }
   }
@@ -206,14 +263,23 @@ Status check_unique_keys(const YAML::Node& root, std::string_view source_name) {
 ConfigReader::ConfigReader(YAML::Node node, std::string source, std::string prefix)
     : node_(std::move(node)), source_(std::move(source)), prefix_(std::move(prefix)) {}
 
+// A config is one YAML document whose keys are plain names, each given once with a value, nested
+// at most 64 levels (check_unique_keys, find_null_value).
 Result<ConfigReader> ConfigReader::from_string(std::string_view yaml, std::string_view source_name) {
   try {
-    YAML::Node root = YAML::Load(std::string(yaml));
+    const std::vector<YAML::Node> documents = YAML::LoadAll(std::string(yaml));
+    if (documents.size() > 1) {
+      return make_error(ErrorCode::kParseError, "%.*s: %zu YAML documents ('---'); a config is one",
+                        static_cast<int>(source_name.size()), source_name.data(), documents.size());
+    }
+    const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
     if (!root.IsMap()) {
       return make_error(ErrorCode::kParseError, "%.*s: expected a map of keys at the top level",
                         static_cast<int>(source_name.size()), source_name.data());
     }
     CGRASP_RETURN_IF_ERROR(check_unique_keys(root, source_name));
+    std::vector<PathStep> path;
+    CGRASP_RETURN_IF_ERROR(find_null_value(root, source_name, path));
     return ConfigReader(root, std::string(source_name), "");
   } catch (const YAML::Exception& e) {
     return make_error(ErrorCode::kParseError, "%.*s:%d:%d: %s", static_cast<int>(source_name.size()),
