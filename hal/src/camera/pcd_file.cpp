@@ -159,7 +159,8 @@ const char* parse_viewpoint_line(const Words& words, Header& h) {
     }
   }
   Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
-  if (q.norm() < 1e-9) return "quaternion has zero norm";
+  // Writers print a unit quaternion to 6 or more digits; anything further off is not a rotation.
+  if (std::abs(q.norm() - 1.0) > 1e-3) return "quaternion qw qx qy qz is not of unit norm";
   q.normalize();
   h.viewpoint = lib::Isometry3::Identity();
   h.viewpoint.linear() = q.toRotationMatrix();
@@ -336,63 +337,84 @@ void decode_fixed(const Header& h, const Layout& layout, const std::uint8_t* bas
   }
 }
 
-lib::Status decode_ascii(const std::filesystem::path& file, const Header& h, const Layout& layout,
-                         std::string_view text, PcdCloud& cloud) {
+// Every value needs a character and a separator: a header that declares more values than the
+// data could hold is refused before anything is allocated for them.
+bool ascii_can_hold(const Header& h, std::size_t data_bytes) {
   std::size_t tokens_per_point = 0;
   for (const Field& f : h.fields) tokens_per_point += static_cast<std::size_t>(f.count);
-  // Every value needs a character and a separator: reject impossible counts before parsing.
-  if (h.points * tokens_per_point > text.size() / 2 + 1) {
-    return parse_error(file, "truncated ascii data: " + std::to_string(h.points) + " points declared, " +
-                                 std::to_string(text.size()) + " bytes of data");
-  }
+  return h.points * tokens_per_point <= data_bytes / 2 + 1;
+}
+
+// An integer field's value fits its declared type (U1 0..255, I2 -32768..32767, ...).
+bool integer_fits(const Field& f, std::int64_t v) {
+  const int bits = 8 * f.size;
+  if (f.type == 'U') return v >= 0 && (bits >= 64 || v < (std::int64_t{1} << bits));
+  if (bits >= 64) return true;
+  return v >= -(std::int64_t{1} << (bits - 1)) && v < (std::int64_t{1} << (bits - 1));
+}
+
+// One point per line, each line exactly the values FIELDS and COUNT declare (a short or long
+// line would shift every later value into the wrong field); blank lines are skipped.
+// first_line is the file's line number of the first data line.
+lib::Status decode_ascii(const std::filesystem::path& file, const Header& h, const Layout& layout,
+                         std::string_view text, int first_line, PcdCloud& cloud) {
+  std::size_t tokens_per_point = 0;
+  for (const Field& f : h.fields) tokens_per_point += static_cast<std::size_t>(f.count);
   std::size_t pos = 0;
-  const auto next_token = [&](std::string_view& token) {
-    while (pos < text.size() && (text[pos] == ' ' || text[pos] == '\t' || text[pos] == '\n' || text[pos] == '\r')) ++pos;
-    const std::size_t start = pos;
-    while (pos < text.size() && text[pos] != ' ' && text[pos] != '\t' && text[pos] != '\n' && text[pos] != '\r') ++pos;
-    token = text.substr(start, pos - start);
-    return !token.empty();
-  };
-  for (std::size_t i = 0; i < h.points; ++i) {
+  std::size_t i = 0;
+  for (int line_number = first_line; pos < text.size(); ++line_number) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    pos = end + 1;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    const Words tokens = split_words(line);
+    if (tokens.empty()) continue;
+    const std::string where = "data line " + std::to_string(line_number) + " (point " + std::to_string(i) + ")";
+    if (i == h.points) {
+      return parse_error(file, where + ": more data than the " + std::to_string(h.points) + " points declared");
+    }
+    if (tokens.size() != tokens_per_point) {
+      return parse_error(file, where + " has " + std::to_string(tokens.size()) + " values, FIELDS and COUNT declare " +
+                                   std::to_string(tokens_per_point));
+    }
     float xyz[3] = {0.0f, 0.0f, 0.0f};
+    std::size_t t = 0;
     for (const Field& f : h.fields) {
-      for (int c = 0; c < f.count; ++c) {
-        std::string_view token;
-        if (!next_token(token)) {
-          return parse_error(file, "truncated ascii data at point " + std::to_string(i) + " of " +
-                                       std::to_string(h.points));
+      const std::string_view token = tokens[t];
+      t += static_cast<std::size_t>(f.count);
+      double value = 0.0;
+      std::int64_t integer = 0;
+      std::uint32_t bits = 0;
+      bool parsed = false;
+      if (f.type == 'F') {
+        parsed = parse_number(token, value);
+        if (!parsed && (token == "nan" || token == "NaN" || token == "-nan")) {
+          value = std::numeric_limits<double>::quiet_NaN();
+          parsed = true;
         }
-        if (c != 0) continue;
-        double value = 0.0;
-        std::int64_t integer = 0;
-        std::uint32_t bits = 0;
-        bool parsed = false;
-        if (f.type == 'F') {
-          float as_float = 0.0f;
-          parsed = parse_number(token, value);
-          if (!parsed && (token == "nan" || token == "NaN" || token == "-nan")) {
-            value = std::numeric_limits<double>::quiet_NaN();
-            parsed = true;
-          }
-          as_float = static_cast<float>(value);
-          bits = std::bit_cast<std::uint32_t>(as_float);
-        } else {
-          parsed = parse_number(token, integer);
-          bits = static_cast<std::uint32_t>(integer);
-          value = static_cast<double>(integer);
-        }
-        if (!parsed) {
-          return parse_error(file, "bad value '" + std::string(token.substr(0, 24)) + "' in field " + f.name +
-                                       " at point " + std::to_string(i));
-        }
-        for (int k = 0; k < 3; ++k) {
-          if (&f == layout.xyz[k]) xyz[k] = static_cast<float>(value);
-        }
-        if (&f == layout.colour) cloud.rgb[i] = bits & 0xFFFFFFu;
-        if (&f == layout.label) cloud.labels[i] = static_cast<std::uint32_t>(integer);
+        bits = std::bit_cast<std::uint32_t>(static_cast<float>(value));
+      } else {
+        parsed = parse_number(token, integer) && integer_fits(f, integer);
+        bits = static_cast<std::uint32_t>(integer);
+        value = static_cast<double>(integer);
       }
+      if (!parsed) {
+        return parse_error(file, where + ": bad value '" + std::string(token.substr(0, 24)) + "' for field " + f.name +
+                                     " (" + f.type + std::to_string(f.size) + ")");
+      }
+      for (int k = 0; k < 3; ++k) {
+        if (&f == layout.xyz[k]) xyz[k] = static_cast<float>(value);
+      }
+      if (&f == layout.colour) cloud.rgb[i] = bits & 0xFFFFFFu;
+      if (&f == layout.label) cloud.labels[i] = static_cast<std::uint32_t>(integer);
     }
     cloud.points[i] = Eigen::Vector3f(xyz[0], xyz[1], xyz[2]);
+    ++i;
+  }
+  if (i < h.points) {
+    return parse_error(file,
+                       "truncated ascii data: " + std::to_string(i) + " of " + std::to_string(h.points) + " points");
   }
   return lib::Status::ok_status();
 }
@@ -421,6 +443,10 @@ lib::Result<PcdCloud> load_pcd(const std::filesystem::path& file) {
   cloud.width = static_cast<int>(h.width);
   cloud.height = static_cast<int>(h.height);
   cloud.viewpoint = h.viewpoint;
+  if (h.data == DataKind::kAscii && !ascii_can_hold(h, available)) {
+    return parse_error(file, "truncated ascii data: " + std::to_string(h.points) + " points declared, " +
+                                 std::to_string(available) + " bytes of data");
+  }
   if (h.data == DataKind::kBinary && available < data_bytes) {
     return parse_error(file, "truncated binary data: need " + std::to_string(data_bytes) + " bytes, file has " +
                                  std::to_string(available));
@@ -454,9 +480,12 @@ lib::Result<PcdCloud> load_pcd(const std::filesystem::path& file) {
   if (layout.colour != nullptr) cloud.rgb.assign(h.points, 0u);
   if (layout.label != nullptr) cloud.labels.assign(h.points, 0u);
   switch (h.data) {
-    case DataKind::kAscii:
-      CGRASP_RETURN_IF_ERROR(decode_ascii(file, h, layout, text.substr(h.data_offset), cloud));
+    case DataKind::kAscii: {
+      const std::string_view header = text.substr(0, h.data_offset);
+      const int first_data_line = static_cast<int>(std::count(header.begin(), header.end(), '\n')) + 1;
+      CGRASP_RETURN_IF_ERROR(decode_ascii(file, h, layout, text.substr(h.data_offset), first_data_line, cloud));
       break;
+    }
     case DataKind::kBinary: decode_fixed(h, layout, data, false, cloud); break;
     case DataKind::kBinaryCompressed: decode_fixed(h, layout, unpacked.data(), true, cloud); break;
   }
