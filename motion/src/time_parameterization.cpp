@@ -11,6 +11,11 @@ namespace {
 using lib::ErrorCode;
 using lib::make_error;
 
+// Steps shorter than this are skipped: a limit ratio v_max / step overflows to inf below about
+// 1e-308 rad (a start 1e-320 rad from the goal made the sample count NaN), and no controller
+// resolves them.
+constexpr double kNegligibleStepRad = 1e-12;
+
 // A rest-to-rest profile of s from 0 to 1: accelerate at accel, cruise at peak, decelerate.
 struct SegmentProfile {
   JointVector start;
@@ -99,14 +104,14 @@ lib::Result<Trajectory> time_parameterize(const JointPath& path, const JointLimi
   segments.reserve(path.size());
   double total_s = 0.0;
   for (std::size_t i = 1; i < path.size(); ++i) {
-    if ((path[i] - path[i - 1]).cwiseAbs().maxCoeff() == 0.0) continue;
+    if ((path[i] - path[i - 1]).cwiseAbs().maxCoeff() < kNegligibleStepRad) continue;
     segments.push_back(make_profile(path[i - 1], path[i], v_max, a_max));
     total_s += segments.back().duration_s;
   }
 
   // Whole number of periods, stretched so that no limit is exceeded (stretch >= 1).
   const double periods = std::ceil(total_s / options.period_s);
-  if (periods + 1.0 > static_cast<double>(options.max_samples)) {
+  if (!(periods + 1.0 <= static_cast<double>(options.max_samples))) {
     return make_error(ErrorCode::kCapacityExceeded,
                       "time parameterisation: %.0f samples exceed the cap of %zu", periods + 1.0,
                       options.max_samples);

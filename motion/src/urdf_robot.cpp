@@ -1,5 +1,6 @@
 #include "cgrasp/motion/urdf_robot.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -63,6 +64,48 @@ struct ChildLinkCycleBreaker {
   }
 };
 
+// liburdfdom's XML parser recurses once per nesting level: a file nested 100000 deep overflows
+// the stack. A URDF nests a few levels (robot, link, visual, geometry, mesh).
+constexpr std::size_t kMaxUrdfDepth = 64;
+
+// The deepest element nesting of xml; comments, CDATA, declarations and quoted attribute
+// values are skipped, so their '<' and '>' do not count.
+std::size_t element_depth(std::string_view xml) {
+  std::size_t depth = 0;
+  std::size_t deepest = 0;
+  std::size_t i = 0;
+  const auto skip_past = [&](std::string_view end) {
+    const std::size_t at = xml.find(end, i);
+    i = at == std::string_view::npos ? xml.size() : at + end.size();
+  };
+  while ((i = xml.find('<', i)) != std::string_view::npos) {
+    const std::string_view rest = xml.substr(i);
+    if (rest.starts_with("<!--")) {
+      skip_past("-->");
+    } else if (rest.starts_with("<![CDATA[")) {
+      skip_past("]]>");
+    } else if (rest.starts_with("<?") || rest.starts_with("<!")) {
+      skip_past(">");
+    } else if (rest.starts_with("</")) {
+      if (depth > 0) --depth;
+      skip_past(">");
+    } else {
+      char quote = 0;
+      std::size_t j = i + 1;
+      for (; j < xml.size() && (quote != 0 || xml[j] != '>'); ++j) {
+        if (quote == 0 && (xml[j] == '"' || xml[j] == '\'')) {
+          quote = xml[j];
+        } else if (xml[j] == quote) {
+          quote = 0;
+        }
+      }
+      if (j < xml.size() && xml[j - 1] != '/') deepest = std::max(deepest, ++depth);
+      i = j;
+    }
+  }
+  return deepest;
+}
+
 }  // namespace
 
 lib::Result<UrdfChain> UrdfChain::load(const std::filesystem::path& file,
@@ -74,6 +117,10 @@ lib::Result<UrdfChain> UrdfChain::load(const std::filesystem::path& file,
 lib::Result<UrdfChain> UrdfChain::parse(std::string_view xml, std::string_view source_name,
                                         std::string_view base_link, std::string_view tip_link) {
   const std::string source(source_name);
+  if (element_depth(xml) > kMaxUrdfDepth) {
+    return lib::make_error(lib::ErrorCode::kParseError, "URDF %s: XML nested deeper than %zu elements", source.c_str(),
+                           kMaxUrdfDepth);
+  }
   const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(std::string(xml));
   if (!model) {
     return lib::make_error(lib::ErrorCode::kParseError, "URDF %s: not a valid URDF", source.c_str());
@@ -117,6 +164,11 @@ lib::Result<UrdfChain> UrdfChain::parse(std::string_view xml, std::string_view s
       return lib::make_error(lib::ErrorCode::kInvalidArgument,
                              "URDF %s: joint '%s' must be one of 6 revolute joints with limits",
                              source.c_str(), joint->name.c_str());
+    }
+    if (joint->mimic) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                             "URDF %s: joint '%s' mimics '%s': the arm's 6 joints must move independently",
+                             source.c_str(), joint->name.c_str(), joint->mimic->joint_name.c_str());
     }
     c.X_parent_joint_[n] = pending;
     c.axis_[n] = lib::Vector3(joint->axis.x, joint->axis.y, joint->axis.z).normalized();

@@ -121,6 +121,21 @@ TEST(TimeParameterization, SingleWaypointAndRepeatedWaypoints) {
   expect_within_limits(*repeated, {q, q2}, limits, 1.0, 1.0);
 }
 
+// cgrasp plan --from 1e-320,0,0,0,0,0 --to 0,0,0,0,0,0 aborted with std::length_error: the
+// step's limit ratios overflowed and the sample count became NaN.
+TEST(TimeParameterization, StepOf1e320RadIsAtRestNotANaNSampleCount) {
+  const JointLimits limits = ur5_like_limits();
+  const JointVector goal = JointVector::Zero();
+  for (const double step_rad : {1e-320, 1e-308, 1e-13}) {
+    JointVector start = goal;
+    start[0] = step_rad;
+    auto traj = time_parameterize({start, goal}, limits);
+    ASSERT_TRUE(traj.ok()) << step_rad << ": " << traj.status().message();
+    EXPECT_EQ(traj->duration_s, 0.0) << step_rad;
+    EXPECT_EQ(traj->positions.back(), goal) << step_rad;
+  }
+}
+
 TEST(TimeParameterization, BadInputIsATypedError) {
   const JointLimits limits = ur5_like_limits();
   const JointVector q = JointVector::Zero();
