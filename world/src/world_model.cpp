@@ -553,8 +553,13 @@ OctreeCollisionView WorldModel::collision_view(TargetInView target) const {
 }
 
 lib::Status WorldModel::save_bt(const std::filesystem::path& file) const {
-  if (!tree_->writeBinaryConst(file.string()))
-    return lib::make_error(ErrorCode::kIoError, "%s: cannot write the .bt file", file.c_str());
+  // OctoMap's own file variant reports success when the stream fails mid-write (a full disk):
+  // the stream is checked here after it is closed.
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) return lib::make_error(ErrorCode::kIoError, "%s: cannot open the .bt file for writing", file.c_str());
+  tree_->writeBinaryConst(out);
+  out.close();
+  if (!out) return lib::make_error(ErrorCode::kIoError, "%s: writing the .bt file failed (disk full?)", file.c_str());
   return lib::Status::ok_status();
 }
 
