@@ -23,6 +23,19 @@ std::string why_not(std::string_view text, double lo, double hi, double& value) 
   return {};
 }
 
+// The reason text is not a decimal integer in [lo, hi]; empty when it is one.
+std::string why_not_integer(std::string_view text, std::int64_t lo, std::int64_t hi) {
+  const std::string quoted = "'" + std::string(text.substr(0, 40)) + (text.size() > 40 ? "...'" : "'");
+  std::int64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  const bool digits = ptr == end && !text.empty();
+  if (ec == std::errc::result_out_of_range && digits) return quoted + " is out of a 64-bit integer's range";
+  if (ec != std::errc() || !digits) return quoted + " is not an integer";
+  if (value < lo || value > hi) return quoted + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return {};
+}
+
 }  // namespace
 
 lib::Result<double> parse_number(std::string_view text, double lo, double hi, std::string_view option) {
@@ -44,6 +57,11 @@ CLI::Validator number_in(double lo, double hi) {
         return why_not(text, lo, hi, value);
       },
       range);
+}
+
+CLI::Validator integer_in(std::int64_t lo, std::int64_t hi) {
+  return CLI::Validator([lo, hi](std::string& text) { return why_not_integer(text, lo, hi); },
+                        "INTEGER in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
 }
 
 }  // namespace cgrasp::app

@@ -123,13 +123,14 @@ TEST_F(CgraspCli, EmptyAndAllNanCloudsAreInvalidArguments) {
   }
 }
 
-TEST_F(CgraspCli, NanCameraPositionIsAnInvalidArgument) {
+// The command line checks --camera's numbers before the search sees them (a usage error).
+TEST_F(CgraspCli, NanCameraPositionIsAUsageError) {
   std::string points;
   for (int i = 0; i < 200; ++i) points += std::to_string(0.001 * i) + " 0.01 0.8\n";
   const fs::path file = write_pcd("line.pcd", points, 200);
   const ToolRun r = run("grasp '" + file.string() + "' --camera nan 0 0 --json");
-  EXPECT_EQ(r.exit_code, 3) << r.err;
-  expect_json_error(r, "invalid_argument");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--camera: 'nan' is not a finite number"), std::string::npos) << r.err;
 }
 
 // A real Xtion cloud: one JSON document with the grasp, per-stage wall times and the CPU total.

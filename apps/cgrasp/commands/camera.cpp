@@ -14,6 +14,7 @@
 #include "cgrasp/hal/camera/openni2_xtion.hpp"
 #include "cgrasp/hal/camera/pcd_file.hpp"
 #include "cgrasp/hal/camera/simulated_xtion.hpp"
+#include "cli_numbers.hpp"
 #include "cli_output.hpp"
 #include "command_registry.hpp"
 
@@ -199,9 +200,6 @@ struct GrabOptions {
 // (VIEWPOINT identity: the sensor is the origin).
 int run_grab(const GrabOptions& o) {
   constexpr std::string_view kCommand = "camera grab";
-  if (o.frames < 1) {
-    return app::report_error(kCommand, lib::Status(lib::ErrorCode::kInvalidArgument, "--frames must be >= 1"), o.json);
-  }
   hal::OpenNi2XtionConfig config;
   config.device_uri = o.uri;
   hal::OpenNi2Xtion camera(config);
@@ -246,16 +244,24 @@ const cgrasp::app::CommandRegistration kCamera{"camera", [](CLI::App& root) {
   r->add_option(
       "--kind", render->kind,
       "Random scene of this kind (sizes and pose drawn from --seed), or clutter: 3 to 6 objects of random kinds");
-  r->add_option("--seed", render->seed, "Seed of the random scene and of the depth noise")->capture_default_str();
+  r->add_option("--seed", render->seed, "Seed of the random scene and of the depth noise")
+      ->check(cgrasp::app::integer_in(0, cgrasp::app::kMaxSeed))
+      ->capture_default_str();
   r->add_option("--out", render->out, "Write the frame as an organized binary PCD (VIEWPOINT = camera pose)");
   r->add_option("--frame", render->frame, "Frame of the written points: world (VIEWPOINT = X_WC) or camera")
       ->capture_default_str();
-  r->add_option("--distance", render->distance_m, "Camera distance to the object centre, m")->capture_default_str();
-  r->add_option("--elevation-deg", render->elevation_deg, "Camera elevation above the table, degrees")
+  r->add_option("--distance", render->distance_m, "Camera distance to the object centre, m")
+      ->check(cgrasp::app::number_in(0.05, 100.0))
       ->capture_default_str();
-  r->add_option("--azimuth-deg", render->azimuth_deg, "Camera azimuth about the object from +x, degrees (180: robot side)")
+  r->add_option("--elevation-deg", render->elevation_deg, "Camera elevation above the table, degrees")
+      ->check(cgrasp::app::number_in(-90.0, 90.0))
+      ->capture_default_str();
+  r->add_option("--azimuth-deg", render->azimuth_deg,
+                "Camera azimuth about the object from +x, degrees (180: robot side)")
+      ->check(cgrasp::app::number_in(-360.0, 360.0))
       ->capture_default_str();
   r->add_option("--noise", render->noise_per_m, "Depth noise coefficient k in sigma_z = k z^2, 1/m (0: exact)")
+      ->check(cgrasp::app::number_in(0.0, 1.0))
       ->capture_default_str();
   r->add_flag("--json", render->json, "Print the result (with the ground truth) as JSON on stdout");
   r->callback([render] { cgrasp::app::set_exit_code(run_render(*render)); });
@@ -270,7 +276,9 @@ const cgrasp::app::CommandRegistration kCamera{"camera", [](CLI::App& root) {
   auto grab = std::make_shared<GrabOptions>();
   auto* g = cmd->add_subcommand("grab", "Read frames from a real Xtion (OpenNI2) and write the last as a PCD in C");
   g->add_option("--uri", grab->uri, "OpenNI2 device URI (default: the first device found)");
-  g->add_option("--frames", grab->frames, "Frames to read; the last one is kept")->capture_default_str();
+  g->add_option("--frames", grab->frames, "Frames to read; the last one is kept")
+      ->check(cgrasp::app::integer_in(1, 100000))
+      ->capture_default_str();
   g->add_option("--out", grab->out, "Write the frame as an organized binary PCD (VIEWPOINT identity)");
   g->add_flag("--json", grab->json, "Print the result as JSON on stdout");
   g->callback([grab] { cgrasp::app::set_exit_code(run_grab(*grab)); });

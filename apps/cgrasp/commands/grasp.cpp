@@ -280,6 +280,13 @@ int run(const Options& o) {
   const char* cmd = "grasp";
   auto cloud = cgrasp::hal::load_pcd(o.file);
   if (!cloud.ok()) return cgrasp::app::report_error(cmd, cloud.status(), o.json);
+  if (cloud->points.empty()) {
+    return cgrasp::app::report_error(
+        cmd,
+        cgrasp::lib::make_error(cgrasp::lib::ErrorCode::kInvalidArgument, "%s: no points (WIDTH %d x HEIGHT %d)",
+                                o.file.c_str(), cloud->width, cloud->height),
+        o.json);
+  }
   auto config = load_config(o, cloud->points.size());
   if (!config.ok()) return cgrasp::app::report_error(cmd, config.status(), o.json);
   auto planner = cgrasp::grasp::GraspPlanner::create(*config);
@@ -316,9 +323,12 @@ const cgrasp::app::CommandRegistration kGrasp{"grasp", [](CLI::App& root) {
   auto o = std::make_shared<Options>();
   cmd->add_option("file", o->file, "PCD file (x y z, optional rgb)")->required();
   cmd->add_option("--camera", o->camera, "Camera position X Y Z in the cloud frame (default: the PCD VIEWPOINT)")
-      ->expected(3);
-  cmd->add_option("--target", o->target, "Grasp the object nearest to X Y Z (default: the first in the search order with a grasp)")
-      ->expected(3);
+      ->expected(3)
+      ->check(cgrasp::app::number_in(-1000.0, 1000.0));
+  cmd->add_option("--target", o->target,
+                  "Grasp the object nearest to X Y Z (default: the first in the search order with a grasp)")
+      ->expected(3)
+      ->check(cgrasp::app::number_in(-1000.0, 1000.0));
   cmd->add_flag("--first-object-only", o->first_object_only,
                 "Stop at the first object with a grasp (default: search every object, to list each one's grasp)");
   cmd->add_option("--gripper", o->gripper, "Gripper description YAML (default: built-in Lacquey Fetch estimate)");

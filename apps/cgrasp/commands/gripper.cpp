@@ -196,7 +196,7 @@ int run_command(const std::string& action, const Options& o) {
 
 void add_common(CLI::App* cmd, const std::shared_ptr<Options>& o) {
   cmd->add_option("--bus", o->bus, "SocketCAN interface (vcan0, can0) or 'virtual' (in-process simulated node)");
-  cmd->add_option("--node-id", o->node_id, "CANopen node id of the gripper (1..127)")->check(CLI::Range(1, 127));
+  cmd->add_option("--node-id", o->node_id, "CANopen node id of the gripper (1..127)")->check(app::integer_in(1, 127));
   cmd->add_option("--object-width", o->object_width_m, "Simulated object width between the fingers in m (0 = none)")
       ->check(app::number_in(0.0, 1.0));
   cmd->add_flag("--json", o->json, "Print the result as JSON on stdout");
@@ -220,7 +220,8 @@ const app::CommandRegistration kGripper{"gripper", [](CLI::App& root) {
     sub->add_option("--timeout-s", o->timeout_s, "Give up after this long, s")->check(app::number_in(0.01, 3600.0));
     sub->add_option("--fetch", o->fetch, "Drive a Lacquey Fetch with raw PWM: 'float' (id 64/65) or 'legacy' (0x640)")
         ->check(CLI::IsMember({"float", "legacy"}));
-    sub->add_option("--fetch-id", o->fetch_id, "CAN id of the float firmware (64 or 65)");
+    sub->add_option("--fetch-id", o->fetch_id, "CAN id of the float firmware (64 or 65)")
+        ->check(app::integer_in(64, 65));
     const std::string a = action;
     sub->callback([o, a] { app::set_exit_code(run_command(a, *o)); });
   }

@@ -15,6 +15,7 @@
 #include "cgrasp/hal/camera/sim_objects.hpp"
 #include "cgrasp/lib/alloc_probe.hpp"
 #include "cgrasp/pipeline/sim_cell.hpp"
+#include "cli_numbers.hpp"
 #include "cli_output.hpp"
 #include "command_registry.hpp"
 #include "pick_outputs.hpp"
@@ -118,7 +119,8 @@ const cgrasp::app::CommandRegistration kPick{"pick", [](CLI::App& root) {
   cmd->add_option("--config", o->config, "Cell file (default: pipeline/config/sim_cell.yaml)");
   auto* scene = cmd->add_option("--scene", o->scene, "Named synthetic scene (cgrasp camera render --help lists them)");
   auto* kind = cmd->add_option("--kind", o->kind, "Random scene of this object kind, or clutter: 3 to 6 objects of random kinds (with --seed)");
-  cmd->add_option("--seed", o->seed, "Seed of the random scene");
+  cmd->add_option("--seed", o->seed, "Seed of the random scene")
+      ->check(cgrasp::app::integer_in(0, cgrasp::app::kMaxSeed));
   auto* cloud = cmd->add_option("--cloud", o->cloud, "Replay this PCD file instead of a synthetic scene");
   scene->excludes(kind)->excludes(cloud);
   kind->excludes(cloud);

@@ -32,11 +32,15 @@ std::string default_robot() { return std::string(CGRASP_MOTION_ROBOTS_DIR) + "/u
 // "a,b,c,..." -> n numbers; kInvalidArgument naming the option otherwise.
 lib::Result<std::vector<double>> numbers(const std::string& text, std::size_t n, const char* option) {
   std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
+  // Every item between commas is a number: "1,2," and "1,,2" are refused, not read as two.
+  for (std::size_t start = 0; !text.empty();) {
+    const std::size_t comma = text.find(',', start);
+    const std::string_view item =
+        std::string_view(text).substr(start, comma == std::string::npos ? comma : comma - start);
     CGRASP_ASSIGN_OR_RETURN(const double value, app::parse_number(item, -kMaxJointPositionRad, kMaxJointPositionRad, option));
     out.push_back(value);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
   }
   if (out.size() != n) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: expected %zu comma-separated numbers, got %zu", option,
@@ -387,7 +391,8 @@ const cgrasp::app::CommandRegistration kPlan{"plan", [](CLI::App& root) {
   cmd->add_option("--scene", once->scene, "World: none, narrow, long, or an MBM sceneNNNN.yaml");
   cmd->add_option("--planner", once->planner, "OMPL planner name");
   cmd->add_option("--time-limit", once->time_limit_s, "Planning time limit (s)")->check(app::number_in(0.001, 3600.0));
-  cmd->add_option("--searches", once->searches, "Searches racing on their own threads (the first path wins)")->check(CLI::Range(1, kMaxParallelSearches));
+  cmd->add_option("--searches", once->searches, "Searches racing on their own threads (the first path wins)")
+      ->check(app::integer_in(1, kMaxParallelSearches));
   cmd->add_option("--voxel", once->voxel_m, "Octree voxel size (m)")->check(app::number_in(0.001, 1.0));
   cmd->add_option("--period", once->period_s, "Trajectory sample period (s): 0.008 = 125 Hz, 0.002 = 500 Hz")->check(app::number_in(1e-4, 1.0));
   cmd->add_option("--pre-grasp", once->pre_grasp_m, "Pre-grasp distance along the approach (m)")->check(app::number_in(0.0, 1.0));
@@ -406,7 +411,8 @@ const cgrasp::app::CommandRegistration kPlan{"plan", [](CLI::App& root) {
                                 "primitives themselves")
                     ->check(app::number_in(0.001, 1.0));
   mbm->add_option("--time-limit", mo->time_limit_s, "Planning time limit per problem (s)")->check(app::number_in(0.001, 3600.0));
-  mbm->add_option("--searches", mo->searches, "Searches racing on their own threads (the first path wins)")->check(CLI::Range(1, kMaxParallelSearches));
+  mbm->add_option("--searches", mo->searches, "Searches racing on their own threads (the first path wins)")
+      ->check(app::integer_in(1, kMaxParallelSearches));
   mbm->add_flag("--json", mo->json, "Print as JSON on stdout");
   mbm->callback([mo, voxel] {
     mo->voxel = voxel->count() > 0;
@@ -416,7 +422,7 @@ const cgrasp::app::CommandRegistration kPlan{"plan", [](CLI::App& root) {
   auto* bench = cmd->add_subcommand("bench", "The paper's planner comparison (OMPL benchmark log + PNG plots)");
   auto bo = std::make_shared<BenchOptions>();
   bench->add_option("--planners", bo->planners, "all, moveit (the paper's 23), or comma-separated names");
-  bench->add_option("--runs", bo->runs, "Runs per planner")->check(CLI::Range(1, 10000));
+  bench->add_option("--runs", bo->runs, "Runs per planner")->check(app::integer_in(1, 10000));
   bench->add_option("--time-limit", bo->time_limit_s, "Time cap per run (s)")->check(app::number_in(0.001, 3600.0));
   bench->add_option("--scene", bo->scene, "Comma-separated: narrow, long, or MBM sceneNNNN.yaml files");
   bench->add_option("--out", bo->out, "Output folder for <scene>.log and PNG plots");

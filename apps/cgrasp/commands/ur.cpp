@@ -149,13 +149,13 @@ const app::CommandRegistration kUr{"ur", [](CLI::App& root) {
 
   auto sim = std::make_shared<SimOptions>();
   auto* s = ur->add_subcommand("sim", "Serve RTDE and the script port on loopback, backed by a kinematic UR5");
-  s->add_option("--port", sim->port, "RTDE port (UR: 30004; 0 = ephemeral)")->check(CLI::Range(0, 65535));
+  s->add_option("--port", sim->port, "RTDE port (UR: 30004; 0 = ephemeral)")->check(cgrasp::app::integer_in(0, 65535));
   s->add_option("--script-port", sim->script_port, "Script port (UR secondary interface: 30002)")
-      ->check(CLI::Range(0, 65535));
+      ->check(cgrasp::app::integer_in(0, 65535));
   s->add_option("--bind", sim->bind, "Address to listen on (loopback by default)");
   s->add_option("--allow-peer", sim->allow_peer, "The only client address accepted (0.0.0.0 = any)");
   s->add_option("--rate", sim->rate_hz, "Control and max output rate, Hz (500 e-Series, 125 CB3)")
-      ->check(CLI::Range(1.0, 500.0));
+      ->check(cgrasp::app::number_in(1.0, 500.0));
   s->add_option("--duration", sim->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
       ->check(cgrasp::app::number_in(0.0, 1e7));
   s->add_flag("--cb3", sim->cb3, "A CB3 controller: 125 Hz, the CB3 field set, version 3.15");
@@ -165,8 +165,9 @@ const app::CommandRegistration kUr{"ur", [](CLI::App& root) {
   auto status = std::make_shared<StatusOptions>();
   auto* st = ur->add_subcommand("status", "Connect over RTDE and print version, joints and safety");
   st->add_option("--host", status->host, "Controller IPv4 address");
-  st->add_option("--port", status->port, "RTDE port")->check(CLI::Range(1, 65535));
-  st->add_option("--frequency", status->frequency_hz, "Output frequency to request, Hz")->check(CLI::Range(1.0, 500.0));
+  st->add_option("--port", status->port, "RTDE port")->check(cgrasp::app::integer_in(1, 65535));
+  st->add_option("--frequency", status->frequency_hz, "Output frequency to request, Hz")
+      ->check(cgrasp::app::number_in(1.0, 500.0));
   st->add_flag("--json", status->json, "Print as JSON");
   st->callback([status] { app::set_exit_code(run_status(*status)); });
 }};

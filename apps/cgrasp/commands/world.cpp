@@ -68,6 +68,15 @@ int run_integrate(const IntegrateOptions& o) {
     if (o.workspace.size() != 6)
       return app::report_error(cmd, lib::make_error(lib::ErrorCode::kInvalidArgument, "--workspace takes 6 numbers"),
                                o.json);
+    for (int axis = 0; axis < 3; ++axis) {
+      if (!(o.workspace[axis] < o.workspace[axis + 3])) {
+        return app::report_error(
+            cmd,
+            lib::make_error(lib::ErrorCode::kInvalidArgument, "--workspace: %c min %g is not below %c max %g",
+                            'x' + axis, o.workspace[axis], 'x' + axis, o.workspace[axis + 3]),
+            o.json);
+      }
+    }
     config.workspace_min_W = lib::Vector3(o.workspace[0], o.workspace[1], o.workspace[2]);
     config.workspace_max_W = lib::Vector3(o.workspace[3], o.workspace[4], o.workspace[5]);
   }
@@ -80,7 +89,11 @@ int run_integrate(const IntegrateOptions& o) {
     auto pose = lib::pose_from_position_quaternion(lib::Vector3(o.camera_pose[0], o.camera_pose[1], o.camera_pose[2]),
                                                    o.camera_pose[3], o.camera_pose[4], o.camera_pose[5],
                                                    o.camera_pose[6]);
-    if (!pose.ok()) return app::report_error(cmd, pose.status(), o.json);
+    if (!pose.ok()) {
+      return app::report_error(
+          cmd, lib::make_error(pose.status().code(), "--camera-pose: %s", std::string(pose.status().message()).c_str()),
+          o.json);
+    }
     X_WC = *pose;
   }
   auto model = world::WorldModel::create(config);
@@ -225,19 +238,26 @@ const cgrasp::app::CommandRegistration kWorld{"world", [](CLI::App& root) {
   auto* i = cmd->add_subcommand("integrate", "Integrate PCD frames (camera frame) into an OctoMap; optionally write .bt");
   i->add_option("files", in->files, "PCD files, integrated in order")->required();
   i->add_option("--camera-pose", in->camera_pose, "Camera pose X_WC: x y z qx qy qz qw (default identity)")
-      ->expected(7);
+      ->expected(7)
+      ->check(cgrasp::app::number_in(-1000.0, 1000.0));
   i->add_option("--resolution", in->resolution_m, "Voxel edge, m (default 0.02 or the config's)")
       ->check(cgrasp::app::number_in(0.001, 1.0));
   i->add_option("--config", in->config_file, "WorldConfig YAML (keys as docs/world.md)");
-  i->add_option("--workspace", in->workspace, "Workspace box in W: xmin ymin zmin xmax ymax zmax, m")->expected(6);
+  i->add_option("--workspace", in->workspace, "Workspace box in W: xmin ymin zmin xmax ymax zmax, m")
+      ->expected(6)
+      ->check(cgrasp::app::number_in(-1000.0, 1000.0));
   i->add_option("--out", in->out, "Write the map as OctoMap binary (.bt, opens in octovis)");
   i->add_flag("--json", in->json, "Print per-frame statistics and the map summary as JSON");
   i->callback([in] { cgrasp::app::set_exit_code(run_integrate(*in)); });
 
   auto bench = std::make_shared<BenchCliOptions>();
   auto* b = cmd->add_subcommand("bench", "Integration speed and map agreement vs stock OcTree::insertPointCloud");
-  b->add_option("--runs", bench->runs, "Runs of ours per input and resolution")->capture_default_str();
-  b->add_option("--stock-runs", bench->stock_runs, "Runs of each stock variant (slow)")->capture_default_str();
+  b->add_option("--runs", bench->runs, "Runs of ours per input and resolution")
+      ->check(cgrasp::app::integer_in(1, 10000))
+      ->capture_default_str();
+  b->add_option("--stock-runs", bench->stock_runs, "Runs of each stock variant (slow)")
+      ->check(cgrasp::app::integer_in(0, 10000))
+      ->capture_default_str();
   b->add_option("--resolution", bench->resolution_m, "One resolution, m (default: 0.02 and 0.01)")
       ->check(cgrasp::app::number_in(0.001, 1.0));
   b->add_option("--data", bench->data_dir, "Shared data folder with clouds/ (default $CGRASP_DATA_DIR)");
