@@ -19,6 +19,7 @@ passes when the tool
 It ends with "N passed, N failed" and exits 1 when a case failed.
 """
 import os
+import resource
 import shutil
 import signal
 import subprocess
@@ -102,11 +103,15 @@ def ompl_log(experiment="narrow", runs_line="2 runs", rows=("1; 4.5; 0.02; ", "0
 
 
 class Case:
-    def __init__(self, name, args, code, names=(), causes=(), files=None, stays_in=None):
+    def __init__(self, name, args, code, names=(), causes=(), files=None, stays_in=None, memory_limit=None):
         self.name, self.args, self.code = name, args, code
         self.names, self.causes = list(names), list(causes)
         self.files = files or {}
         self.stays_in = stays_in  # (folder that may be written, folder around it that must not)
+        # Address-space limit in bytes (RLIMIT_AS): a header that makes the tool allocate far
+        # beyond its file fails there as it would on a controller with little memory. Not under
+        # the sanitizers, whose shadow memory alone is larger.
+        self.memory_limit = memory_limit
 
 
 def cases(d):
@@ -141,6 +146,23 @@ def cases(d):
              files={"inf.pcd": pcd([(0, 0, 1), ("inf", 0, 1), (0, "-inf", 1)])}),
         Case("pcd_1e30_coordinates", ["pick", "--cloud", p("far.pcd")], INVALID, ["far.pcd"], ["beyond 100 m"],
              files={"far.pcd": pcd([(1e30, 1e30, 1e30), (1e30, 1e30, 1.1e30)])}),
+        Case("pcd_ascii_short_line", ["camera", "info", p("short.pcd")], PARSE, ["short.pcd", "data line 12 (point 0)"],
+             ["has 2 values, FIELDS and COUNT declare 3"], files={"short.pcd": pcd([(1, 2), (3, 4), (5, 6)], 2)}),
+        Case("pcd_ascii_extra_values", ["camera", "info", p("long.pcd")], PARSE, ["long.pcd", "data line 12"],
+             ["has 5 values"], files={"long.pcd": pcd([(1, 2, 3, 4, 5), (6, 7, 8, 9, 10)])}),
+        Case("pcd_ascii_more_lines_than_points", ["camera", "info", p("more.pcd")], PARSE, ["more.pcd", "data line 14"],
+             ["more data than the 2 points declared"], files={"more.pcd": pcd(line[:3], 2)}),
+        Case("pcd_ascii_2e28_points_in_6_bytes", ["camera", "info", p("tiny.pcd")], PARSE, ["tiny.pcd"],
+             ["268435455 points declared"], memory_limit=3 << 30,
+             files={"tiny.pcd": pcd([(1, 2, 3, 4)], 268435455, fields="x y z rgb", size="4 4 4 4", type_="F F F U",
+                                    count="1 1 1 1")}),
+        Case("pcd_label_negative", ["camera", "info", p("label.pcd")], PARSE, ["label.pcd", "field label (U4)"],
+             ["bad value '-5'"], files={"label.pcd": pcd([(1, 2, 3, -5)], fields="x y z label", size="4 4 4 4",
+                                                          type_="F F F U", count="1 1 1 1")}),
+        Case("pcd_viewpoint_not_unit", ["camera", "info", p("vp.pcd")], PARSE, ["vp.pcd", "VIEWPOINT"],
+             ["not of unit norm"], files={"vp.pcd": pcd(line).replace("VIEWPOINT 0 0 0 1 0 0 0", "VIEWPOINT 0 0 0 1e-8 0 0 0")}),
+        Case("pcd_no_points_grasp", ["grasp", p("none.pcd")], INVALID, ["none.pcd"], ["no points"],
+             files={"none.pcd": pcd([])}),
     ]
     # World configs (world integrate --config).
     w = lambda name, text, code, names, causes, arg=None: Case(
@@ -165,6 +187,16 @@ def cases(d):
         w("world_config_folder", "", IO, [d], ["not a regular file"], arg=d),
         Case("world_config_over_cap", ["world", "integrate", p("line.pcd"), "--config", p("big.yaml")], CAPACITY,
              ["big.yaml"], ["exceed"], files={"big.yaml": "# " + "x" * (2 << 20) + "\n"}),
+        w("yaml_alias_inside_its_anchor", "a: &a [*a]\n", PARSE, ["yaml_alias_inside_its_anchor.yaml:1:"],
+          ["nested deeper than 64 levels"]),
+        w("yaml_list_as_key", "? [a, b]\n: 1\n", PARSE, ["yaml_list_as_key.yaml:1:3"], ["a list as a map key"]),
+        w("yaml_key_without_value", "resolution_m:\n", PARSE, ["yaml_key_without_value.yaml:", "resolution_m"],
+          ["no value (null)"]),
+        w("yaml_key_tilde", "max_range_m: ~\n", PARSE, ["max_range_m"], ["no value (null)"]),
+        w("yaml_two_documents", "resolution_m: 0.02\n---\nresolution_m: 0.05\n", PARSE, ["yaml_two_documents.yaml"],
+          ["2 YAML documents"]),
+        w("yaml_40000_keys_repeated", "".join(f"k{i}: {i}\n" for i in range(40000)) + "k17: 0\n", PARSE,
+          ["yaml_40000_keys_repeated.yaml:40001:1", "'k17'"], ["given twice (lines 18 and 40001)"]),
     ]
     # Grippers and grasp configs (grasp --gripper / --config).
     g = lambda name, text, code, names, causes, flag="--gripper": Case(
@@ -202,6 +234,7 @@ def cases(d):
           ["world.max_points_per_frame"], ["is outside"]),
         k("cell_control_rate_nan", cell("control_rate_hz: .nan\n"), PARSE, ["control_rate_hz"], ["expected a number"]),
         k("cell_control_rate_1000", cell("control_rate_hz: 1000\n"), PARSE, ["control_rate_hz"], ["125 or 500"]),
+        k("cell_planner_null", cell("planner: ~\n"), PARSE, ["cell_planner_null.yaml:", "'planner'"], ["no value (null)"]),
         k("cell_budget_negative", cell().replace("pick: {}", "pick: {budgets_ms: {grasp: -5}}"), PARSE,
           ["budgets_ms.grasp"], ["-5 is outside"]),
         k("cell_robot_velocity_negative", cell(robot=p("robot_velocity.yaml")), PARSE,
@@ -224,6 +257,12 @@ def cases(d):
         u("urdf_not_xml", "<robot name='x'><link name=", PARSE, ["urdf_not_xml.urdf"], ["not a valid URDF"]),
         u("urdf_no_tool0", ur5_urdf().replace("tool0", "tool9"), NOT_FOUND, ["urdf_no_tool0.urdf", "tool0"], ["missing"]),
         Case("urdf_dev_zero", ["plan", "mbm", fam, "--urdf", "/dev/zero"], IO, ["/dev/zero"], ["not a regular file"]),
+        u("urdf_nested_100000_deep", "<robot name='x'>" + "<a>" * 100000 + "</a>" * 100000 + "</robot>", PARSE,
+          ["urdf_nested_100000_deep.urdf"], ["nested deeper than 64 elements"]),
+        u("urdf_mimic_joint", ur5_urdf().replace('velocity="3.15"/></joint>\n<joint name="wrist_1_joint"',
+                                                 'velocity="3.15"/><mimic joint="shoulder_lift_joint"/></joint>\n'
+                                                 '<joint name="wrist_1_joint"'), INVALID,
+          ["urdf_mimic_joint.urdf", "'elbow_joint'"], ["mimics 'shoulder_lift_joint'"]),
     ]
     # MotionBenchMaker folders.
     good_urdf = p("ur5.urdf")
@@ -290,6 +329,9 @@ def cases(d):
         cli("cli_duration_negative", ["ur", "sim", "--duration", "-1"], USAGE, ["--duration"], ["is outside"]),
         cli("cli_from_1e999", ["plan", "--from", "1e999,0,0,0,0,0", "--to", "0,0,0,0,0,0"], INVALID, ["--from"],
             ["double's range"]),
+        cli("cli_from_trailing_comma", ["plan", "--from", "0,0,0,0,0,0,", "--to", "0,0,0,0,0,0"], INVALID, ["--from"],
+            ["'' is not a number"]),
+        cli("cli_from_1e-320_passes", ["plan", "--from", "1e-320,0,0,0,0,0", "--to", "0,0,0,0,0,0"], OK, [], []),
         cli("cli_from_five_values", ["plan", "--from", "0,0,0,0,0", "--to", "0,0,0,0,0,0"], INVALID, ["--from"], []),
         cli("cli_searches_1e13", ["plan", "--from", "0,0,0,0,0,0", "--to", "0,0,0,0,0,0", "--searches", "1e13"], USAGE,
             ["--searches"], []),
@@ -299,6 +341,30 @@ def cases(d):
             ["unknown subcommand"]),
         cli("cli_unknown_option", ["grasp", "--no-such-option"], USAGE, ["--no-such-option"], []),
         cli("cli_version_passes", ["--version"], OK, [], []),
+        cli("cli_elevation_empty", ["camera", "render", "--elevation-deg", ""], USAGE, ["--elevation-deg"],
+            ["'' is not a number"]),
+        cli("cli_distance_hex", ["camera", "render", "--distance", "0x10"], USAGE, ["--distance"], ["not a number"]),
+        cli("cli_seed_negative", ["camera", "render", "--seed", "-1"], USAGE, ["--seed"], ["is outside [0, "]),
+        cli("cli_pick_seed_2e22", ["pick", "--seed", "9999999999999999999999"], USAGE, ["--seed"],
+            ["64-bit integer's range"]),
+        cli("cli_grasp_camera_space", ["grasp", p("line.pcd"), "--camera", " 1", "0", "0"], USAGE, ["--camera"],
+            ["' 1' is not a number"]),
+        cli("cli_camera_pose_1e300", ["world", "integrate", p("line.pcd"), "--camera-pose", "1e300", "0", "0", "0", "0",
+                                      "0", "1"], USAGE, ["--camera-pose"], ["is outside"]),
+        cli("cli_camera_pose_not_unit", ["world", "integrate", p("line.pcd"), "--camera-pose", "0", "0", "0", "0", "0",
+                                         "0", "2"], INVALID, ["--camera-pose"], ["quaternion norm 2"]),
+        cli("cli_workspace_inverted", ["world", "integrate", p("line.pcd"), "--workspace", "1", "0", "0", "0", "1", "1"],
+            INVALID, ["--workspace"], ["x min 1 is not below x max 0"]),
+        cli("cli_bench_runs_empty", ["world", "bench", "--runs", ""], USAGE, ["--runs"], ["not an integer"]),
+        cli("cli_node_id_hex", ["gripper", "status", "--bus", "virtual", "--node-id", "0x10"], USAGE, ["--node-id"],
+            ["'0x10' is not an integer"]),
+        cli("cli_fetch_id_7", ["gripper", "close", "--bus", "vcan0", "--fetch", "float", "--fetch-id", "7"], USAGE,
+            ["--fetch-id"], ["'7' is outside [64, 65]"]),
+        cli("cli_port_hex", ["ur", "sim", "--port", "0x10", "--duration", "0.1"], USAGE, ["--port"], ["not an integer"]),
+        cli("cli_rate_space", ["ur", "sim", "--rate", " 1", "--duration", "0.1"], USAGE, ["--rate"], ["not a number"]),
+        cli("cli_frames_zero", ["camera", "grab", "--frames", "0"], USAGE, ["--frames"], ["'0' is outside [1, 100000]"]),
+        cli("bt_out_disk_full", ["world", "integrate", p("line.pcd"), "--out", "/dev/full"], IO, ["/dev/full"],
+            ["writing the .bt file failed"]),
     ]
     return c
 
@@ -324,8 +390,10 @@ def run_case(tool, case):
     """Runs the case; returns (reasons it failed, seconds, exit code, stderr)."""
     before = snapshot(case.stays_in[1]) if case.stays_in else set()
     start = time.monotonic()
+    limit = case.memory_limit if not os.environ.get("ASAN_OPTIONS") else None
+    preexec = (lambda: resource.setrlimit(resource.RLIMIT_AS, (limit, limit))) if limit else None
     proc = subprocess.Popen(tool + case.args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, stdin=subprocess.DEVNULL,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=preexec)
     try:
         out, err = proc.communicate(timeout=TIMEOUT_S)
     except subprocess.TimeoutExpired:
