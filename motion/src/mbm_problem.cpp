@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "cgrasp/lib/config.hpp"
 #include "cgrasp/lib/input_file.hpp"
@@ -113,7 +114,12 @@ class YamlDoc {
 
 lib::Result<YAML::Node> parse_yaml(std::string_view text, const std::string& source) {
   try {
-    YAML::Node root = YAML::Load(std::string(text));
+    const std::vector<YAML::Node> documents = YAML::LoadAll(std::string(text));
+    if (documents.size() > 1) {
+      return make_error(ErrorCode::kParseError, "%s: %zu YAML documents ('---'); a MotionBenchMaker file is one",
+                        source.c_str(), documents.size());
+    }
+    YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
     CGRASP_RETURN_IF_ERROR(lib::check_unique_keys(root, source));
     return root;
   } catch (const YAML::ParserException& e) {

@@ -293,6 +293,9 @@ def cases(d):
           PARSE, ["request0001.yaml", "start_state.joint_state.position[0]"], ["is outside"]),
         m("mbm_request_missing_joint", {"scene0001.yaml": mbm_scene(), "request0001.yaml": mbm_request(joints=ARM[:5])},
           INVALID, ["request0001.yaml", "wrist_3_joint"], ["no constraint"]),
+        m("mbm_scene_two_documents", {"scene0001.yaml": mbm_scene() + "---\nworld: {}\n",
+                                      "request0001.yaml": mbm_request()}, PARSE, ["scene0001.yaml"],
+          ["2 YAML documents"]),
         m("mbm_duplicate_key", {"scene0001.yaml": mbm_scene() + "world: {}\n", "request0001.yaml": mbm_request()},
           PARSE, ["scene0001.yaml", "'world'"], ["given twice"]),
     ]
