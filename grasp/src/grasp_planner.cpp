@@ -784,7 +784,7 @@ lib::Status GraspPlanner::segment(const GraspInput& in, lib::Deadline deadline) 
   if (!cropped.ok()) return cropped.status();
   last_.points.cropped = *cropped;
 
-  auto voxels = object_.downsample(deadline);
+  auto voxels = object_.downsample();
   clock.lap(last_.times.voxel_ms, last_.cpu_times.voxel_ms);
   if (!voxels.ok()) return voxels.status();
   last_.points.voxels = *voxels;

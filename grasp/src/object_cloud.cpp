@@ -29,13 +29,15 @@ lib::Status timeout(const char* stage) {
 
 ObjectCloud::ObjectCloud(const GraspConfig& config)
     : config_(config),
-      cropped_(config.max_input_points),
       remaining_(config.max_scene_voxels),
       object_(config.max_object_points),
       neighbours_(config.max_neighbour_points),
       clusters_(config.max_clusters),
+      moments_(config.max_clusters),
+      label_cluster_(config.max_scene_voxels),
       labels_(config.max_scene_voxels),
       queue_(config.max_scene_voxels),
+      plane_uv_(config.max_scene_voxels),
       free_in_cell_(config.max_scene_voxels),
       planes_(kMaxPlanes),
       patch_cells_(kPatchGridSide * kPatchGridSide),
@@ -49,44 +51,31 @@ ObjectCloud::ObjectCloud(const GraspConfig& config)
 
 lib::Result<std::size_t> ObjectCloud::crop(std::span<const Eigen::Vector3f> points,
                                            const Eigen::Vector3f& p_camera, lib::Deadline deadline) noexcept {
-  cropped_.clear();
+  remaining_.clear();
   finite_ = 0;
-  if (points.size() > cropped_.capacity()) {
+  if (points.size() > config_.max_input_points) {
+    voxels_.clear();  // downsample() then finds none
     return lib::make_error(lib::ErrorCode::kCapacityExceeded, "cloud of %zu points exceeds max_input_points %zu",
-                           points.size(), cropped_.capacity());
+                           points.size(), config_.max_input_points);
   }
-  const Eigen::Vector3f lo = config_.workspace_min_F.cast<float>(), hi = config_.workspace_max_F.cast<float>();
-  const float r_min2 = static_cast<float>(config_.min_range_m * config_.min_range_m);
-  const float r_max2 = static_cast<float>(config_.max_range_m * config_.max_range_m);
-  // Branch-free: every point is written at the next free slot and kept by advancing it (the
-  // NaN holes and the box edges of a frame would mispredict branches).
-  Eigen::Vector3f* out = cropped_.data();  // capacity >= points.size() > kept
-  std::size_t kept = 0;
-  for (std::size_t begin = 0; begin < points.size(); begin += kDeadlineStride) {
-    if (begin > 0 && deadline.expired()) return timeout("crop");
-    const std::size_t end = std::min(points.size(), begin + kDeadlineStride);
-    for (std::size_t i = begin; i < end; ++i) {
-      const Eigen::Vector3f& p = points[i];
-      const bool finite = p.allFinite();
-      const bool in_box = !((p.array() < lo.array()).any() || (p.array() > hi.array()).any());
-      const float r2 = (p - p_camera).squaredNorm();
-      const bool in_range = !(r2 < r_min2 || r2 > r_max2);
-      out[kept] = p;
-      kept += static_cast<std::size_t>(finite & in_box & in_range);
-      finite_ += static_cast<std::size_t>(finite);
-    }
-  }
-  CGRASP_INVARIANT(cropped_.resize(kept).ok(), "buffers are sized for every point at construction");
+  VoxelCrop box;
+  box.lo_F = config_.workspace_min_F.cast<float>();
+  box.hi_F = config_.workspace_max_F.cast<float>();
+  box.p_F = p_camera;
+  box.r_min2 = static_cast<float>(config_.min_range_m * config_.min_range_m);
+  box.r_max2 = static_cast<float>(config_.max_range_m * config_.max_range_m);
+  CGRASP_ASSIGN_OR_RETURN(const VoxelSums sums, voxels_.sum(points, static_cast<float>(config_.voxel_m), &box, deadline));
+  finite_ = sums.finite;
   if (finite_ == 0) return lib::make_error(lib::ErrorCode::kInvalidArgument, "cloud has no finite point (%zu NaN)", points.size());
-  if (cropped_.empty()) {
+  if (sums.kept == 0) {
     return lib::make_error(lib::ErrorCode::kNotFound, "none of %zu finite points is inside the workspace box and range", finite_);
   }
-  return cropped_.size();
+  return sums.kept;
 }
 
-lib::Result<std::size_t> ObjectCloud::downsample(lib::Deadline deadline) noexcept {
+lib::Result<std::size_t> ObjectCloud::downsample() noexcept {
   CGRASP_RETURN_IF_ERROR(remaining_.resize(remaining_.capacity()));
-  auto n = voxels_.filter(cropped_.span(), static_cast<float>(config_.voxel_m), remaining_.span(), deadline);
+  auto n = voxels_.centroids(remaining_.span());
   if (!n.ok()) {
     remaining_.clear();
     return n.status();
@@ -135,24 +124,25 @@ bool ObjectCloud::find_plane(const Eigen::Vector3f& p_camera, bool orient_by_cam
     }
   }
   if (best_score < 3 || deadline.expired()) return false;  // remove_planes reports the timeout
-  // Least-squares refit on every inlier, then the plane's extent in its short direction.
+  // Least-squares refit on every inlier, then the plane's extent in its short direction. The
+  // inliers' indices are kept for the covariance, and each refit inlier's coordinates in the
+  // plane for its patches: two passes over every point instead of four.
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::uint32_t* inlier = queue_.data();  // capacity max_scene_voxels >= n
   std::size_t count = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (std::fabs(best_n.dot(remaining_[i]) + best_d) <= band) {
-      mean += remaining_[i].cast<double>();
-      ++count;
-    }
+    inlier[count] = static_cast<std::uint32_t>(i);
+    const bool in_band = std::fabs(best_n.dot(remaining_[i]) + best_d) <= band;
+    if (in_band) mean += remaining_[i].cast<double>();
+    count += static_cast<std::size_t>(in_band);
   }
   if (static_cast<double>(count) < config_.plane_min_inlier_fraction * static_cast<double>(n)) return false;
   if (deadline.expired()) return false;
   mean /= static_cast<double>(count);
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (std::fabs(best_n.dot(remaining_[i]) + best_d) <= band) {
-      const Eigen::Vector3d q = remaining_[i].cast<double>() - mean;
-      cov += q * q.transpose();
-    }
+  for (std::size_t k = 0; k < count; ++k) {
+    const Eigen::Vector3d q = remaining_[inlier[k]].cast<double>() - mean;
+    cov += q * q.transpose();
   }
   if (deadline.expired()) return false;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
@@ -161,33 +151,33 @@ bool ObjectCloud::find_plane(const Eigen::Vector3f& p_camera, bool orient_by_cam
   const Eigen::Vector3f short_axis = es.eigenvectors().col(1).cast<float>();
   const Eigen::Vector3f long_axis = es.eigenvectors().col(2).cast<float>();
   const float d = -normal.dot(mean.cast<float>());
+  // The refit plane's inliers in plane coordinates, and the points beyond its band on either
+  // side (the side holding more is up when the camera cannot tell).
   Eigen::Vector2f lo = Eigen::Vector2f::Constant(std::numeric_limits<float>::max()), hi = -lo;
-  std::uint32_t inliers = 0;
+  Eigen::Vector2f* uv = plane_uv_.data();  // capacity max_scene_voxels >= n
+  std::size_t inliers = 0, above = 0, below = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (std::fabs(normal.dot(remaining_[i]) + d) <= band) {
+    const float dist = normal.dot(remaining_[i]) + d;
+    above += static_cast<std::size_t>(dist > band);
+    below += static_cast<std::size_t>(dist < -band);
+    if (std::fabs(dist) <= band) {
       const Eigen::Vector2f s(long_axis.dot(remaining_[i]), short_axis.dot(remaining_[i]));
       lo = lo.cwiseMin(s);
       hi = hi.cwiseMax(s);
-      ++inliers;
+      uv[inliers++] = s;
     }
   }
   const float min_extent = static_cast<float>(config_.plane_min_extent_m);
   if (!(hi.y() - lo.y() >= min_extent)) return false;
   // The band of a plane through several objects' faces (tops of equal height, bottoms) spans
   // the table without being a surface: only one connected patch that wide is a table or wall.
-  if (!(largest_patch_extent_m(normal, d, long_axis, short_axis, lo, hi) >= min_extent)) return false;
+  if (!(largest_patch_extent_m({uv, inliers}, lo, hi) >= min_extent)) return false;
   out.n_F = normal;
   out.d = d;
-  out.inliers = inliers;
+  out.inliers = static_cast<std::uint32_t>(inliers);
   bool flip = out.signed_distance(p_camera) < 0.f;
   // A camera in the plane tells no side (the planner reports a measured one there).
   if (!orient_by_camera || std::fabs(out.signed_distance(p_camera)) < static_cast<float>(config_.min_camera_height_m)) {
-    std::size_t above = 0, below = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const float dist = out.signed_distance(remaining_[i]);
-      above += static_cast<std::size_t>(dist > band);
-      below += static_cast<std::size_t>(dist < -band);
-    }
     flip = below > above;
   }
   if (flip) {
@@ -197,10 +187,8 @@ bool ObjectCloud::find_plane(const Eigen::Vector3f& p_camera, bool orient_by_cam
   return true;
 }
 
-float ObjectCloud::largest_patch_extent_m(const Eigen::Vector3f& normal, float d, const Eigen::Vector3f& long_axis,
-                                          const Eigen::Vector3f& short_axis, const Eigen::Vector2f& lo,
+float ObjectCloud::largest_patch_extent_m(std::span<const Eigen::Vector2f> uv, const Eigen::Vector2f& lo,
                                           const Eigen::Vector2f& hi) noexcept {
-  const float band = static_cast<float>(config_.plane_distance_m);
   // Cells of the cluster tolerance (coarser when the plane is wider than kPatchGridSide of them).
   const float span = std::max(hi.x() - lo.x(), hi.y() - lo.y());
   const float cell = std::max(static_cast<float>(config_.cluster_tolerance_m), span / static_cast<float>(kPatchGridSide - 1));
@@ -215,9 +203,7 @@ float ObjectCloud::largest_patch_extent_m(const Eigen::Vector3f& normal, float d
     const std::size_t iv = std::min(nv - 1, static_cast<std::size_t>(std::max(0.f, (v - lo.y()) / cell)));
     return iu * nv + iv;
   };
-  for (const Eigen::Vector3f& p : remaining_) {
-    if (std::fabs(normal.dot(p) + d) <= band) grid[index(long_axis.dot(p), short_axis.dot(p))] = -1;
-  }
+  for (const Eigen::Vector2f& s : uv) grid[index(s.x(), s.y())] = -1;
   // Flood fill over the 8 neighbours of each cell; a patch's extent is its cell span.
   float best = 0.f;
   std::uint32_t* stack = patch_stack_.data();  // each cell is pushed once
@@ -319,38 +305,65 @@ std::size_t ObjectCloud::grow(std::uint32_t seed, std::int32_t label, lib::Deadl
   return tail;
 }
 
-void ObjectCloud::summarize(Cluster& c) const noexcept {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
-  for (std::size_t i = 0; i < remaining_.size(); ++i) {
-    if (labels_[i] != c.label) continue;
-    sum += remaining_[i].cast<double>();
-    lo = lo.cwiseMin(remaining_[i]);
-    hi = hi.cwiseMax(remaining_[i]);
+bool ObjectCloud::summarize_clusters(lib::Deadline deadline) noexcept {
+  // Each pass visits every point once for all clusters (their moments side by side), adding a
+  // cluster's points in index order as a pass per cluster would.
+  const std::size_t n = remaining_.size();
+  std::fill(label_cluster_.begin(), label_cluster_.end(), -1);
+  CGRASP_INVARIANT(moments_.resize(clusters_.size()).ok(), "moments_ holds max_clusters, as clusters_");
+  for (std::size_t k = 0; k < clusters_.size(); ++k) {
+    label_cluster_[static_cast<std::size_t>(clusters_[k].label)] = static_cast<std::int32_t>(k);
+    ClusterMoments& m = moments_[k];
+    m.sum = Eigen::Vector3d::Zero();
+    m.lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
+    m.hi = -m.lo;
+    m.cov = Eigen::Matrix3d::Zero();
+    m.a_lo = m.lo;
+    m.a_hi = m.hi;
   }
-  const Eigen::Vector3d mean = sum / static_cast<double>(c.points);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < remaining_.size(); ++i) {
-    if (labels_[i] != c.label) continue;
-    const Eigen::Vector3d d = remaining_[i].cast<double>() - mean;
-    cov += d * d.transpose();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t k = label_cluster_[static_cast<std::size_t>(labels_[i])];
+    if (k < 0) continue;
+    ClusterMoments& m = moments_[static_cast<std::size_t>(k)];
+    m.sum += remaining_[i].cast<double>();
+    m.lo = m.lo.cwiseMin(remaining_[i]);
+    m.hi = m.hi.cwiseMax(remaining_[i]);
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(cov);
-  const Eigen::Matrix3f axes = es.eigenvectors().cast<float>();
-  Eigen::Vector3f a_lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), a_hi = -a_lo;
-  for (std::size_t i = 0; i < remaining_.size(); ++i) {
-    if (labels_[i] != c.label) continue;
-    const Eigen::Vector3f s = axes.transpose() * remaining_[i];
-    a_lo = a_lo.cwiseMin(s);
-    a_hi = a_hi.cwiseMax(s);
+  if (deadline.expired()) return false;
+  for (std::size_t k = 0; k < clusters_.size(); ++k) moments_[k].mean = moments_[k].sum / static_cast<double>(clusters_[k].points);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t k = label_cluster_[static_cast<std::size_t>(labels_[i])];
+    if (k < 0) continue;
+    ClusterMoments& m = moments_[static_cast<std::size_t>(k)];
+    const Eigen::Vector3d d = remaining_[i].cast<double>() - m.mean;
+    m.cov += d * d.transpose();
   }
-  const Eigen::Vector3f e = a_hi - a_lo;  // eigenvalues ascend: the largest extent is last
-  c.centroid_F = mean.cast<float>();
-  c.min_F = lo;
-  c.max_F = hi;
-  c.extents_m = Eigen::Vector3f(e(2), e(1), e(0));
-  c.fits_hand = c.extents_m(1) <= static_cast<float>(config_.gripper.max_opening_m);
+  if (deadline.expired()) return false;
+  for (std::size_t k = 0; k < clusters_.size(); ++k) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(moments_[k].cov);
+    moments_[k].axes = es.eigenvectors().cast<float>();
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t k = label_cluster_[static_cast<std::size_t>(labels_[i])];
+    if (k < 0) continue;
+    ClusterMoments& m = moments_[static_cast<std::size_t>(k)];
+    const Eigen::Vector3f s = m.axes.transpose() * remaining_[i];
+    m.a_lo = m.a_lo.cwiseMin(s);
+    m.a_hi = m.a_hi.cwiseMax(s);
+  }
+  if (deadline.expired()) return false;
+  for (std::size_t k = 0; k < clusters_.size(); ++k) {
+    const ClusterMoments& m = moments_[k];
+    Cluster& c = clusters_[k];
+    const Eigen::Vector3f e = m.a_hi - m.a_lo;  // eigenvalues ascend: the largest extent is last
+    c.centroid_F = m.mean.cast<float>();
+    c.min_F = m.lo;
+    c.max_F = m.hi;
+    c.extents_m = Eigen::Vector3f(e(2), e(1), e(0));
+    c.fits_hand = c.extents_m(1) <= static_cast<float>(config_.gripper.max_opening_m);
+  }
+  return true;
 }
 
 lib::Result<std::size_t> ObjectCloud::cluster(lib::Deadline deadline) noexcept {
@@ -391,10 +404,8 @@ lib::Result<std::size_t> ObjectCloud::cluster(lib::Deadline deadline) noexcept {
     return lib::make_error(lib::ErrorCode::kNotFound, "no object cluster of at least %d points (largest %zu of %zu left)",
                            config_.min_cluster_points, largest, n);
   }
-  for (Cluster& c : clusters_) {
-    if (deadline.expired()) return timeout("clustering");
-    summarize(c);
-  }
+  CGRASP_RETURN_IF_ERROR(label_cluster_.resize(static_cast<std::size_t>(label)));
+  if (deadline.expired() || !summarize_clusters(deadline)) return timeout("clustering");
   // The order a search tries them in: those the hand can open around first, then the better
   // observed; equal ones keep the order found (stable, so runs repeat).
   // Insertion sort: stable and allocation-free (std::stable_sort takes a buffer) over at most

@@ -135,52 +135,106 @@ VoxelFilter::VoxelFilter(std::size_t max_voxels)
 
 lib::Result<std::size_t> VoxelFilter::filter(std::span<const Eigen::Vector3f> in, float voxel_m,
                                              std::span<Eigen::Vector3f> out, lib::Deadline deadline) noexcept {
+  CGRASP_RETURN_IF_ERROR(sum(in, voxel_m, nullptr, deadline).status());
+  return centroids(out);
+}
+
+lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, float voxel_m, const VoxelCrop* crop,
+                                        lib::Deadline deadline) noexcept {
   hash_.reset(in.size());  // voxels <= points
+  voxel_m_ = voxel_m;
+  const auto fail = [&](lib::Status status) {
+    clear();
+    return status;
+  };
   std::fill(recent_key_.get(), recent_key_.get() + kRecent, kNoKey);
   const float inv = 1.f / voxel_m;
+  const VoxelCrop all{};
+  const VoxelCrop& box = crop != nullptr ? *crop : all;
+  const bool cropping = crop != nullptr;
+  VoxelSums sums;
   std::uint64_t last_key = kNoKey;
   std::int32_t last_cell = -1;
-  // Blocks of kBlock points: the keys first, then the cells. Consecutive points of an organized
-  // cloud mostly share a voxel (a 4 mm voxel spans about three Xtion pixels at 0.8 m), and a
-  // voxel comes back on the next rows, a few hundred voxels later: the last cell and a small
-  // direct-mapped table of recent cells answer most points without probing the hash table,
-  // whose slots miss the cache on a full frame; a key not among the recent ones has its slot
-  // prefetched kAhead points early.
-  constexpr std::size_t kBlock = 1024, kAhead = 64;
+  // Blocks of kBlock points: the crop and the keys first, then the cells of the kept points.
+  // Consecutive points of an organized cloud mostly share a voxel (a 4 mm voxel spans about
+  // three Xtion pixels at 0.8 m), and a voxel comes back on the next rows, a few hundred voxels
+  // later: the last cell and a small direct-mapped table of recent cells answer most points
+  // without probing the hash table, whose slots miss the cache on a full frame; a key not among
+  // the recent ones has its slot prefetched kAhead points early. The cloud is read once (no
+  // cropped copy of it is written), and a block's arrays (18 kB) stay in L1.
+  constexpr std::size_t kBlock = 512, kAhead = 64;
   std::array<std::uint64_t, kBlock> keys;
+  std::array<std::int32_t, kBlock> keep_flag;  // 1: the point is kept
+  std::array<float, kBlock> xs, ys, zs;
+  std::array<std::uint32_t, kBlock> ux, uy, uz;  // voxel coordinates + kVoxelOffset
   for (std::size_t begin = 0; begin < in.size(); begin += kBlock) {
     if (begin > 0 && deadline.expired()) {
-      return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired during voxel down-sampling");
+      return fail(lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired during voxel down-sampling"));
     }
     const std::size_t count = std::min(kBlock, in.size() - begin);
-    // voxel_of() and pack_voxel() without a branch per point: floor as a truncation corrected
-    // by one where it rounded up (exact below kVoxelLimit), a coordinate out of range replaced
-    // by 0 before the conversion and reported after the block.
+    // The crop and voxel_of() and pack_voxel() without a branch per point (the NaN holes and
+    // box edges of a frame would mispredict), on the coordinates copied into arrays of x, y
+    // and z so that these loops vectorize: floor as a truncation corrected by one where it
+    // rounded up (exact below kVoxelLimit), a coordinate out of range replaced by 0 before the
+    // conversion and reported after the block when its point is kept.
     const Eigen::Vector3f* block = in.data() + begin;
-    int out_of_range = 0;
     for (std::size_t j = 0; j < count; ++j) {
-      const float sx = block[j].x() * inv, sy = block[j].y() * inv, sz = block[j].z() * inv;
-      const int bad = (std::fabs(sx) < kVoxelLimit ? 0 : 1) | (std::fabs(sy) < kVoxelLimit ? 0 : 1) |
-                      (std::fabs(sz) < kVoxelLimit ? 0 : 1);
-      out_of_range |= bad;
+      xs[j] = block[j].x();
+      ys[j] = block[j].y();
+      zs[j] = block[j].z();
+    }
+    std::int32_t finite = 0;
+    if (cropping) {
+      // x - x == 0 only for a finite x; an ordered comparison fails for NaN, so the box test
+      // of a finite point is the same as !(x < lo || x > hi).
+      const float lx = box.lo_F.x(), ly = box.lo_F.y(), lz = box.lo_F.z();
+      const float hx = box.hi_F.x(), hy = box.hi_F.y(), hz = box.hi_F.z();
+      const float cx = box.p_F.x(), cy = box.p_F.y(), cz = box.p_F.z();
+      const float r_min2 = box.r_min2, r_max2 = box.r_max2;
+      for (std::size_t j = 0; j < count; ++j) {
+        const float x = xs[j], y = ys[j], z = zs[j];
+        const std::int32_t is_finite = (x - x == 0.f) & (y - y == 0.f) & (z - z == 0.f);
+        const std::int32_t in_box = (x >= lx) & (x <= hx) & (y >= ly) & (y <= hy) & (z >= lz) & (z <= hz);
+        const float dx = x - cx, dy = y - cy, dz = z - cz;
+        const float r2 = dx * dx + dy * dy + dz * dz;  // summed as squaredNorm() sums
+        const std::int32_t in_range = (r2 >= r_min2) & (r2 <= r_max2);
+        keep_flag[j] = is_finite & in_box & in_range;
+        finite += is_finite;
+      }
+    } else {
+      std::fill(keep_flag.begin(), keep_flag.begin() + static_cast<std::ptrdiff_t>(count), 1);
+    }
+    sums.finite += static_cast<std::size_t>(finite);
+    std::int32_t out_of_range = 0;
+    constexpr auto kOffset = static_cast<std::int32_t>(kVoxelOffset);
+    for (std::size_t j = 0; j < count; ++j) {
+      const float sx = xs[j] * inv, sy = ys[j] * inv, sz = zs[j] * inv;
+      const std::int32_t bad = (std::fabs(sx) < kVoxelLimit ? 0 : 1) | (std::fabs(sy) < kVoxelLimit ? 0 : 1) |
+                               (std::fabs(sz) < kVoxelLimit ? 0 : 1);
+      out_of_range |= bad & keep_flag[j];
       const float cx = bad == 0 ? sx : 0.f, cy = bad == 0 ? sy : 0.f, cz = bad == 0 ? sz : 0.f;
-      const int tx = static_cast<int>(cx), ty = static_cast<int>(cy), tz = static_cast<int>(cz);
-      const std::int64_t ix = tx - (cx < static_cast<float>(tx) ? 1 : 0);
-      const std::int64_t iy = ty - (cy < static_cast<float>(ty) ? 1 : 0);
-      const std::int64_t iz = tz - (cz < static_cast<float>(tz) ? 1 : 0);
-      keys[j] = (static_cast<std::uint64_t>(ix + kVoxelOffset) << 42) |
-                (static_cast<std::uint64_t>(iy + kVoxelOffset) << 21) | static_cast<std::uint64_t>(iz + kVoxelOffset);
+      const std::int32_t tx = static_cast<std::int32_t>(cx), ty = static_cast<std::int32_t>(cy),
+                         tz = static_cast<std::int32_t>(cz);
+      // ix + kVoxelOffset lies in [0, 2^21): unsigned 32-bit halves of the key.
+      ux[j] = static_cast<std::uint32_t>(tx - (cx < static_cast<float>(tx) ? 1 : 0) + kOffset);
+      uy[j] = static_cast<std::uint32_t>(ty - (cy < static_cast<float>(ty) ? 1 : 0) + kOffset);
+      uz[j] = static_cast<std::uint32_t>(tz - (cz < static_cast<float>(tz) ? 1 : 0) + kOffset);
+    }
+    for (std::size_t j = 0; j < count; ++j) {
+      keys[j] = (static_cast<std::uint64_t>(ux[j]) << 42) | (static_cast<std::uint64_t>(uy[j]) << 21) | static_cast<std::uint64_t>(uz[j]);
     }
     if (out_of_range != 0) {
       for (std::size_t j = 0; j < count; ++j) {
         Eigen::Vector3i ijk;
-        if (!voxel_of(block[j], inv, ijk)) {
-          return lib::make_error(lib::ErrorCode::kInvalidArgument, "voxel filter: point %zu is not finite or too far",
-                                 begin + j);
+        if (keep_flag[j] != 0 && !voxel_of(block[j], inv, ijk)) {
+          return fail(lib::make_error(lib::ErrorCode::kInvalidArgument, "voxel filter: point %zu is not finite or too far",
+                                      begin + j));
         }
       }
     }
     for (std::size_t j = 0; j < count; ++j) {
+      if (keep_flag[j] == 0) continue;  // a frame's holes and the box's outside come in runs
+      ++sums.kept;
       if (j + kAhead < count) {
         const std::uint64_t ahead = keys[j + kAhead];
         if (ahead != keys[j + kAhead - 1] && recent_key_[recent_slot(ahead)] != ahead) {
@@ -195,10 +249,9 @@ lib::Result<std::size_t> VoxelFilter::filter(std::span<const Eigen::Vector3f> in
         } else {
           const std::size_t before = hash_.size();
           last_cell = hash_.find_or_insert(key);
-          if (last_cell < 0 || static_cast<std::size_t>(last_cell) >= out.size()) {
-            return lib::make_error(lib::ErrorCode::kCapacityExceeded,
-                                   "voxel filter: more than %zu occupied voxels of %.4f m", std::min(hash_.max_cells(), out.size()),
-                                   static_cast<double>(voxel_m));
+          if (last_cell < 0) {
+            return fail(lib::make_error(lib::ErrorCode::kCapacityExceeded, "voxel filter: more than %zu occupied voxels of %.4f m",
+                                        hash_.max_cells(), static_cast<double>(voxel_m)));
           }
           if (hash_.size() != before) {
             sum_[last_cell] = Eigen::Vector3f::Zero();
@@ -209,12 +262,20 @@ lib::Result<std::size_t> VoxelFilter::filter(std::span<const Eigen::Vector3f> in
         }
         last_key = key;
       }
-      sum_[last_cell] += in[begin + j];
+      sum_[last_cell] += block[j];
       ++count_[last_cell];
     }
   }
   if (deadline.expired()) {
-    return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired during voxel down-sampling");
+    return fail(lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired during voxel down-sampling"));
+  }
+  return sums;
+}
+
+lib::Result<std::size_t> VoxelFilter::centroids(std::span<Eigen::Vector3f> out) const noexcept {
+  if (hash_.size() > out.size()) {
+    return lib::make_error(lib::ErrorCode::kCapacityExceeded, "voxel filter: more than %zu occupied voxels of %.4f m",
+                           out.size(), static_cast<double>(voxel_m_));
   }
   for (std::size_t c = 0; c < hash_.size(); ++c) out[c] = sum_[c] / static_cast<float>(count_[c]);
   return hash_.size();

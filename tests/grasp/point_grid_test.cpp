@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 #include <set>
 #include <span>
@@ -133,6 +134,67 @@ TEST(VoxelFilter, SameCentroidsInInputOrderAcrossCalls) {
       EXPECT_LT((out[k].cast<double>() - sum[k] / hits[k]).norm(), 1e-6) << k;
     }
   }
+}
+
+TEST(VoxelFilter, CropInTheWalkKeepsWhatACropFirstKeeps) {
+  // NaN and infinite points, points outside the box and outside the range ring, and points
+  // far beyond voxel range that the box drops: sum() with the crop gives the centroids of
+  // filtering the points kept by the crop's own test, bit for bit, and counts the finite ones.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+  std::uniform_int_distribution<int> kind(0, 9);
+  VoxelCrop crop;
+  crop.lo_F = Eigen::Vector3f(-0.2f, -0.25f, -0.1f);
+  crop.hi_F = Eigen::Vector3f(0.2f, 0.15f, 0.25f);
+  crop.p_F = Eigen::Vector3f(0.f, 0.f, -0.5f);
+  crop.r_min2 = 0.45f * 0.45f;
+  crop.r_max2 = 0.7f * 0.7f;
+  std::vector<Eigen::Vector3f> pts(5000);
+  std::size_t finite = 0;
+  for (auto& p : pts) {
+    p = {u(rng), u(rng), u(rng)};
+    const int k = kind(rng);
+    if (k == 0) p.y() = std::numeric_limits<float>::quiet_NaN();
+    if (k == 1) p.x() = std::numeric_limits<float>::infinity();
+    if (k == 2) p.z() = 1e9f;  // beyond voxel range, outside the box
+    finite += p.allFinite() ? 1 : 0;
+  }
+  std::vector<Eigen::Vector3f> kept;
+  for (const auto& p : pts) {
+    const bool in_box = !((p.array() < crop.lo_F.array()).any() || (p.array() > crop.hi_F.array()).any());
+    const float r2 = (p - crop.p_F).squaredNorm();
+    if (p.allFinite() && in_box && !(r2 < crop.r_min2 || r2 > crop.r_max2)) kept.push_back(p);
+  }
+  ASSERT_GT(kept.size(), 500u);
+  ASSERT_LT(kept.size(), 3000u);
+  VoxelFilter filter(pts.size());
+  std::vector<Eigen::Vector3f> expected(pts.size()), out(pts.size());
+  auto n_expected = filter.filter(kept, 0.01f, expected);
+  ASSERT_TRUE(n_expected.ok());
+  auto sums = filter.sum(pts, 0.01f, &crop);
+  ASSERT_TRUE(sums.ok()) << sums.status().to_string();
+  EXPECT_EQ(sums->kept, kept.size());
+  EXPECT_EQ(sums->finite, finite);
+  auto n = filter.centroids(out);
+  ASSERT_TRUE(n.ok());
+  ASSERT_EQ(*n, *n_expected);
+  for (std::size_t k = 0; k < *n; ++k) EXPECT_EQ(out[k], expected[k]) << k;
+  // Without a crop the non-finite points are an error, and no voxel is left after it.
+  EXPECT_EQ(filter.sum(pts, 0.01f, nullptr).status().code(), lib::ErrorCode::kInvalidArgument);
+  auto none = filter.centroids(out);
+  ASSERT_TRUE(none.ok());
+  EXPECT_EQ(*none, 0u);
+  // A kept point beyond voxel range is an error, not dropped.
+  VoxelCrop wide = crop;
+  wide.lo_F = Eigen::Vector3f::Constant(-1e10f);
+  wide.hi_F = Eigen::Vector3f::Constant(1e10f);
+  wide.r_min2 = 0.f;
+  wide.r_max2 = std::numeric_limits<float>::max();
+  EXPECT_EQ(filter.sum(pts, 0.01f, &wide).status().code(), lib::ErrorCode::kInvalidArgument);
+  // centroids() into too small an output.
+  ASSERT_TRUE(filter.sum(pts, 0.01f, &crop).ok());
+  std::vector<Eigen::Vector3f> small(*n - 1);
+  EXPECT_EQ(filter.centroids(small).status().code(), lib::ErrorCode::kCapacityExceeded);
 }
 
 }  // namespace

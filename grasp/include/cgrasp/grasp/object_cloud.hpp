@@ -1,8 +1,10 @@
 // ObjectCloud: the point clouds of the objects on a table (Lei, Meijer, Wisse 2017, III.B).
 //
 // Stages, each callable (and timed) on its own, in this order:
-//   crop()          finite points inside the workspace box (frame F) and range from the camera;
-//   downsample()    voxel grid, one centroid per voxel;
+//   crop()          finite points inside the workspace box (frame F) and range from the camera,
+//                   summed into the voxels of a voxel grid as they are found (one walk over
+//                   the cloud, no cropped copy of it);
+//   downsample()    the voxel grid's points: one centroid per voxel;
 //   remove_planes() up to max_planes RANSAC planes, each accepted as a table (or wall) only if
 //                   one connected patch of its inliers is wide enough (plane_min_extent_m in
 //                   its narrower direction; coplanar faces of separate objects are not a
@@ -61,12 +63,13 @@ class ObjectCloud {
  public:
   explicit ObjectCloud(const GraspConfig& config);
 
-  // kCapacityExceeded past max_input_points; kInvalidArgument when no point is finite;
-  // kNotFound when no finite point lies in the workspace; kTimeout past the deadline.
+  // The number of points kept. kCapacityExceeded past max_input_points or when they occupy
+  // more than max_scene_voxels voxels; kInvalidArgument when no point is finite; kNotFound
+  // when no finite point lies in the workspace; kTimeout past the deadline.
   [[nodiscard]] lib::Result<std::size_t> crop(std::span<const Eigen::Vector3f> points_F,
                                               const Eigen::Vector3f& p_camera_F, lib::Deadline deadline) noexcept;
-  // kCapacityExceeded when more voxels are occupied than max_scene_voxels.
-  [[nodiscard]] lib::Result<std::size_t> downsample(lib::Deadline deadline = lib::Deadline::never()) noexcept;
+  // The number of voxels (0 after a crop() that failed); their centroids are remaining().
+  [[nodiscard]] lib::Result<std::size_t> downsample() noexcept;
   // The number of planes removed; kNotFound when nothing is left above them. orient_by_camera:
   // each plane's upper side is p_camera_F's (a measured sensor), else the side holding more
   // points.
@@ -101,24 +104,33 @@ class ObjectCloud {
  private:
   // One RANSAC plane over remaining_; false when none qualifies as a table.
   bool find_plane(const Eigen::Vector3f& p_camera_F, bool orient_by_camera, lib::Deadline deadline, Plane& out) noexcept;
-  // The extent, in its narrower direction, of the widest connected patch of the plane's inliers
-  // (lo, hi: the inliers' range along long_axis, short_axis), on a grid of cluster_tolerance_m
-  // cells, coarser for a plane wider than kPatchGridSide cells.
-  float largest_patch_extent_m(const Eigen::Vector3f& normal, float d, const Eigen::Vector3f& long_axis,
-                               const Eigen::Vector3f& short_axis, const Eigen::Vector2f& lo,
+  // The extent, in its narrower direction, of the widest connected patch of a plane's inliers
+  // (uv: their coordinates along its long and short axes, within lo, hi), on a grid of
+  // cluster_tolerance_m cells, coarser for a plane wider than kPatchGridSide cells.
+  float largest_patch_extent_m(std::span<const Eigen::Vector2f> uv, const Eigen::Vector2f& lo,
                                const Eigen::Vector2f& hi) noexcept;
   // Grows the cluster of seed with label into queue_; its size, 0 once the deadline passed.
   std::size_t grow(std::uint32_t seed, std::int32_t label, lib::Deadline deadline) noexcept;
-  void summarize(Cluster& c) const noexcept;
+  // Each cluster's centroid, bounds, principal extents and fits_hand; false once the deadline
+  // passed.
+  bool summarize_clusters(lib::Deadline deadline) noexcept;
 
   const GraspConfig config_;
-  lib::FixedVector<Eigen::Vector3f> cropped_;
   lib::FixedVector<Eigen::Vector3f> remaining_;
   lib::FixedVector<Eigen::Vector3f> object_;
   lib::FixedVector<Eigen::Vector3f> neighbours_;
   lib::FixedVector<Cluster> clusters_;
+  struct ClusterMoments {  // summarize_clusters()' sums of one cluster
+    Eigen::Vector3d sum, mean;
+    Eigen::Vector3f lo, hi, a_lo, a_hi;
+    Eigen::Matrix3d cov;
+    Eigen::Matrix3f axes;  // the principal axes as columns
+  };
+  lib::FixedVector<ClusterMoments> moments_;
+  lib::FixedVector<std::int32_t> label_cluster_;  // a label's index in clusters_, -1 for none
   lib::FixedVector<std::int32_t> labels_;
-  lib::FixedVector<std::uint32_t> queue_;
+  lib::FixedVector<std::uint32_t> queue_;  // clustering's queue; find_plane()'s inlier indices
+  lib::FixedVector<Eigen::Vector2f> plane_uv_;  // find_plane(): the refit inliers in plane coordinates
   lib::FixedVector<std::uint32_t> free_in_cell_;  // clustering: points of a grid cell not yet labelled
   lib::FixedVector<Plane> planes_;
   static constexpr std::size_t kPatchGridSide = 256;

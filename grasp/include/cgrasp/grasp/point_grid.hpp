@@ -180,15 +180,39 @@ class PointGrid {
   float inv_cell_ = 1.f;
 };
 
-// Voxel down-sampling: one point per occupied voxel, the centroid of the points in it.
+// What VoxelFilter::sum() keeps of a cloud: the finite points inside the box [lo_F, hi_F] whose
+// squared distance from p_F lies in [r_min2, r_max2] (frame F of the points).
+struct VoxelCrop {
+  Eigen::Vector3f lo_F = Eigen::Vector3f::Zero(), hi_F = Eigen::Vector3f::Zero(), p_F = Eigen::Vector3f::Zero();
+  float r_min2 = 0.f, r_max2 = 0.f;
+};
+
+// Points a sum() kept and found finite.
+struct VoxelSums {
+  std::size_t kept = 0, finite = 0;
+};
+
+// Voxel down-sampling: one point per occupied voxel, the centroid of the points in it. Voxels
+// are numbered in the order of their first point; each sum adds the points in input order.
 class VoxelFilter {
  public:
   explicit VoxelFilter(std::size_t max_voxels);
-  // Writes the centroids into out (capacity >= max_voxels) and returns how many; kTimeout
-  // once the deadline passes (checked every 1024 points).
+  // sum(in, voxel_m, nullptr, deadline), then centroids(out).
   [[nodiscard]] lib::Result<std::size_t> filter(std::span<const Eigen::Vector3f> in, float voxel_m,
                                                 std::span<Eigen::Vector3f> out,
                                                 lib::Deadline deadline = lib::Deadline::never()) noexcept;
+  // Empties the voxels and adds to them the points of in that crop keeps (every point when crop
+  // is null): a crop and the down-sampling in one walk over a cloud. kCapacityExceeded past
+  // max_voxels occupied voxels; kInvalidArgument for a kept point out of voxel range (or any
+  // non-finite point without a crop); kTimeout once the deadline passes (checked every 1024
+  // points). After an error no voxel is left.
+  [[nodiscard]] lib::Result<VoxelSums> sum(std::span<const Eigen::Vector3f> in, float voxel_m, const VoxelCrop* crop,
+                                           lib::Deadline deadline = lib::Deadline::never()) noexcept;
+  // Empties the voxels.
+  void clear() noexcept { hash_.reset(0); }
+  // Writes the centroid of each voxel of the last sum() into out and returns how many;
+  // kCapacityExceeded when out is smaller.
+  [[nodiscard]] lib::Result<std::size_t> centroids(std::span<Eigen::Vector3f> out) const noexcept;
 
  private:
   static constexpr std::size_t kRecent = 4096;                // recent voxels, direct-mapped
@@ -201,6 +225,7 @@ class VoxelFilter {
   std::unique_ptr<std::uint32_t[]> count_;
   std::unique_ptr<std::uint64_t[]> recent_key_;
   std::unique_ptr<std::int32_t[]> recent_cell_;
+  float voxel_m_ = 0.f;
 };
 
 }  // namespace cgrasp::grasp
