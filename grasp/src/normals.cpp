@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "cgrasp/grasp/scatter_sum.hpp"
+
 namespace cgrasp::grasp {
 
 Eigen::Vector3f estimate_normal(std::span<const Eigen::Vector3f> nb, const Eigen::Vector3f& p,
@@ -15,12 +17,9 @@ Eigen::Vector3f estimate_normal(std::span<const Eigen::Vector3f> nb, const Eigen
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& q : nb) mean += q.cast<double>();
   mean /= static_cast<double>(nb.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& q : nb) {
-    const Eigen::Vector3d d = q.cast<double>() - mean;
-    cov += d * d.transpose();
-  }
-  cov /= static_cast<double>(nb.size());
+  ScatterSum scatter;
+  for (const auto& q : nb) scatter.add(q.cast<double>() - mean);
+  const Eigen::Matrix3d cov = scatter.matrix() / static_cast<double>(nb.size());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
   es.computeDirect(cov);
   const Eigen::Vector3d ev = es.eigenvalues();

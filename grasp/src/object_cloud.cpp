@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cgrasp/grasp/scatter_sum.hpp"
 #include "cgrasp/lib/invariant.hpp"
 
 namespace cgrasp::grasp {
@@ -139,14 +140,11 @@ bool ObjectCloud::find_plane(const Eigen::Vector3f& p_camera, bool orient_by_cam
   if (static_cast<double>(count) < config_.plane_min_inlier_fraction * static_cast<double>(n)) return false;
   if (deadline.expired()) return false;
   mean /= static_cast<double>(count);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::size_t k = 0; k < count; ++k) {
-    const Eigen::Vector3d q = remaining_[inlier[k]].cast<double>() - mean;
-    cov += q * q.transpose();
-  }
+  ScatterSum scatter;
+  for (std::size_t k = 0; k < count; ++k) scatter.add(remaining_[inlier[k]].cast<double>() - mean);
   if (deadline.expired()) return false;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(cov);
+  es.computeDirect(scatter.matrix());
   const Eigen::Vector3f normal = es.eigenvectors().col(0).cast<float>().normalized();
   const Eigen::Vector3f short_axis = es.eigenvectors().col(1).cast<float>();
   const Eigen::Vector3f long_axis = es.eigenvectors().col(2).cast<float>();
@@ -317,7 +315,7 @@ bool ObjectCloud::summarize_clusters(lib::Deadline deadline) noexcept {
     m.sum = Eigen::Vector3d::Zero();
     m.lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max());
     m.hi = -m.lo;
-    m.cov = Eigen::Matrix3d::Zero();
+    m.scatter = ScatterSum{};
     m.a_lo = m.lo;
     m.a_hi = m.hi;
   }
@@ -335,13 +333,12 @@ bool ObjectCloud::summarize_clusters(lib::Deadline deadline) noexcept {
     const std::int32_t k = label_cluster_[static_cast<std::size_t>(labels_[i])];
     if (k < 0) continue;
     ClusterMoments& m = moments_[static_cast<std::size_t>(k)];
-    const Eigen::Vector3d d = remaining_[i].cast<double>() - m.mean;
-    m.cov += d * d.transpose();
+    m.scatter.add(remaining_[i].cast<double>() - m.mean);
   }
   if (deadline.expired()) return false;
   for (std::size_t k = 0; k < clusters_.size(); ++k) {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-    es.computeDirect(moments_[k].cov);
+    es.computeDirect(moments_[k].scatter.matrix());
     moments_[k].axes = es.eigenvectors().cast<float>();
   }
   for (std::size_t i = 0; i < n; ++i) {

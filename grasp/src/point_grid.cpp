@@ -155,6 +155,14 @@ lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, flo
   VoxelSums sums;
   std::uint64_t last_key = kNoKey;
   std::int32_t last_cell = -1;
+  // The last cell's sums, held in registers while a run of its points comes in.
+  float run_x = 0.f, run_y = 0.f, run_z = 0.f;
+  std::uint32_t run_count = 0;
+  const auto flush = [&] {
+    if (last_cell < 0) return;
+    sum_[last_cell] = Eigen::Vector3f(run_x, run_y, run_z);
+    count_[last_cell] = run_count;
+  };
   // Blocks of kBlock points: the crop and the keys first, then the cells of the kept points.
   // Consecutive points of an organized cloud mostly share a voxel (a 4 mm voxel spans about
   // three Xtion pixels at 0.8 m), and a voxel comes back on the next rows, a few hundred voxels
@@ -183,7 +191,7 @@ lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, flo
       ys[j] = block[j].y();
       zs[j] = block[j].z();
     }
-    std::int32_t finite = 0;
+    std::int32_t finite = 0, kept = 0;
     if (cropping) {
       // x - x == 0 only for a finite x; an ordered comparison fails for NaN, so the box test
       // of a finite point is the same as !(x < lo || x > hi).
@@ -200,11 +208,14 @@ lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, flo
         const std::int32_t in_range = (r2 >= r_min2) & (r2 <= r_max2);
         keep_flag[j] = is_finite & in_box & in_range;
         finite += is_finite;
+        kept += keep_flag[j];
       }
     } else {
       std::fill(keep_flag.begin(), keep_flag.begin() + static_cast<std::ptrdiff_t>(count), 1);
+      kept = static_cast<std::int32_t>(count);
     }
     sums.finite += static_cast<std::size_t>(finite);
+    sums.kept += static_cast<std::size_t>(kept);
     std::int32_t out_of_range = 0;
     constexpr auto kOffset = static_cast<std::int32_t>(kVoxelOffset);
     for (std::size_t j = 0; j < count; ++j) {
@@ -232,9 +243,15 @@ lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, flo
         }
       }
     }
+    // The block's first kAhead keys had no prefetch from the loop below.
+    for (std::size_t j = 0; j < std::min(kAhead, count); ++j) {
+      const std::uint64_t ahead = keys[j];
+      if ((j == 0 || ahead != keys[j - 1]) && recent_key_[recent_slot(ahead)] != ahead) {
+        __builtin_prefetch(hash_.slot_address(ahead));
+      }
+    }
     for (std::size_t j = 0; j < count; ++j) {
       if (keep_flag[j] == 0) continue;  // a frame's holes and the box's outside come in runs
-      ++sums.kept;
       if (j + kAhead < count) {
         const std::uint64_t ahead = keys[j + kAhead];
         if (ahead != keys[j + kAhead - 1] && recent_key_[recent_slot(ahead)] != ahead) {
@@ -243,6 +260,7 @@ lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, flo
       }
       const std::uint64_t key = keys[j];
       if (key != last_key) {
+        flush();
         const std::size_t r = recent_slot(key);
         if (recent_key_[r] == key) {
           last_cell = recent_cell_[r];
@@ -261,11 +279,19 @@ lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, flo
           recent_cell_[r] = last_cell;
         }
         last_key = key;
+        run_x = sum_[last_cell].x();
+        run_y = sum_[last_cell].y();
+        run_z = sum_[last_cell].z();
+        run_count = count_[last_cell];
       }
-      sum_[last_cell] += block[j];
-      ++count_[last_cell];
+      // Added in the order sum_[last_cell] += p adds them.
+      run_x += xs[j];
+      run_y += ys[j];
+      run_z += zs[j];
+      ++run_count;
     }
   }
+  flush();
   if (deadline.expired()) {
     return fail(lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired during voxel down-sampling"));
   }

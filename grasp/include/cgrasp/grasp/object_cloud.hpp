@@ -33,6 +33,7 @@
 
 #include "cgrasp/grasp/grasp_config.hpp"
 #include "cgrasp/grasp/point_grid.hpp"
+#include "cgrasp/grasp/scatter_sum.hpp"
 #include "cgrasp/lib/fixed_vector.hpp"
 #include "cgrasp/lib/time.hpp"
 
@@ -123,7 +124,7 @@ class ObjectCloud {
   struct ClusterMoments {  // summarize_clusters()' sums of one cluster
     Eigen::Vector3d sum, mean;
     Eigen::Vector3f lo, hi, a_lo, a_hi;
-    Eigen::Matrix3d cov;
+    ScatterSum scatter;
     Eigen::Matrix3f axes;  // the principal axes as columns
   };
   lib::FixedVector<ClusterMoments> moments_;
