@@ -244,20 +244,12 @@ lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, flo
       }
     }
     // The block's first kAhead keys had no prefetch from the loop below.
-    for (std::size_t j = 0; j < std::min(kAhead, count); ++j) {
-      const std::uint64_t ahead = keys[j];
-      if ((j == 0 || ahead != keys[j - 1]) && recent_key_[recent_slot(ahead)] != ahead) {
-        __builtin_prefetch(hash_.slot_address(ahead));
-      }
-    }
+    for (std::size_t j = 0; j < std::min(kAhead, count); ++j) __builtin_prefetch(hash_.slot_address(keys[j]));
     for (std::size_t j = 0; j < count; ++j) {
       if (keep_flag[j] == 0) continue;  // a frame's holes and the box's outside come in runs
-      if (j + kAhead < count) {
-        const std::uint64_t ahead = keys[j + kAhead];
-        if (ahead != keys[j + kAhead - 1] && recent_key_[recent_slot(ahead)] != ahead) {
-          __builtin_prefetch(hash_.slot_address(ahead));
-        }
-      }
+      // Unconditional: a test for a new key mispredicted more than the prefetches of cached
+      // slots cost.
+      if (j + kAhead < count) __builtin_prefetch(hash_.slot_address(keys[j + kAhead]));
       const std::uint64_t key = keys[j];
       if (key != last_key) {
         flush();
