@@ -6,7 +6,8 @@
 // pick does), beside the same plan() searching every object (as the tool lists them). A second
 // table gives the median CPU time of each stage of the first-object plan() (GraspPlanner's
 // cpu_times: what a stage cost while it held a core, so it shows where the time goes also
-// while other work shares the machine), its total and its wall total.
+// while other work shares the machine), its total and its wall total, and the medians over the
+// full 640x480 frames of each scene's median (issue 13's speed target).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
   struct StageRow {
     std::string scene;
     double crop, voxel, planes, cluster, unseen, normals, search, cpu, wall;
+    bool full_frame;  // an organized 640x480 capture (issue 13's speed target is on these)
   };
   std::vector<StageRow> stage_rows;
   for (const auto& file : files) {
@@ -112,7 +114,8 @@ int main(int argc, char** argv) {
     medians.push_back(med);
     stage_rows.push_back({file.filename().string(), quantile(crop_ms, 0.5), quantile(voxel_ms, 0.5),
                           quantile(planes_ms, 0.5), quantile(cluster_ms, 0.5), quantile(unseen_ms, 0.5),
-                          quantile(normals_ms, 0.5), quantile(search_ms, 0.5), quantile(cpu_ms, 0.5), med});
+                          quantile(normals_ms, 0.5), quantile(search_ms, 0.5), quantile(cpu_ms, 0.5), med,
+                          cloud->organized() && cloud->width == 640 && cloud->height == 480});
     std::printf("%-42s %7zu %5zu %4s %-9s %9.2f %9.2f %10.2f %6.2f  %s%s\n", file.filename().c_str(), cloud->points.size(),
                 last.objects.size(), r.ok() ? std::to_string(last.object_index).c_str() : "-",
                 last.viewpoint.estimated ? "estimated" : "given", med, quantile(first_ms, 0.99), every,
@@ -127,8 +130,15 @@ int main(int argc, char** argv) {
     std::printf("%-42s %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %6.2f %7.2f %7.2f\n", s.scene.c_str(), s.crop, s.voxel,
                 s.planes, s.cluster, s.unseen, s.normals, s.search, s.cpu, s.wall);
   }
-  std::vector<double> cpu_medians;
-  for (const StageRow& s : stage_rows) cpu_medians.push_back(s.cpu);
+  std::vector<double> cpu_medians, full_wall, full_cpu;
+  for (const StageRow& s : stage_rows) {
+    cpu_medians.push_back(s.cpu);
+    if (!s.full_frame) continue;
+    full_wall.push_back(s.wall);
+    full_cpu.push_back(s.cpu);
+  }
+  std::printf("full 640x480 frames: %zu; median over them of each scene's median %.2f ms wall (CPU %.2f ms)\n",
+              full_wall.size(), quantile(full_wall, 0.5), quantile(full_cpu, 0.5));
   std::printf(
       "held: %zu of %zu captures (%.0f%%), %zu of %zu labelled; median of the scene medians %.2f ms (CPU %.2f ms)\n",
       held, files.size(), 100.0 * static_cast<double>(held) / static_cast<double>(files.size()), labelled_held,

@@ -143,9 +143,10 @@ struct Grasp {
 // config.ranked_min_angle_rad or the centres lie more than ranked_min_separation_m apart.
 [[nodiscard]] bool distinct_grasps(const Grasp& a, const Grasp& b, const GraspConfig& config) noexcept;
 
-// Per-stage durations of one plan(), ms. normals = the III.D.2 down-sampling (the grid and the
-// candidate points); search = everything after it, the III.D.1 normal of each candidate the
-// search tries included.
+// Per-stage durations of one plan(), ms. crop = the one walk over the cloud that crops it and
+// sums the kept points into their voxels; voxel = the voxels' centroids; normals = the III.D.2
+// down-sampling (the grid and the candidate points); search = everything after it, the III.D.1
+// normal of each candidate the search tries included.
 struct StageTimes {
   double crop_ms = 0, voxel_ms = 0, planes_ms = 0, cluster_ms = 0, unseen_ms = 0, normals_ms = 0,
          search_ms = 0, total_ms = 0;
