@@ -1,6 +1,9 @@
 #include "cgrasp/motion/collision_object.hpp"
 
 #include <cmath>
+#include <numbers>
+
+#include "robot_yaml.hpp"
 
 namespace cgrasp::motion {
 
@@ -57,6 +60,47 @@ lib::Status CollisionObject::validate() const {
                            name.c_str());
   }
   return lib::Status::ok_status();
+}
+
+void read_collision_object(lib::ConfigReader& reader, CollisionObject& object) {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  reader.required("name", object.name);
+  const int shapes = int(reader.has("box")) + int(reader.has("cylinder")) + int(reader.has("sphere"));
+  reader.check(shapes == 1, "box|cylinder|sphere", "give exactly one of box, cylinder or sphere");
+  if (reader.failed()) return;
+  lib::Vector3 xyz = lib::Vector3::Zero();
+  lib::Vector3 rpy = lib::Vector3::Zero();
+  const auto read_pose = [&](lib::ConfigReader& s, bool with_rotation) {
+    s.optional_in("xyz_m", xyz, -kMaxObjectPositionM, kMaxObjectPositionM);
+    if (with_rotation) s.optional_in("rpy_rad", rpy, -kTwoPi, kTwoPi);
+  };
+  if (reader.has("box")) {
+    object.shape = CollisionObject::Shape::kBox;
+    reader.section("box", [&](lib::ConfigReader& s) {
+      s.required_in("size_m", object.size_m, 1e-6, kMaxObjectSizeM);
+      read_pose(s, true);
+    });
+  } else if (reader.has("cylinder")) {
+    object.shape = CollisionObject::Shape::kCylinder;
+    reader.section("cylinder", [&](lib::ConfigReader& s) {
+      s.required_in("radius_m", object.radius_m, 1e-6, kMaxObjectSizeM)
+          .required_in("length_m", object.length_m, 1e-6, kMaxObjectSizeM);
+      read_pose(s, true);
+    });
+  } else {
+    object.shape = CollisionObject::Shape::kSphere;
+    reader.section("sphere", [&](lib::ConfigReader& s) {
+      s.required_in("radius_m", object.radius_m, 1e-6, kMaxObjectSizeM);
+      read_pose(s, false);
+    });
+  }
+  if (reader.failed()) return;
+  object.X_WO = detail::pose_from_xyz_rpy(xyz, rpy);
+  const lib::Status valid = object.validate();
+  reader.check(valid.ok(), object.shape == CollisionObject::Shape::kBox        ? "box"
+                           : object.shape == CollisionObject::Shape::kCylinder ? "cylinder"
+                                                                               : "sphere",
+               valid.message());
 }
 
 }  // namespace cgrasp::motion

@@ -43,6 +43,9 @@ Status explain_with_checker(const GraspCheckView& view, const IkSolutions& solut
   if (view.describe_contact && shown_why.verdict == StateVerdict::kOctree && shown_why.body >= 0) {
     contact = ": " + view.describe_contact(solutions[static_cast<std::size_t>(shown)], shown_why);
   }
+  if (shown_why.verdict == StateVerdict::kStaticObstacle && shown_why.other >= 0) {
+    contact = " '" + view.checker->object(static_cast<std::size_t>(shown_why.other)).name + "'";
+  }
   return make_error(ErrorCode::kNoSolution, "%s: all %d IK solutions invalid (%d map, %d self; e.g. %s %s%s)", what, n,
                     against_map, self, body, to_string(shown_why.verdict), contact.c_str());
 }

@@ -21,6 +21,16 @@ camera_mount:
   elevation_rad: 0.7853981633974483
   azimuth_rad: 3.141592653589793
 camera_seed: 1
+# The cell's known solids in W, checked exactly (not as voxels) in every collision check of the
+# pick: the transit, the approach, the grasp and the lift (motion/collision_object.hpp). Each is
+# a name and one shape: box {size_m: full edge lengths, xyz_m, rpy_rad} centred on its pose,
+# cylinder {radius_m, length_m along its z, xyz_m, rpy_rad}, sphere {radius_m, xyz_m}; rpy_rad
+# is fixed-axis roll, pitch, yaw (R = Rz Ry Rx), xyz_m and rpy_rad default to 0. At most 256,
+# names unique. The table is the simulated scenes' (hal/camera/sim_scene.hpp TableSpec): top
+# face z = 0 centred at x 0.5, 1.0 x 1.2 m, 0.04 m thick.
+collision_objects:
+  - name: table
+    box: {size_m: [1.0, 1.2, 0.04], xyz_m: [0.5, 0.0, -0.02]}
 planner:
   name: BiTRRT
   motion_resolution_rad: 0.01

@@ -81,6 +81,10 @@ lib::Result<std::unique_ptr<PickPipeline>> PickPipeline::create(const PickConfig
   auto bare = motion::CollisionChecker::create(*impl->parts.robot, *impl->parts.collision_model,
                                                std::shared_ptr<const world::OctreeCollisionView>{});
   if (!bare.ok()) return bare.status();
+  // A bad collision object fails here, not in the first pick's plan stage.
+  for (const motion::CollisionObject& object : impl->parts.collision_objects) {
+    CGRASP_RETURN_IF_ERROR(bare->add_object(object));
+  }
   motion::PlannerConfig planner_config = impl->parts.planner;
   planner_config.sweep_radius_m = bare->sweep_radius_m();
   planning.segment_step_m = planner_config.sweep_radius_m.norm() * planner_config.motion_resolution_rad;

@@ -287,6 +287,7 @@ lib::Result<std::unique_ptr<SimCell>> SimCell::create(const SimCellConfig& confi
   parts.grasp = m->grasp.get();
   parts.robot = &*m->robot;
   parts.collision_model = &*m->collision_model;
+  parts.collision_objects = config.collision_objects;
   parts.planner = config.planner;
   parts.arm = m->arm.get();
   parts.executor = m->executor.get();

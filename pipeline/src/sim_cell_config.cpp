@@ -3,6 +3,7 @@
 #include <array>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "cgrasp/lib/config.hpp"
 #include "cgrasp/lib/input_file.hpp"
@@ -55,6 +56,16 @@ lib::Result<SimCellConfig> parse_sim_cell_config(std::string_view yaml, std::str
             .optional_in("elevation_rad", mount.elevation_rad, -kTwoPi, kTwoPi)
             .optional_in("azimuth_rad", mount.azimuth_rad, -kTwoPi, kTwoPi);
         c.camera_mount = mount;
+      }, false)
+      .list("collision_objects", [&](lib::ConfigReader& s, std::size_t k) {
+        s.check(k < kMaxCellCollisionObjects, "name", "more collision objects than the cell's cap (256)");
+        if (s.failed()) return;
+        motion::CollisionObject object;
+        motion::read_collision_object(s, object);
+        for (const motion::CollisionObject& other : c.collision_objects) {
+          s.check(other.name != object.name, "name", "names another collision object already");
+        }
+        if (!s.failed()) c.collision_objects.push_back(std::move(object));
       }, false)
       .optional("camera_seed", c.camera_seed)
       .section("planner", [&](lib::ConfigReader& s) {

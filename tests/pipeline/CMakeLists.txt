@@ -4,3 +4,5 @@ cgrasp_add_test(test_pipeline_pick SERIAL SOURCES pick_pipeline_test.cpp LIBS cg
 # One stage alone against fakes, and the default cell with a stage replaced and one inserted.
 cgrasp_add_test(test_pipeline_pick_stages SERIAL SOURCES pick_stages_test.cpp LIBS cgrasp::sim_cell)
 cgrasp_add_test(test_pipeline_capture_placement SOURCES capture_placement_test.cpp LIBS cgrasp::sim_cell)
+# The cell's collision objects: read from the cell file, tested exactly by the plan stage's checkers.
+cgrasp_add_test(test_pipeline_cell_objects SERIAL SOURCES cell_objects_test.cpp LIBS cgrasp::sim_cell)

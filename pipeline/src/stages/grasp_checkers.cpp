@@ -19,6 +19,11 @@ lib::Status build_grasp_checkers(PickContext& context) {
   if (!transit.ok()) return transit.status();
   auto approach = motion::CollisionChecker::create(*parts.robot, *parts.collision_model, m.approach_view);
   if (!approach.ok()) return approach.status();
+  // The cell's known solids, exactly, in both views (the table, fixtures).
+  for (const motion::CollisionObject& object : parts.collision_objects) {
+    CGRASP_RETURN_IF_ERROR(transit->add_object(object));
+    CGRASP_RETURN_IF_ERROR(approach->add_object(object));
+  }
   m.checker.emplace(std::move(transit).value());
   m.approach_checker.emplace(std::move(approach).value());
   return lib::Status::ok_status();

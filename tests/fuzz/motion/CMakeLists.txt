@@ -6,9 +6,10 @@
 # -max_total_time=60 corpus/urdf). The readers' sources are compiled here, with the fuzzer's
 # coverage flags, rather than linking cgrasp_motion_bench; FCL and OctoMap give headers that
 # benchmark_log.hpp includes.
-# The robot description, URDF and lib sources come with tests/fuzz/lib's cgrasp_fuzz_config.
+# The robot description, URDF, collision object and lib sources come with tests/fuzz/lib's
+# cgrasp_fuzz_config.
 add_library(cgrasp_fuzz_motion STATIC ${PROJECT_SOURCE_DIR}/motion/src/benchmark_log.cpp
-            ${PROJECT_SOURCE_DIR}/motion/src/mbm_problem.cpp ${PROJECT_SOURCE_DIR}/motion/src/collision_object.cpp)
+            ${PROJECT_SOURCE_DIR}/motion/src/mbm_problem.cpp)
 target_link_libraries(cgrasp_fuzz_motion PUBLIC cgrasp_fuzz_config fcl octomap)
 
 cgrasp_add_fuzzer(benchmark_log SOURCES fuzz_benchmark_log.cpp LIBS cgrasp_fuzz_motion)

@@ -6,11 +6,18 @@
 // Frames: W world, O the object's frame (X_WO). Units: metres.
 // Limits: sizes in (0, kMaxObjectSizeM], the position within kMaxObjectPositionM of W's origin,
 // the rotation orthonormal (to 1e-6). Plain data; validate() allocates nothing.
+// In a YAML file (a cell's collision_objects, read_collision_object) an object is a map with its
+// name and exactly one shape:
+//   {name: table, box: {size_m: [x, y, z], xyz_m: [x, y, z], rpy_rad: [r, p, y]}}
+//   {name: post, cylinder: {radius_m: r, length_m: l, xyz_m: [..], rpy_rad: [..]}}
+//   {name: ball, sphere: {radius_m: r, xyz_m: [..]}}
+// xyz_m and rpy_rad (fixed axes, R = Rz Ry Rx) give X_WO and default to zero.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
+#include "cgrasp/lib/config.hpp"
 #include "cgrasp/lib/frames.hpp"
 #include "cgrasp/lib/status.hpp"
 
@@ -36,5 +43,10 @@ struct CollisionObject {
   // pose that is not finite, not rigid or farther than kMaxObjectPositionM.
   [[nodiscard]] lib::Status validate() const;
 };
+
+// Reads one object in the YAML form above from reader's map into object (sizes and positions
+// range-checked as read, then validate()); errors are the reader's, naming the key. Init time
+// (allocates).
+void read_collision_object(lib::ConfigReader& reader, CollisionObject& object);
 
 }  // namespace cgrasp::motion

@@ -42,6 +42,7 @@
 #include "cgrasp/hal/control/cyclic_executor.hpp"
 #include "cgrasp/hal/gripper.hpp"
 #include "cgrasp/motion/collision_model.hpp"
+#include "cgrasp/motion/collision_object.hpp"
 #include "cgrasp/motion/planner.hpp"
 #include "cgrasp/motion/robot_model.hpp"
 #include "cgrasp/motion/trajectory.hpp"
@@ -60,6 +61,9 @@ struct PickParts {
   grasp::GraspPlanner* grasp = nullptr;
   const motion::RobotModel* robot = nullptr;   // X_WB and the tool X_ET included
   const motion::CollisionModel* collision_model = nullptr;
+  // The cell's known solids in W (the table, fixtures): every checker the pick builds (transit,
+  // approach, grasp, lift) tests them exactly beside the map (CollisionChecker::add_object).
+  std::vector<motion::CollisionObject> collision_objects;
   motion::PlannerConfig planner;
   // Configured, its limit guard set to robot's limits (UrRtdeConfig::limits = robot->limits());
   // activated around each motion.
@@ -135,8 +139,9 @@ struct PickStageInfo {
 
 class PickPipeline {
  public:
-  // kInvalidArgument for a missing part, an invalid config or an arm whose limit guard does
-  // not hold the robot description's limits (lib::check_same_limits); builds the planner once.
+  // kInvalidArgument for a missing part, an invalid config, an invalid collision object or an
+  // arm whose limit guard does not hold the robot description's limits
+  // (lib::check_same_limits); builds the planner once.
   // The default stages (default_pick_stages(config)).
   static lib::Result<std::unique_ptr<PickPipeline>> create(const PickConfig& config, PickParts parts);
   // The given stages, in order; kInvalidArgument for an empty slot or a budget not > 0.

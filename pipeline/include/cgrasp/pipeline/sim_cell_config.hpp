@@ -8,14 +8,19 @@
 #include <filesystem>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include "cgrasp/lib/frames.hpp"
 #include "cgrasp/lib/result.hpp"
+#include "cgrasp/motion/collision_object.hpp"
 #include "cgrasp/motion/planner.hpp"
 #include "cgrasp/pipeline/pick_config.hpp"
 #include "cgrasp/world/world_config.hpp"
 
 namespace cgrasp::pipeline {
+
+// The most collision objects a cell file may list.
+inline constexpr std::size_t kMaxCellCollisionObjects = 256;
 
 struct SimCellConfig {
   std::filesystem::path robot_file;         // motion/robots/ur5.yaml
@@ -38,6 +43,10 @@ struct SimCellConfig {
     double azimuth_rad = 3.141592653589793;
   };
   std::optional<CameraMount> camera_mount;
+  // collision_objects: the cell's known solids in W (the table, fixtures), in the YAML form of
+  // motion/collision_object.hpp, at most kMaxCellCollisionObjects, names unique. Every
+  // collision check of the pick tests them exactly (PickParts::collision_objects).
+  std::vector<motion::CollisionObject> collision_objects;
   world::WorldConfig world;
   motion::PlannerConfig planner;
   PickConfig pick;

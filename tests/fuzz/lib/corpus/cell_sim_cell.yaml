@@ -12,6 +12,9 @@ camera_mount:
   elevation_rad: 0.7853981633974483
   azimuth_rad: 3.141592653589793
 camera_seed: 1
+collision_objects:
+  - name: table
+    box: {size_m: [1.0, 1.2, 0.04], xyz_m: [0.5, 0.0, -0.02]}
 planner:
   name: BiTRRT
   motion_resolution_rad: 0.01
