@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "cgrasp/motion/collision_checker.hpp"
 #include "cgrasp/pipeline/pick_stages.hpp"
@@ -28,6 +29,21 @@ Status check_stages(const std::vector<PickStageSlot>& stages) {
     }
   }
   return Status::ok_status();
+}
+
+// The collision object as the map's known-object filter takes it (world does not know motion).
+world::KnownObject known_object(const motion::CollisionObject& o) {
+  world::KnownObject k;
+  switch (o.shape) {
+    case motion::CollisionObject::Shape::kBox: k.shape = world::KnownObject::Shape::kBox; break;
+    case motion::CollisionObject::Shape::kCylinder: k.shape = world::KnownObject::Shape::kCylinder; break;
+    case motion::CollisionObject::Shape::kSphere: k.shape = world::KnownObject::Shape::kSphere; break;
+  }
+  k.X_WO = o.X_WO;
+  k.size_m = o.size_m;
+  k.radius_m = o.radius_m;
+  k.length_m = o.length_m;
+  return k;
 }
 
 }  // namespace
@@ -81,10 +97,15 @@ lib::Result<std::unique_ptr<PickPipeline>> PickPipeline::create(const PickConfig
   auto bare = motion::CollisionChecker::create(*impl->parts.robot, *impl->parts.collision_model,
                                                std::shared_ptr<const world::OctreeCollisionView>{});
   if (!bare.ok()) return bare.status();
-  // A bad collision object fails here, not in the first pick's plan stage.
+  // A bad collision object fails here, not in the first pick's plan stage. The map leaves out
+  // the points on them, which the checkers test exactly (no double counting).
+  std::vector<world::KnownObject> known;
+  known.reserve(impl->parts.collision_objects.size());
   for (const motion::CollisionObject& object : impl->parts.collision_objects) {
     CGRASP_RETURN_IF_ERROR(bare->add_object(object));
+    known.push_back(known_object(object));
   }
+  CGRASP_RETURN_IF_ERROR(impl->parts.world->set_known_objects(known));
   motion::PlannerConfig planner_config = impl->parts.planner;
   planner_config.sweep_radius_m = bare->sweep_radius_m();
   planning.segment_step_m = planner_config.sweep_radius_m.norm() * planner_config.motion_resolution_rad;

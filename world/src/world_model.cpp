@@ -14,6 +14,7 @@
 #include "collision_tree.hpp"
 #include "frame_voxels.hpp"
 #include "key_set.hpp"
+#include "known_object_filter.hpp"
 #include "octree_batch.hpp"
 #include "voxel_ray.hpp"
 #include "worker_pair.hpp"
@@ -29,8 +30,8 @@ namespace {
 constexpr std::size_t kChunkPoints = 2048;
 
 struct ThreadCounts {
-  std::uint64_t nan = 0, infinite = 0, behind_camera = 0, self_filtered = 0, beyond_range = 0, outside_workspace = 0,
-                endpoints = 0, endpoint_voxels = 0, rays = 0, shadow_voxels = 0;
+  std::uint64_t nan = 0, infinite = 0, behind_camera = 0, self_filtered = 0, known_object_filtered = 0,
+                beyond_range = 0, outside_workspace = 0, endpoints = 0, endpoint_voxels = 0, rays = 0, shadow_voxels = 0;
 };
 
 // Entry and exit parameters of the segment o + t (e - o), t in [0, 1], in an axis-aligned box.
@@ -82,6 +83,7 @@ struct WorldModel::Impl {
   Eigen::AlignedBox3f clip_f;        // slightly inside it, for clipping ray starts
   std::size_t inner_nodes = 0;
   std::vector<CapsuleF> capsules;    // capacity max_robot_shapes, reserved at create()
+  std::vector<detail::KnownObjectF> known;  // capacity max_known_objects, reserved at create()
   std::optional<KeyBox> target_keys;
   Eigen::AlignedBox3d target_box_W;
   std::optional<KeyBox> shadow_keys;  // unknown voxels here are the target's hidden part
@@ -155,6 +157,13 @@ struct WorldModel::Impl {
     return false;
   }
 
+  bool on_known_object(const Eigen::Vector3f& p) const noexcept {
+    for (const detail::KnownObjectF& k : known) {
+      if (k.contains(p)) return true;
+    }
+    return false;
+  }
+
   void run_cast(int ti) {
     const octomap::OcTree& tree = *job.tree;
     ThreadCounts& n = job.counts[ti];
@@ -180,10 +189,13 @@ struct WorldModel::Impl {
         const bool beyond = r_sq > range_sq;
         const bool self = !capsules.empty() && self_filtered(p_W);
         const bool inside = workspace_f.contains(p_W);
+        // A known object's own point: cleared up to like the robot's, but no obstacle of the map.
+        const bool known_point = inside && !beyond && !self && !known.empty() && on_known_object(p_W);
         if (beyond) ++n.beyond_range;
         if (self) ++n.self_filtered;
+        if (known_point) ++n.known_object_filtered;
         if (!inside && !beyond && !self) ++n.outside_workspace;
-        if (inside && !beyond && !self) {
+        if (inside && !beyond && !self && !known_point) {
           ++n.endpoints;
           const octomap::OcTreeKey key = tree.coordToKey(octomap::point3d(p_W.x(), p_W.y(), p_W.z()));
           if (!voxels.contains(key)) continue;  // rounding at the box face
@@ -195,7 +207,7 @@ struct WorldModel::Impl {
           if (job.shadow_depth > 0.0f) mark_shadow(tree, Eigen::Vector3f(c.x(), c.y(), c.z()), key, n);
           continue;
         }
-        if (!job.outside_clear && !self) continue;  // stock bounding-box behaviour: ray dropped
+        if (!job.outside_clear && !self && !known_point) continue;  // stock bounding-box behaviour: ray dropped
         if (beyond) p_W = job.p_WC + (p_W - job.p_WC) * (job.max_range / std::sqrt(r_sq));
         octomap::OcTreeKey key;
         if (!tree.coordToKeyChecked(octomap::point3d(p_W.x(), p_W.y(), p_W.z()), key)) continue;
@@ -248,10 +260,13 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
   const bool shadows = config.unknown_policy == UnknownPolicy::kOccupiedInShadows;
   const std::size_t bitmap_bytes =
       (shadows ? 3 : 2) * detail::FrameVoxels::bitmap_bytes(impl.workspace_keys.min, impl.workspace_keys.max);
-  const std::size_t end_sets = config.outside_points_clear || config.max_robot_shapes > 0 ? std::size_t(config.threads) : 0;
+  const std::size_t end_sets = config.outside_points_clear || config.max_robot_shapes > 0 || config.max_known_objects > 0
+                                   ? std::size_t(config.threads)
+                                   : 0;
   std::size_t planned = bitmap_bytes +
                         end_sets * detail::KeySet::slots_for(config.max_points_per_frame) * sizeof(std::uint64_t) +
                         config.max_robot_shapes * sizeof(CapsuleF) +
+                        config.max_known_objects * sizeof(detail::KnownObjectF) +
                         detail::octree_bytes(0, 0);
   if (planned > config.memory_cap_bytes)
     return lib::make_error(ErrorCode::kCapacityExceeded,
@@ -260,10 +275,12 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
   impl.voxels.init(impl.workspace_keys.min, impl.workspace_keys.max, shadows);
   for (std::size_t t = 0; t < end_sets; ++t) impl.ends[t].init(config.max_points_per_frame);
   impl.capsules.reserve(config.max_robot_shapes);
+  impl.known.reserve(config.max_known_objects);
   impl.live_geometry = std::make_shared<const fcl::OcTree<double>>(
       std::static_pointer_cast<const octomap::OcTree>(model->tree_));
   model->buffer_bytes_ = impl.voxels.bytes() + impl.ends[0].bytes() + impl.ends[1].bytes() +
-                         impl.capsules.capacity() * sizeof(CapsuleF) + sizeof(Impl);
+                         impl.capsules.capacity() * sizeof(CapsuleF) +
+                         impl.known.capacity() * sizeof(detail::KnownObjectF) + sizeof(Impl);
   model->tree_bytes_ = detail::octree_bytes(tree.size(), 0);
   if (model->memory_usage_bytes() > config.memory_cap_bytes)
     return lib::make_error(ErrorCode::kCapacityExceeded, "memory_cap_bytes %zu is below the model's buffers (%zu)",
@@ -306,6 +323,7 @@ lib::Status WorldModel::integrate(std::span<const Eigen::Vector3f> points_C, con
     stats_.infinite += n.infinite;
     stats_.behind_camera += n.behind_camera;
     stats_.self_filtered += n.self_filtered;
+    stats_.known_object_filtered += n.known_object_filtered;
     stats_.beyond_range += n.beyond_range;
     stats_.outside_workspace += n.outside_workspace;
     stats_.endpoints += n.endpoints;
@@ -405,6 +423,39 @@ lib::Status WorldModel::set_self_filter(std::span<const Capsule> shapes_W) {
 
 void WorldModel::clear_self_filter() noexcept {
   impl_->capsules.clear();
+  ++generation_;
+}
+
+lib::Status WorldModel::set_known_objects(std::span<const KnownObject> objects_W) {
+  if (objects_W.size() > config_.max_known_objects)
+    return lib::make_error(ErrorCode::kCapacityExceeded, "%zu known objects exceed max_known_objects %zu",
+                           objects_W.size(), config_.max_known_objects);
+  constexpr double kMaxSizeM = 1000.0;
+  const auto size_ok = [](double s) { return s > 0.0 && s <= kMaxSizeM; };
+  for (std::size_t k = 0; k < objects_W.size(); ++k) {
+    const KnownObject& o = objects_W[k];
+    bool sizes = false;
+    switch (o.shape) {
+      case KnownObject::Shape::kBox: sizes = size_ok(o.size_m.x()) && size_ok(o.size_m.y()) && size_ok(o.size_m.z()); break;
+      case KnownObject::Shape::kCylinder: sizes = size_ok(o.radius_m) && size_ok(o.length_m); break;
+      case KnownObject::Shape::kSphere: sizes = size_ok(o.radius_m); break;
+    }
+    if (!sizes)
+      return lib::make_error(ErrorCode::kInvalidArgument, "known object %zu: sizes must lie in (0, %g] m", k, kMaxSizeM);
+    if (!lib::rigid_transform_from_matrix(o.X_WO.matrix()).ok() || !(o.X_WO.translation().norm() <= kMaxSizeM))
+      return lib::make_error(ErrorCode::kInvalidArgument,
+                             "known object %zu: pose must be rigid, finite and within %g m of W's origin", k, kMaxSizeM);
+  }
+  impl_->known.clear();
+  for (const KnownObject& o : objects_W) {
+    impl_->known.push_back(detail::KnownObjectF::from(o, config_.known_object_margin_m));  // within the reserve
+  }
+  ++generation_;
+  return lib::Status::ok_status();
+}
+
+void WorldModel::clear_known_objects() noexcept {
+  impl_->known.clear();
   ++generation_;
 }
 

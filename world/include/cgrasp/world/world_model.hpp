@@ -24,7 +24,7 @@
 // cap the frame is refused with kCapacityExceeded and the map is left exactly as it was.
 //
 // Real-time safety: create() and load_bt() allocate; after them integrate(),
-// insert_occupied(), queries and the self-filter/target setters make no heap allocation
+// insert_occupied(), queries and the self-filter/known-object/target setters make no heap allocation
 // except the octree's own node allocations (tests/world prove it with AllocationProbe).
 // collision_view() may (re)build the derived collision tree (allocates; once per map change).
 // Not thread-safe: one thread drives a WorldModel (it uses its own worker thread inside).
@@ -64,6 +64,18 @@ struct Capsule {
   double radius_m = 0.0;
 };
 
+// A known solid of the cell in W (a table, a fixture: what the planner checks exactly as a
+// collision object) for the known-object filter. Box: full edge lengths size_m centred on X_WO;
+// cylinder: radius_m, length_m along O's z, centred on X_WO; sphere: radius_m about X_WO's origin.
+struct KnownObject {
+  enum class Shape : std::uint8_t { kBox, kCylinder, kSphere };
+  Shape shape = Shape::kBox;
+  lib::Isometry3 X_WO = lib::Isometry3::Identity();
+  lib::Vector3 size_m = lib::Vector3::Zero();
+  double radius_m = 0.0;
+  double length_m = 0.0;
+};
+
 // Voxel counts inside a query box (leaf voxels whose centres lie in the box).
 struct BoxOccupancy {
   std::uint64_t occupied = 0;
@@ -78,6 +90,9 @@ struct IntegrationStats {
   std::uint64_t infinite = 0;            // an infinite coordinate, none NaN (no camera's output): skipped
   std::uint64_t behind_camera = 0;       // z <= 0 in C: skipped
   std::uint64_t self_filtered = 0;       // inside a robot capsule: ray cast, endpoint not occupied
+  // Inside the workspace and range, not the robot's, on a known object (within
+  // known_object_margin_m of it): ray cast, endpoint neither occupied nor shadowing.
+  std::uint64_t known_object_filtered = 0;
   std::uint64_t beyond_range = 0;        // truncated at max_range_m (or dropped, see config)
   std::uint64_t outside_workspace = 0;   // endpoint outside the box (ray clipped, or dropped)
   std::uint64_t endpoints = 0;           // points whose voxel is marked occupied
@@ -121,6 +136,16 @@ class WorldModel {
   // kCapacityExceeded beyond max_robot_shapes, kInvalidArgument for non-finite or negative radii.
   lib::Status set_self_filter(std::span<const Capsule> shapes_W);
   void clear_self_filter() noexcept;
+
+  // Known-object filter: points of later frames inside one of these solids or within
+  // WorldConfig::known_object_margin_m of its surface belong to a known object, which the
+  // planner checks exactly: their rays still clear space, their endpoints are neither occupied
+  // nor cast a shadow, so the map holds only what is sensed beside the known objects (an object
+  // standing on the table keeps the points higher than the margin above it). What a known
+  // object hides is not marked as a shadow. kCapacityExceeded beyond max_known_objects,
+  // kInvalidArgument for a pose that is not finite and rigid or a size not in (0, 1000] m.
+  lib::Status set_known_objects(std::span<const KnownObject> objects_W);
+  void clear_known_objects() noexcept;
 
   // Target object: voxels in this box (W) are left out of the collision view, so the final
   // approach and the fingers closing around the object are not blocked by the object itself
