@@ -97,9 +97,10 @@ void read_collision_object(lib::ConfigReader& reader, CollisionObject& object) {
   if (reader.failed()) return;
   object.X_WO = detail::pose_from_xyz_rpy(xyz, rpy);
   const lib::Status valid = object.validate();
-  reader.check(valid.ok(), object.shape == CollisionObject::Shape::kBox        ? "box"
-                           : object.shape == CollisionObject::Shape::kCylinder ? "cylinder"
-                                                                               : "sphere",
+  reader.check(valid.ok(),
+               object.shape == CollisionObject::Shape::kBox        ? "box"
+               : object.shape == CollisionObject::Shape::kCylinder ? "cylinder"
+                                                                   : "sphere",
                valid.message());
 }
 

@@ -49,33 +49,44 @@ lib::Result<SimCellConfig> parse_sim_cell_config(std::string_view yaml, std::str
       .check(c.control_rate_hz == 125.0 || c.control_rate_hz == 500.0, "control_rate_hz", "must be 125 or 500")
       .optional_in("rtde_timeout_cycles", c.rtde_timeout_cycles, 1, 1000)
       .optional_in("cloud_target_W", c.cloud_target_W, -100.0, 100.0)
-      .section("camera_mount", [&](lib::ConfigReader& s) {
-        SimCellConfig::CameraMount mount;
-        s.required_in("target_W", mount.target_W, -100.0, 100.0)
-            .optional_in("distance_m", mount.distance_m, 0.05, 20.0)
-            .optional_in("elevation_rad", mount.elevation_rad, -kTwoPi, kTwoPi)
-            .optional_in("azimuth_rad", mount.azimuth_rad, -kTwoPi, kTwoPi);
-        c.camera_mount = mount;
-      }, false)
-      .list("collision_objects", [&](lib::ConfigReader& s, std::size_t k) {
-        s.check(k < kMaxCellCollisionObjects, "name", "more collision objects than the cell's cap (256)");
-        if (s.failed()) return;
-        motion::CollisionObject object;
-        motion::read_collision_object(s, object);
-        for (const motion::CollisionObject& other : c.collision_objects) {
-          s.check(other.name != object.name, "name", "names another collision object already");
-        }
-        if (!s.failed()) c.collision_objects.push_back(std::move(object));
-      }, false)
+      .section(
+          "camera_mount",
+          [&](lib::ConfigReader& s) {
+            SimCellConfig::CameraMount mount;
+            s.required_in("target_W", mount.target_W, -100.0, 100.0)
+                .optional_in("distance_m", mount.distance_m, 0.05, 20.0)
+                .optional_in("elevation_rad", mount.elevation_rad, -kTwoPi, kTwoPi)
+                .optional_in("azimuth_rad", mount.azimuth_rad, -kTwoPi, kTwoPi);
+            c.camera_mount = mount;
+          },
+          false)
+      .list(
+          "collision_objects",
+          [&](lib::ConfigReader& s, std::size_t k) {
+            s.check(k < kMaxCellCollisionObjects, "name", "more collision objects than the cell's cap (256)");
+            if (s.failed()) return;
+            motion::CollisionObject object;
+            motion::read_collision_object(s, object);
+            for (const motion::CollisionObject& other : c.collision_objects) {
+              s.check(other.name != object.name, "name", "names another collision object already");
+            }
+            if (!s.failed()) c.collision_objects.push_back(std::move(object));
+          },
+          false)
       .optional("camera_seed", c.camera_seed)
-      .section("planner", [&](lib::ConfigReader& s) {
-        s.optional("name", planner)
-            .optional_in("motion_resolution_rad", c.planner.motion_resolution_rad, 1e-4, 1.0)
-            .optional_in("max_states", c.planner.max_states, std::size_t{1}, std::size_t{1} << 26)
-            .optional_in("parallel_searches", c.planner.parallel_searches, 1, motion::kMaxParallelSearches);
-      }, false)
+      .section(
+          "planner",
+          [&](lib::ConfigReader& s) {
+            s.optional("name", planner)
+                .optional_in("motion_resolution_rad", c.planner.motion_resolution_rad, 1e-4, 1.0)
+                .optional_in("max_states", c.planner.max_states, std::size_t{1}, std::size_t{1} << 26)
+                .optional_in("parallel_searches", c.planner.parallel_searches, 1, motion::kMaxParallelSearches);
+          },
+          false)
       .section("world", [&](lib::ConfigReader& s) { nested = world::read_world_config(s, c.world); })
-      .section("pick", [&](lib::ConfigReader& s) { if (nested.ok()) nested = read_pick_config(s, c.pick); });
+      .section("pick", [&](lib::ConfigReader& s) {
+        if (nested.ok()) nested = read_pick_config(s, c.pick);
+      });
   CGRASP_RETURN_IF_ERROR(reader->finish());
   CGRASP_RETURN_IF_ERROR(nested);
   c.robot_file = resolve(dir, robot_file);

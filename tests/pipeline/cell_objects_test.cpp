@@ -42,7 +42,8 @@ TEST(CellObjects, TheCellFileListsTheSimulatedTableAsABox) {
 TEST(CellObjects, EveryShapeIsReadWithItsPose) {
   auto config = parse_with_objects(
       "collision_objects:\n"
-      "  - {name: shelf, box: {size_m: [0.3, 0.2, 0.02], xyz_m: [0.6, 0.1, 0.4], rpy_rad: [0, 0, 1.5707963267948966]}}\n"
+      "  - {name: shelf, box: {size_m: [0.3, 0.2, 0.02], xyz_m: [0.6, 0.1, 0.4], rpy_rad: [0, 0, "
+      "1.5707963267948966]}}\n"
       "  - {name: post, cylinder: {radius_m: 0.03, length_m: 0.5, xyz_m: [0.8, -0.3, 0.25]}}\n"
       "  - {name: ball, sphere: {radius_m: 0.05, xyz_m: [0.2, 0.4, 0.05]}}\n");
   ASSERT_TRUE(config.ok()) << config.status().to_string();
@@ -118,7 +119,8 @@ TEST(CellObjects, ThePlanStagesCheckersTestTheTableExactly) {
     const lib::Isometry3 X_BW = robot.X_WB().inverse();
     constexpr double kTableTopM = 0.0;
     motion::IkSolutions above, below;
-    const int n_above = robot.inverse_kinematics(X_BW * tool_down_at(0.5, -0.52, kTableTopM + kFingersBelowToolM + 0.005), above);
+    const int n_above =
+        robot.inverse_kinematics(X_BW * tool_down_at(0.5, -0.52, kTableTopM + kFingersBelowToolM + 0.005), above);
     const motion::CollisionChecker* checkers[2] = {&*c.planning.checker, &*c.planning.approach_checker};
     for (int v = 0; v < 2; ++v) {
       for (int i = 0; i < n_above; ++i) {

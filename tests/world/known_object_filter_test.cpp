@@ -136,21 +136,22 @@ TEST(KnownObjectFilter, ATableTopLeavesNoOccupiedVoxelAndTheObjectOnItStays) {
   }
   EXPECT_NEAR(static_cast<double>(s.known_object_filtered), static_cast<double>(expected), 0.001 * expected);
   EXPECT_GT(s.known_object_filtered, 100000u);
-  EXPECT_EQ(s.endpoints + s.known_object_filtered + s.outside_workspace + s.beyond_range + s.self_filtered +
-                s.nan + s.infinite + s.behind_camera,
+  EXPECT_EQ(s.endpoints + s.known_object_filtered + s.outside_workspace + s.beyond_range + s.self_filtered + s.nan +
+                s.infinite + s.behind_camera,
             s.points_in);
 
   // The box on the table: its faces seen from the camera stay occupied, down to its foot.
-  EXPECT_EQ(model->occupancy({0.465, 0.0, 0.05}), Occupancy::kOccupied);  // front face (towards -x)
-  EXPECT_EQ(model->occupancy({0.5, 0.0, 0.075}), Occupancy::kOccupied);   // top
-  EXPECT_EQ(model->occupancy({0.465, 0.0, 0.015}), Occupancy::kOccupied); // the foot's voxel
+  EXPECT_EQ(model->occupancy({0.465, 0.0, 0.05}), Occupancy::kOccupied);   // front face (towards -x)
+  EXPECT_EQ(model->occupancy({0.5, 0.0, 0.075}), Occupancy::kOccupied);    // top
+  EXPECT_EQ(model->occupancy({0.465, 0.0, 0.015}), Occupancy::kOccupied);  // the foot's voxel
   // The rays to the table cleared the space above it.
   EXPECT_EQ(model->occupancy({0.3, 0.2, 0.05}), Occupancy::kFree);
 
   // In the planner's view (unknown collides in shadows): a 4 mm ball 6 mm above the table top
   // is free beside the box, the box itself and its hidden back still collide.
   const OctreeCollisionView view = model->collision_view(TargetInView::kObstacle);
-  for (const lib::Vector3& p : {lib::Vector3(0.3, 0.2, 0.01), lib::Vector3(0.7, -0.3, 0.01), lib::Vector3(0.5, 0.3, 0.01)}) {
+  for (const lib::Vector3& p :
+       {lib::Vector3(0.3, 0.2, 0.01), lib::Vector3(0.7, -0.3, 0.01), lib::Vector3(0.5, 0.3, 0.01)}) {
     EXPECT_FALSE(collides(view, p, 0.004)) << p.transpose();
   }
   EXPECT_TRUE(collides(view, {0.465, 0.0, 0.05}, 0.004));

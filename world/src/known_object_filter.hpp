@@ -16,12 +16,12 @@ namespace cgrasp::world::detail {
 
 struct KnownObjectF {
   KnownObject::Shape shape = KnownObject::Shape::kBox;
-  Eigen::Matrix3f R_OW;               // W to the object's frame
+  Eigen::Matrix3f R_OW;  // W to the object's frame
   Eigen::Vector3f p_WO;
-  Eigen::Vector3f half_m;             // box: half edges; cylinder: (radius, radius, half length)
-  float radius_m = 0.0f;              // cylinder, sphere
+  Eigen::Vector3f half_m;  // box: half edges; cylinder: (radius, radius, half length)
+  float radius_m = 0.0f;   // cylinder, sphere
   float margin_m = 0.0f;
-  Eigen::AlignedBox3f bounds;         // the solid grown by margin_m, axis-aligned in W
+  Eigen::AlignedBox3f bounds;  // the solid grown by margin_m, axis-aligned in W
 
   static KnownObjectF from(const KnownObject& o, double margin_m) noexcept {
     KnownObjectF f;
@@ -38,8 +38,8 @@ struct KnownObjectF {
       case KnownObject::Shape::kSphere: f.half_m = Eigen::Vector3f::Constant(f.radius_m); break;
     }
     // The box of the grown solid in O, rotated into W: |R| times the half extents.
-    const Eigen::Vector3f extent_W = o.X_WO.linear().cwiseAbs().cast<float>() * f.half_m +
-                                     Eigen::Vector3f::Constant(f.margin_m);
+    const Eigen::Vector3f extent_W =
+        o.X_WO.linear().cwiseAbs().cast<float>() * f.half_m + Eigen::Vector3f::Constant(f.margin_m);
     f.bounds = Eigen::AlignedBox3f(f.p_WO - extent_W, f.p_WO + extent_W);
     return f;
   }
@@ -49,8 +49,7 @@ struct KnownObjectF {
     const Eigen::Vector3f p_O = R_OW * (p_W - p_WO);
     const float margin_sq = margin_m * margin_m;
     switch (shape) {
-      case KnownObject::Shape::kBox:
-        return (p_O.cwiseAbs() - half_m).cwiseMax(0.0f).squaredNorm() <= margin_sq;
+      case KnownObject::Shape::kBox: return (p_O.cwiseAbs() - half_m).cwiseMax(0.0f).squaredNorm() <= margin_sq;
       case KnownObject::Shape::kCylinder: {
         const float radial = std::max(std::hypot(p_O.x(), p_O.y()) - radius_m, 0.0f);
         const float axial = std::max(std::fabs(p_O.z()) - half_m.z(), 0.0f);

@@ -31,7 +31,8 @@ constexpr std::size_t kChunkPoints = 2048;
 
 struct ThreadCounts {
   std::uint64_t nan = 0, infinite = 0, behind_camera = 0, self_filtered = 0, known_object_filtered = 0,
-                beyond_range = 0, outside_workspace = 0, endpoints = 0, endpoint_voxels = 0, rays = 0, shadow_voxels = 0;
+                beyond_range = 0, outside_workspace = 0, endpoints = 0, endpoint_voxels = 0, rays = 0,
+                shadow_voxels = 0;
 };
 
 // Entry and exit parameters of the segment o + t (e - o), t in [0, 1], in an axis-aligned box.
@@ -260,14 +261,14 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
   const bool shadows = config.unknown_policy == UnknownPolicy::kOccupiedInShadows;
   const std::size_t bitmap_bytes =
       (shadows ? 3 : 2) * detail::FrameVoxels::bitmap_bytes(impl.workspace_keys.min, impl.workspace_keys.max);
-  const std::size_t end_sets = config.outside_points_clear || config.max_robot_shapes > 0 || config.max_known_objects > 0
-                                   ? std::size_t(config.threads)
-                                   : 0;
+  const std::size_t end_sets =
+      config.outside_points_clear || config.max_robot_shapes > 0 || config.max_known_objects > 0
+          ? std::size_t(config.threads)
+          : 0;
   std::size_t planned = bitmap_bytes +
                         end_sets * detail::KeySet::slots_for(config.max_points_per_frame) * sizeof(std::uint64_t) +
                         config.max_robot_shapes * sizeof(CapsuleF) +
-                        config.max_known_objects * sizeof(detail::KnownObjectF) +
-                        detail::octree_bytes(0, 0);
+                        config.max_known_objects * sizeof(detail::KnownObjectF) + detail::octree_bytes(0, 0);
   if (planned > config.memory_cap_bytes)
     return lib::make_error(ErrorCode::kCapacityExceeded,
                            "memory_cap_bytes %zu is below the model's own buffers (%zu bytes for a %zu-voxel workspace)",
@@ -436,15 +437,19 @@ lib::Status WorldModel::set_known_objects(std::span<const KnownObject> objects_W
     const KnownObject& o = objects_W[k];
     bool sizes = false;
     switch (o.shape) {
-      case KnownObject::Shape::kBox: sizes = size_ok(o.size_m.x()) && size_ok(o.size_m.y()) && size_ok(o.size_m.z()); break;
+      case KnownObject::Shape::kBox:
+        sizes = size_ok(o.size_m.x()) && size_ok(o.size_m.y()) && size_ok(o.size_m.z());
+        break;
       case KnownObject::Shape::kCylinder: sizes = size_ok(o.radius_m) && size_ok(o.length_m); break;
       case KnownObject::Shape::kSphere: sizes = size_ok(o.radius_m); break;
     }
     if (!sizes)
-      return lib::make_error(ErrorCode::kInvalidArgument, "known object %zu: sizes must lie in (0, %g] m", k, kMaxSizeM);
+      return lib::make_error(ErrorCode::kInvalidArgument, "known object %zu: sizes must lie in (0, %g] m", k,
+                             kMaxSizeM);
     if (!lib::rigid_transform_from_matrix(o.X_WO.matrix()).ok() || !(o.X_WO.translation().norm() <= kMaxSizeM))
       return lib::make_error(ErrorCode::kInvalidArgument,
-                             "known object %zu: pose must be rigid, finite and within %g m of W's origin", k, kMaxSizeM);
+                             "known object %zu: pose must be rigid, finite and within %g m of W's origin", k,
+                             kMaxSizeM);
   }
   impl_->known.clear();
   for (const KnownObject& o : objects_W) {

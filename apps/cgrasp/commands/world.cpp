@@ -45,14 +45,24 @@ struct BenchCliOptions {
 };
 
 nlohmann::json stats_json(const world::IntegrationStats& s) {
-  return {{"points", s.points_in},          {"nan", s.nan}, {"infinite", s.infinite},
-          {"behind_camera", s.behind_camera}, {"self_filtered", s.self_filtered},
-          {"beyond_range", s.beyond_range},   {"outside_workspace", s.outside_workspace},
-          {"endpoints", s.endpoints},         {"endpoint_voxels", s.endpoint_voxels},
-          {"rays", s.rays},                   {"free_voxels", s.free_voxels},
-          {"predicted_bytes", s.predicted_bytes}, {"tree_bytes_delta", s.tree_bytes_delta},
-          {"cast_ms", s.cast_ms},             {"predict_ms", s.predict_ms},
-          {"apply_ms", s.apply_ms},           {"total_ms", s.total_ms}};
+  return {{"points", s.points_in},
+          {"nan", s.nan},
+          {"infinite", s.infinite},
+          {"behind_camera", s.behind_camera},
+          {"self_filtered", s.self_filtered},
+          {"known_object_filtered", s.known_object_filtered},
+          {"beyond_range", s.beyond_range},
+          {"outside_workspace", s.outside_workspace},
+          {"endpoints", s.endpoints},
+          {"endpoint_voxels", s.endpoint_voxels},
+          {"rays", s.rays},
+          {"free_voxels", s.free_voxels},
+          {"predicted_bytes", s.predicted_bytes},
+          {"tree_bytes_delta", s.tree_bytes_delta},
+          {"cast_ms", s.cast_ms},
+          {"predict_ms", s.predict_ms},
+          {"apply_ms", s.apply_ms},
+          {"total_ms", s.total_ms}};
 }
 
 int run_integrate(const IntegrateOptions& o) {
