@@ -22,15 +22,16 @@ struct ViewOps {
   std::function<Status(const IkSolutions& solutions, int n, const char* what)> explain;
 };
 
-// kNoSolution with the verdict counts over the n solutions and, for one that meets the map
-// (preferred) or else the first, its body and what it meets there.
+// kNoSolution with the verdict counts (map, collision objects, self) over the n solutions and, for one that meets the
+// map (preferred) or else the first, its body and what it meets there.
 Status explain_with_checker(const GraspCheckView& view, const IkSolutions& solutions, int n, const char* what) {
-  int against_map = 0, self = 0, shown = -1;
+  int against_map = 0, against_objects = 0, self = 0, shown = -1;
   CheckResult shown_why;
   for (int i = 0; i < n; ++i) {
     const CheckResult why = view.checker->check(solutions[static_cast<std::size_t>(i)]);
     if (why.free()) return Status::ok_status();
     if (why.verdict == StateVerdict::kOctree) ++against_map;
+    if (why.verdict == StateVerdict::kStaticObstacle) ++against_objects;
     if (why.verdict == StateVerdict::kSelfCollision) ++self;
     if (shown < 0 || (why.verdict == StateVerdict::kOctree && shown_why.verdict != StateVerdict::kOctree)) {
       shown = i;
@@ -46,8 +47,9 @@ Status explain_with_checker(const GraspCheckView& view, const IkSolutions& solut
   if (shown_why.verdict == StateVerdict::kStaticObstacle && shown_why.other >= 0) {
     contact = " '" + view.checker->object(static_cast<std::size_t>(shown_why.other)).name + "'";
   }
-  return make_error(ErrorCode::kNoSolution, "%s: all %d IK solutions invalid (%d map, %d self; e.g. %s %s%s)", what, n,
-                    against_map, self, body, to_string(shown_why.verdict), contact.c_str());
+  return make_error(ErrorCode::kNoSolution,
+                    "%s: all %d IK solutions invalid (%d map, %d objects, %d self; e.g. %s %s%s)", what, n, against_map,
+                    against_objects, self, body, to_string(shown_why.verdict), contact.c_str());
 }
 
 // The nearest of candidates to q within max_jump (max-norm) that accept(candidate) takes,
