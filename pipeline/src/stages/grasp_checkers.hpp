@@ -13,7 +13,7 @@
 namespace cgrasp::pipeline::detail {
 
 // context.planning's checker (transit) and approach_checker, and their views, over the world's
-// current map and target.
+// current map and target, each with the cell's collision objects (PickParts::collision_objects).
 [[nodiscard]] lib::Status build_grasp_checkers(PickContext& context);
 
 // The views over the checkers build_grasp_checkers made (valid until the next build); a failure
