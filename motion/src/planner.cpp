@@ -349,6 +349,11 @@ struct Planner::Impl {
   // Further instances of the planner that race the setup's own (parallel_searches - 1).
   std::vector<ob::PlannerPtr> racers;
   std::string planner_name;
+
+  struct Counts;
+  [[nodiscard]] Counts counts() const;
+  // The validity, stretch and margin checks since before into result.
+  void fill_counts(const Counts& before, PlanResult& result) const;
 };
 
 Planner::Planner(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -466,8 +471,9 @@ ompl::base::PlannerStatus Planner::solve_racing(const ompl::base::PlannerTermina
   return race.solve(ptc, 1, impl_->racers.size() + 1, false);
 }
 
-lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const JointVector> goals,
-                                      const PlanOptions& options) {
+namespace {
+
+lib::Status check_options(const PlanOptions& options) {
   if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
     return make_error(ErrorCode::kInvalidArgument, "plan: time limit %g s must be > 0", options.time_limit_s);
   }
@@ -475,21 +481,87 @@ lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const 
     return make_error(ErrorCode::kInvalidArgument, "plan: simplify time limit %g s must be >= 0",
                       options.simplify_time_limit_s);
   }
-  if (goals.empty()) return make_error(ErrorCode::kInvalidArgument, "plan: no goal");
-  int joint = 0;
-  if (const char* why = joint_problem(start, impl_->limits, joint)) {
-    return make_error(std::isfinite(start[joint]) ? ErrorCode::kOutOfRange : ErrorCode::kInvalidArgument,
-                      "plan: start joint %d = %g %s", joint, start[joint], why);
-  }
-  if (!is_valid(start)) return make_error(ErrorCode::kInvalidArgument, "plan: start in collision");
+  return lib::Status::ok_status();
+}
 
-  og::SimpleSetup& ss = *impl_->setup;
-  const ob::SpaceInformationPtr& si = ss.getSpaceInformation();
-  auto goal_states = std::make_shared<ob::GoalStates>(si);
-  std::vector<std::size_t> goal_ids;
+// The error of a solve that did not end with an exact solution.
+lib::Status solve_error(const ob::PlannerStatus& status, const std::string& planner, const og::SimpleSetup& ss,
+                        bool cap_hit, std::size_t cap, bool expired, double plan_time_s, double time_limit_s,
+                        std::size_t goal_count) {
+  switch (ob::PlannerStatus::StatusType(status)) {
+    case ob::PlannerStatus::APPROXIMATE_SOLUTION:
+      return make_error(ErrorCode::kNoSolution,
+                        "plan: %s found only an approximate path (%.3g rad from the goal) in %.3f s", planner.c_str(),
+                        ss.getProblemDefinition()->getSolutionDifference(), plan_time_s);
+    case ob::PlannerStatus::TIMEOUT:
+      if (cap_hit) {
+        return make_error(ErrorCode::kCapacityExceeded, "plan: %s reached the cap of %zu states after %.3f s",
+                          planner.c_str(), cap, plan_time_s);
+      }
+      if (!expired) {
+        return make_error(ErrorCode::kNoSolution, "plan: %s ended without a path after %.3f s", planner.c_str(),
+                          plan_time_s);
+      }
+      return make_error(ErrorCode::kTimeout, "plan: %s found no path within %.3f s", planner.c_str(), time_limit_s);
+    case ob::PlannerStatus::INVALID_START:
+      return make_error(ErrorCode::kInvalidArgument, "plan: OMPL rejected the start state");
+    case ob::PlannerStatus::INVALID_GOAL:
+      return make_error(ErrorCode::kInvalidArgument, "plan: OMPL rejected the goal");
+    case ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE:
+      return make_error(ErrorCode::kInvalidArgument, "plan: %s cannot plan to %zu goal states at once", planner.c_str(),
+                        goal_count);
+    default:
+      return make_error(ErrorCode::kInternal, "plan: %s ended with status %s", planner.c_str(),
+                        status.asString().c_str());
+  }
+}
+
+// Shortcuts and vertex reduction until a pass changes nothing or the time is up, then an
+// optional B-spline smoothing.
+void simplify_path(const ob::SpaceInformationPtr& si, og::PathGeometric& path, const PlanOptions& options) {
+  const ob::PlannerTerminationCondition simplify_ptc =
+      ob::timedPlannerTerminationCondition(options.simplify_time_limit_s);
+  og::PathSimplifier simplifier(si);
+  // Each pass tries as many shortcuts as the path has states; stop when a pass changes nothing.
+  for (int pass = 0; pass < options.simplify_passes && !simplify_ptc(); ++pass) {
+    const bool reduced = simplifier.reduceVertices(path);
+    const bool shortened = !simplify_ptc() && simplifier.shortcutPath(path);
+    if (!reduced && !shortened) break;
+  }
+  if (options.smooth && !simplify_ptc()) simplifier.smoothBSpline(path);
+}
+
+JointPath joints_of(const og::PathGeometric& path) {
+  JointPath out;
+  out.reserve(path.getStateCount());
+  for (std::size_t i = 0; i < path.getStateCount(); ++i) out.push_back(to_joints(path.getState(i)));
+  return out;
+}
+
+}  // namespace
+
+// The checkers' counters at one moment, so a query reports its own counts.
+struct Planner::Impl::Counts {
+  std::size_t checks = 0, margin = 0, stretch = 0;
+};
+
+Planner::Impl::Counts Planner::Impl::counts() const {
+  return {checker->calls(), motion_validator->margin_checks(), motion_validator->stretch_checks()};
+}
+
+void Planner::Impl::fill_counts(const Counts& before, PlanResult& result) const {
+  const Counts now = counts();
+  result.stretch_checks = now.stretch - before.stretch;
+  result.validity_checks = now.checks - before.checks + result.stretch_checks;
+  result.margin_checks = now.margin - before.margin;
+}
+
+lib::Status Planner::collect_goals(std::span<const JointVector> goals, ob::GoalStates& goal_states,
+                                   std::vector<std::size_t>& goal_ids) const {
   std::size_t outside = 0;
   std::size_t colliding = 0;
   lib::Status first_problem;
+  int joint = 0;
   for (std::size_t i = 0; i < goals.size(); ++i) {
     if (const char* why = joint_problem(goals[i], impl_->limits, joint)) {
       ++outside;
@@ -505,43 +577,64 @@ lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const 
     }
     ob::ScopedState<> g(impl_->space);
     from_joints(goals[i], g.get());
-    goal_states->addState(g);
+    goal_states.addState(g);
     goal_ids.push_back(i);
   }
-  if (goal_ids.empty()) {
-    if (colliding == 0) return first_problem;
-    return make_error(ErrorCode::kInvalidArgument, "plan: goal in collision (%zu of %zu goals; %zu outside limits)",
-                      colliding, goals.size(), outside);
+  if (!goal_ids.empty()) return lib::Status::ok_status();
+  if (colliding == 0) return first_problem;
+  return make_error(ErrorCode::kInvalidArgument, "plan: goal in collision (%zu of %zu goals; %zu outside limits)",
+                    colliding, goals.size(), outside);
+}
+
+std::optional<PlanResult> Planner::plan_direct(const JointVector& start, std::span<const JointVector> goals,
+                                               std::span<const std::size_t> goal_ids) {
+  // A free straight segment is a plan in the time of one motion check.
+  const Impl::Counts before = impl_->counts();
+  const lib::TimePoint t0 = lib::SteadyClock::now();
+  const ob::SpaceInformationPtr& si = impl_->setup->getSpaceInformation();
+  ob::ScopedState<> a(impl_->space);
+  ob::ScopedState<> b(impl_->space);
+  from_joints(start, a.get());
+  for (const std::size_t id : goal_ids) {
+    from_joints(goals[id], b.get());
+    if (!si->checkMotion(a.get(), b.get())) continue;
+    PlanResult result;
+    result.direct = true;
+    result.goal_index = id;
+    result.raw_path = {start, goals[id]};
+    result.path = result.raw_path;
+    result.raw_length_rad = result.length_rad = path_length_rad(result.path);
+    result.plan_time_s = std::chrono::duration<double>(lib::SteadyClock::now() - t0).count();
+    impl_->fill_counts(before, result);
+    result.peak_states = impl_->space->live();
+    return result;
   }
+  return std::nullopt;
+}
+
+lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const JointVector> goals,
+                                      const PlanOptions& options) {
+  CGRASP_RETURN_IF_ERROR(check_options(options));
+  if (goals.empty()) return make_error(ErrorCode::kInvalidArgument, "plan: no goal");
+  int joint = 0;
+  if (const char* why = joint_problem(start, impl_->limits, joint)) {
+    return make_error(std::isfinite(start[joint]) ? ErrorCode::kOutOfRange : ErrorCode::kInvalidArgument,
+                      "plan: start joint %d = %g %s", joint, start[joint], why);
+  }
+  if (!is_valid(start)) return make_error(ErrorCode::kInvalidArgument, "plan: start in collision");
+
+  og::SimpleSetup& ss = *impl_->setup;
+  const ob::SpaceInformationPtr& si = ss.getSpaceInformation();
+  auto goal_states = std::make_shared<ob::GoalStates>(si);
+  std::vector<std::size_t> goal_ids;
+  CGRASP_RETURN_IF_ERROR(collect_goals(goals, *goal_states, goal_ids));
 
   ss.clear();  // frees the previous query's tree
   for (const ob::PlannerPtr& racer : impl_->racers) racer->clear();
   impl_->space->reset_peak();
-  const std::size_t checks_before = impl_->checker->calls();
-  const std::size_t margin_before = impl_->motion_validator->margin_checks();
-  const std::size_t stretch_before = impl_->motion_validator->stretch_checks();
+  const Impl::Counts before = impl_->counts();
   if (options.try_direct) {
-    // A free straight segment is a plan in the time of one motion check.
-    const lib::TimePoint t0 = lib::SteadyClock::now();
-    ob::ScopedState<> a(impl_->space);
-    ob::ScopedState<> b(impl_->space);
-    from_joints(start, a.get());
-    for (const std::size_t id : goal_ids) {
-      from_joints(goals[id], b.get());
-      if (!si->checkMotion(a.get(), b.get())) continue;
-      PlanResult result;
-      result.direct = true;
-      result.goal_index = id;
-      result.raw_path = {start, goals[id]};
-      result.path = result.raw_path;
-      result.raw_length_rad = result.length_rad = path_length_rad(result.path);
-      result.plan_time_s = std::chrono::duration<double>(lib::SteadyClock::now() - t0).count();
-      result.stretch_checks = impl_->motion_validator->stretch_checks() - stretch_before;
-      result.validity_checks = impl_->checker->calls() - checks_before + result.stretch_checks;
-      result.margin_checks = impl_->motion_validator->margin_checks() - margin_before;
-      result.peak_states = impl_->space->live();
-      return result;
-    }
+    if (std::optional<PlanResult> direct = plan_direct(start, goals, goal_ids)) return std::move(*direct);
   }
 
   ob::ScopedState<> s(impl_->space);
@@ -573,72 +666,32 @@ lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const 
   PlanResult result;
   result.plan_time_s = std::chrono::duration<double>(lib::SteadyClock::now() - t0).count();
   result.peak_states = space->peak();
-
-  switch (ob::PlannerStatus::StatusType(status)) {
-    case ob::PlannerStatus::EXACT_SOLUTION:
-      break;
-    case ob::PlannerStatus::APPROXIMATE_SOLUTION:
-      return make_error(ErrorCode::kNoSolution, "plan: %s found only an approximate path (%.3g rad from the goal) in %.3f s",
-                        impl_->planner_name.c_str(), ss.getProblemDefinition()->getSolutionDifference(),
-                        result.plan_time_s);
-    case ob::PlannerStatus::TIMEOUT:
-      if (cap_hit.load()) {
-        return make_error(ErrorCode::kCapacityExceeded, "plan: %s reached the cap of %zu states after %.3f s",
-                          impl_->planner_name.c_str(), cap, result.plan_time_s);
-      }
-      if (!deadline.expired()) {
-        return make_error(ErrorCode::kNoSolution, "plan: %s ended without a path after %.3f s",
-                          impl_->planner_name.c_str(), result.plan_time_s);
-      }
-      return make_error(ErrorCode::kTimeout, "plan: %s found no path within %.3f s", impl_->planner_name.c_str(),
-                        options.time_limit_s);
-    case ob::PlannerStatus::INVALID_START:
-      return make_error(ErrorCode::kInvalidArgument, "plan: OMPL rejected the start state");
-    case ob::PlannerStatus::INVALID_GOAL:
-      return make_error(ErrorCode::kInvalidArgument, "plan: OMPL rejected the goal");
-    case ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE:
-      return make_error(ErrorCode::kInvalidArgument, "plan: %s cannot plan to %zu goal states at once",
-                        impl_->planner_name.c_str(), goal_ids.size());
-    default:
-      return make_error(ErrorCode::kInternal, "plan: %s ended with status %s", impl_->planner_name.c_str(),
-                        status.asString().c_str());
+  if (ob::PlannerStatus::StatusType(status) != ob::PlannerStatus::EXACT_SOLUTION) {
+    return solve_error(status, impl_->planner_name, ss, cap_hit.load(), cap, deadline.expired(), result.plan_time_s,
+                       options.time_limit_s, goal_ids.size());
   }
 
   og::PathGeometric& path = ss.getSolutionPath();
-  result.raw_path.reserve(path.getStateCount());
-  for (std::size_t i = 0; i < path.getStateCount(); ++i) result.raw_path.push_back(to_joints(path.getState(i)));
+  result.raw_path = joints_of(path);
   result.raw_length_rad = path_length_rad(result.raw_path);
-
-  const std::size_t search_checks =
-      impl_->checker->calls() - checks_before + impl_->motion_validator->stretch_checks() - stretch_before;
+  const std::size_t search_checks = impl_->counts().checks - before.checks + impl_->counts().stretch - before.stretch;
   if (options.simplify && path.getStateCount() > 2) {
     const lib::TimePoint s0 = lib::SteadyClock::now();
-    const ob::PlannerTerminationCondition simplify_ptc = ob::timedPlannerTerminationCondition(options.simplify_time_limit_s);
-    og::PathSimplifier simplifier(si);
-    // Each pass tries as many shortcuts as the path has states; stop when a pass changes nothing.
-    for (int pass = 0; pass < options.simplify_passes && !simplify_ptc(); ++pass) {
-      const bool reduced = simplifier.reduceVertices(path);
-      const bool shortened = !simplify_ptc() && simplifier.shortcutPath(path);
-      if (!reduced && !shortened) break;
-    }
-    if (options.smooth && !simplify_ptc()) simplifier.smoothBSpline(path);
+    simplify_path(si, path, options);
     result.simplify_time_s = std::chrono::duration<double>(lib::SteadyClock::now() - s0).count();
   }
-  result.path.reserve(path.getStateCount());
-  for (std::size_t i = 0; i < path.getStateCount(); ++i) result.path.push_back(to_joints(path.getState(i)));
+  result.path = joints_of(path);
   result.length_rad = path_length_rad(result.path);
-  result.stretch_checks = impl_->motion_validator->stretch_checks() - stretch_before;
-  result.validity_checks = impl_->checker->calls() - checks_before + result.stretch_checks;
+  impl_->fill_counts(before, result);
   result.simplify_checks = result.validity_checks - search_checks;
-  result.margin_checks = impl_->motion_validator->margin_checks() - margin_before;
 
   // The goal reached: the nearest of the goals handed to OMPL.
   double best = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < goal_ids.size(); ++k) {
-    const double d = (goals[goal_ids[k]] - result.path.back()).norm();
+  for (const std::size_t id : goal_ids) {
+    const double d = (goals[id] - result.path.back()).norm();
     if (d < best) {
       best = d;
-      result.goal_index = goal_ids[k];
+      result.goal_index = id;
     }
   }
   return result;

@@ -47,6 +47,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
@@ -57,6 +58,7 @@
 #include "cgrasp/motion/trajectory.hpp"
 
 namespace ompl::base {
+class GoalStates;
 class PlannerTerminationCondition;
 struct PlannerStatus;
 }  // namespace ompl::base
@@ -204,6 +206,12 @@ class Planner {
   struct Impl;
   explicit Planner(std::unique_ptr<Impl> impl);
   ompl::base::PlannerStatus solve_racing(const ompl::base::PlannerTerminationCondition& ptc);
+  // plan()'s steps: the goals within the limits and free into goal_states (their indices in
+  // goal_ids), or why none is; a free straight segment from start to one of them.
+  lib::Status collect_goals(std::span<const JointVector> goals, ompl::base::GoalStates& goal_states,
+                            std::vector<std::size_t>& goal_ids) const;
+  std::optional<PlanResult> plan_direct(const JointVector& start, std::span<const JointVector> goals,
+                                        std::span<const std::size_t> goal_ids);
   std::unique_ptr<Impl> impl_;
 };
 
