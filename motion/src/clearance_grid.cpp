@@ -45,12 +45,65 @@ void distance_transform_1d(const double* f, int n, double* d, int* v, double* z)
 
 }  // namespace
 
-bool ClearanceGrid::build(const octomap::OcTree& tree, float occupied_log_odds, const lib::Vector3& occupied_lo,
-                          const lib::Vector3& occupied_hi, double min_cell_m, double margin_m, std::size_t max_cells) {
-  dist_q_.clear();
-  if (!(occupied_lo.array() <= occupied_hi.array()).all() || !(min_cell_m > 0.0) || !(margin_m >= 0.0)) return false;
-  const double leaf_m = tree.getResolution();
-  int level = 0;  // cell = leaf x 2^level
+namespace {
+
+// Calls line(at, len) for every line of a grid of size cells (x fastest) along axis, where
+// at(t) is the line's t-th cell.
+template <typename T, typename Line>
+void for_each_line(std::vector<T>& grid, const Eigen::Vector3i& size, int axis, Line&& line) {
+  const std::size_t nx = std::size_t(size.x()), ny = std::size_t(size.y());
+  const std::size_t stride = axis == 0 ? 1 : axis == 1 ? nx : nx * ny;
+  const int na = axis == 0 ? size.y() : size.x();
+  const int nb = axis == 2 ? size.y() : size.z();
+  for (int b = 0; b < nb; ++b) {
+    for (int a = 0; a < na; ++a) {
+      const std::size_t base = axis == 0   ? (std::size_t(b) * ny + std::size_t(a)) * nx
+                               : axis == 1 ? std::size_t(b) * ny * nx + std::size_t(a)
+                                           : std::size_t(b) * nx + std::size_t(a);
+      line([&grid, base, stride](int t) -> T& { return grid[base + std::size_t(t) * stride]; }, size[axis]);
+    }
+  }
+}
+
+// Dilates by one cell along each axis (a 3x3x3 box): centre distances to the dilated set are
+// cube-to-cube distances to the occupied set.
+void dilate_by_one_cell(std::vector<std::uint8_t>& occupied, const Eigen::Vector3i& size) {
+  std::vector<std::uint8_t> line(static_cast<std::size_t>(size.maxCoeff()));
+  for (int axis = 0; axis < 3; ++axis) {
+    for_each_line(occupied, size, axis, [&line](const auto& at, int len) {
+      for (int t = 0; t < len; ++t) line[std::size_t(t)] = at(t);
+      for (int t = 0; t < len; ++t) {
+        const bool v =
+            line[std::size_t(t)] || (t > 0 && line[std::size_t(t - 1)]) || (t + 1 < len && line[std::size_t(t + 1)]);
+        at(t) = v ? 1 : 0;
+      }
+    });
+  }
+}
+
+// Squared distance in cells from every cell centre to the nearest set cell (kFar when none),
+// one 1-D transform per axis.
+std::vector<double> squared_cell_distances(const std::vector<std::uint8_t>& occupied, const Eigen::Vector3i& size) {
+  std::vector<double> sq(occupied.size());
+  for (std::size_t i = 0; i < occupied.size(); ++i) sq[i] = occupied[i] ? 0.0 : kFar;
+  const auto longest = static_cast<std::size_t>(size.maxCoeff());
+  std::vector<double> f(longest), d(longest), zs(longest + 1);
+  std::vector<int> v(longest);
+  for (int axis = 0; axis < 3; ++axis) {
+    for_each_line(sq, size, axis, [&](const auto& at, int len) {
+      for (int t = 0; t < len; ++t) f[std::size_t(t)] = at(t);
+      distance_transform_1d(f.data(), len, d.data(), v.data(), zs.data());
+      for (int t = 0; t < len; ++t) at(t) = std::min(d[std::size_t(t)], kFar);
+    });
+  }
+  return sq;
+}
+
+}  // namespace
+
+bool ClearanceGrid::choose_cells(double leaf_m, const lib::Vector3& occupied_lo, const lib::Vector3& occupied_hi,
+                                 double min_cell_m, double margin_m, std::size_t max_cells, int& level) {
+  level = 0;  // cell = leaf x 2^level
   while (level < kTreeDepth - 1 && leaf_m * double(1 << level) < min_cell_m) ++level;
   for (;; ++level) {
     if (level >= kTreeDepth - 1) return false;
@@ -67,15 +120,14 @@ bool ClearanceGrid::build(const octomap::OcTree& tree, float occupied_log_odds, 
   }
   occupied_lo_ = occupied_lo;
   occupied_hi_ = occupied_hi;
-  const int nx = size_.x();
-  const int ny = size_.y();
-  const int nz = size_.z();
-  const std::size_t n = std::size_t(nx) * ny * nz;
-  const auto index = [&](int x, int y, int z) { return (std::size_t(z) * ny + y) * nx + x; };
+  return true;
+}
 
-  // Occupied cells: every tree node at the cell depth (inner nodes hold the max of their
-  // children) or a pruned leaf above it, at or above the occupancy threshold.
-  std::vector<std::uint8_t> occupied(n, 0);
+bool ClearanceGrid::mark_occupied(const octomap::OcTree& tree, float occupied_log_odds, int level,
+                                  std::vector<std::uint8_t>& occupied) const {
+  const auto nx = std::size_t(size_.x()), ny = std::size_t(size_.y());
+  // Every tree node at the cell depth (inner nodes hold the max of their children) or a pruned
+  // leaf above it, at or above the occupancy threshold.
   const int depth = kTreeDepth - level;
   for (auto it = tree.begin_leafs(static_cast<unsigned>(depth)); it != tree.end_leafs(); ++it) {
     if (it->getLogOdds() < occupied_log_odds) continue;
@@ -84,65 +136,30 @@ bool ClearanceGrid::build(const octomap::OcTree& tree, float occupied_log_odds, 
     // The node is aligned with the cells: shrink by a quarter cell to pick exactly its cells.
     const Eigen::Vector3i lo = ((c.array() - h + 0.25 * cell_m_) * inv_cell_).floor().cast<int>() - origin_.array();
     const Eigen::Vector3i hi = ((c.array() + h - 0.25 * cell_m_) * inv_cell_).floor().cast<int>() - origin_.array();
-    if ((lo.array() < 0).any() || (hi.array() >= size_.array()).any()) {
-      dist_q_.clear();  // outside the stated bounds: no bounds can be trusted
-      return false;
-    }
+    if ((lo.array() < 0).any() || (hi.array() >= size_.array()).any()) return false;
     for (int z = lo.z(); z <= hi.z(); ++z) {
       for (int y = lo.y(); y <= hi.y(); ++y) {
-        for (int x = lo.x(); x <= hi.x(); ++x) occupied[index(x, y, z)] = 1;
+        for (int x = lo.x(); x <= hi.x(); ++x)
+          occupied[(std::size_t(z) * ny + std::size_t(y)) * nx + std::size_t(x)] = 1;
       }
     }
   }
-  // Dilate by one cell along each axis (a 3x3x3 box): centre distances to the dilated set are
-  // cube-to-cube distances to the occupied set.
-  const auto dilate = [&](int axis) {
-    const int len = size_[axis];
-    std::vector<std::uint8_t> line(static_cast<std::size_t>(len));
-    const int na = axis == 0 ? ny : nx;
-    const int nb = axis == 2 ? ny : nz;
-    for (int b = 0; b < nb; ++b) {
-      for (int a = 0; a < na; ++a) {
-        const auto at = [&](int t) -> std::uint8_t& {
-          if (axis == 0) return occupied[index(t, a, b)];
-          if (axis == 1) return occupied[index(a, t, b)];
-          return occupied[index(a, b, t)];
-        };
-        for (int t = 0; t < len; ++t) line[std::size_t(t)] = at(t);
-        for (int t = 0; t < len; ++t) {
-          const bool v = line[std::size_t(t)] || (t > 0 && line[std::size_t(t - 1)]) ||
-                         (t + 1 < len && line[std::size_t(t + 1)]);
-          at(t) = v ? 1 : 0;
-        }
-      }
-    }
-  };
-  for (int axis = 0; axis < 3; ++axis) dilate(axis);
+  return true;
+}
 
-  std::vector<double> sq(n);
-  for (std::size_t i = 0; i < n; ++i) sq[i] = occupied[i] ? 0.0 : kFar;
-  const int longest = std::max({nx, ny, nz});
-  std::vector<double> f(static_cast<std::size_t>(longest));
-  std::vector<double> d(static_cast<std::size_t>(longest));
-  std::vector<int> v(static_cast<std::size_t>(longest));
-  std::vector<double> zs(static_cast<std::size_t>(longest) + 1);
-  for (int axis = 0; axis < 3; ++axis) {
-    const int len = size_[axis];
-    const int na = axis == 0 ? ny : nx;
-    const int nb = axis == 2 ? ny : nz;
-    for (int b = 0; b < nb; ++b) {
-      for (int a = 0; a < na; ++a) {
-        const auto at = [&](int t) -> double& {
-          if (axis == 0) return sq[index(t, a, b)];
-          if (axis == 1) return sq[index(a, t, b)];
-          return sq[index(a, b, t)];
-        };
-        for (int t = 0; t < len; ++t) f[std::size_t(t)] = at(t);
-        distance_transform_1d(f.data(), len, d.data(), v.data(), zs.data());
-        for (int t = 0; t < len; ++t) at(t) = std::min(d[std::size_t(t)], kFar);
-      }
-    }
-  }
+bool ClearanceGrid::build(const octomap::OcTree& tree, float occupied_log_odds, const lib::Vector3& occupied_lo,
+                          const lib::Vector3& occupied_hi, double min_cell_m, double margin_m, std::size_t max_cells) {
+  dist_q_.clear();
+  if (!(occupied_lo.array() <= occupied_hi.array()).all() || !(min_cell_m > 0.0) || !(margin_m >= 0.0)) return false;
+  int level = 0;
+  if (!choose_cells(tree.getResolution(), occupied_lo, occupied_hi, min_cell_m, margin_m, max_cells, level))
+    return false;
+  const std::size_t n = std::size_t(size_.x()) * std::size_t(size_.y()) * std::size_t(size_.z());
+  std::vector<std::uint8_t> occupied(n, 0);
+  // An occupied node outside the stated bounds: no bound can be trusted, the grid stays empty.
+  if (!mark_occupied(tree, occupied_log_odds, level, occupied)) return false;
+  dilate_by_one_cell(occupied, size_);
+  const std::vector<double> sq = squared_cell_distances(occupied, size_);
   quantum_m_ = cell_m_ / 8.0;
   dist_q_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {

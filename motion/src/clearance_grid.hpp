@@ -64,6 +64,12 @@ class ClearanceGrid {
                                        double enough_m = std::numeric_limits<double>::infinity()) const noexcept;
 
  private:
+  // build()'s steps: the cell size (leaf x 2^level) and the grid's extent; the cells of the
+  // occupied nodes (false when one lies outside the grid).
+  bool choose_cells(double leaf_m, const lib::Vector3& occupied_lo, const lib::Vector3& occupied_hi, double min_cell_m,
+                    double margin_m, std::size_t max_cells, int& level);
+  bool mark_occupied(const octomap::OcTree& tree, float occupied_log_odds, int level,
+                     std::vector<std::uint8_t>& occupied) const;
   // Per cell the bound in quanta of cell_m / 8, rounded down, at most 255 (63.75 cm at 2 cm
   // cells): one byte a cell keeps the grid in cache.
   std::vector<std::uint8_t> dist_q_;
