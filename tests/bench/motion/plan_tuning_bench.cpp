@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
       }
       std::vector<double> wall, cpu, swall, scpu, checks, margins, len;
       int solved = 0;
-      for (int r = 0; r < runs; ++r) {
+      for (int run = 0; run < runs; ++run) {
         const double c0 = 1e-3 * cgrasp::lib::thread_cpu_ms();
         auto res = (*planner)->plan(scene->start, scene->goal,
                                     {.time_limit_s = time_limit_s, .simplify_time_limit_s = v.simplify_s, .simplify_passes = v.passes});
