@@ -203,17 +203,23 @@ void run_pick(const Bench& bench, const pipeline::CellInput& input, const std::s
   }
   ++t.failures[stage];
   t.failure_lines.push_back(label + ": " + stage + ": " + r.outcome.to_string());
-  // Each ranked grasp's own reason (the outcome names only the best one's).
+  // The reasons of the grasps the reach filter dropped, then each tried rank's own (the
+  // outcome names only the first).
   for (std::size_t k = 0; k < r.grasp_failures.size(); ++k) {
+    if (k < r.grasps_unreachable) {
+      t.failure_lines.push_back("    dropped: " + r.grasp_failures[k].to_string());
+      continue;
+    }
+    const std::size_t rank = k - r.grasps_unreachable;
     char where[96] = "";
-    if (k < r.ranked_X_WG.size()) {
+    if (rank < r.ranked_X_WG.size()) {
       // The grasp centre's height and the approach z_G in W (down is z < 0).
-      const auto& X = r.ranked_X_WG[k];
+      const auto& X = r.ranked_X_WG[rank];
       const auto z_G = X.linear().col(2);
       std::snprintf(where, sizeof where, "centre z %.3f m, approach (%.2f %.2f %.2f): ", X.translation().z(), z_G.x(),
                     z_G.y(), z_G.z());
     }
-    t.failure_lines.push_back("    rank " + std::to_string(k) + ": " + where + r.grasp_failures[k].to_string());
+    t.failure_lines.push_back("    rank " + std::to_string(rank) + ": " + where + r.grasp_failures[k].to_string());
   }
 }
 
