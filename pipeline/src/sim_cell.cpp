@@ -121,7 +121,10 @@ struct SimCell::Impl {
     CGRASP_RETURN_IF_ERROR(check_capture_range(*cloud, *input.cloud_file));
     const double azimuth_rad = config.camera_mount ? config.camera_mount->azimuth_rad : M_PI;
     auto placed = place_capture(*cloud, grasp_config, config.cloud_target_W, azimuth_rad);
-    if (!placed.ok()) return placed.status();
+    if (!placed.ok()) {
+      return lib::make_error(placed.status().code(), "%s: %.*s", input.cloud_file->c_str(),
+                             static_cast<int>(placed.status().message().size()), placed.status().message().data());
+    }
     placement = *placed;
     if (placement->sensor_estimated) {
       const lib::Vector3& p = placement->p_sensor_F;

@@ -163,6 +163,8 @@ def cases(d):
              ["not of unit norm"], files={"vp.pcd": pcd(line).replace("VIEWPOINT 0 0 0 1 0 0 0", "VIEWPOINT 0 0 0 1e-8 0 0 0")}),
         Case("pcd_no_points_grasp", ["grasp", p("none.pcd")], INVALID, ["none.pcd"], ["no points"],
              files={"none.pcd": pcd([])}),
+        Case("pcd_no_points_pick", ["pick", "--cloud", p("none_pick.pcd")], INVALID, ["none_pick.pcd"],
+             ["empty cloud"], files={"none_pick.pcd": pcd([])}),
     ]
     # World configs (world integrate --config).
     w = lambda name, text, code, names, causes, arg=None: Case(
