@@ -10,7 +10,9 @@
 // Numbers are the boundary's main hazard: a reader gives each number its documented range
 // with required_in()/optional_in(), so no allocation or arithmetic sees a value outside it
 // (integers are also checked against their type; reals are always finite). Files are capped
-// at kMaxYamlBytes (input_file.hpp); a key given twice in one map is an error.
+// at kMaxYamlBytes (input_file.hpp); a key given twice in one map is an error. The file must
+// hold one document; a key must be a scalar; a key with no value ('key:' or 'key: ~') is an
+// error, not the default; aliases and nesting deeper than 64 levels are refused.
 // Usage:
 //   auto reader = ConfigReader::from_file(path);            // Result<ConfigReader>
 //   GripperConfig c;

@@ -10,6 +10,9 @@
 // fields x y z of type F (4 or 8 bytes) plus optional rgb / rgba (float-packed F4 or U4/I4)
 // and an optional integer label (U/I of 1, 2 or 4 bytes: per-point segment ids, as in
 // labelled datasets); other fields are skipped. NaN points are kept, so organized clouds keep their holes.
+// DATA ascii holds one point per line with exactly the values FIELDS and COUNT declare, no
+// more lines than POINTS, integers within their type; the declared size must fit the file
+// before anything is allocated for it. The VIEWPOINT quaternion must be of unit norm (1e-3).
 //
 // Real-time safety: both functions allocate and do file I/O; call them at init or offline.
 #pragma once
