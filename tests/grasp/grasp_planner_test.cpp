@@ -224,15 +224,27 @@ TEST(GraspPlanner, AnObjectTheHandFitsIsTriedBeforeALargerOneItDoesNot) {
   EXPECT_TRUE(first->grasp.X_FG.isApprox(r->grasp.X_FG));
 }
 
+// Two cylinders on a table, 0.3 m apart: the first (at the origin, the table's points with it)
+// is searched first.
+struct TwoCylinders {
+  test::Cylinder first, second;
+  std::vector<Eigen::Vector3f> cloud;
+};
+TwoCylinders two_cylinders() {
+  TwoCylinders t;
+  t.second.cx = 0.3f;
+  t.second.radius_m = 0.025f;
+  t.cloud = test::cylinder_scene(t.first, kCamera, true);
+  const auto second = test::cylinder_scene(t.second, kCamera, false);
+  t.cloud.insert(t.cloud.end(), second.begin(), second.end());
+  return t;
+}
+
 // Two cylinders far apart: first_object 1 lists both but searches only the second; past the
 // last object there is nothing to search.
 TEST(GraspPlanner, FirstObjectSkipsTheEarlierObjectsOfTheOrder) {
-  test::Cylinder a, b;
-  b.cx = 0.3f;
-  b.radius_m = 0.025f;
-  auto cloud = test::cylinder_scene(a, kCamera, true);
-  const auto second = test::cylinder_scene(b, kCamera, false);
-  cloud.insert(cloud.end(), second.begin(), second.end());
+  const TwoCylinders scene = two_cylinders();
+  const std::vector<Eigen::Vector3f>& cloud = scene.cloud;
   auto p = planner();
   GraspInput in = input_of(cloud);
   auto from_first = p->plan(in, lib::Deadline::never());
@@ -283,12 +295,9 @@ class RecordingFilter final : public GraspFilter {
 // search go on to other approaches on the same object, an object whose every grasp is rejected
 // gives way to the next one, and when nothing is accepted the error says so.
 TEST(GraspPlanner, AFilterDecidesWhichGraspsAreRankedAndTheSearchGoesOnPastItsRejects) {
-  test::Cylinder a, b;
-  b.cx = 0.3f;
-  b.radius_m = 0.025f;
-  auto cloud = test::cylinder_scene(a, kCamera, true);
-  const auto second = test::cylinder_scene(b, kCamera, false);
-  cloud.insert(cloud.end(), second.begin(), second.end());
+  const TwoCylinders scene = two_cylinders();
+  const test::Cylinder& a = scene.first;
+  const std::vector<Eigen::Vector3f>& cloud = scene.cloud;
   auto p = planner();
   GraspInput in = input_of(cloud);
   auto plain = p->plan(in, lib::Deadline::never());
