@@ -4,7 +4,6 @@
 #include <span>
 #include <vector>
 
-#include "cgrasp/motion/grasp_motion.hpp"
 #include "cgrasp/pipeline/pick_pipeline.hpp"
 #include "cgrasp/pipeline/pick_stages.hpp"
 #include "stages/reach_filter.hpp"
