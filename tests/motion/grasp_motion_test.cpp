@@ -195,11 +195,20 @@ std::optional<TwoViewCell> two_view_cell(const Ur5& ur5) {
   return cell;
 }
 
-TEST_F(Ur5PlannerTest, TwoViewsReachAGraspAroundTheObjectThatOneViewRefuses) {
-  auto ur5 = load_ur5();
-  ASSERT_TRUE(ur5.has_value());
-  auto cell = two_view_cell(*ur5);
-  ASSERT_TRUE(cell.has_value());
+// The UR5 and its two-view cell, loaded for each test.
+class TwoViewCellTest : public Ur5PlannerTest {
+ protected:
+  void SetUp() override {
+    ur5 = load_ur5();
+    ASSERT_TRUE(ur5.has_value());
+    cell = two_view_cell(*ur5);
+    ASSERT_TRUE(cell.has_value());
+  }
+  std::optional<Ur5> ur5;
+  std::optional<TwoViewCell> cell;
+};
+
+TEST_F(TwoViewCellTest, TwoViewsReachAGraspAroundTheObjectThatOneViewRefuses) {
   const CollisionChecker& transit = cell->transit->checker();
   const CollisionChecker& approach = cell->approach->checker();
   ASSERT_TRUE(transit.is_valid(cell->start));
@@ -243,11 +252,7 @@ TEST_F(Ur5PlannerTest, TwoViewsReachAGraspAroundTheObjectThatOneViewRefuses) {
   EXPECT_GT(two->transit.stretch_checks, 0u);
 }
 
-TEST_F(Ur5PlannerTest, TwoViewFailuresNameTheBodyAndWhatItMeets) {
-  auto ur5 = load_ur5();
-  ASSERT_TRUE(ur5.has_value());
-  auto cell = two_view_cell(*ur5);
-  ASSERT_TRUE(cell.has_value());
+TEST_F(TwoViewCellTest, TwoViewFailuresNameTheBodyAndWhatItMeets) {
   const CollisionChecker& transit = cell->transit->checker();
   const CollisionChecker& approach = cell->approach->checker();
   auto planner = Planner::create(ur5->robot.limits(), [&](const JointVector& q) { return transit.is_valid(q); });
@@ -288,11 +293,7 @@ TEST_F(Ur5PlannerTest, TwoViewFailuresNameTheBodyAndWhatItMeets) {
 
 // The goals found without the planner are what a plan then reaches, and a pose without goals
 // gets, before any planner query, the error plan_to_grasp gives.
-TEST_F(Ur5PlannerTest, GoalsFoundBeforePlanningAreWhatThePlanReaches) {
-  auto ur5 = load_ur5();
-  ASSERT_TRUE(ur5.has_value());
-  auto cell = two_view_cell(*ur5);
-  ASSERT_TRUE(cell.has_value());
+TEST_F(TwoViewCellTest, GoalsFoundBeforePlanningAreWhatThePlanReaches) {
   const CollisionChecker& transit = cell->transit->checker();
   const CollisionChecker& approach = cell->approach->checker();
   const GraspMotionViews views = cell->views();
@@ -330,11 +331,7 @@ TEST_F(Ur5PlannerTest, GoalsFoundBeforePlanningAreWhatThePlanReaches) {
 }
 
 // The pre-grasp distances are tried in order: one beyond the arm's reach falls back to the next.
-TEST_F(Ur5PlannerTest, PreGraspDistancesAreTriedInOrder) {
-  auto ur5 = load_ur5();
-  ASSERT_TRUE(ur5.has_value());
-  auto cell = two_view_cell(*ur5);
-  ASSERT_TRUE(cell.has_value());
+TEST_F(TwoViewCellTest, PreGraspDistancesAreTriedInOrder) {
   const CollisionChecker& transit = cell->transit->checker();
   auto planner = Planner::create(ur5->robot.limits(), [&](const JointVector& q) { return transit.is_valid(q); });
   ASSERT_TRUE(planner.ok());
