@@ -1,28 +1,14 @@
 #include <gtest/gtest.h>
 
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/collision_object.h>
-
 #include "cgrasp/world/world_model.hpp"
+#include "sphere_probe.hpp"
 #include "synthetic_scene.hpp"
 
 namespace cgrasp::world {
 namespace {
 
+using test::collides;
 using test::SyntheticScene;
-
-bool collides(const OctreeCollisionView& view, const lib::Vector3& centre_W, double radius_m) {
-  auto tree_geometry = std::const_pointer_cast<fcl::OcTree<double>>(view.geometry);
-  fcl::CollisionObjectd tree_object(tree_geometry, fcl::Transform3d::Identity());
-  fcl::Transform3d pose = fcl::Transform3d::Identity();
-  pose.translation() = centre_W;
-  fcl::CollisionObjectd probe(std::make_shared<fcl::Sphered>(radius_m), pose);
-  fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  fcl::collide(&tree_object, &probe, request, result);
-  return result.isCollision();
-}
 
 std::unique_ptr<WorldModel> scene_model(UnknownPolicy policy, double shadow_depth_m = 0.3) {
   WorldConfig c;

@@ -2,21 +2,19 @@
 // occupied voxel and cast no shadow, points of what stands on it stay.
 #include <gtest/gtest.h>
 
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/collision_object.h>
-
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "cgrasp/world/world_model.hpp"
 #include "known_object_filter.hpp"
+#include "sphere_probe.hpp"
 #include "synthetic_scene.hpp"
 
 namespace cgrasp::world {
 namespace {
 
+using test::collides;
 using test::SyntheticScene;
 
 // A table top z = 0 (|x - 0.5| <= 0.5, |y| <= 0.6, 0.04 m thick) with a box standing on it
@@ -82,19 +80,6 @@ WorldConfig cell_config() {
   c.memory_cap_bytes = 64u << 20;
   c.unknown_policy = UnknownPolicy::kOccupiedInShadows;
   return c;
-}
-
-bool collides(const OctreeCollisionView& view, const lib::Vector3& centre_W, double radius_m) {
-  if (view.empty()) return false;
-  auto tree_geometry = std::const_pointer_cast<fcl::OcTree<double>>(view.geometry);
-  fcl::CollisionObjectd tree_object(tree_geometry, fcl::Transform3d::Identity());
-  fcl::Transform3d pose = fcl::Transform3d::Identity();
-  pose.translation() = centre_W;
-  fcl::CollisionObjectd probe(std::make_shared<fcl::Sphered>(radius_m), pose);
-  fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  fcl::collide(&tree_object, &probe, request, result);
-  return result.isCollision();
 }
 
 // Of the table region beside the box (the box's footprint grown by 2 voxels left out).
