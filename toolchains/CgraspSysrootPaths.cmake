@@ -32,6 +32,14 @@ function(cgrasp_sysroot_rebase_list out_var)
       set(prefix "${CMAKE_MATCH_1}")
       set(path "${CMAKE_MATCH_2}")
     endif()
+    # The compiler's own system header folder: named explicitly (yaml-cpp's and OMPL's configs
+    # do), it would put the sysroot's glibc headers before the cross toolchain's libc headers,
+    # which the compiler searches first and which may be another Debian point release (their
+    # pthread_cond_t layouts differ); the compiler finds it under the sysroot anyway.
+    string(REGEX REPLACE "/$" "" bare "${path}")
+    if(prefix MATCHES "^(-I)?$" AND suffix STREQUAL "" AND (bare STREQUAL "/usr/include" OR bare STREQUAL "${root}/usr/include"))
+      continue()
+    endif()
     string(FIND "${path}/" "${root}/" inside)
     if(path MATCHES "^/" AND NOT inside EQUAL 0 AND EXISTS "${root}${path}")
       set(item "${prefix}${root}${path}${suffix}")
