@@ -1,5 +1,6 @@
 #include "stages/grasp_checkers.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -11,6 +12,13 @@ namespace cgrasp::pipeline::detail {
 lib::Status build_grasp_checkers(PickContext& context) {
   PickParts& parts = context.parts;
   PickPlanningState& m = context.planning;
+  // Each checker walks the map's leaves at creation: keep them while their views are of the
+  // world's current map and target.
+  const std::uint64_t now = parts.world->generation();
+  if (m.checker && m.approach_checker && m.transit_view && m.approach_view && m.transit_view->map_generation == now &&
+      m.approach_view->map_generation == now) {
+    return lib::Status::ok_status();
+  }
   m.transit_view =
       std::make_shared<const world::OctreeCollisionView>(parts.world->collision_view(world::TargetInView::kObstacle));
   m.approach_view =

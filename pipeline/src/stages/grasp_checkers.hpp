@@ -1,9 +1,9 @@
 // The pick's two views of the map and a collision checker over each (grasp_motion.hpp): the
 // transit treats the target object and its shadow as obstacles, the approach, grasp and lift
 // leave them out. The grasp stage builds them once the target is set, to check its candidates'
-// reachability; the plan stage builds them again (cheap: the world model keeps its collision
-// tree while the map and target are unchanged), so a replaced grasp stage need not.
-// Per-request code: allocates (the checkers).
+// reachability; the plan stage asks for them again, which rebuilds them only when the world's
+// map or target changed since (WorldModel::generation()), so a replaced grasp stage need not
+// build them. Per-request code: allocates (the checkers, when rebuilt).
 #pragma once
 
 #include "cgrasp/lib/status.hpp"
@@ -13,7 +13,8 @@
 namespace cgrasp::pipeline::detail {
 
 // context.planning's checker (transit) and approach_checker, and their views, over the world's
-// current map and target, each with the cell's collision objects (PickParts::collision_objects).
+// current map and target (kept when they already are), each with the cell's collision objects
+// (PickParts::collision_objects).
 [[nodiscard]] lib::Status build_grasp_checkers(PickContext& context);
 
 // The views over the checkers build_grasp_checkers made (valid until the next build); a failure
