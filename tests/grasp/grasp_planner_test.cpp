@@ -307,9 +307,10 @@ TEST(GraspPlanner, AFilterDecidesWhichGraspsAreRankedAndTheSearchGoesOnPastItsRe
 
   // Not the unfiltered best's approach: other approaches on the first cylinder.
   const double min_angle_rad = 0.5;
-  RecordingFilter other_approach([&](const Grasp& g) {
-    return std::acos(std::clamp(g.approach_F.dot(unfiltered_best.approach_F), -1.0, 1.0)) > min_angle_rad;
-  });
+  const auto angle_to_best_rad = [&unfiltered_best](const Grasp& g) {
+    return std::acos(std::clamp(g.approach_F.dot(unfiltered_best.approach_F), -1.0, 1.0));
+  };
+  RecordingFilter other_approach([&](const Grasp& g) { return angle_to_best_rad(g) > min_angle_rad; });
   in.filter = &other_approach;
   auto r = p->plan(in, lib::Deadline::never());
   ASSERT_TRUE(r.ok()) << r.status().to_string();
@@ -320,7 +321,7 @@ TEST(GraspPlanner, AFilterDecidesWhichGraspsAreRankedAndTheSearchGoesOnPastItsRe
   EXPECT_GE(other_approach.rejected.size(), 1u);
   EXPECT_EQ(r->search.filter_rejects, other_approach.rejected.size());
   for (const Grasp& g : r->ranked) {
-    EXPECT_GT(std::acos(std::clamp(g.approach_F.dot(unfiltered_best.approach_F), -1.0, 1.0)), min_angle_rad);
+    EXPECT_GT(angle_to_best_rad(g), min_angle_rad);
     const auto asked = std::find_if(other_approach.accepted.begin(), other_approach.accepted.end(),
                                     [&g](const Grasp& x) { return x.X_FG.isApprox(g.X_FG); });
     EXPECT_NE(asked, other_approach.accepted.end()) << "a ranked grasp the filter was not asked of";
