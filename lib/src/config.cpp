@@ -4,9 +4,12 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <sstream>
 #include <unordered_map>
 #include <utility>
 #include <vector>
+
+#include <yaml-cpp/eventhandler.h>
 
 namespace cgrasp::lib {
 namespace config_detail {
@@ -252,7 +255,55 @@ Status find_null_value(const YAML::Node& node, std::string_view source, std::vec
   return Status::ok_status();
 }
 
+// Counts the documents of a stream and keeps where the second one starts; builds no nodes.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (count_++ == 1) second_ = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+  [[nodiscard]] int count() const { return count_; }
+  [[nodiscard]] const YAML::Mark& second() const { return second_; }
+
+ private:
+  int count_ = 0;
+  YAML::Mark second_;
+};
+
 }  // namespace
+
+Result<YAML::Node> load_one_yaml_document(std::string_view text, std::string_view source_name) {
+  const std::string owned(text);
+  try {
+    std::istringstream stream(owned);
+    YAML::Parser parser(stream);
+    DocumentStarts starts;
+    // Two documents are enough to refuse the text: yaml-cpp does not consume a ',' at the
+    // document level and would hand out empty documents for it without end.
+    while (starts.count() < 2 && parser.HandleNextDocument(starts)) {
+    }
+    if (starts.count() > 1) {
+      const YAML::Mark& at = starts.second();
+      const bool stray_comma = at.pos >= 0 && static_cast<std::size_t>(at.pos) < owned.size() && owned[at.pos] == ',';
+      return make_error(ErrorCode::kParseError, "%.*s:%d:%d: %s", static_cast<int>(source_name.size()),
+                        source_name.data(), at.line + 1, at.column + 1,
+                        stray_comma ? "',' outside a flow collection ([...] or {...})"
+                                    : "a second YAML document starts here ('---'); the file must hold one");
+    }
+    return YAML::Load(owned);
+  } catch (const YAML::Exception& e) {
+    return make_error(ErrorCode::kParseError, "%.*s:%d:%d: %s", static_cast<int>(source_name.size()),
+                      source_name.data(), e.mark.line + 1, e.mark.column + 1, e.msg.c_str());
+  }
+}
 
 Status check_unique_keys(const YAML::Node& root, std::string_view source_name) {
   std::size_t visited = 0;
@@ -267,12 +318,7 @@ ConfigReader::ConfigReader(YAML::Node node, std::string source, std::string pref
 // at most 64 levels (check_unique_keys, find_null_value).
 Result<ConfigReader> ConfigReader::from_string(std::string_view yaml, std::string_view source_name) {
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(std::string(yaml));
-    if (documents.size() > 1) {
-      return make_error(ErrorCode::kParseError, "%.*s: %zu YAML documents ('---'); a config is one",
-                        static_cast<int>(source_name.size()), source_name.data(), documents.size());
-    }
-    const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+    CGRASP_ASSIGN_OR_RETURN(const YAML::Node root, load_one_yaml_document(yaml, source_name));
     if (!root.IsMap()) {
       return make_error(ErrorCode::kParseError, "%.*s: expected a map of keys at the top level",
                         static_cast<int>(source_name.size()), source_name.data());

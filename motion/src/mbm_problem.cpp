@@ -114,12 +114,7 @@ class YamlDoc {
 
 lib::Result<YAML::Node> parse_yaml(std::string_view text, const std::string& source) {
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(std::string(text));
-    if (documents.size() > 1) {
-      return make_error(ErrorCode::kParseError, "%s: %zu YAML documents ('---'); a MotionBenchMaker file is one",
-                        source.c_str(), documents.size());
-    }
-    YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+    CGRASP_ASSIGN_OR_RETURN(YAML::Node root, lib::load_one_yaml_document(text, source));
     CGRASP_RETURN_IF_ERROR(lib::check_unique_keys(root, source));
     return root;
   } catch (const YAML::ParserException& e) {

@@ -196,7 +196,9 @@ def cases(d):
           ["no value (null)"]),
         w("yaml_key_tilde", "max_range_m: ~\n", PARSE, ["max_range_m"], ["no value (null)"]),
         w("yaml_two_documents", "resolution_m: 0.02\n---\nresolution_m: 0.05\n", PARSE, ["yaml_two_documents.yaml"],
-          ["2 YAML documents"]),
+          ["a second YAML document starts here"]),
+        w("yaml_stray_comma", ",resolution_m: 0.02\n", PARSE, ["yaml_stray_comma.yaml:1:1"],
+          ["',' outside a flow collection"]),
         w("yaml_40000_keys_repeated", "".join(f"k{i}: {i}\n" for i in range(40000)) + "k17: 0\n", PARSE,
           ["yaml_40000_keys_repeated.yaml:40001:1", "'k17'"], ["given twice (lines 18 and 40001)"]),
     ]
@@ -297,7 +299,9 @@ def cases(d):
           INVALID, ["request0001.yaml", "wrist_3_joint"], ["no constraint"]),
         m("mbm_scene_two_documents", {"scene0001.yaml": mbm_scene() + "---\nworld: {}\n",
                                       "request0001.yaml": mbm_request()}, PARSE, ["scene0001.yaml"],
-          ["2 YAML documents"]),
+          ["a second YAML document starts here"]),
+        m("mbm_scene_stray_comma", {"scene0001.yaml": ",\n" + mbm_scene(), "request0001.yaml": mbm_request()},
+          PARSE, ["scene0001.yaml:1:1"], ["',' outside a flow collection"]),
         m("mbm_duplicate_key", {"scene0001.yaml": mbm_scene() + "world: {}\n", "request0001.yaml": mbm_request()},
           PARSE, ["scene0001.yaml", "'world'"], ["given twice"]),
     ]

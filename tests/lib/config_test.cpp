@@ -210,6 +210,31 @@ TEST(Config, DuplicateKeyNamesBothLines) {
   EXPECT_EQ(listed.status().message(), "cell.yaml:4:14: key 'pick.items[1].n': given twice (lines 4 and 4)");
 }
 
+TEST(Config, SecondDocumentIsRefusedWhereItStarts) {
+  auto r = ConfigReader::from_string("a: 1\n---\na: 2\n", "two.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::kParseError);
+  EXPECT_EQ(r.status().message(), "two.yaml:2:1: a second YAML document starts here ('---'); the file must hold one");
+}
+
+// yaml-cpp reads a ',' at the document level as an endless stream of empty documents (found by
+// fuzz_config_readers: it filled gigabytes before it was refused).
+TEST(Config, CommaOutsideAFlowCollectionIsRefusedNotLoopedOn) {
+  for (const char* text : {",", ",name: x\n", "a: 1\n...\n,\n"}) {
+    auto r = ConfigReader::from_string(text, "comma.yaml");
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_EQ(r.status().code(), ErrorCode::kParseError);
+    EXPECT_NE(std::string(r.status().message()).find("',' outside a flow collection"), std::string::npos)
+        << r.status().to_string();
+  }
+  auto doc = load_one_yaml_document(",", "comma.yaml");
+  ASSERT_FALSE(doc.ok());
+  EXPECT_EQ(doc.status().message(), "comma.yaml:1:1: ',' outside a flow collection ([...] or {...})");
+  auto empty = load_one_yaml_document("", "empty.yaml");
+  ASSERT_TRUE(empty.ok()) << empty.status().to_string();
+  EXPECT_TRUE(empty->IsNull());
+}
+
 TEST(Config, AliasBombIsRefusedByItsNodeCount) {
   // Ten levels of ten aliases each: 10^10 nodes once expanded.
   std::string text = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";

@@ -118,6 +118,11 @@ class ConfigReader {
   Status first_error_;
 };
 
+// The one YAML document of text (an empty text is a null node). kParseError with the line and
+// column for a syntax error, for a second document ('---') and for a ',' outside a flow
+// collection (yaml-cpp would read an endless stream of empty documents from it).
+[[nodiscard]] Result<YAML::Node> load_one_yaml_document(std::string_view text, std::string_view source_name);
+
 // kParseError for the first key given twice in one map anywhere in root ("file:L:C: key 'k':
 // given twice (lines A and B)"); kCapacityExceeded past a million nodes (aliases repeat a
 // node wherever they point). For readers of YAML that do not use ConfigReader.
