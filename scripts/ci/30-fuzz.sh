@@ -50,7 +50,7 @@ for t in $targets; do
   max_len=${max_len_for[$t]:-512}
   echo "fuzz: $t -runs=$t_runs -max_len=$max_len, seeds: ${seeds:-none}"
   # shellcheck disable=SC2086
-  if ! (cd "$artifacts" && timeout 600 "$exe" -runs="$t_runs" -max_len="$max_len" -timeout=10 \
+  if ! (cd "$artifacts" && timeout -k 30 600 "$exe" -runs="$t_runs" -max_len="$max_len" -timeout=10 \
         -artifact_prefix="$artifacts/$t-" "$corpus" $seeds >"$artifacts/$t.log" 2>&1); then
     echo "fuzz: $t FAILED (see $artifacts/$t.log)" >&2
     tail -n 30 "$artifacts/$t.log" >&2
