@@ -1,0 +1,2 @@
+,name: lacquey_fetch
+r1_m: 0.055
