@@ -12,6 +12,7 @@ Usage: rtde_guide_client.py [LAUNCHER...] CGRASP_TOOL
 """
 
 import math
+import multiprocessing
 import os
 import random
 import re
@@ -221,8 +222,8 @@ def every_input(port):
     reader.close()
 
 
-def hostile_neighbours(port):
-    stop = threading.Event()
+def hostile_clients(port, stop):
+    """The four hostile clients, run in a child process until stop is set."""
     hostile = []
     idle = socket.create_connection(("127.0.0.1", port))
     hostile.append(idle)
@@ -260,9 +261,20 @@ def hostile_neighbours(port):
         except OSError:
             pass
 
-    threads = [threading.Thread(target=f, daemon=True) for f in (flood, oversized, garbage)]
-    for t in threads:
-        t.start()
+    for f in (flood, oversized, garbage):
+        threading.Thread(target=f, daemon=True).start()
+    stop.wait()
+    for s in hostile:
+        s.close()
+
+
+def hostile_neighbours(port):
+    # The hostile clients get their own process: in this one their threads would hold the
+    # interpreter lock (handed over every 5 ms) while the well-behaved client's reader waits.
+    ctx = multiprocessing.get_context("fork")
+    stop = ctx.Event()
+    attackers = ctx.Process(target=hostile_clients, args=(port, stop), daemon=True)
+    attackers.start()
     time.sleep(0.3)
     good = connect(port)
     rid, types = setup_outputs(good, ["timestamp", "actual_q"])
@@ -274,8 +286,9 @@ def hostile_neighbours(port):
         arrivals.append(time.monotonic())
         stamps.append(struct.unpack(">d", payload[1:9])[0])
     stop.set()
-    for s in hostile:
-        s.close()
+    attackers.join(5.0)
+    if attackers.is_alive():
+        attackers.kill()
     good.close()
     steps = [b - a for a, b in zip(stamps, stamps[1:])]
     check(all(abs(s - PERIOD_S) < 1e-9 for s in steps),
@@ -290,8 +303,7 @@ def hostile_neighbours(port):
           f"{over} of {len(late)} over 2 periods")
     # The 2-period target is for an idle machine (docs/ur-rtde.md); here only a stall fails:
     # the controller waiting on a hostile client (its idle timeouts are 5 and 10 s), not the
-    # few hundred ms this process's own threads (one interpreter lock) or a loaded test run
-    # can hold the reader up.
+    # few hundred ms a loaded test run can hold this reader up.
     check(max(late) < 1.0, f"no sample later than 1 s (max {max(late) * 1e3:.1f} ms)")
 
 
