@@ -25,6 +25,9 @@ using lib::ErrorCode;
 constexpr std::uint64_t kMaxPoints = std::uint64_t{1} << 28;
 constexpr std::uint64_t kMaxLzfRatio = 128;
 constexpr std::size_t kMaxFields = 64;
+// A sensor in any frame of a work cell, a building or a mapped site sits within this of its origin.
+constexpr double kMaxViewpointOffsetM = 1000.0;
+constexpr std::size_t kPagePaddingBytes = 4096;
 
 struct Field {
   std::string name;
@@ -157,6 +160,10 @@ const char* parse_viewpoint_line(const Words& words, Header& h) {
     if (!parse_number(words[static_cast<std::size_t>(i) + 1], v[i]) || !std::isfinite(v[i])) {
       return "values must be finite numbers";
     }
+  }
+  if (std::abs(v[0]) > kMaxViewpointOffsetM || std::abs(v[1]) > kMaxViewpointOffsetM ||
+      std::abs(v[2]) > kMaxViewpointOffsetM) {
+    return "position tx ty tz lies beyond 1000 m of the cloud's origin";
   }
   Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
   // Writers print a unit quaternion to 6 or more digits; anything further off is not a rotation.
@@ -451,6 +458,12 @@ lib::Result<PcdCloud> load_pcd(const std::filesystem::path& file) {
     return parse_error(file, "truncated binary data: need " + std::to_string(data_bytes) + " bytes, file has " +
                                  std::to_string(available));
   }
+  // Past the declared points a writer may pad the file to a whole page (PCL's binary_compressed
+  // files are); more than that would be points that WIDTH, HEIGHT and POINTS leave out.
+  if (h.data == DataKind::kBinary && available - data_bytes >= kPagePaddingBytes) {
+    return parse_error(file, std::to_string(available - data_bytes) + " bytes after the " + std::to_string(h.points) +
+                                 " points declared (" + std::to_string(data_bytes) + " bytes of binary data)");
+  }
   std::vector<std::uint8_t> unpacked;
   if (h.data == DataKind::kBinaryCompressed) {
     if (available < 8) return parse_error(file, "truncated binary_compressed data: no size words");
@@ -465,6 +478,10 @@ lib::Result<PcdCloud> load_pcd(const std::filesystem::path& file) {
     if (packed_size > available - 8) {
       return parse_error(file, "truncated binary_compressed data: need " + std::to_string(packed_size) +
                                    " bytes, file has " + std::to_string(available - 8));
+    }
+    if (available - 8 - packed_size >= kPagePaddingBytes) {
+      return parse_error(file, std::to_string(available - 8 - packed_size) + " bytes after the " +
+                                   std::to_string(packed_size) + " bytes of binary_compressed data");
     }
     if (data_bytes > std::uint64_t{packed_size} * kMaxLzfRatio) {
       return parse_error(file, "binary_compressed sizes are implausible (corrupt header)");
@@ -509,6 +526,10 @@ lib::Status save_pcd(const std::filesystem::path& file, std::span<const Eigen::V
   }
   if (!viewpoint.matrix().allFinite()) {
     return lib::make_error(ErrorCode::kInvalidArgument, "%s: viewpoint is not finite", file_name(file).c_str());
+  }
+  if (viewpoint.translation().cwiseAbs().maxCoeff() > kMaxViewpointOffsetM) {
+    return lib::make_error(ErrorCode::kInvalidArgument, "%s: viewpoint position lies beyond %g m of the origin",
+                           file_name(file).c_str(), kMaxViewpointOffsetM);
   }
   const Eigen::Quaterniond q(viewpoint.linear());
   const lib::Vector3 t = viewpoint.translation();

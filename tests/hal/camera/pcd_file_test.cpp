@@ -196,8 +196,12 @@ TEST_F(PcdFileTest, BadFilesAreParseErrorsNamingTheFault) {
       {"viewpoint.pcd", head + "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 0 0 0 0\nDATA ascii\n1 2 3\n", "not of unit norm"},
       {"viewpoint_1e-8.pcd", head + "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1e-8 0 0 0\nDATA ascii\n1 2 3\n",
        "not of unit norm"},
+      {"viewpoint_1e300.pcd", head + "WIDTH 1\nHEIGHT 1\nVIEWPOINT 1e300 0 0 1 0 0 0\nDATA ascii\n1 2 3\n",
+       "(VIEWPOINT): position tx ty tz lies beyond 1000 m"},
       {"huge.pcd", head + "WIDTH 100000000\nHEIGHT 100000\nDATA binary\n", "too large"},
       {"bin_short.pcd", head + "WIDTH 4\nHEIGHT 1\nDATA binary\n" + std::string(20, '\0'), "truncated binary"},
+      {"bin_trailing.pcd", head + "WIDTH 1\nHEIGHT 1\nDATA binary\n" + std::string(12 + 4096, '\0'),
+       "4096 bytes after the 1 points declared (12 bytes of binary data)"},
   };
   for (const Case& c : cases) {
     auto r = load_pcd(write(c.name, c.bytes));
@@ -225,6 +229,14 @@ TEST_F(PcdFileTest, TruncatedAndCorruptCompressedFilesNeverCrash) {
     ASSERT_FALSE(r.ok()) << "cut at " << cut;
     EXPECT_EQ(r.status().code(), ErrorCode::kParseError) << r.status().to_string();
   }
+  // PCL pads the file to a whole page; a page or more past the data is refused.
+  ASSERT_TRUE(load_pcd(write("padded.pcd", bytes.substr(0, data_end) + std::string(4095, '\0'))).ok());
+  auto trailing = load_pcd(write("trailing.pcd", bytes.substr(0, data_end) + std::string(4096, '\0')));
+  ASSERT_FALSE(trailing.ok());
+  EXPECT_NE(trailing.status().message().find("4096 bytes after the " + std::to_string(packed_size) +
+                                             " bytes of binary_compressed data"),
+            std::string_view::npos)
+      << trailing.status().to_string();
   std::mt19937_64 rng(3);
   int rejected = 0;
   for (int trial = 0; trial < 40; ++trial) {

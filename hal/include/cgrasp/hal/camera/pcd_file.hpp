@@ -12,7 +12,10 @@
 // labelled datasets); other fields are skipped. NaN points are kept, so organized clouds keep their holes.
 // DATA ascii holds one point per line with exactly the values FIELDS and COUNT declare, no
 // more lines than POINTS, integers within their type; the declared size must fit the file
-// before anything is allocated for it. The VIEWPOINT quaternion must be of unit norm (1e-3).
+// before anything is allocated for it, and binary data must end where the declared points do
+// (or within the 4096-byte page that a writer may pad the file to).
+// The VIEWPOINT quaternion must be of unit norm (1e-3) and its position within 1000 m of the
+// cloud's origin.
 //
 // Real-time safety: both functions allocate and do file I/O; call them at init or offline.
 #pragma once
@@ -47,7 +50,8 @@ struct PcdCloud {
 // Writes a binary PCD (fields x y z, plus rgb as PCL's float-packed colour when rgb is not
 // empty) readable by pcl_viewer and CloudCompare. width 0 means points.size() x 1 (unorganized).
 // kInvalidArgument when width * height != points.size(), rgb is neither empty nor one per
-// point, or the viewpoint is not finite; kIoError when the file cannot be written.
+// point, or the viewpoint is not finite or lies beyond 1000 m; kIoError when the file cannot
+// be written.
 [[nodiscard]] lib::Status save_pcd(const std::filesystem::path& file,
                                    std::span<const Eigen::Vector3f> points,
                                    std::span<const std::uint32_t> rgb, int width = 0, int height = 1,
