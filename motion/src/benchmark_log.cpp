@@ -267,10 +267,16 @@ lib::Status read_run(Lines& lines, const std::string& line, const std::string& n
     }
     values[i] = *v;
   }
+  // OMPL writes the time limit, or inf, for a run that did not finish; never NaN or a negative time.
+  const double time_s = values[static_cast<std::size_t>(columns.time)];
+  if (!(time_s >= 0.0)) {
+    const std::string value(fields[static_cast<std::size_t>(columns.time)]);
+    return lines.error("%s: run %ld: time '%s' is not a duration (>= 0 s)", name.c_str(), run + 1, value.c_str());
+  }
   const bool solved = values[static_cast<std::size_t>(columns.solved)] != 0 &&
                       (columns.approximate < 0 || values[static_cast<std::size_t>(columns.approximate)] == 0);
   out.solved.push_back(solved);
-  out.time_s.push_back(values[static_cast<std::size_t>(columns.time)]);
+  out.time_s.push_back(time_s);
   if (!solved) return lib::Status::ok_status();
   const auto add = [&](int i, std::vector<double>& to) {
     if (i < 0 || fields[static_cast<std::size_t>(i)].empty()) return;

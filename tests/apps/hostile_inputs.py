@@ -320,6 +320,8 @@ def cases(d):
         o("log_dotdot_experiment", ompl_log("../../escape"), OK, [], []),
         o("log_absolute_experiment", ompl_log(p("plots", "abs")), OK, [], []),
         o("log_truncated", ompl_log()[:-40], PARSE, ["log_truncated.log:"], ["truncated"]),
+        o("log_time_nan", ompl_log(rows=("1; 4.5; nan; ",)), PARSE, ["log_time_nan.log:11:", "run 1"],
+          ["time 'nan' is not a duration"]),
         o("log_runs_1e9", ompl_log(runs_line="999999999 runs"), PARSE, ["log_runs_1e9.log:"], ["run"]),
         o("log_runs_negative", ompl_log(runs_line="-2 runs"), PARSE, ["log_runs_negative.log:"], ["N runs"]),
         o("log_value_not_a_number", ompl_log(rows=("1; wide; 0.02; ", "0; ; 3.0; ")), PARSE,
