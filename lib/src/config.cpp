@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
 
 namespace cgrasp::lib {
@@ -299,6 +300,10 @@ Result<YAML::Node> load_one_yaml_document(std::string_view text, std::string_vie
                                     : "a second YAML document starts here ('---'); the file must hold one");
     }
     return YAML::Load(owned);
+  } catch (const YAML::DeepRecursion& e) {
+    return make_error(
+        ErrorCode::kParseError, "%.*s:%d:%d: collections nested too deeply for the YAML parser (%d calls deep)",
+        static_cast<int>(source_name.size()), source_name.data(), e.mark.line + 1, e.mark.column + 1, e.depth());
   } catch (const YAML::Exception& e) {
     return make_error(ErrorCode::kParseError, "%.*s:%d:%d: %s", static_cast<int>(source_name.size()),
                       source_name.data(), e.mark.line + 1, e.mark.column + 1, e.msg.c_str());

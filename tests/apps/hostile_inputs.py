@@ -202,6 +202,8 @@ def cases(d):
         w("yaml_key_tilde", "max_range_m: ~\n", PARSE, ["max_range_m"], ["no value (null)"]),
         w("yaml_two_documents", "resolution_m: 0.02\n---\nresolution_m: 0.05\n", PARSE, ["yaml_two_documents.yaml"],
           ["a second YAML document starts here"]),
+        w("yaml_nested_100000_deep", "a: " + "[" * 100000 + "]" * 100000 + "\n", PARSE,
+          ["yaml_nested_100000_deep.yaml:1:"], ["nested too deeply for the YAML parser"]),
         w("yaml_stray_comma", ",resolution_m: 0.02\n", PARSE, ["yaml_stray_comma.yaml:1:1"],
           ["',' outside a flow collection"]),
         w("yaml_40000_keys_repeated", "".join(f"k{i}: {i}\n" for i in range(40000)) + "k17: 0\n", PARSE,

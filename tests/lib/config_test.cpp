@@ -235,6 +235,16 @@ TEST(Config, CommaOutsideAFlowCollectionIsRefusedNotLoopedOn) {
   EXPECT_TRUE(empty->IsNull());
 }
 
+TEST(Config, NestingPastTheParsersDepthNamesTheCause) {
+  const std::string text = "a: " + std::string(5000, '[') + std::string(5000, ']') + "\n";
+  auto r = ConfigReader::from_string(text, "deep.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), ErrorCode::kParseError);
+  EXPECT_EQ(std::string(r.status().message()).rfind("deep.yaml:1:", 0), 0u) << r.status().to_string();
+  EXPECT_NE(std::string(r.status().message()).find("nested too deeply for the YAML parser"), std::string::npos)
+      << r.status().to_string();
+}
+
 TEST(Config, AliasBombIsRefusedByItsNodeCount) {
   // Ten levels of ten aliases each: 10^10 nodes once expanded.
   std::string text = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
