@@ -154,9 +154,15 @@ Result<std::span<const std::uint8_t>> UrRtdeArm::request(std::size_t package_byt
     }
     pollfd pfd{socket_.get(), POLLIN, 0};
     if (::poll(&pfd, 1, static_cast<int>(remaining_ms)) <= 0) continue;
-    CGRASP_ASSIGN_OR_RETURN(const std::size_t n,
-                            receive_some(socket_.get(), {rx_.get() + rx_bytes_, kRxCapacity - rx_bytes_}));
-    rx_bytes_ += n;
+    auto received = receive_some(socket_.get(), {rx_.get() + rx_bytes_, kRxCapacity - rx_bytes_});
+    if (!received.ok() && text_message_length_ > 0) {
+      // A controller that refuses a client says why in a text message before it closes.
+      return lib::make_error(received.status().code(), "rtde: %.*s, after the controller said: %.*s",
+                             static_cast<int>(received.status().message().size()), received.status().message().data(),
+                             static_cast<int>(text_message_length_), text_message_.data());
+    }
+    CGRASP_RETURN_IF_ERROR(received.status());
+    rx_bytes_ += received.value();
   }
 }
 

@@ -331,6 +331,24 @@ TEST(UrRtdeArmConfig, ValidateNamesTheBadSetting) {
   EXPECT_EQ(validate(c).code(), lib::ErrorCode::kInvalidArgument);
 }
 
+// A controller with every RTDE slot taken says so in a text message and closes: the error of
+// configure() carries what it said, not only the reset connection.
+TEST(UrRtdeArmConfig, AControllerWithNoFreeSlotIsNamedByWhatItSaid) {
+  sim::UrSimConfig sc;
+  sc.max_rtde_clients = 1;
+  auto sim = sim::UrSimController::start(sc);
+  ASSERT_TRUE(sim.ok()) << sim.status().to_string();
+  UrRtdeArm first((*sim)->backend_config());
+  ASSERT_TRUE(first.configure().ok());
+  UrRtdeArm second((*sim)->backend_config());
+  const lib::Status s = second.configure();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("after the controller said: connection refused: 1 RTDE clients are connected"),
+            std::string_view::npos)
+      << s.to_string();
+  EXPECT_EQ(second.state(), LifecycleState::kError);
+}
+
 TEST(UrRtdeArmConfig, NothingListeningIsUnavailable) {
   UrRtdeConfig c;
   c.rtde_port = 1;  // nothing listens on port 1 on loopback
