@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # CI stage: every libFuzzer target (tests/fuzz/<module>/, executables fuzz_*) runs for a fixed
 # number of executions under ASan+UBSan; any crash, leak or sanitizer report fails the stage.
-# Crash inputs and the run logs are kept in build/ci-artifacts/fuzz/.
+# Crash inputs and the run logs are kept in build/ci-artifacts/fuzz/. The mutations follow a
+# fixed seed (CGRASP_FUZZ_SEED, default 1), so a run's verdict can be reproduced on a clean
+# clone; another seed explores other inputs.
 # Per target, two settings differ from the defaults (CGRASP_FUZZ_RUNS runs, 512-byte inputs):
 # - max_len: inputs must be as long as a real file of their kind to reach past its first
 #   sections (a 6-joint URDF is about 2 KB, a robot description or a pick cell 1-2 KB);
@@ -15,6 +17,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 build="$root/build/ci-fuzz"
 artifacts="$root/build/ci-artifacts/fuzz"
 runs=${CGRASP_FUZZ_RUNS:-100000}
+seed=${CGRASP_FUZZ_SEED:-1}
 declare -A max_len_for=([fuzz_config_readers]=4096 [fuzz_urdf]=4096 [fuzz_mbm]=1024 [fuzz_benchmark_log]=2048)
 declare -A runs_percent_for=([fuzz_config_readers]=10 [fuzz_mbm]=15)
 mkdir -p "$artifacts"
@@ -48,9 +51,9 @@ for t in $targets; do
   seeds=$(seeds_for "$t")
   t_runs=$(( runs * ${runs_percent_for[$t]:-100} / 100 ))
   max_len=${max_len_for[$t]:-512}
-  echo "fuzz: $t -runs=$t_runs -max_len=$max_len, seeds: ${seeds:-none}"
+  echo "fuzz: $t -runs=$t_runs -max_len=$max_len -seed=$seed, seeds: ${seeds:-none}"
   # shellcheck disable=SC2086
-  if ! (cd "$artifacts" && timeout -k 30 600 "$exe" -runs="$t_runs" -max_len="$max_len" -timeout=10 \
+  if ! (cd "$artifacts" && timeout -k 30 600 "$exe" -runs="$t_runs" -max_len="$max_len" -seed="$seed" -timeout=10 \
         -artifact_prefix="$artifacts/$t-" "$corpus" $seeds >"$artifacts/$t.log" 2>&1); then
     echo "fuzz: $t FAILED (see $artifacts/$t.log)" >&2
     tail -n 30 "$artifacts/$t.log" >&2
