@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cgrasp/lib/cpu_time.hpp"
+#include "cgrasp/motion/batch_collision_checker.hpp"
 #include "cgrasp/motion/collision_checker.hpp"
 #include "cgrasp/motion/mbm_benchmark.hpp"
 #include "load_average.hpp"
@@ -30,6 +31,7 @@ namespace {
 struct SceneStates {
   std::string name;
   CollisionChecker checker;
+  BatchCollisionChecker batch;
   std::vector<JointVector> states;
   std::vector<std::uint8_t> fcl_free;  // plain FCL's verdicts, the reference
 };
@@ -61,6 +63,7 @@ int main(int argc, char** argv) {
   std::mt19937_64 rng(2026);
   std::vector<SceneStates> scenes;
   std::size_t objects = 0;
+  std::size_t object_pairs = 0;  // body-object pairs the batch check keeps after its reach cull
   for (const char* family : {"table_pick_ur5", "bookshelf_small_ur5"}) {
     const auto folder = test::data_file(std::string("mbm_ur5/") + family);
     if (!folder) {
@@ -80,7 +83,15 @@ int main(int argc, char** argv) {
         return 1;
       }
       objects += checker->static_obstacle_count();
-      SceneStates s{p.name, std::move(*checker), {}, {}};
+      std::vector<CollisionObject> scene_objects;
+      for (std::size_t o = 0; o < checker->static_obstacle_count(); ++o) scene_objects.push_back(checker->object(o));
+      auto batch = BatchCollisionChecker::create(*robot, model, scene_objects);
+      if (!batch.ok()) {
+        std::printf("error: %s: %s\n", p.name.c_str(), batch.status().to_string().c_str());
+        return 1;
+      }
+      object_pairs += batch->object_pair_count();
+      SceneStates s{p.name, std::move(*checker), std::move(*batch), {}, {}};
       const JointLimits& lim = robot->limits();
       for (int i = 0; i < states_per_scene; ++i) {
         JointVector q;
@@ -104,16 +115,16 @@ int main(int argc, char** argv) {
     for (const std::uint8_t f : s.fcl_free) fcl_free += f;
   }
   std::printf(
-      "scenes: %zu (%.1f objects each on average); robot: %zu bodies, %zu self pairs; %zu uniform states, "
-      "%zu free for plain FCL; %d repeats; load average at start: %s\n",
-      scenes.size(), double(objects) / double(scenes.size()), model.bodies.size(), model.self_pairs.size(),
-      total_states, fcl_free, repeats, load_average().c_str());
+      "scenes: %zu (%.1f objects each on average, %.1f body-object pairs within reach); robot: %zu bodies, %zu self "
+      "pairs; %zu uniform states, %zu free for plain FCL; %d repeats; load average at start: %s\n",
+      scenes.size(), double(objects) / double(scenes.size()), double(object_pairs) / double(scenes.size()),
+      model.bodies.size(), model.self_pairs.size(), total_states, fcl_free, repeats, load_average().c_str());
 
   struct Method {
     const char* name;
     int kind;  // 0 plain FCL, 1 single-state check, 2 batch
   };
-  const Method methods[] = {{"plain FCL", 0}, {"check", 1}};
+  const Method methods[] = {{"plain FCL", 0}, {"check", 1}, {"batch", 2}};
   std::vector<double> median_rate(3, 0.0);
   std::printf("\n| method      | checks/s median | min        | max        | vs plain FCL | disagreements |\n");
   std::printf("|-------------|-----------------|------------|------------|--------------|---------------|\n");
@@ -130,6 +141,9 @@ int main(int argc, char** argv) {
           for (std::size_t i = 0; i < s.states.size(); ++i) verdicts[i] = s.checker.is_valid_plain_fcl(s.states[i]);
         } else if (m.kind == 1) {
           for (std::size_t i = 0; i < s.states.size(); ++i) verdicts[i] = s.checker.is_valid(s.states[i]);
+        } else if (!s.batch.check(s.states, verdicts).ok()) {
+          std::printf("error: batch check refused %zu states\n", s.states.size());
+          return 1;
         }
         cpu_ms += lib::thread_cpu_ms() - t0;
         if (r == 0) {
@@ -144,6 +158,7 @@ int main(int argc, char** argv) {
                 *std::min_element(rates.begin(), rates.end()), *std::max_element(rates.begin(), rates.end()),
                 med / median_rate[0], disagreements);
   }
+  std::printf("\nbatch vs check: %.1fx\n", median_rate[2] / median_rate[1]);
   std::printf("\ntargets: >= 5000000 checks/s and >= 10x plain FCL on one core; load average at end: %s\n",
               load_average().c_str());
   return 0;

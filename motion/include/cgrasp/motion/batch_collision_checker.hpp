@@ -1,0 +1,98 @@
+// BatchCollisionChecker: the verdicts of CollisionChecker::is_valid for many joint states at
+// once, against collision objects (boxes, cylinders, spheres in W) and the arm itself, with
+// kLanes states in the lanes of each arithmetic operation (structure of arrays, as VAMP does
+// with spheres: Thomason, Kingston, Kavraki, "Motions in Microseconds via Vectorized
+// Sampling-Based Planning", ICRA 2024). No octree: a scene with sensed voxels uses
+// CollisionChecker.
+//
+// Per packet of kLanes states: the DH chain in lanes (the same branch-free sincos and column
+// products as RobotModel::link_poses), every body as a segment in W (a capsule's own; a box's
+// enclosing capsule along its longest axis), then each self pair's segment distance and each
+// body's separating-axis gap to each object's box in lanes. A lane is decided there only when
+// the pair is farther apart than kDecisionSlack_m (free), or, for two capsules, nearer by as
+// much (collision); the lanes left are decided by the exact scalar tests of exact_geometry.hpp
+// that CollisionChecker uses, on the same poses. Body-object pairs the body can never reach
+// (its farthest point from the shoulder against the object's distance) are dropped at create().
+// A packet stops at the first pair once all its lanes collide.
+//
+// Exactness: the verdict is CollisionChecker::is_valid's on the same bodies and objects, up to
+// the round-off of the lane arithmetic (1e-15 m), far inside kDecisionSlack_m.
+// Extra bodies (an object attached to the tool link) enter as further CollisionModel bodies
+// with their self pairs: every body is posed from its link frame.
+// Thread safety: after create(), const members may be called from any number of threads;
+// scratch lives on the caller's stack, no heap per call (tests/motion prove it).
+// Units: metres, radians.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "cgrasp/lib/frames.hpp"
+#include "cgrasp/lib/result.hpp"
+#include "cgrasp/motion/collision_model.hpp"
+#include "cgrasp/motion/collision_object.hpp"
+#include "cgrasp/motion/joint_types.hpp"
+#include "cgrasp/motion/robot_model.hpp"
+
+namespace cgrasp::motion {
+
+class BatchCollisionChecker {
+ public:
+  static constexpr int kLanes = 8;
+  // Below this distance margin (m) a lane's pair goes to the exact scalar test.
+  static constexpr double kDecisionSlack_m = 1e-9;
+
+  // Copies the robot, the model and the objects. kInvalidArgument for a model with no bodies
+  // or more than 32, or an object whose validate() fails (named).
+  static lib::Result<BatchCollisionChecker> create(const RobotModel& robot, const CollisionModel& model,
+                                                   std::span<const CollisionObject> objects);
+
+  // free_out[i] = 1 when states[i] is finite, within the limits and collision free, else 0.
+  // Returns the number of free states. kInvalidArgument (nothing written) when free_out is
+  // shorter than states. Const, thread-safe, no heap.
+  [[nodiscard]] lib::Result<std::size_t> check(std::span<const JointVector> states,
+                                               std::span<std::uint8_t> free_out) const noexcept;
+
+  [[nodiscard]] std::size_t object_count() const noexcept { return objects_.size(); }
+  // Body-object pairs left after the reach cull (of bodies checked against the world).
+  [[nodiscard]] std::size_t object_pair_count() const noexcept { return object_pairs_.size(); }
+
+  struct Body;
+  struct Object;
+
+ private:
+  BatchCollisionChecker() = default;
+  // Decides the lanes of one packet; free_out gets 1 or 0 for the first `count` lanes.
+  void check_packet(const JointVector* states, int count, std::uint8_t* free_out) const noexcept;
+
+  RobotModel::Description robot_;
+  std::vector<Body> bodies_;
+  std::vector<std::pair<int, int>> self_pairs_;
+  std::vector<Object> objects_;
+  std::vector<std::pair<int, int>> object_pairs_;  // (body, object)
+};
+
+// The pieces of the checker's tables (plain data; defined here so the vectors above can hold
+// them).
+struct BatchCollisionChecker::Body {
+  int link = 0;
+  bool capsule = true;
+  lib::Vector3 a_L = lib::Vector3::Zero();  // segment ends in the link frame (box: enclosing)
+  lib::Vector3 b_L = lib::Vector3::Zero();
+  double radius_m = 0.0;                    // capsule's padded radius (box: enclosing)
+  double sphere_m = 0.0;                    // radius of the ball about the segment's midpoint
+  lib::Isometry3 X_LS = lib::Isometry3::Identity();
+  lib::Vector3 half_m = lib::Vector3::Zero();  // box: padded half sizes
+};
+struct BatchCollisionChecker::Object {
+  CollisionObject object;
+  lib::Vector3 center_W = lib::Vector3::Zero();  // the object's box (a cylinder's, a sphere's)
+  lib::Matrix3 R_WO = lib::Matrix3::Identity();
+  lib::Vector3 half_m = lib::Vector3::Zero();
+  lib::Vector3 lo_W = lib::Vector3::Zero();  // its box in W
+  lib::Vector3 hi_W = lib::Vector3::Zero();
+};
+
+}  // namespace cgrasp::motion

@@ -1,0 +1,376 @@
+#include "cgrasp/motion/batch_collision_checker.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Core>
+
+#include "exact_geometry.hpp"
+
+namespace cgrasp::motion {
+namespace {
+
+constexpr int kLanes = BatchCollisionChecker::kLanes;
+constexpr int kMaxBodies = 32;
+constexpr double kSlack_m = BatchCollisionChecker::kDecisionSlack_m;
+
+using Lane = Eigen::Array<double, kLanes, 1>;
+
+struct LaneVector {
+  Lane x, y, z;
+};
+// A rigid frame per lane: rotation columns and the origin.
+struct LaneFrame {
+  std::array<LaneVector, 3> R;
+  LaneVector p;
+};
+
+[[gnu::always_inline]] inline LaneVector add(const LaneVector& u, const LaneVector& v) { return {u.x + v.x, u.y + v.y, u.z + v.z}; }
+[[gnu::always_inline]] inline LaneVector sub(const LaneVector& u, const LaneVector& v) { return {u.x - v.x, u.y - v.y, u.z - v.z}; }
+[[gnu::always_inline]] inline LaneVector scale(const Lane& s, const LaneVector& v) { return {s * v.x, s * v.y, s * v.z}; }
+[[gnu::always_inline]] inline LaneVector scale(double s, const LaneVector& v) { return {s * v.x, s * v.y, s * v.z}; }
+[[gnu::always_inline]] inline LaneVector neg(const LaneVector& v) { return {-v.x, -v.y, -v.z}; }
+[[gnu::always_inline]] inline Lane dot(const LaneVector& u, const LaneVector& v) { return u.x * v.x + u.y * v.y + u.z * v.z; }
+
+// sincos_rad (sincos.hpp) in lanes: the same reduction and polynomials, so each lane's result
+// is the scalar one; the quadrant from n mod 4 computed in doubles (n is an integer).
+[[gnu::always_inline]] inline void sincos_lanes(const Lane& x, Lane& sin_out, Lane& cos_out) {
+  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  constexpr double kPio2_1 = 1.57079632673412561417e+00;
+  constexpr double kPio2_2 = 6.07710050630396597660e-11;
+  constexpr double kPio2_2t = 2.02226624879595063154e-21;
+  constexpr double kRound = 6755399441055744.0;
+  const Lane n = (x * kTwoOverPi + kRound) - kRound;
+  const Lane r = ((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_2t;
+  const Lane z = r * r;
+  const Lane sin_r = r + r * z *
+                             (-1.66666666666666324348e-01 +
+                              z * (8.33333333332248946124e-03 +
+                                   z * (-1.98412698298579493134e-04 +
+                                        z * (2.75573137070700676789e-06 +
+                                             z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
+  const Lane cos_r = 1.0 - 0.5 * z +
+                     z * z *
+                         (4.16666666666666019037e-02 +
+                          z * (-1.38888888888741095749e-03 +
+                               z * (2.48015872894767294178e-05 +
+                                    z * (-2.75573143513906633035e-07 +
+                                         z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+  // Selects as products with 0 and 1 (exact: x * 1 = x, x * 0 + y = y), which vectorise where
+  // Eigen's select on a comparison does not.
+  const Lane quadrant = n - 4.0 * (0.25 * n).floor();  // 0, 1, 2 or 3
+  const Lane odd = quadrant - 2.0 * (0.5 * quadrant).floor();
+  const Lane s = odd * cos_r + (1.0 - odd) * sin_r;
+  const Lane c = odd * sin_r + (1.0 - odd) * cos_r;
+  const Lane next = quadrant + 1.0;  // cos is negative in quadrants 1 and 2
+  sin_out = s * (1.0 - 2.0 * (0.5 * quadrant).floor());
+  cos_out = c * (1.0 - 2.0 * (0.5 * (next - 4.0 * (0.25 * next).floor())).floor());
+}
+
+// X p + t for a constant point p in every lane; zero coordinates (most body points lie on a
+// link axis) are skipped, which leaves every value as it is.
+[[gnu::always_inline]] inline LaneVector transform(const LaneFrame& X, const lib::Vector3& p) {
+  LaneVector out = X.p;
+  for (int c = 0; c < 3; ++c) {
+    if (p[c] != 0.0) out = add(out, scale(p[c], X.R[static_cast<std::size_t>(c)]));
+  }
+  return out;
+}
+
+lib::Vector3 lane_of(const LaneVector& v, int k) { return {v.x[k], v.y[k], v.z[k]}; }
+
+// Squared distance between segments [p1, q1] and [p2, q2] (of positive length) in lanes:
+// Ericson 5.1.9 without branches. s from the lines' closest points (any s in [0, 1] where they
+// are parallel), t the closest to it on the second segment, then s again the closest to that
+// t: the pair is never farther apart than Ericson's, which is the closest.
+[[gnu::always_inline]] inline Lane segment_distance_sq(const LaneVector& p1, const LaneVector& q1, const LaneVector& p2, const LaneVector& q2) {
+  const LaneVector d1 = sub(q1, p1);
+  const LaneVector d2 = sub(q2, p2);
+  const LaneVector r = sub(p1, p2);
+  const Lane a = dot(d1, d1);
+  const Lane e = dot(d2, d2);
+  const Lane f = dot(d2, r);
+  const Lane c = dot(d1, r);
+  const Lane b = dot(d1, d2);
+  const Lane denom = a * e - b * b;
+  const Lane s0 = ((b * f - c * e) / denom.max(1e-300)).max(0.0).min(1.0);
+  const Lane t = ((b * s0 + f) / e).max(0.0).min(1.0);
+  const Lane s = ((b * t - c) / a).max(0.0).min(1.0);
+  const LaneVector gap = sub(add(p1, scale(s, d1)), add(p2, scale(t, d2)));
+  return dot(gap, gap);
+}
+
+// One packet's poses: link frames and body segments in W.
+struct PacketPoses {
+  std::array<LaneFrame, kNumLinkFrames> X_WL;
+  std::array<LaneVector, kMaxBodies> a_W;
+  std::array<LaneVector, kMaxBodies> b_W;
+  std::array<LaneVector, kMaxBodies> center_W;  // the segments' midpoints
+  std::array<LaneVector, kMaxBodies> lo_W;      // the bodies' world boxes
+  std::array<LaneVector, kMaxBodies> hi_W;
+};
+
+}  // namespace
+
+lib::Result<BatchCollisionChecker> BatchCollisionChecker::create(const RobotModel& robot, const CollisionModel& model,
+                                                                 std::span<const CollisionObject> objects) {
+  if (model.bodies.empty() || model.bodies.size() > static_cast<std::size_t>(kMaxBodies)) {
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "batch checker: collision model has %zu bodies, need 1..%d",
+                           model.bodies.size(), kMaxBodies);
+  }
+  BatchCollisionChecker out;
+  out.robot_ = robot.description();
+  out.self_pairs_ = model.self_pairs;
+  const double pad = model.padding_m;
+  for (const CollisionBody& cb : model.bodies) {
+    Body b;
+    b.link = cb.link;
+    b.capsule = cb.shape == CollisionBody::Shape::kCapsule;
+    b.X_LS = cb.X_LS;
+    if (b.capsule) {
+      b.a_L = cb.X_LS * lib::Vector3(0, 0, -0.5 * cb.length_m);
+      b.b_L = cb.X_LS * lib::Vector3(0, 0, 0.5 * cb.length_m);
+      b.radius_m = cb.radius_m + pad;
+    } else {
+      // The enclosing capsule: the segment through the longest axis, the other half sizes'
+      // hypotenuse as radius (every box point lies within it of the segment).
+      b.half_m = 0.5 * cb.size_m.array() + pad;
+      int axis = 0;
+      b.half_m.maxCoeff(&axis);
+      b.a_L = cb.X_LS * (-b.half_m[axis] * lib::Vector3::Unit(axis));
+      b.b_L = cb.X_LS * (b.half_m[axis] * lib::Vector3::Unit(axis));
+      b.radius_m = std::sqrt(b.half_m.squaredNorm() - b.half_m[axis] * b.half_m[axis]);
+    }
+    b.sphere_m = 0.5 * (b.b_L - b.a_L).norm() + b.radius_m;
+    out.bodies_.push_back(b);
+  }
+  for (const CollisionObject& o : objects) {
+    CGRASP_RETURN_IF_ERROR(o.validate());
+    Object ob;
+    ob.object = o;
+    ob.center_W = o.X_WO.translation();
+    ob.R_WO = o.shape == CollisionObject::Shape::kSphere ? lib::Matrix3(lib::Matrix3::Identity()) : lib::Matrix3(o.X_WO.linear());
+    switch (o.shape) {
+      case CollisionObject::Shape::kBox: ob.half_m = 0.5 * o.size_m; break;
+      case CollisionObject::Shape::kCylinder: ob.half_m = {o.radius_m, o.radius_m, 0.5 * o.length_m}; break;
+      case CollisionObject::Shape::kSphere: ob.half_m = lib::Vector3::Constant(o.radius_m); break;
+    }
+    const lib::Vector3 extent = ob.R_WO.cwiseAbs() * ob.half_m;
+    ob.lo_W = ob.center_W - extent;
+    ob.hi_W = ob.center_W + extent;
+    out.objects_.push_back(ob);
+  }
+  // Reach cull. Joint 1 turns about an axis through L1's origin, so that origin is fixed in W;
+  // a body point on link k > 0 lies within the link origins' fixed steps from L1 to Lk plus its
+  // distance from Lk's origin of it. A body on link 0 does not move.
+  LinkPoses X_WL;
+  robot.link_poses(JointVector::Zero(), X_WL, robot.X_WB());
+  const lib::Vector3 shoulder_W = X_WL[1].translation();
+  std::array<double, kNumLinkFrames> step{};
+  for (int k = 2; k < kNumLinkFrames; ++k) step[k] = (X_WL[k].translation() - X_WL[k - 1].translation()).norm();
+  for (std::size_t i = 0; i < model.bodies.size(); ++i) {
+    if (!model.bodies[i].check_world) continue;
+    const Body& b = out.bodies_[i];
+    double reach_m = 0.0;
+    if (b.link == 0) {
+      reach_m = std::max((X_WL[0] * b.a_L - shoulder_W).norm(), (X_WL[0] * b.b_L - shoulder_W).norm());
+    } else {
+      reach_m = std::max(b.a_L.norm(), b.b_L.norm());
+      for (int k = 2; k <= b.link; ++k) reach_m += step[k];
+    }
+    reach_m += b.radius_m;
+    for (std::size_t k = 0; k < out.objects_.size(); ++k) {
+      const Object& o = out.objects_[k];
+      const lib::Vector3 p_O = o.R_WO.transpose() * (shoulder_W - o.center_W);
+      const double distance_m = (p_O - p_O.cwiseMax(-o.half_m).cwiseMin(o.half_m)).norm();
+      if (distance_m <= reach_m + 1e-6) out.object_pairs_.emplace_back(static_cast<int>(i), static_cast<int>(k));
+    }
+  }
+  return out;
+}
+
+lib::Result<std::size_t> BatchCollisionChecker::check(std::span<const JointVector> states,
+                                                      std::span<std::uint8_t> free_out) const noexcept {
+  if (free_out.size() < states.size()) {
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "batch check: %zu verdict slots for %zu states",
+                           free_out.size(), states.size());
+  }
+  std::size_t free_count = 0;
+  for (std::size_t base = 0; base < states.size(); base += kLanes) {
+    const int count = static_cast<int>(std::min<std::size_t>(kLanes, states.size() - base));
+    check_packet(states.data() + base, count, free_out.data() + base);
+    for (int k = 0; k < count; ++k) free_count += free_out[base + static_cast<std::size_t>(k)];
+  }
+  return free_count;
+}
+
+// Flattened: every lane operation inlined (GCC otherwise calls Eigen's 8-lane constructors).
+[[gnu::flatten]] void BatchCollisionChecker::check_packet(const JointVector* states, int count, std::uint8_t* free_out) const noexcept {
+  // Lanes past count and states that are not finite or outside the limits are posed at q = 0
+  // and counted as colliding from the start.
+  // hit[k]: lane k is decided (colliding); done is 0 for open lanes and +inf for decided ones,
+  // so a gap + done whose minimum is positive says every open lane is clear.
+  std::array<bool, kLanes> hit{};
+  Lane done = Lane::Zero();
+  int open_lanes = kLanes;
+  const auto decide = [&](int k) {
+    hit[static_cast<std::size_t>(k)] = true;
+    done[k] = std::numeric_limits<double>::infinity();
+    --open_lanes;
+  };
+  std::array<Lane, kNumJoints> theta;
+  for (int k = 0; k < kLanes; ++k) {
+    const bool valid = k < count && states[k].allFinite() && robot_.limits.contains(states[k]);
+    if (!valid) decide(k);
+    for (int j = 0; j < kNumJoints; ++j) {
+      theta[static_cast<std::size_t>(j)][k] = (valid ? states[k][j] : 0.0) + robot_.theta_offset_rad[j];
+    }
+  }
+  if (open_lanes == 0) {
+    for (int k = 0; k < count; ++k) free_out[k] = 0;
+    return;
+  }
+
+  // The DH chain as ur_dh_frames writes it (column products; the UR alphas are 0 and +-pi/2,
+  // so their products are copies and sign changes).
+  PacketPoses pk;
+  const lib::Isometry3 X_W0 = robot_.X_WB * robot_.X_B0;
+  for (int c = 0; c < 3; ++c) {
+    pk.X_WL[0].R[static_cast<std::size_t>(c)] = {Lane::Constant(X_W0.linear()(0, c)), Lane::Constant(X_W0.linear()(1, c)),
+                                                 Lane::Constant(X_W0.linear()(2, c))};
+  }
+  pk.X_WL[0].p = {Lane::Constant(X_W0.translation().x()), Lane::Constant(X_W0.translation().y()),
+                  Lane::Constant(X_W0.translation().z())};
+  const std::array<double, 6> d = {robot_.dh.d1_m, 0.0, 0.0, robot_.dh.d4_m, robot_.dh.d5_m, robot_.dh.d6_m};
+  const std::array<double, 6> a = {0.0, robot_.dh.a2_m, robot_.dh.a3_m, 0.0, 0.0, 0.0};
+  constexpr std::array<int, 6> kSinAlpha = {1, 0, 0, 1, -1, 0};
+  for (std::size_t i = 0; i < static_cast<std::size_t>(kNumJoints); ++i) {
+    Lane s;
+    Lane c;
+    sincos_lanes(theta[i], s, c);
+    const LaneFrame& in = pk.X_WL[i];
+    LaneFrame& out = pk.X_WL[i + 1];
+    const LaneVector c0 = add(scale(c, in.R[0]), scale(s, in.R[1]));
+    const LaneVector perp = sub(scale(c, in.R[1]), scale(s, in.R[0]));
+    out.R[0] = c0;
+    if (kSinAlpha[i] == 0) {
+      out.R[1] = perp;
+      out.R[2] = in.R[2];
+    } else if (kSinAlpha[i] == 1) {
+      out.R[1] = in.R[2];
+      out.R[2] = neg(perp);
+    } else {
+      out.R[1] = neg(in.R[2]);
+      out.R[2] = perp;
+    }
+    out.p = add(add(in.p, scale(a[i], c0)), scale(d[i], in.R[2]));
+  }
+  const std::size_t n = bodies_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const LaneFrame& X = pk.X_WL[static_cast<std::size_t>(bodies_[i].link)];
+    pk.a_W[i] = transform(X, bodies_[i].a_L);
+    pk.b_W[i] = transform(X, bodies_[i].b_L);
+    pk.center_W[i] = scale(0.5, add(pk.a_W[i], pk.b_W[i]));
+    const double r = bodies_[i].radius_m;
+    pk.lo_W[i] = {pk.a_W[i].x.min(pk.b_W[i].x) - r, pk.a_W[i].y.min(pk.b_W[i].y) - r, pk.a_W[i].z.min(pk.b_W[i].z) - r};
+    pk.hi_W[i] = {pk.a_W[i].x.max(pk.b_W[i].x) + r, pk.a_W[i].y.max(pk.b_W[i].y) + r, pk.a_W[i].z.max(pk.b_W[i].z) + r};
+  }
+  // Scalar shapes of one lane for the exact tests.
+  const auto capsule_of = [&](std::size_t i, int k) {
+    return detail::Capsule{lane_of(pk.a_W[i], k), lane_of(pk.b_W[i], k), bodies_[i].radius_m};
+  };
+  const auto box_of = [&](std::size_t i, int k) {
+    const LaneFrame& X = pk.X_WL[static_cast<std::size_t>(bodies_[i].link)];
+    lib::Isometry3 X_WL_k = lib::Isometry3::Identity();
+    for (int c = 0; c < 3; ++c) X_WL_k.linear().col(c) = lane_of(X.R[static_cast<std::size_t>(c)], k);
+    X_WL_k.translation() = lane_of(X.p, k);
+    return detail::Obb{X_WL_k * bodies_[i].X_LS.translation(), X_WL_k.linear() * bodies_[i].X_LS.linear(),
+                       bodies_[i].half_m};
+  };
+
+  // Self pairs.
+  for (const auto& [i_int, j_int] : self_pairs_) {
+    const auto i = static_cast<std::size_t>(i_int);
+    const auto j = static_cast<std::size_t>(j_int);
+    // Bounding spheres first: most pairs of a state are far apart.
+    const LaneVector centers = sub(pk.center_W[i], pk.center_W[j]);
+    const double spheres = bodies_[i].sphere_m + bodies_[j].sphere_m + kSlack_m;
+    if ((dot(centers, centers) + done).minCoeff() > spheres * spheres) continue;
+    const Lane dist_sq = segment_distance_sq(pk.a_W[i], pk.b_W[i], pk.a_W[j], pk.b_W[j]) + done;
+    const double radii = bodies_[i].radius_m + bodies_[j].radius_m;
+    const double outer_sq = (radii + kSlack_m) * (radii + kSlack_m);
+    if (dist_sq.minCoeff() > outer_sq) continue;
+    const bool capsules = bodies_[i].capsule && bodies_[j].capsule;
+    const double inner = std::max(0.0, radii - kSlack_m);
+    for (int k = 0; k < kLanes; ++k) {
+      if (!(dist_sq[k] <= outer_sq)) continue;
+      bool collides = false;
+      if (capsules) {
+        collides = dist_sq[k] < inner * inner || detail::capsule_capsule_overlap(capsule_of(i, k), capsule_of(j, k));
+      } else if (bodies_[i].capsule) {
+        collides = detail::capsule_obb_overlap(capsule_of(i, k), box_of(j, k));
+      } else if (bodies_[j].capsule) {
+        collides = detail::capsule_obb_overlap(capsule_of(j, k), box_of(i, k));
+      } else {
+        collides = detail::obb_obb_overlap(box_of(i, k), box_of(j, k));
+      }
+      if (collides) decide(k);
+    }
+    if (open_lanes == 0) break;
+  }
+
+  // Objects: the segment's separating-axis gap to the object's box along the box's three axes
+  // (the segment's half extent along each axis plus the radius), then the exact tests.
+  for (const auto& [i_int, o_int] : object_pairs_) {
+    if (open_lanes == 0) break;
+    const auto i = static_cast<std::size_t>(i_int);
+    const Object& o = objects_[static_cast<std::size_t>(o_int)];
+    const Body& b = bodies_[i];
+    // The boxes in W first (a few subtractions), then the gaps along the object's axes.
+    const LaneVector& lo = pk.lo_W[i];
+    const LaneVector& hi = pk.hi_W[i];
+    const Lane box_gap = ((lo.x - o.hi_W.x()).max(o.lo_W.x() - hi.x).max(lo.y - o.hi_W.y()).max(o.lo_W.y() - hi.y))
+                             .max((lo.z - o.hi_W.z()).max(o.lo_W.z() - hi.z)) +
+                         done;
+    if (box_gap.minCoeff() > kSlack_m) continue;
+    const LaneVector& mid = pk.center_W[i];
+    const LaneVector half = scale(0.5, sub(pk.b_W[i], pk.a_W[i]));
+    Lane gap = box_gap;
+    for (int axis = 0; axis < 3; ++axis) {
+      const lib::Vector3 u = o.R_WO.col(axis);
+      const Lane along = (u.x() * (mid.x - o.center_W.x()) + u.y() * (mid.y - o.center_W.y())) +
+                         u.z() * (mid.z - o.center_W.z());
+      const Lane extent = (u.x() * half.x + u.y() * half.y + u.z() * half.z).abs();
+      gap = gap.max(along.abs() - extent - (o.half_m[axis] + b.radius_m));
+    }
+    if (gap.minCoeff() > kSlack_m) continue;
+    for (int k = 0; k < kLanes; ++k) {
+      if (!(gap[k] <= kSlack_m)) continue;
+      bool collides = false;
+      switch (o.object.shape) {
+        case CollisionObject::Shape::kBox: {
+          const detail::Obb box{o.center_W, o.R_WO, o.half_m};
+          collides = b.capsule ? detail::capsule_obb_overlap(capsule_of(i, k), box)
+                             : detail::obb_obb_overlap(box_of(i, k), box);
+          break;
+        }
+        case CollisionObject::Shape::kSphere:
+          collides = b.capsule ? detail::capsule_sphere_overlap(capsule_of(i, k), o.center_W, o.object.radius_m)
+                             : detail::obb_sphere_overlap(box_of(i, k), o.center_W, o.object.radius_m);
+          break;
+        case CollisionObject::Shape::kCylinder: {
+          const detail::Cylinder cylinder{o.center_W, o.R_WO.col(2), o.object.radius_m, 0.5 * o.object.length_m};
+          collides = b.capsule ? detail::capsule_cylinder_overlap(capsule_of(i, k), cylinder)
+                             : detail::obb_cylinder_overlap(box_of(i, k), cylinder);
+          break;
+        }
+      }
+      if (collides) decide(k);
+    }
+  }
+  for (int k = 0; k < count; ++k) free_out[k] = hit[static_cast<std::size_t>(k)] ? 0 : 1;
+}
+
+}  // namespace cgrasp::motion

@@ -1,0 +1,208 @@
+// BatchCollisionChecker: its verdicts against the single-state CollisionChecker and plain FCL on
+// random states (free, in self-collision, against each object), at contact (states a 1e-12
+// step either side of the boundary found by bisection on a joint-space line) and just beyond
+// it; partial packets, states that are not finite or outside the limits, a short verdict span,
+// and no heap per call.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "cgrasp/lib/alloc_probe.hpp"
+#include "cgrasp/motion/batch_collision_checker.hpp"
+#include "cgrasp/motion/collision_checker.hpp"
+#include "cluttered_scene.hpp"
+#include "ur5_fixture.hpp"
+
+namespace cgrasp::motion {
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kRandomStates = 4000;  // plain FCL under ASan is ~10x slower
+constexpr int kContacts = 40;
+#else
+constexpr int kRandomStates = 40000;
+constexpr int kContacts = 300;
+#endif
+
+using test::load_ur5;
+using test::Ur5;
+
+lib::Isometry3 pose(const lib::Vector3& p_W, double angle_rad, const lib::Vector3& axis) {
+  lib::Isometry3 X = lib::Isometry3::Identity();
+  X.linear() = Eigen::AngleAxisd(angle_rad, axis.normalized()).toRotationMatrix();
+  X.translation() = p_W;
+  return X;
+}
+
+// A table under the arm, a tilted crate, a post and a ball within its reach, and a board far
+// out of it (the reach cull drops it).
+std::vector<CollisionObject> scene_objects() {
+  return {CollisionObject::box("table", pose({0.4, 0.0, -0.03}, 0.0, {0, 0, 1}), {1.2, 1.0, 0.04}),
+          CollisionObject::box("crate", pose({0.45, 0.3, 0.25}, 0.6, {1, 1, 0}), {0.2, 0.3, 0.15}),
+          CollisionObject::cylinder("post", pose({-0.3, 0.45, 0.3}, 0.4, {1, 0, 0}), 0.05, 0.6),
+          CollisionObject::sphere("ball", {0.1, -0.5, 0.35}, 0.12),
+          CollisionObject::box("far board", pose({5.0, 0.0, 0.5}, 0.3, {0, 1, 1}), {0.3, 2.0, 0.02})};
+}
+
+struct Checkers {
+  CollisionChecker single;
+  BatchCollisionChecker batch;
+};
+
+Checkers make_checkers(const Ur5& ur5, const CollisionModel& model) {
+  auto single = CollisionChecker::create(ur5.robot, model, OctreeObstacles{});
+  if (!single.ok()) std::abort();
+  const std::vector<CollisionObject> objects = scene_objects();
+  for (const CollisionObject& o : objects) {
+    if (!single->add_object(o).ok()) std::abort();
+  }
+  auto batch = BatchCollisionChecker::create(ur5.robot, model, objects);
+  if (!batch.ok()) std::abort();
+  return {std::move(single).value(), std::move(batch).value()};
+}
+
+std::vector<std::uint8_t> batch_verdicts(const BatchCollisionChecker& batch, const std::vector<JointVector>& states) {
+  std::vector<std::uint8_t> free(states.size(), 2);
+  auto count = batch.check(states, free);
+  if (!count.ok()) std::abort();
+  return free;
+}
+
+TEST(BatchCollisionChecker, AgreesWithSingleCheckAndFclOnRandomStates) {
+  const Ur5 ur5 = load_ur5();
+  // The model as shipped and with padding (every body grown by 2 mm; at 1 cm the neighbouring
+  // wrist bodies always touch).
+  CollisionModel padded = ur5.model;
+  padded.padding_m = 0.002;
+  for (const CollisionModel* model : {&ur5.model, static_cast<const CollisionModel*>(&padded)}) {
+    const Checkers c = make_checkers(ur5, *model);
+    EXPECT_EQ(c.batch.object_count(), 5u);
+    std::mt19937_64 rng(41);
+    std::vector<JointVector> states(kRandomStates);
+    for (auto& q : states) q = test::random_state(ur5.robot.limits(), rng);
+    const std::vector<std::uint8_t> free = batch_verdicts(c.batch, states);
+    int self = 0;
+    int object = 0;
+    int free_count = 0;
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      const CheckResult single = c.single.check(states[i]);
+      ASSERT_EQ(free[i] == 1, single.free()) << "state " << i << ": single " << to_string(single.verdict);
+      ASSERT_EQ(free[i] == 1, c.single.is_valid_plain_fcl(states[i])) << "state " << i;
+      self += single.verdict == StateVerdict::kSelfCollision ? 1 : 0;
+      object += single.verdict == StateVerdict::kStaticObstacle ? 1 : 0;
+      free_count += single.free() ? 1 : 0;
+    }
+    // Each kind of verdict is common enough that its path was exercised.
+    std::printf("padding %.3f m: %d self, %d object, %d free of %d\n", model->padding_m, self, object, free_count,
+                kRandomStates);
+    EXPECT_GT(self, kRandomStates / 50);
+    EXPECT_GT(object, kRandomStates / 50);
+    EXPECT_GT(free_count, kRandomStates / 20);
+  }
+}
+
+// From a free state towards a colliding one, the verdict changes at some t; bisection on the
+// single check to 1e-12 brackets it. The batch must agree with the single check at both ends
+// of the bracket (states within about 1e-12 m of contact), and with plain FCL where the arm has
+// moved at most 0.1 mm beyond them.
+TEST(BatchCollisionChecker, AgreesAtContact) {
+  const Ur5 ur5 = load_ur5();
+  const Checkers c = make_checkers(ur5, ur5.model);
+  std::mt19937_64 rng(42);
+  std::vector<JointVector> states;
+  int fcl_compared = 0;
+  // How far beyond the bracket (a bound on any body point's motion) FCL is asked: its GJK
+  // tolerance does not resolve contact to a micrometre, and along a joint-space line the depth
+  // grows slower than the bound.
+  constexpr double kBeyond_m = 1e-4;
+  while (static_cast<int>(states.size()) < 4 * kContacts) {
+    const JointVector from = test::random_state(ur5.robot.limits(), rng);
+    const JointVector to = test::random_state(ur5.robot.limits(), rng);
+    if (!c.single.is_valid(from) || c.single.is_valid(to)) continue;
+    double lo = 0.0;
+    double hi = 1.0;
+    while (hi - lo > 1e-12) {
+      const double mid = 0.5 * (lo + hi);
+      (c.single.is_valid(from + mid * (to - from)) ? lo : hi) = mid;
+    }
+    const double beyond = kBeyond_m / c.single.displacement_bound_m(from, to);
+    const JointVector free_side = from + (lo - beyond) * (to - from);
+    const JointVector hit_side = from + (hi + beyond) * (to - from);
+    EXPECT_EQ(c.single.is_valid(free_side), c.single.is_valid_plain_fcl(free_side));
+    EXPECT_EQ(c.single.is_valid(hit_side), c.single.is_valid_plain_fcl(hit_side));
+    fcl_compared += 2;
+    for (const double t : {lo, hi}) states.push_back(from + t * (to - from));
+    states.push_back(free_side);
+    states.push_back(hit_side);
+  }
+  const std::vector<std::uint8_t> free = batch_verdicts(c.batch, states);
+  int contact_free = 0;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    ASSERT_EQ(free[i] == 1, c.single.is_valid(states[i])) << "state " << i << " (" << i % 4 << " of its bracket)";
+    contact_free += (i % 4 == 0 && free[i] == 1) ? 1 : 0;
+  }
+  EXPECT_EQ(contact_free, kContacts);  // every bracket's free end is free for both
+  EXPECT_EQ(fcl_compared, 2 * kContacts);
+}
+
+TEST(BatchCollisionChecker, PartialPacketsAndInvalidStates) {
+  const Ur5 ur5 = load_ur5();
+  const Checkers c = make_checkers(ur5, ur5.model);
+  std::mt19937_64 rng(43);
+  std::vector<JointVector> states;
+  for (int i = 0; i < 21; ++i) states.push_back(test::random_state(ur5.robot.limits(), rng));
+  states[3][2] = std::numeric_limits<double>::quiet_NaN();
+  states[10][0] = ur5.robot.limits().position_max_rad[0] + 0.1;
+  states[20][5] = std::numeric_limits<double>::infinity();
+  std::vector<std::uint8_t> free(states.size(), 2);
+  auto count = c.batch.check(states, free);
+  ASSERT_TRUE(count.ok());
+  std::size_t expected = 0;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    EXPECT_EQ(free[i] == 1, c.single.is_valid(states[i])) << "state " << i;
+    expected += c.single.is_valid(states[i]) ? 1 : 0;
+  }
+  EXPECT_EQ(*count, expected);
+  EXPECT_EQ(free[3], 0);
+  EXPECT_EQ(free[10], 0);
+  EXPECT_EQ(free[20], 0);
+  // A short verdict span is refused and nothing written.
+  std::vector<std::uint8_t> short_out(states.size() - 1, 7);
+  const auto refused = c.batch.check(states, short_out);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.status().code(), lib::ErrorCode::kInvalidArgument);
+  for (const std::uint8_t v : short_out) EXPECT_EQ(v, 7);
+}
+
+TEST(BatchCollisionChecker, BadObjectIsRefusedByName) {
+  const Ur5 ur5 = load_ur5();
+  const std::vector<CollisionObject> objects = {
+      CollisionObject::box("negative crate", lib::Isometry3::Identity(), {0.1, -0.2, 0.1})};
+  auto batch = BatchCollisionChecker::create(ur5.robot, ur5.model, objects);
+  ASSERT_FALSE(batch.ok());
+  EXPECT_NE(batch.status().to_string().find("negative crate"), std::string::npos) << batch.status().to_string();
+}
+
+TEST(BatchCollisionChecker, CheckAllocatesNothing) {
+  const Ur5 ur5 = load_ur5();
+  const Checkers c = make_checkers(ur5, ur5.model);
+  std::mt19937_64 rng(44);
+  std::vector<JointVector> states(2003);
+  for (auto& q : states) q = test::random_state(ur5.robot.limits(), rng);
+  std::vector<std::uint8_t> free(states.size());
+  lib::AllocationProbe probe;
+  auto count = c.batch.check(states, free);
+  EXPECT_EQ(probe.allocations(), 0u);
+  ASSERT_TRUE(count.ok());
+  EXPECT_GT(*count, 0u);
+  EXPECT_LT(*count, states.size());
+}
+
+}  // namespace
+}  // namespace cgrasp::motion
