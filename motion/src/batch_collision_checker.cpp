@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include <Eigen/Core>
 
@@ -69,14 +70,19 @@ struct LaneFrame {
   cos_out = c * (1.0 - 2.0 * (0.5 * (next - 4.0 * (0.25 * next).floor())).floor());
 }
 
-// X p + t for a constant point p in every lane; zero coordinates (most body points lie on a
-// link axis) are skipped, which leaves every value as it is.
+// X p + t for a constant point p in every lane, summed in the order of Eigen's Isometry3 *
+// Vector3 (so each lane is the scalar pose to the bit); zero coordinates (most body points lie
+// on a link axis) are skipped, which changes no value.
 [[gnu::always_inline]] inline LaneVector transform(const LaneFrame& X, const lib::Vector3& p) {
-  LaneVector out = X.p;
+  LaneVector sum{Lane::Zero(), Lane::Zero(), Lane::Zero()};
+  bool any = false;
   for (int c = 0; c < 3; ++c) {
-    if (p[c] != 0.0) out = add(out, scale(p[c], X.R[static_cast<std::size_t>(c)]));
+    if (p[c] == 0.0) continue;
+    const LaneVector term = scale(p[c], X.R[static_cast<std::size_t>(c)]);
+    sum = any ? add(sum, term) : term;
+    any = true;
   }
-  return out;
+  return any ? add(sum, X.p) : X.p;
 }
 
 lib::Vector3 lane_of(const LaneVector& v, int k) { return {v.x[k], v.y[k], v.z[k]}; }
@@ -188,6 +194,40 @@ lib::Result<BatchCollisionChecker> BatchCollisionChecker::create(const RobotMode
       if (distance_m <= reach_m + 1e-6) out.object_pairs_.emplace_back(static_cast<int>(i), static_cast<int>(k));
     }
   }
+  // Per link, a ball about all its world bodies; the pairs grouped by object and link, so one
+  // ball's gap to the object can skip every body of that link.
+  for (int link = 0; link < kNumLinkFrames; ++link) {
+    lib::Vector3 lo = lib::Vector3::Constant(std::numeric_limits<double>::infinity());
+    lib::Vector3 hi = -lo;
+    for (std::size_t i = 0; i < model.bodies.size(); ++i) {
+      if (out.bodies_[i].link != link || !model.bodies[i].check_world) continue;
+      lo = lo.cwiseMin(out.bodies_[i].a_L).cwiseMin(out.bodies_[i].b_L);
+      hi = hi.cwiseMax(out.bodies_[i].a_L).cwiseMax(out.bodies_[i].b_L);
+    }
+    LinkBall& ball = out.link_balls_[static_cast<std::size_t>(link)];
+    ball.center_L = 0.5 * (lo + hi);
+    ball.radius_m = 0.0;
+    for (std::size_t i = 0; i < model.bodies.size(); ++i) {
+      if (out.bodies_[i].link != link || !model.bodies[i].check_world) continue;
+      const Body& b = out.bodies_[i];
+      ball.radius_m = std::max(ball.radius_m,
+                               std::max((b.a_L - ball.center_L).norm(), (b.b_L - ball.center_L).norm()) + b.radius_m);
+    }
+  }
+  std::sort(out.object_pairs_.begin(), out.object_pairs_.end(), [&out](const auto& x, const auto& y) {
+    const auto key = [&out](const std::pair<int, int>& p) {
+      return std::make_tuple(p.second, out.bodies_[static_cast<std::size_t>(p.first)].link, p.first);
+    };
+    return key(x) < key(y);
+  });
+  for (std::size_t k = 0; k < out.object_pairs_.size(); ++k) {
+    const int object = out.object_pairs_[k].second;
+    const int link = out.bodies_[static_cast<std::size_t>(out.object_pairs_[k].first)].link;
+    if (out.pair_groups_.empty() || out.pair_groups_.back().object != object || out.pair_groups_.back().link != link) {
+      out.pair_groups_.push_back({object, link, k, k});
+    }
+    out.pair_groups_.back().end = k + 1;
+  }
   return out;
 }
 
@@ -298,6 +338,12 @@ lib::Result<std::size_t> BatchCollisionChecker::check(std::span<const JointVecto
     const LaneVector centers = sub(pk.center_W[i], pk.center_W[j]);
     const double spheres = bodies_[i].sphere_m + bodies_[j].sphere_m + kSlack_m;
     if ((dot(centers, centers) + done).minCoeff() > spheres * spheres) continue;
+    // Then the boxes in W.
+    const Lane box_gap =
+        ((pk.lo_W[i].x - pk.hi_W[j].x).max(pk.lo_W[j].x - pk.hi_W[i].x).max(pk.lo_W[i].y - pk.hi_W[j].y))
+            .max((pk.lo_W[j].y - pk.hi_W[i].y).max(pk.lo_W[i].z - pk.hi_W[j].z).max(pk.lo_W[j].z - pk.hi_W[i].z)) +
+        done;
+    if (box_gap.minCoeff() > kSlack_m) continue;
     const Lane dist_sq = segment_distance_sq(pk.a_W[i], pk.b_W[i], pk.a_W[j], pk.b_W[j]) + done;
     const double radii = bodies_[i].radius_m + bodies_[j].radius_m;
     const double outer_sq = (radii + kSlack_m) * (radii + kSlack_m);
@@ -323,10 +369,21 @@ lib::Result<std::size_t> BatchCollisionChecker::check(std::span<const JointVecto
 
   // Objects: the segment's separating-axis gap to the object's box along the box's three axes
   // (the segment's half extent along each axis plus the radius), then the exact tests.
-  for (const auto& [i_int, o_int] : object_pairs_) {
+  std::array<LaneVector, kNumLinkFrames> ball_W;
+  for (std::size_t link = 0; link < static_cast<std::size_t>(kNumLinkFrames); ++link) {
+    ball_W[link] = transform(pk.X_WL[link], link_balls_[link].center_L);
+  }
+  for (const PairGroup& group : pair_groups_) {
     if (open_lanes == 0) break;
-    const auto i = static_cast<std::size_t>(i_int);
-    const Object& o = objects_[static_cast<std::size_t>(o_int)];
+    const Object& o = objects_[static_cast<std::size_t>(group.object)];
+    const LaneVector& c = ball_W[static_cast<std::size_t>(group.link)];
+    const Lane dx = (o.lo_W.x() - c.x).max(c.x - o.hi_W.x()).max(0.0);
+    const Lane dy = (o.lo_W.y() - c.y).max(c.y - o.hi_W.y()).max(0.0);
+    const Lane dz = (o.lo_W.z() - c.z).max(c.z - o.hi_W.z()).max(0.0);
+    const double ball = link_balls_[static_cast<std::size_t>(group.link)].radius_m + kSlack_m;
+    if ((dx * dx + dy * dy + dz * dz + done).minCoeff() > ball * ball) continue;
+    for (std::size_t pair = group.begin; pair < group.end && open_lanes > 0; ++pair) {
+    const auto i = static_cast<std::size_t>(object_pairs_[pair].first);
     const Body& b = bodies_[i];
     // The boxes in W first (a few subtractions), then the gaps along the object's axes.
     const LaneVector& lo = pk.lo_W[i];
@@ -368,6 +425,7 @@ lib::Result<std::size_t> BatchCollisionChecker::check(std::span<const JointVecto
         }
       }
       if (collides) decide(k);
+    }
     }
   }
   for (int k = 0; k < count; ++k) free_out[k] = hit[static_cast<std::size_t>(k)] ? 0 : 1;

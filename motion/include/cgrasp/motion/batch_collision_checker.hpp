@@ -24,6 +24,7 @@
 // Units: metres, radians.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -71,7 +72,21 @@ class BatchCollisionChecker {
   std::vector<Body> bodies_;
   std::vector<std::pair<int, int>> self_pairs_;
   std::vector<Object> objects_;
-  std::vector<std::pair<int, int>> object_pairs_;  // (body, object)
+  std::vector<std::pair<int, int>> object_pairs_;  // (body, object), by object, link, body
+  // Runs of object_pairs_ with one object and one link.
+  struct PairGroup {
+    int object = 0;
+    int link = 0;
+    std::size_t begin = 0;
+    std::size_t end = 0;
+  };
+  std::vector<PairGroup> pair_groups_;
+  // Per link, a ball (centre in the link frame) holding every world body of the link.
+  struct LinkBall {
+    lib::Vector3 center_L = lib::Vector3::Zero();
+    double radius_m = 0.0;
+  };
+  std::array<LinkBall, kNumLinkFrames> link_balls_{};
 };
 
 // The pieces of the checker's tables (plain data; defined here so the vectors above can hold
