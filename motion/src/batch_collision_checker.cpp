@@ -28,12 +28,20 @@ struct LaneFrame {
   LaneVector p;
 };
 
-[[gnu::always_inline]] inline LaneVector add(const LaneVector& u, const LaneVector& v) { return {u.x + v.x, u.y + v.y, u.z + v.z}; }
-[[gnu::always_inline]] inline LaneVector sub(const LaneVector& u, const LaneVector& v) { return {u.x - v.x, u.y - v.y, u.z - v.z}; }
-[[gnu::always_inline]] inline LaneVector scale(const Lane& s, const LaneVector& v) { return {s * v.x, s * v.y, s * v.z}; }
+[[gnu::always_inline]] inline LaneVector add(const LaneVector& u, const LaneVector& v) {
+  return {u.x + v.x, u.y + v.y, u.z + v.z};
+}
+[[gnu::always_inline]] inline LaneVector sub(const LaneVector& u, const LaneVector& v) {
+  return {u.x - v.x, u.y - v.y, u.z - v.z};
+}
+[[gnu::always_inline]] inline LaneVector scale(const Lane& s, const LaneVector& v) {
+  return {s * v.x, s * v.y, s * v.z};
+}
 [[gnu::always_inline]] inline LaneVector scale(double s, const LaneVector& v) { return {s * v.x, s * v.y, s * v.z}; }
 [[gnu::always_inline]] inline LaneVector neg(const LaneVector& v) { return {-v.x, -v.y, -v.z}; }
-[[gnu::always_inline]] inline Lane dot(const LaneVector& u, const LaneVector& v) { return u.x * v.x + u.y * v.y + u.z * v.z; }
+[[gnu::always_inline]] inline Lane dot(const LaneVector& u, const LaneVector& v) {
+  return u.x * v.x + u.y * v.y + u.z * v.z;
+}
 
 // sincos_rad (sincos.hpp) in lanes: the same reduction and polynomials, so each lane's result
 // is the scalar one; the quadrant from n mod 4 computed in doubles (n is an integer).
@@ -91,7 +99,8 @@ lib::Vector3 lane_of(const LaneVector& v, int k) { return {v.x[k], v.y[k], v.z[k
 // Ericson 5.1.9 without branches. s from the lines' closest points (any s in [0, 1] where they
 // are parallel), t the closest to it on the second segment, then s again the closest to that
 // t: the pair is never farther apart than Ericson's, which is the closest.
-[[gnu::always_inline]] inline Lane segment_distance_sq(const LaneVector& p1, const LaneVector& q1, const LaneVector& p2, const LaneVector& q2) {
+[[gnu::always_inline]] inline Lane segment_distance_sq(const LaneVector& p1, const LaneVector& q1, const LaneVector& p2,
+                                                       const LaneVector& q2) {
   const LaneVector d1 = sub(q1, p1);
   const LaneVector d2 = sub(q2, p2);
   const LaneVector r = sub(p1, p2);
@@ -123,8 +132,9 @@ struct PacketPoses {
 lib::Result<BatchCollisionChecker> BatchCollisionChecker::create(const RobotModel& robot, const CollisionModel& model,
                                                                  std::span<const CollisionObject> objects) {
   if (model.bodies.empty() || model.bodies.size() > static_cast<std::size_t>(kMaxBodies)) {
-    return lib::make_error(lib::ErrorCode::kInvalidArgument, "batch checker: collision model has %zu bodies, need 1..%d",
-                           model.bodies.size(), kMaxBodies);
+    return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                           "batch checker: collision model has %zu bodies, need 1..%d", model.bodies.size(),
+                           kMaxBodies);
   }
   BatchCollisionChecker out;
   out.robot_ = robot.description();
@@ -157,7 +167,8 @@ lib::Result<BatchCollisionChecker> BatchCollisionChecker::create(const RobotMode
     Object ob;
     ob.object = o;
     ob.center_W = o.X_WO.translation();
-    ob.R_WO = o.shape == CollisionObject::Shape::kSphere ? lib::Matrix3(lib::Matrix3::Identity()) : lib::Matrix3(o.X_WO.linear());
+    ob.R_WO = o.shape == CollisionObject::Shape::kSphere ? lib::Matrix3(lib::Matrix3::Identity())
+                                                         : lib::Matrix3(o.X_WO.linear());
     switch (o.shape) {
       case CollisionObject::Shape::kBox: ob.half_m = 0.5 * o.size_m; break;
       case CollisionObject::Shape::kCylinder: ob.half_m = {o.radius_m, o.radius_m, 0.5 * o.length_m}; break;
@@ -247,7 +258,8 @@ lib::Result<std::size_t> BatchCollisionChecker::check(std::span<const JointVecto
 }
 
 // Flattened: every lane operation inlined (GCC otherwise calls Eigen's 8-lane constructors).
-[[gnu::flatten]] void BatchCollisionChecker::check_packet(const JointVector* states, int count, std::uint8_t* free_out) const noexcept {
+[[gnu::flatten]] void BatchCollisionChecker::check_packet(const JointVector* states, int count,
+                                                          std::uint8_t* free_out) const noexcept {
   // Lanes past count and states that are not finite or outside the limits are posed at q = 0
   // and counted as colliding from the start.
   // hit[k]: lane k is decided (colliding); done is 0 for open lanes and +inf for decided ones,
@@ -278,8 +290,8 @@ lib::Result<std::size_t> BatchCollisionChecker::check(std::span<const JointVecto
   PacketPoses pk;
   const lib::Isometry3 X_W0 = robot_.X_WB * robot_.X_B0;
   for (int c = 0; c < 3; ++c) {
-    pk.X_WL[0].R[static_cast<std::size_t>(c)] = {Lane::Constant(X_W0.linear()(0, c)), Lane::Constant(X_W0.linear()(1, c)),
-                                                 Lane::Constant(X_W0.linear()(2, c))};
+    pk.X_WL[0].R[static_cast<std::size_t>(c)] = {
+        Lane::Constant(X_W0.linear()(0, c)), Lane::Constant(X_W0.linear()(1, c)), Lane::Constant(X_W0.linear()(2, c))};
   }
   pk.X_WL[0].p = {Lane::Constant(X_W0.translation().x()), Lane::Constant(X_W0.translation().y()),
                   Lane::Constant(X_W0.translation().z())};
@@ -383,49 +395,49 @@ lib::Result<std::size_t> BatchCollisionChecker::check(std::span<const JointVecto
     const double ball = link_balls_[static_cast<std::size_t>(group.link)].radius_m + kSlack_m;
     if ((dx * dx + dy * dy + dz * dz + done).minCoeff() > ball * ball) continue;
     for (std::size_t pair = group.begin; pair < group.end && open_lanes > 0; ++pair) {
-    const auto i = static_cast<std::size_t>(object_pairs_[pair].first);
-    const Body& b = bodies_[i];
-    // The boxes in W first (a few subtractions), then the gaps along the object's axes.
-    const LaneVector& lo = pk.lo_W[i];
-    const LaneVector& hi = pk.hi_W[i];
-    const Lane box_gap = ((lo.x - o.hi_W.x()).max(o.lo_W.x() - hi.x).max(lo.y - o.hi_W.y()).max(o.lo_W.y() - hi.y))
-                             .max((lo.z - o.hi_W.z()).max(o.lo_W.z() - hi.z)) +
-                         done;
-    if (box_gap.minCoeff() > kSlack_m) continue;
-    const LaneVector& mid = pk.center_W[i];
-    const LaneVector half = scale(0.5, sub(pk.b_W[i], pk.a_W[i]));
-    Lane gap = box_gap;
-    for (int axis = 0; axis < 3; ++axis) {
-      const lib::Vector3 u = o.R_WO.col(axis);
-      const Lane along = (u.x() * (mid.x - o.center_W.x()) + u.y() * (mid.y - o.center_W.y())) +
-                         u.z() * (mid.z - o.center_W.z());
-      const Lane extent = (u.x() * half.x + u.y() * half.y + u.z() * half.z).abs();
-      gap = gap.max(along.abs() - extent - (o.half_m[axis] + b.radius_m));
-    }
-    if (gap.minCoeff() > kSlack_m) continue;
-    for (int k = 0; k < kLanes; ++k) {
-      if (!(gap[k] <= kSlack_m)) continue;
-      bool collides = false;
-      switch (o.object.shape) {
-        case CollisionObject::Shape::kBox: {
-          const detail::Obb box{o.center_W, o.R_WO, o.half_m};
-          collides = b.capsule ? detail::capsule_obb_overlap(capsule_of(i, k), box)
-                             : detail::obb_obb_overlap(box_of(i, k), box);
-          break;
-        }
-        case CollisionObject::Shape::kSphere:
-          collides = b.capsule ? detail::capsule_sphere_overlap(capsule_of(i, k), o.center_W, o.object.radius_m)
-                             : detail::obb_sphere_overlap(box_of(i, k), o.center_W, o.object.radius_m);
-          break;
-        case CollisionObject::Shape::kCylinder: {
-          const detail::Cylinder cylinder{o.center_W, o.R_WO.col(2), o.object.radius_m, 0.5 * o.object.length_m};
-          collides = b.capsule ? detail::capsule_cylinder_overlap(capsule_of(i, k), cylinder)
-                             : detail::obb_cylinder_overlap(box_of(i, k), cylinder);
-          break;
-        }
+      const auto i = static_cast<std::size_t>(object_pairs_[pair].first);
+      const Body& b = bodies_[i];
+      // The boxes in W first (a few subtractions), then the gaps along the object's axes.
+      const LaneVector& lo = pk.lo_W[i];
+      const LaneVector& hi = pk.hi_W[i];
+      const Lane box_gap = ((lo.x - o.hi_W.x()).max(o.lo_W.x() - hi.x).max(lo.y - o.hi_W.y()).max(o.lo_W.y() - hi.y))
+                               .max((lo.z - o.hi_W.z()).max(o.lo_W.z() - hi.z)) +
+                           done;
+      if (box_gap.minCoeff() > kSlack_m) continue;
+      const LaneVector& mid = pk.center_W[i];
+      const LaneVector half = scale(0.5, sub(pk.b_W[i], pk.a_W[i]));
+      Lane gap = box_gap;
+      for (int axis = 0; axis < 3; ++axis) {
+        const lib::Vector3 u = o.R_WO.col(axis);
+        const Lane along =
+            (u.x() * (mid.x - o.center_W.x()) + u.y() * (mid.y - o.center_W.y())) + u.z() * (mid.z - o.center_W.z());
+        const Lane extent = (u.x() * half.x + u.y() * half.y + u.z() * half.z).abs();
+        gap = gap.max(along.abs() - extent - (o.half_m[axis] + b.radius_m));
       }
-      if (collides) decide(k);
-    }
+      if (gap.minCoeff() > kSlack_m) continue;
+      for (int k = 0; k < kLanes; ++k) {
+        if (!(gap[k] <= kSlack_m)) continue;
+        bool collides = false;
+        switch (o.object.shape) {
+          case CollisionObject::Shape::kBox: {
+            const detail::Obb box{o.center_W, o.R_WO, o.half_m};
+            collides = b.capsule ? detail::capsule_obb_overlap(capsule_of(i, k), box)
+                                 : detail::obb_obb_overlap(box_of(i, k), box);
+            break;
+          }
+          case CollisionObject::Shape::kSphere:
+            collides = b.capsule ? detail::capsule_sphere_overlap(capsule_of(i, k), o.center_W, o.object.radius_m)
+                                 : detail::obb_sphere_overlap(box_of(i, k), o.center_W, o.object.radius_m);
+            break;
+          case CollisionObject::Shape::kCylinder: {
+            const detail::Cylinder cylinder{o.center_W, o.R_WO.col(2), o.object.radius_m, 0.5 * o.object.length_m};
+            collides = b.capsule ? detail::capsule_cylinder_overlap(capsule_of(i, k), cylinder)
+                                 : detail::obb_cylinder_overlap(box_of(i, k), cylinder);
+            break;
+          }
+        }
+        if (collides) decide(k);
+      }
     }
   }
   for (int k = 0; k < count; ++k) free_out[k] = hit[static_cast<std::size_t>(k)] ? 0 : 1;

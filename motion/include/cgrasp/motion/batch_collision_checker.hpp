@@ -96,8 +96,8 @@ struct BatchCollisionChecker::Body {
   bool capsule = true;
   lib::Vector3 a_L = lib::Vector3::Zero();  // segment ends in the link frame (box: enclosing)
   lib::Vector3 b_L = lib::Vector3::Zero();
-  double radius_m = 0.0;                    // capsule's padded radius (box: enclosing)
-  double sphere_m = 0.0;                    // radius of the ball about the segment's midpoint
+  double radius_m = 0.0;  // capsule's padded radius (box: enclosing)
+  double sphere_m = 0.0;  // radius of the ball about the segment's midpoint
   lib::Isometry3 X_LS = lib::Isometry3::Identity();
   lib::Vector3 half_m = lib::Vector3::Zero();  // box: padded half sizes
 };
