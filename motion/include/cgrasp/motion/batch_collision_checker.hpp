@@ -6,17 +6,22 @@
 // CollisionChecker.
 //
 // Per packet of kLanes states: the DH chain in lanes (the same branch-free sincos and column
-// products as RobotModel::link_poses), every body as a segment in W (a capsule's own; a box's
-// enclosing capsule along its longest axis), then each self pair's segment distance and each
-// body's separating-axis gap to each object's box in lanes. A lane is decided there only when
-// the pair is farther apart than kDecisionSlack_m (free), or, for two capsules, nearer by as
-// much (collision); the lanes left are decided by the exact scalar tests of exact_geometry.hpp
-// that CollisionChecker uses, on the same poses. Body-object pairs the body can never reach
-// (its farthest point from the shoulder against the object's distance) are dropped at create().
-// A packet stops at the first pair once all its lanes collide.
+// products as RobotModel::link_poses, so each lane's poses are the scalar ones), every body as
+// a segment in W (a capsule's own; a box's enclosing capsule along its longest axis) with its
+// box in W, then for each self pair the balls about the two segments, their boxes and the
+// segment distance, and for each object a ball about each link's world bodies, then each
+// body's box and its separating-axis gap along the object's three axes, all in lanes. A lane
+// is decided there only when the pair is farther apart than kDecisionSlack_m (free), or, for
+// two capsules, nearer by as much (collision); the lanes left are decided by the exact scalar
+// tests of exact_geometry.hpp that CollisionChecker uses, on the same poses. Body-object pairs
+// the body can never reach (its farthest point from the shoulder against the object's
+// distance) are dropped at create(). A packet stops at the first pair once all its lanes
+// collide.
 //
-// Exactness: the verdict is CollisionChecker::is_valid's on the same bodies and objects, up to
-// the round-off of the lane arithmetic (1e-15 m), far inside kDecisionSlack_m.
+// Exactness: the verdict is CollisionChecker::is_valid's on the same bodies and objects: the
+// poses come from the same operations in the same order, and every lane within kDecisionSlack_m
+// of a decision takes the same exact test; the culls' own round-off (1e-15 m) is far inside
+// that slack.
 // Extra bodies (an object attached to the tool link) enter as further CollisionModel bodies
 // with their self pairs: every body is posed from its link frame.
 // Thread safety: after create(), const members may be called from any number of threads;
