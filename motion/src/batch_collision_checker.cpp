@@ -68,14 +68,20 @@ struct LaneFrame {
                                     z * (-2.75573143513906633035e-07 +
                                          z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
   // Selects as products with 0 and 1 (exact: x * 1 = x, x * 0 + y = y), which vectorise where
-  // Eigen's select on a comparison does not.
-  const Lane quadrant = n - 4.0 * (0.25 * n).floor();  // 0, 1, 2 or 3
-  const Lane odd = quadrant - 2.0 * (0.5 * quadrant).floor();
+  // Eigen's select on a comparison does not. The floor of a multiple of 1/4 is the rounding of
+  // it less 3/8 (no ties), without floor(), which baseline SSE2 lacks.
+  const auto floor_quarters = [](const Lane& v) -> Lane {
+    constexpr double kRoundToInteger = 6755399441055744.0;
+    return ((v - 0.375) + kRoundToInteger) - kRoundToInteger;
+  };
+  const Lane quadrant = n - 4.0 * floor_quarters(0.25 * n);  // 0, 1, 2 or 3
+  const Lane half_quadrant = floor_quarters(0.5 * quadrant);  // 0 or 1
+  const Lane odd = quadrant - 2.0 * half_quadrant;
   const Lane s = odd * cos_r + (1.0 - odd) * sin_r;
   const Lane c = odd * sin_r + (1.0 - odd) * cos_r;
   const Lane next = quadrant + 1.0;  // cos is negative in quadrants 1 and 2
-  sin_out = s * (1.0 - 2.0 * (0.5 * quadrant).floor());
-  cos_out = c * (1.0 - 2.0 * (0.5 * (next - 4.0 * (0.25 * next).floor())).floor());
+  sin_out = s * (1.0 - 2.0 * half_quadrant);
+  cos_out = c * (1.0 - 2.0 * floor_quarters(0.5 * (next - 4.0 * floor_quarters(0.25 * next))));
 }
 
 // X p + t for a constant point p in every lane, summed in the order of Eigen's Isometry3 *
