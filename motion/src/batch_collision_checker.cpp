@@ -74,7 +74,7 @@ struct LaneFrame {
     constexpr double kRoundToInteger = 6755399441055744.0;
     return ((v - 0.375) + kRoundToInteger) - kRoundToInteger;
   };
-  const Lane quadrant = n - 4.0 * floor_quarters(0.25 * n);  // 0, 1, 2 or 3
+  const Lane quadrant = n - 4.0 * floor_quarters(0.25 * n);   // 0, 1, 2 or 3
   const Lane half_quadrant = floor_quarters(0.5 * quadrant);  // 0 or 1
   const Lane odd = quadrant - 2.0 * half_quadrant;
   const Lane s = odd * cos_r + (1.0 - odd) * sin_r;
