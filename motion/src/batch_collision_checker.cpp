@@ -106,19 +106,21 @@ lib::Vector3 lane_of(const LaneVector& v, int k) { return {v.x[k], v.y[k], v.z[k
 // are parallel), t the closest to it on the second segment, then s again the closest to that
 // t: the pair is never farther apart than Ericson's, which is the closest.
 [[gnu::always_inline]] inline Lane segment_distance_sq(const LaneVector& p1, const LaneVector& q1, const LaneVector& p2,
-                                                       const LaneVector& q2) {
+                                                       const LaneVector& q2, double length1_sq, double length2_sq,
+                                                       double inv_length1_sq, double inv_length2_sq) {
+  // The squared lengths and their inverses (0 for a ball) are the bodies' own (rigid): two
+  // divisions fewer per pair. Clamped s and t keep both points on their segments whatever the
+  // round-off.
   const LaneVector d1 = sub(q1, p1);
   const LaneVector d2 = sub(q2, p2);
   const LaneVector r = sub(p1, p2);
-  const Lane a = dot(d1, d1);
-  const Lane e = dot(d2, d2);
   const Lane f = dot(d2, r);
   const Lane c = dot(d1, r);
   const Lane b = dot(d1, d2);
-  const Lane denom = a * e - b * b;
-  const Lane s0 = ((b * f - c * e) / denom.max(1e-300)).max(0.0).min(1.0);
-  const Lane t = ((b * s0 + f) / e).max(0.0).min(1.0);
-  const Lane s = ((b * t - c) / a).max(0.0).min(1.0);
+  const Lane denom = length1_sq * length2_sq - b * b;
+  const Lane s0 = ((b * f - c * length2_sq) / denom.max(1e-300)).max(0.0).min(1.0);
+  const Lane t = ((b * s0 + f) * inv_length2_sq).max(0.0).min(1.0);
+  const Lane s = ((b * t - c) * inv_length1_sq).max(0.0).min(1.0);
   const LaneVector gap = sub(add(p1, scale(s, d1)), add(p2, scale(t, d2)));
   return dot(gap, gap);
 }
@@ -166,6 +168,9 @@ lib::Result<BatchCollisionChecker> BatchCollisionChecker::create(const RobotMode
       b.radius_m = std::sqrt(b.half_m.squaredNorm() - b.half_m[axis] * b.half_m[axis]);
     }
     b.sphere_m = 0.5 * (b.b_L - b.a_L).norm() + b.radius_m;
+    b.length_sq_m2 = (b.b_L - b.a_L).squaredNorm();
+    // A ball (zero length) has no direction: its s or t stays 0.
+    b.inv_length_sq_m2 = b.length_sq_m2 > 0.0 ? 1.0 / b.length_sq_m2 : 0.0;
     out.bodies_.push_back(b);
   }
   for (const CollisionObject& o : objects) {
@@ -362,7 +367,10 @@ lib::Result<std::size_t> BatchCollisionChecker::check(std::span<const JointVecto
             .max((pk.lo_W[j].y - pk.hi_W[i].y).max(pk.lo_W[i].z - pk.hi_W[j].z).max(pk.lo_W[j].z - pk.hi_W[i].z)) +
         done;
     if (box_gap.minCoeff() > kSlack_m) continue;
-    const Lane dist_sq = segment_distance_sq(pk.a_W[i], pk.b_W[i], pk.a_W[j], pk.b_W[j]) + done;
+    const Lane dist_sq = segment_distance_sq(pk.a_W[i], pk.b_W[i], pk.a_W[j], pk.b_W[j], bodies_[i].length_sq_m2,
+                                             bodies_[j].length_sq_m2, bodies_[i].inv_length_sq_m2,
+                                             bodies_[j].inv_length_sq_m2) +
+                         done;
     const double radii = bodies_[i].radius_m + bodies_[j].radius_m;
     const double outer_sq = (radii + kSlack_m) * (radii + kSlack_m);
     if (dist_sq.minCoeff() > outer_sq) continue;

@@ -107,6 +107,35 @@ TEST(BatchCollisionChecker, AgreesWithSingleCheckAndFclOnRandomStates) {
   }
 }
 
+// An extra body on the tool link, as an attached object enters: a ball (a capsule of zero
+// length) held below the fingers, with self pairs to the bodies of links 0..3.
+TEST(BatchCollisionChecker, ExtraBallOnTheToolLinkAgrees) {
+  const Ur5 ur5 = load_ur5();
+  std::vector<CollisionBody> bodies = ur5.model.bodies;
+  bodies.push_back(CollisionBody::capsule("held ball", 6, {0, 0, 0.26}, {0, 0, 0.26}, 0.05));
+  auto model = CollisionModel::create(bodies, 3, {}, 0.0);
+  ASSERT_TRUE(model.ok()) << model.status().to_string();
+  const int ball = model->find("held ball");
+  int ball_pairs = 0;
+  for (const auto& [a, b] : model->self_pairs) ball_pairs += (a == ball || b == ball) ? 1 : 0;
+  ASSERT_GT(ball_pairs, 0);
+  const Checkers c = make_checkers(ur5, *model);
+  std::mt19937_64 rng(45);
+  std::vector<JointVector> states(kRandomStates / 4);
+  for (auto& q : states) q = test::random_state(ur5.robot.limits(), rng);
+  const std::vector<std::uint8_t> free = batch_verdicts(c.batch, states);
+  int ball_hits = 0;
+  int free_count = 0;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const CheckResult single = c.single.check(states[i]);
+    ASSERT_EQ(free[i] == 1, single.free()) << "state " << i << ": single " << to_string(single.verdict);
+    ball_hits += (!single.free() && (single.body == ball || single.other == ball)) ? 1 : 0;
+    free_count += single.free() ? 1 : 0;
+  }
+  EXPECT_GT(ball_hits, 0);
+  EXPECT_GT(free_count, 0);
+}
+
 // From a free state towards a colliding one, the verdict changes at some t; bisection on the
 // single check to 1e-12 brackets it. The batch must agree with the single check at both ends
 // of the bracket (states within about 1e-12 m of contact), and with plain FCL where the arm has
