@@ -1,8 +1,9 @@
 // BatchCollisionChecker: its verdicts against the single-state CollisionChecker and plain FCL on
-// random states (free, in self-collision, against each object), at contact (states a 1e-12
-// step either side of the boundary found by bisection on a joint-space line) and just beyond
-// it; partial packets, states that are not finite or outside the limits, a short verdict span,
-// and no heap per call.
+// random states (free, in self-collision, against an object), with an extra ball on the tool
+// link (how an attached object enters), at contact (states a 1e-12 step either side of the
+// boundary found by bisection on a joint-space line) and 0.1 mm beyond it; partial packets,
+// states that are not finite or outside the limits, a short verdict span, a bad object, and no
+// heap per call.
 #include <gtest/gtest.h>
 
 #include <cmath>
