@@ -367,10 +367,10 @@ lib::Result<std::size_t> BatchCollisionChecker::check(std::span<const JointVecto
             .max((pk.lo_W[j].y - pk.hi_W[i].y).max(pk.lo_W[i].z - pk.hi_W[j].z).max(pk.lo_W[j].z - pk.hi_W[i].z)) +
         done;
     if (box_gap.minCoeff() > kSlack_m) continue;
-    const Lane dist_sq = segment_distance_sq(pk.a_W[i], pk.b_W[i], pk.a_W[j], pk.b_W[j], bodies_[i].length_sq_m2,
-                                             bodies_[j].length_sq_m2, bodies_[i].inv_length_sq_m2,
-                                             bodies_[j].inv_length_sq_m2) +
-                         done;
+    const Lane dist_sq =
+        segment_distance_sq(pk.a_W[i], pk.b_W[i], pk.a_W[j], pk.b_W[j], bodies_[i].length_sq_m2,
+                            bodies_[j].length_sq_m2, bodies_[i].inv_length_sq_m2, bodies_[j].inv_length_sq_m2) +
+        done;
     const double radii = bodies_[i].radius_m + bodies_[j].radius_m;
     const double outer_sq = (radii + kSlack_m) * (radii + kSlack_m);
     if (dist_sq.minCoeff() > outer_sq) continue;

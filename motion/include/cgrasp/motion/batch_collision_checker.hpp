@@ -101,9 +101,9 @@ struct BatchCollisionChecker::Body {
   bool capsule = true;
   lib::Vector3 a_L = lib::Vector3::Zero();  // segment ends in the link frame (box: enclosing)
   lib::Vector3 b_L = lib::Vector3::Zero();
-  double radius_m = 0.0;  // capsule's padded radius (box: enclosing)
-  double sphere_m = 0.0;  // radius of the ball about the segment's midpoint
-  double length_sq_m2 = 0.0;  // the segment's squared length
+  double radius_m = 0.0;          // capsule's padded radius (box: enclosing)
+  double sphere_m = 0.0;          // radius of the ball about the segment's midpoint
+  double length_sq_m2 = 0.0;      // the segment's squared length
   double inv_length_sq_m2 = 0.0;  // its inverse, 0 for a ball
   lib::Isometry3 X_LS = lib::Isometry3::Identity();
   lib::Vector3 half_m = lib::Vector3::Zero();  // box: padded half sizes
