@@ -75,6 +75,73 @@ double aabb_gap(const lib::Vector3& lo1, const lib::Vector3& hi1, const lib::Vec
 // Rounding allowance (m) taken off every distance bound of free_stretch.
 constexpr double kBoundSlack_m = 1e-9;
 
+// An attached body's shape posed in W for one check, grown by grow_m.
+struct PosedShape {
+  CollisionObject::Shape shape = CollisionObject::Shape::kBox;
+  detail::Obb obb;            // the box, or the cylinder's or the sphere's bounding box
+  detail::Cylinder cylinder;  // kCylinder
+  double radius_m = 0.0;      // kSphere
+  lib::Vector3 lo;            // world AABB
+  lib::Vector3 hi;
+};
+
+PosedShape pose_shape(const CollisionObject& o, const lib::Isometry3& X_WO, double grow_m) noexcept {
+  PosedShape s;
+  s.shape = o.shape;
+  const lib::Vector3 c = X_WO.translation();
+  switch (o.shape) {
+    case CollisionObject::Shape::kBox: s.obb = {c, X_WO.linear(), 0.5 * o.size_m.array() + grow_m}; break;
+    case CollisionObject::Shape::kCylinder:
+      s.cylinder = {c, X_WO.linear().col(2), o.radius_m + grow_m, 0.5 * o.length_m + grow_m};
+      s.obb = {c, X_WO.linear(), lib::Vector3(s.cylinder.radius_m, s.cylinder.radius_m, s.cylinder.half_length_m)};
+      break;
+    case CollisionObject::Shape::kSphere:
+      s.radius_m = o.radius_m + grow_m;
+      s.obb = {c, lib::Matrix3::Identity(), lib::Vector3::Constant(s.radius_m)};
+      break;
+  }
+  const lib::Vector3 extent = s.obb.R.cwiseAbs() * s.obb.half_m;
+  s.lo = c - extent;
+  s.hi = c + extent;
+  return s;
+}
+
+bool shape_obb_overlap(const PosedShape& s, const detail::Obb& box) noexcept {
+  switch (s.shape) {
+    case CollisionObject::Shape::kBox: return detail::obb_obb_overlap(s.obb, box);
+    case CollisionObject::Shape::kSphere: return detail::obb_sphere_overlap(box, s.obb.center, s.radius_m);
+    case CollisionObject::Shape::kCylinder: return detail::obb_cylinder_overlap(box, s.cylinder);
+  }
+  return true;
+}
+
+bool shape_capsule_overlap(const PosedShape& s, const detail::Capsule& capsule) noexcept {
+  switch (s.shape) {
+    case CollisionObject::Shape::kBox: return detail::capsule_obb_overlap(capsule, s.obb);
+    case CollisionObject::Shape::kSphere: return detail::capsule_sphere_overlap(capsule, s.obb.center, s.radius_m);
+    case CollisionObject::Shape::kCylinder: return detail::capsule_cylinder_overlap(capsule, s.cylinder);
+  }
+  return true;
+}
+
+// Against a collision object of the scene. A cylinder against a cylinder is tested by the
+// attached one's bounding box (conservative: no cylinder-cylinder test here).
+bool shape_object_overlap(const PosedShape& s, const CollisionObject& o, const detail::Obb& o_obb) noexcept {
+  switch (o.shape) {
+    case CollisionObject::Shape::kBox: return shape_obb_overlap(s, o_obb);
+    case CollisionObject::Shape::kSphere:  // a ball is a capsule of no length
+      return shape_capsule_overlap(s, detail::Capsule{o_obb.center, o_obb.center, o.radius_m});
+    case CollisionObject::Shape::kCylinder: {
+      const detail::Cylinder cylinder{o.X_WO.translation(), o.X_WO.linear().col(2), o.radius_m, 0.5 * o.length_m};
+      if (s.shape == CollisionObject::Shape::kSphere) {
+        return detail::capsule_cylinder_overlap(detail::Capsule{s.obb.center, s.obb.center, s.radius_m}, cylinder);
+      }
+      return detail::obb_cylinder_overlap(s.obb, cylinder);
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 struct CollisionChecker::Impl {
@@ -322,6 +389,57 @@ struct CollisionChecker::Impl {
     }
     return -1;
   }
+  // Attached bodies (attached_body.hpp) with what the checks need of them.
+  struct Attached {
+    AttachedBody body;
+    std::array<bool, kMaxBodies> allowed{};     // per arm body: contact allowed
+    JointVector sweep_m = JointVector::Zero();  // as body_sweep_m, for the attached shape
+  };
+  std::vector<Attached> attached;
+
+  // sweep_radius_m over the arm's bodies and the attached ones.
+  void update_sweep_radius() noexcept {
+    sweep_radius_m.setZero();
+    for (const JointVector& s : body_sweep_m) sweep_radius_m = sweep_radius_m.cwiseMax(s);
+    for (const Attached& a : attached) sweep_radius_m = sweep_radius_m.cwiseMax(a.sweep_m);
+  }
+
+  // The first contact of an attached body: an arm body it may not touch, a collision object,
+  // the octree. extra_m[n + k] grows attached body k (n arm bodies; null: none).
+  CheckResult check_attached(const JointVector& q, const double* extra_m,
+                             const std::array<PosedBody, kMaxBodies>& posed) const noexcept {
+    LinkPoses X_WL;
+    robot.link_poses(q, X_WL, robot.X_WB());
+    const std::size_t n = model.bodies.size();
+    for (std::size_t k = 0; k < attached.size(); ++k) {
+      const Attached& a = attached[k];
+      const double grow = model.padding_m + (extra_m != nullptr ? extra_m[n + k] : 0.0);
+      const PosedShape s = pose_shape(a.body.object, X_WL[static_cast<std::size_t>(a.body.link)] * a.body.X_LO, grow);
+      const int index = static_cast<int>(k);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (a.allowed[i] || !aabb_overlap(s.lo, s.hi, posed[i].lo, posed[i].hi)) continue;
+        const bool hit = model.bodies[i].shape == CollisionBody::Shape::kCapsule
+                             ? shape_capsule_overlap(s, posed[i].capsule)
+                             : shape_obb_overlap(s, posed[i].box);
+        if (hit) return {StateVerdict::kSelfCollision, static_cast<int>(i), -1, index};
+      }
+      for (std::size_t o = 0; o < obstacles.size(); ++o) {
+        const StaticObstacle& obstacle = obstacles[o];
+        if (aabb_overlap(s.lo, s.hi, obstacle.aabb_W.min(), obstacle.aabb_W.max()) &&
+            shape_object_overlap(s, obstacle.object, obstacle.obb)) {
+          return {StateVerdict::kStaticObstacle, -1, static_cast<int>(o), index};
+        }
+      }
+      const auto hits_cube = [&s](const lib::Vector3& lo, const lib::Vector3& hi) {
+        return shape_obb_overlap(s, detail::Obb{0.5 * (lo + hi), lib::Matrix3::Identity(), 0.5 * (hi - lo)});
+      };
+      if (has_octree && aabb_overlap(s.lo, s.hi, occupied_lo, occupied_hi) && octree_hits(s.lo, s.hi, hits_cube)) {
+        return {StateVerdict::kOctree, -1, -1, index};
+      }
+    }
+    return {};
+  }
+
   mutable std::atomic<std::uint64_t> checks{0};  // atomics: safe to bump from const checks
   mutable std::atomic<std::uint64_t> collisions{0};
 
@@ -392,8 +510,10 @@ struct CollisionChecker::Impl {
   // Descent of the octomap tree below one grid cell, pruning subtrees that are not occupied or
   // that the body does not touch. An explicit stack (7 siblings per level at most) keeps it
   // allocation-free.
-  bool subtree_collides(int i, const PosedBody& p, const octomap::OcTreeNode* root,
-                        const lib::Vector3& root_center, double root_half) const noexcept {
+  // hits(lo, hi): whether the shape (inside the box body_lo..body_hi) meets that cube.
+  template <typename HitsCube>
+  bool subtree_hits(const lib::Vector3& body_lo, const lib::Vector3& body_hi, const HitsCube& hits,
+                    const octomap::OcTreeNode* root, const lib::Vector3& root_center, double root_half) const noexcept {
     using Node = octomap::OcTreeNode;
     struct Entry {
       const Node* node;
@@ -409,8 +529,8 @@ struct CollisionChecker::Impl {
       if (e.node->getLogOdds() < occupied_log_odds) continue;  // inner value = max of children
       const lib::Vector3 lo = e.center.array() - e.half_m;
       const lib::Vector3 hi = e.center.array() + e.half_m;
-      if (!aabb_overlap(lo, hi, p.lo, p.hi)) continue;
-      if (!body_hits_aabb(i, p, lo, hi)) continue;
+      if (!aabb_overlap(lo, hi, body_lo, body_hi)) continue;
+      if (!hits(lo, hi)) continue;
       if (!tree.nodeHasChildren(e.node)) return true;  // an occupied leaf the body touches
       const double child_half = 0.5 * e.half_m;
       for (unsigned c = 0; c < 8; ++c) {
@@ -425,10 +545,15 @@ struct CollisionChecker::Impl {
   }
 
   bool octree_collides(int i, const PosedBody& p) const noexcept {
-    const Eigen::Vector3i lo = ((p.lo / cell_m).array().floor().cast<int>() - grid_origin.array())
-                                   .max(0);
-    const Eigen::Vector3i hi = ((p.hi / cell_m).array().floor().cast<int>() - grid_origin.array())
-                                   .min(grid_size.array() - 1);
+    return octree_hits(p.lo, p.hi,
+                       [&](const lib::Vector3& lo, const lib::Vector3& hi) { return body_hits_aabb(i, p, lo, hi); });
+  }
+
+  template <typename HitsCube>
+  bool octree_hits(const lib::Vector3& body_lo, const lib::Vector3& body_hi, const HitsCube& hits) const noexcept {
+    const Eigen::Vector3i lo = ((body_lo / cell_m).array().floor().cast<int>() - grid_origin.array()).max(0);
+    const Eigen::Vector3i hi =
+        ((body_hi / cell_m).array().floor().cast<int>() - grid_origin.array()).min(grid_size.array() - 1);
     for (int z = lo.z(); z <= hi.z(); ++z) {
       for (int y = lo.y(); y <= hi.y(); ++y) {
         for (int x = lo.x(); x <= hi.x(); ++x) {
@@ -436,7 +561,7 @@ struct CollisionChecker::Impl {
           if (node == nullptr) continue;
           const lib::Vector3 center =
               (Eigen::Vector3i(x, y, z) + grid_origin).cast<double>().array() * cell_m + 0.5 * cell_m;
-          if (subtree_collides(i, p, node, center, 0.5 * cell_m)) return true;
+          if (subtree_hits(body_lo, body_hi, hits, node, center, 0.5 * cell_m)) return true;
         }
       }
     }
@@ -542,12 +667,91 @@ std::size_t CollisionChecker::static_obstacle_count() const noexcept {
   return impl_->obstacles.size();
 }
 
+lib::Status CollisionChecker::attach(const AttachedBody& body) {
+  Impl& m = *impl_;
+  CGRASP_RETURN_IF_ERROR(body.validate(m.model));
+  const auto same_name = [&body](const Impl::Attached& a) { return a.body.object.name == body.object.name; };
+  const auto existing = std::find_if(m.attached.begin(), m.attached.end(), same_name);
+  const std::size_t count = m.model.bodies.size() + m.attached.size() + (existing == m.attached.end() ? 1 : 0);
+  if (count > static_cast<std::size_t>(kMaxBodies)) {
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "attached body '%s': the checker holds at most %d bodies",
+                           body.object.name.c_str(), kMaxBodies);
+  }
+  Impl::Attached a;
+  a.body = body;
+  for (const std::string& name : body.allowed_contacts) a.allowed[static_cast<std::size_t>(m.model.find(name))] = true;
+  // The corners of the shape's bounding box on the link bound how far it moves per joint.
+  const PosedShape s = pose_shape(body.object, body.X_LO, m.model.padding_m);
+  std::vector<lib::Vector3> corners;
+  const lib::Vector3 h = s.obb.half_m;
+  for (int k = 0; k < 8; ++k) {
+    corners.push_back(s.obb.center + s.obb.R * lib::Vector3((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(),
+                                                            (k & 4) ? h.z() : -h.z()));
+  }
+  LinkPoses X_BL;
+  m.robot.link_poses(JointVector::Zero(), X_BL);
+  a.sweep_m = m.axis_distance_bounds(X_BL, body.link, corners, 0.0);
+  if (existing != m.attached.end()) {
+    *existing = std::move(a);
+  } else {
+    m.attached.push_back(std::move(a));
+  }
+  m.update_sweep_radius();
+  return lib::Status::ok_status();
+}
+
+lib::Result<CollisionObject> CollisionChecker::detach(std::string_view name, const JointVector& q) {
+  Impl& m = *impl_;
+  const auto found = std::find_if(m.attached.begin(), m.attached.end(),
+                                  [name](const Impl::Attached& a) { return a.body.object.name == name; });
+  if (found == m.attached.end()) {
+    return lib::make_error(lib::ErrorCode::kNotFound, "detach: no attached body '%.*s'",
+                           static_cast<int>(std::min<std::size_t>(name.size(), 64)), name.data());
+  }
+  if (!q.allFinite()) {
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "detach '%s': the joint state is not finite",
+                           found->body.object.name.c_str());
+  }
+  CollisionObject placed = found->body.in_world(m.robot, q);
+  CGRASP_RETURN_IF_ERROR(add_object(placed));
+  m.attached.erase(found);
+  m.update_sweep_radius();
+  return placed;
+}
+
+std::size_t CollisionChecker::attached_count() const noexcept { return impl_->attached.size(); }
+
+const AttachedBody& CollisionChecker::attached(std::size_t k) const noexcept {
+  CGRASP_INVARIANT(k < impl_->attached.size(), "attached body index out of range");
+  return impl_->attached[k].body;
+}
+
+std::string describe(const CollisionChecker& checker, const CheckResult& result) {
+  if (result.free()) return to_string(result.verdict);
+  const std::vector<CollisionBody>& bodies = checker.model().bodies;
+  const auto body_name = [&bodies](int i) { return bodies[static_cast<std::size_t>(i)].name; };
+  std::string s = result.attached >= 0
+                      ? "attached '" + checker.attached(static_cast<std::size_t>(result.attached)).object.name + "'"
+                  : result.body >= 0 ? body_name(result.body)
+                                     : std::string("the arm");
+  s += ' ';
+  s += to_string(result.verdict);
+  const int with = result.attached >= 0 ? result.body : result.other;
+  if (result.verdict == StateVerdict::kSelfCollision && with >= 0) s += " with " + body_name(with);
+  if (result.verdict == StateVerdict::kStaticObstacle && result.other >= 0) {
+    s += " '" + checker.object(static_cast<std::size_t>(result.other)).name + "'";
+  }
+  return s;
+}
+
 CheckResult CollisionChecker::check(const JointVector& q) const noexcept { return impl_->check(q, nullptr); }
 
 bool CollisionChecker::is_free_within(const JointVector& q, const JointVector& reach_rad) const noexcept {
   if (!reach_rad.allFinite() || reach_rad.minCoeff() < 0.0) return false;
   std::array<double, kMaxBodies> extra;
-  for (std::size_t i = 0; i < impl_->body_sweep_m.size(); ++i) extra[i] = impl_->body_sweep_m[i].dot(reach_rad);
+  const std::size_t n = impl_->body_sweep_m.size();
+  for (std::size_t i = 0; i < n; ++i) extra[i] = impl_->body_sweep_m[i].dot(reach_rad);
+  for (std::size_t k = 0; k < impl_->attached.size(); ++k) extra[n + k] = impl_->attached[k].sweep_m.dot(reach_rad);
   return impl_->check(q, extra.data()).free();
 }
 
@@ -596,6 +800,7 @@ CheckResult CollisionChecker::Impl::check(const JointVector& q, const double* ex
         r = {StateVerdict::kOctree, i, -1};
       }
     }
+    if (r.free() && !m.attached.empty()) r = m.check_attached(q, extra_m, posed);
   }
   if (!r.free()) m.collisions.fetch_add(1, std::memory_order_relaxed);
   return r;
@@ -615,6 +820,8 @@ bool CollisionChecker::has_clearance() const noexcept { return !impl_->clearance
 double CollisionChecker::free_stretch(const JointVector& q, const JointVector& delta_rad, double cap,
                                       double floor) const noexcept {
   const Impl& m = *impl_;
+  // No stretch bounds for attached bodies: the exact verdict alone.
+  if (!m.attached.empty()) return m.check(q, nullptr).free() ? 0.0 : -1.0;
   m.checks.fetch_add(1, std::memory_order_relaxed);
   const auto collided = [&m]() {
     m.collisions.fetch_add(1, std::memory_order_relaxed);

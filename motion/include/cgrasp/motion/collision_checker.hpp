@@ -26,12 +26,15 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "cgrasp/lib/frames.hpp"
 #include "cgrasp/lib/result.hpp"
+#include "cgrasp/motion/attached_body.hpp"
 #include "cgrasp/motion/collision_model.hpp"
 #include "cgrasp/motion/collision_object.hpp"
 #include "cgrasp/motion/joint_types.hpp"
@@ -76,8 +79,16 @@ struct CheckResult {
   StateVerdict verdict = StateVerdict::kFree;
   int body = -1;   // the arm body involved (index into CollisionModel::bodies)
   int other = -1;  // the other body for self collision, the static obstacle index otherwise
+  // The attached body involved (index into the checker's attached bodies), else -1. With it,
+  // body is the arm body it meets (kSelfCollision) or -1.
+  int attached = -1;
   [[nodiscard]] bool free() const noexcept { return verdict == StateVerdict::kFree; }
 };
+
+class CollisionChecker;
+// The verdict as a phrase naming what meets what: "fingers against a static obstacle 'table'",
+// "attached 'target' in self-collision with wrist_1", "free". Allocates.
+[[nodiscard]] std::string describe(const CollisionChecker& checker, const CheckResult& result);
 
 class CollisionChecker {
  public:
@@ -106,6 +117,20 @@ class CollisionChecker {
   [[nodiscard]] std::size_t static_obstacle_count() const noexcept;
   // Object k (k < static_obstacle_count(), else abort).
   [[nodiscard]] const CollisionObject& object(std::size_t k) const noexcept;
+
+  // Attached bodies (attached_body.hpp; init time, not thread-safe, allocates): body moves with
+  // its link in every check that follows (check, is_valid, is_free_within, displacement_bound_m
+  // and sweep_radius_m grow to cover it; free_stretch then certifies no stretch: 0 or -1).
+  // A body of a name already attached replaces it. kInvalidArgument: body.validate(model()),
+  // or more bodies than the checker holds (arm and attached bodies together).
+  lib::Status attach(const AttachedBody& body);
+  // Detaches the body of that name where it is at q: it stays in the world as collision object
+  // in_world(q) (returned), checked like add_object's. kNotFound for no such body,
+  // kInvalidArgument for a q that is not finite.
+  lib::Result<CollisionObject> detach(std::string_view name, const JointVector& q);
+  [[nodiscard]] std::size_t attached_count() const noexcept;
+  // Attached body k (k < attached_count(), else abort).
+  [[nodiscard]] const AttachedBody& attached(std::size_t k) const noexcept;
 
   // True when q is finite, within the limits and collision free. Const, thread-safe, no heap.
   [[nodiscard]] bool is_valid(const JointVector& q) const noexcept;
@@ -146,7 +171,8 @@ class CollisionChecker {
   [[nodiscard]] double free_stretch(const JointVector& q, const JointVector& delta_rad, double cap,
                                     double floor = 0.0) const noexcept;
 
-  // Baseline: the same question answered with plain fcl::collide, no culling.
+  // Baseline: the same question answered with plain fcl::collide, no culling (for the arm's
+  // bodies: attached bodies are not part of it).
   [[nodiscard]] bool is_valid_plain_fcl(const JointVector& q) const;
   [[nodiscard]] CheckResult check_plain_fcl(const JointVector& q) const;
 
