@@ -20,6 +20,8 @@ struct ViewOps {
   std::function<bool(const JointVector&, const JointVector&)> segment_free;
   // Why none of solutions[0, n) of the `what` pose is valid (called when none is).
   std::function<Status(const IkSolutions& solutions, int n, const char* what)> explain;
+  // What meets what at the first invalid state of the segment a-b ("" when none is known).
+  std::function<std::string(const JointVector& a, const JointVector& b)> segment_contact;
 };
 
 // kNoSolution with the verdict counts (map, collision objects, self) over the n solutions and, for one that meets the
@@ -39,9 +41,16 @@ Status explain_with_checker(const GraspCheckView& view, const IkSolutions& solut
     }
   }
   const CollisionModel& model = view.checker->model();
-  const char* body = shown_why.body >= 0 ? model.bodies[static_cast<std::size_t>(shown_why.body)].name.c_str() : "-";
+  const std::string attached =
+      shown_why.attached >= 0
+          ? "attached '" + view.checker->attached(static_cast<std::size_t>(shown_why.attached)).object.name + "'"
+          : std::string();
+  const char* body = shown_why.attached >= 0 ? attached.c_str()
+                     : shown_why.body >= 0   ? model.bodies[static_cast<std::size_t>(shown_why.body)].name.c_str()
+                                             : "-";
   std::string contact;
-  if (view.describe_contact && shown_why.verdict == StateVerdict::kOctree && shown_why.body >= 0) {
+  if (view.describe_contact && shown_why.verdict == StateVerdict::kOctree && shown_why.body >= 0 &&
+      shown_why.attached < 0) {
     contact = ": " + view.describe_contact(solutions[static_cast<std::size_t>(shown)], shown_why);
   }
   if (shown_why.verdict == StateVerdict::kStaticObstacle && shown_why.other >= 0) {
@@ -76,9 +85,9 @@ struct DistanceOutcome {
 };
 
 DistanceOutcome goals_at(const RobotModel& robot, const ViewOps& transit, const ViewOps& approach_view,
-                         const JointVector& start, const lib::Isometry3& X_WT, const GraspApproach& a,
-                         std::span<const JointVector> grasp_q, std::span<const JointVector> lift_q,
-                         double distance_m) {
+                         const ViewOps& lift_view, const JointVector& start, const lib::Isometry3& X_WT,
+                         const GraspApproach& a, std::span<const JointVector> grasp_q,
+                         std::span<const JointVector> lift_q, double distance_m) {
   DistanceOutcome out;
   const lib::Isometry3 X_BW = robot.X_WB().inverse();
   const lib::Isometry3 X_WT_pre = X_WT * Eigen::Translation3d(0, 0, -distance_m);
@@ -90,6 +99,7 @@ DistanceOutcome goals_at(const RobotModel& robot, const ViewOps& transit, const 
   }
   const bool lifting = a.lift_height_m > 0.0;
   int pre_free = 0, no_branch = 0, approach_hits = 0, deviating = 0, no_lift = 0;
+  std::string lift_contact;  // of the first branch without a free lift: what its nearest lift meets
   for (int i = 0; i < n_pre; ++i) {
     const JointVector& p = pre_q[static_cast<std::size_t>(i)];
     if (!transit.valid(p)) continue;
@@ -112,9 +122,13 @@ DistanceOutcome goals_at(const RobotModel& robot, const ViewOps& transit, const 
     const JointVector* l = g;
     if (lifting) {
       l = nearest_on_branch(lift_q, *g, a.max_branch_jump_rad,
-                            [&](const JointVector& q) { return approach_view.segment_free(*g, q); });
+                            [&](const JointVector& q) { return lift_view.segment_free(*g, q); });
       if (l == nullptr) {
-        ++no_lift;
+        if (no_lift++ == 0 && lift_view.segment_contact) {
+          const JointVector* nearest =
+              nearest_on_branch(lift_q, *g, a.max_branch_jump_rad, [](const JointVector&) { return true; });
+          if (nearest != nullptr) lift_contact = lift_view.segment_contact(*g, *nearest);
+        }
         continue;
       }
     }
@@ -127,15 +141,18 @@ DistanceOutcome goals_at(const RobotModel& robot, const ViewOps& transit, const 
     out.why = transit.explain(pre_q, n_pre, what);
     return out;
   }
+  if (!lift_contact.empty()) lift_contact = ": " + lift_contact;
   out.why = make_error(ErrorCode::kNoSolution,
                        "grasp: %.3f m pre-grasp: %d free IK solutions, none with a free straight approach%s "
-                       "(%d other branch, %d approach collides, %d approach bends, %d no free lift)",
-                       distance_m, pre_free, lifting ? " and lift" : "", no_branch, approach_hits, deviating, no_lift);
+                       "(%d other branch, %d approach collides, %d approach bends, %d no free lift%s)",
+                       distance_m, pre_free, lifting ? " and lift" : "", no_branch, approach_hits, deviating, no_lift,
+                       lift_contact.c_str());
   return out;
 }
 
 lib::Result<GraspGoals> find_goals(const RobotModel& robot, const ViewOps& transit, const ViewOps& approach_view,
-                                   const JointVector& start, const lib::Isometry3& X_WT, const GraspApproach& a) {
+                                   const ViewOps& lift_view, const JointVector& start, const lib::Isometry3& X_WT,
+                                   const GraspApproach& a) {
   if (!X_WT.matrix().allFinite()) return make_error(ErrorCode::kInvalidArgument, "grasp: pose is not finite");
   CGRASP_RETURN_IF_ERROR(lib::rigid_transform_from_matrix(X_WT.matrix()).status());
   if (a.pre_grasp_distances_m.empty()) {
@@ -166,6 +183,8 @@ lib::Result<GraspGoals> find_goals(const RobotModel& robot, const ViewOps& trans
   if (grasp_q.empty()) return approach_view.explain(grasp_all, n_grasp, "grasp");
   std::vector<JointVector> lift_q;
   if (a.lift_height_m > 0.0) {
+    // The lift's end states are the lift view's (which holds what the hand carries); with none
+    // valid the failure says what meets what.
     IkSolutions lift_all;
     const lib::Isometry3 X_WT_lift = Eigen::Translation3d(0, 0, a.lift_height_m) * X_WT;
     const int n_lift = robot.inverse_kinematics(X_BW * X_WT_lift, lift_all, start);
@@ -175,13 +194,15 @@ lib::Result<GraspGoals> find_goals(const RobotModel& robot, const ViewOps& trans
     }
     for (int i = 0; i < n_lift; ++i) {
       const JointVector& q = lift_all[static_cast<std::size_t>(i)];
-      if (approach_view.valid(q)) lift_q.push_back(q);
+      if (lift_view.valid(q)) lift_q.push_back(q);
     }
+    if (lift_q.empty()) return lift_view.explain(lift_all, n_lift, "lift");
   }
 
   Status first_why;
   for (double distance_m : a.pre_grasp_distances_m) {
-    DistanceOutcome at = goals_at(robot, transit, approach_view, start, X_WT, a, grasp_q, lift_q, distance_m);
+    DistanceOutcome at =
+        goals_at(robot, transit, approach_view, lift_view, start, X_WT, a, grasp_q, lift_q, distance_m);
     if (!at.goals.empty()) return GraspGoals{std::move(at.goals), distance_m};
     if (first_why.ok()) first_why = at.why;
   }
@@ -196,6 +217,14 @@ ViewOps checker_ops(const GraspCheckView& v, double segment_step_m) {
     return segment_free(*checker, a, b, segment_step_m);
   };
   o.explain = [&v](const IkSolutions& s, int n, const char* what) { return explain_with_checker(v, s, n, what); };
+  o.segment_contact = [checker, segment_step_m](const JointVector& a, const JointVector& b) {
+    const int n = std::max(1, static_cast<int>(std::ceil(checker->displacement_bound_m(a, b) / segment_step_m)));
+    for (int i = 0; i <= n; ++i) {
+      const CheckResult why = checker->check(a + (b - a) * (static_cast<double>(i) / n));
+      if (!why.free()) return describe(*checker, why);
+    }
+    return std::string();
+  };
   return o;
 }
 
@@ -263,7 +292,7 @@ lib::Result<GraspMotion> plan_to_grasp(Planner& planner, const RobotModel& robot
   view.explain = [](const IkSolutions&, int n, const char* what) {
     return make_error(ErrorCode::kInvalidArgument, "grasp: %s in collision for all %d IK solutions", what, n);
   };
-  CGRASP_ASSIGN_OR_RETURN(GraspGoals goals, find_goals(robot, view, view, start, X_WT, approach));
+  CGRASP_ASSIGN_OR_RETURN(GraspGoals goals, find_goals(robot, view, view, view, start, X_WT, approach));
   return plan_to_grasp_goals(planner, goals, start, options);
 }
 
@@ -271,8 +300,10 @@ lib::Result<GraspGoals> find_grasp_goals(const RobotModel& robot, const GraspMot
                                          const JointVector& start, const lib::Isometry3& X_WT,
                                          const GraspApproach& approach) {
   CGRASP_RETURN_IF_ERROR(check_views(views));
+  const GraspCheckView& lift = views.lift.checker != nullptr ? views.lift : views.approach;
   return find_goals(robot, checker_ops(views.transit, views.segment_step_m),
-                    checker_ops(views.approach, views.segment_step_m), start, X_WT, approach);
+                    checker_ops(views.approach, views.segment_step_m), checker_ops(lift, views.segment_step_m), start,
+                    X_WT, approach);
 }
 
 lib::Result<GraspMotion> plan_to_grasp(Planner& planner, const RobotModel& robot, const GraspMotionViews& views,

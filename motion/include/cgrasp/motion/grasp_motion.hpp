@@ -86,7 +86,11 @@ struct GraspMotionViews {
   // The checker the planner's validity function answers with (the same verdicts): pre-grasp
   // states are checked with it and its verdicts explain failures. Required.
   GraspCheckView transit;
-  GraspCheckView approach;  // the approach segment, the grasp state and the lift. Required.
+  GraspCheckView approach;  // the approach segment and the grasp state (the lift too, without lift). Required.
+  // Optional: the lift's states and segment, e.g. a checker carrying the object in the hand
+  // (attached_body.hpp); the approach's checker when null. A lift it refuses is named in the
+  // failure with what meets what there (describe()).
+  GraspCheckView lift;
   double segment_step_m = 0.02;  // > 0: no arm point moves further between checked states
 };
 
