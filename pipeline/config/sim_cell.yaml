@@ -70,6 +70,9 @@ pick:
   lift_height_m: 0.10
   close_force_n: 20
   target_margin_m: 0.01
+  # The lift is checked with the target's box held by the tool (docs/pipeline.md, "The object
+  # in the hand"); false: with the hand empty.
+  attach_target: true
   # Certified free stretches in the planner's motion validation, from a clearance grid of the
   # transit view built for every map (motion/planner.hpp, CollisionChecker::build_clearance).
   # Off: building the grid per frame costs more than the stretches save here (docs/pipeline.md).

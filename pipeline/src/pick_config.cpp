@@ -72,13 +72,13 @@ lib::Status read_pick_config(lib::ConfigReader& r, PickConfig& c) {
        },
        false)
       .optional("overrun_policy", policy)
-      .check(policy == "abort" || policy == "keep_best_so_far", "overrun_policy",
-             "must be abort or keep_best_so_far")
+      .check(policy == "abort" || policy == "keep_best_so_far", "overrun_policy", "must be abort or keep_best_so_far")
       .optional_in("pregrasp_distances_m", c.pregrasp_distances_m, 1e-3, 1.0)
       .optional_in("lift_height_m", c.lift_height_m, 0.0, 2.0)
       .optional_in("close_force_n", c.close_force_n, 0.1, 1000.0)
       .optional_in("target_margin_m", c.target_margin_m, 0.0, 1.0)
       .optional("target_shadow", c.target_shadow)
+      .optional("attach_target", c.attach_target)
       .optional("grasp_crop_to_workspace", c.grasp_crop_to_workspace)
       .optional_in("grasp_crop_margin_m", c.grasp_crop_margin_m, 0.0, 1.0)
       .optional_in("simplify_time_limit_s", c.simplify_time_limit_s, 0.0, 60.0)

@@ -172,12 +172,14 @@ struct SimCell::Impl {
       replay.X_CF = placement->X_CF();
       camera = std::make_unique<hal::PcdReplay>(replay);
     } else {
-      if (input.kind && input.clutter) {
-        return Status(ErrorCode::kInvalidArgument, "sim_cell: a scene is either of one object kind or a clutter");
+      if (int(input.kind.has_value()) + int(input.clutter.has_value()) + int(input.object.has_value()) > 1) {
+        return Status(ErrorCode::kInvalidArgument,
+                      "sim_cell: a scene is of one object kind, a clutter or one object's truth, not several");
       }
-      auto s = input.clutter ? hal::sim::make_clutter_scene(input.seed, *input.clutter)
-               : input.kind  ? hal::sim::make_scene(*input.kind, input.seed)
-                             : hal::sim::make_named_scene(input.scene_name);
+      auto s = input.object    ? hal::sim::build_scene(*input.object)
+               : input.clutter ? hal::sim::make_clutter_scene(input.seed, *input.clutter)
+               : input.kind    ? hal::sim::make_scene(*input.kind, input.seed)
+                               : hal::sim::make_named_scene(input.scene_name);
       if (!s.ok()) return s.status();
       scene.emplace(std::move(s).value());
       for (const hal::sim::SceneObject& object : scene->objects()) {

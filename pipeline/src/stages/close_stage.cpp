@@ -1,5 +1,6 @@
 #include "cgrasp/pipeline/pick_pipeline.hpp"
 #include "cgrasp/pipeline/pick_stages.hpp"
+#include "stages/grasp_checkers.hpp"
 
 namespace cgrasp::pipeline {
 namespace {
@@ -23,7 +24,11 @@ class CloseStage final : public PickStage {
         if (s.feedback_available && !s.object_detected) {
           return Status(ErrorCode::kNoSolution, "the gripper closed without detecting the object");
         }
-        return Status::ok_status();
+        // The hand holds the target where the tool is now (detail::hold_target).
+        hal::JointState closed_at;
+        CGRASP_RETURN_IF_ERROR(parts.arm->read(closed_at));
+        const motion::RobotModel& robot = *parts.robot;
+        return detail::hold_target(context, robot.X_WB() * robot.forward_kinematics(closed_at.q_rad));
       }
     }
     return Status(ErrorCode::kTimeout, "the gripper did not finish closing within its budget");

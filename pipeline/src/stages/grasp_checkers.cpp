@@ -15,8 +15,8 @@ lib::Status build_grasp_checkers(PickContext& context) {
   // Each checker walks the map's leaves at creation: keep them while their views are of the
   // world's current map and target.
   const std::uint64_t now = parts.world->generation();
-  if (m.checker && m.approach_checker && m.transit_view && m.approach_view && m.transit_view->map_generation == now &&
-      m.approach_view->map_generation == now) {
+  if (m.checker && m.approach_checker && m.lift_checker && m.transit_view && m.approach_view &&
+      m.transit_view->map_generation == now && m.approach_view->map_generation == now) {
     return lib::Status::ok_status();
   }
   m.transit_view =
@@ -27,14 +27,27 @@ lib::Status build_grasp_checkers(PickContext& context) {
   if (!transit.ok()) return transit.status();
   auto approach = motion::CollisionChecker::create(*parts.robot, *parts.collision_model, m.approach_view);
   if (!approach.ok()) return approach.status();
+  auto lift = motion::CollisionChecker::create(*parts.robot, *parts.collision_model, m.approach_view);
+  if (!lift.ok()) return lift.status();
   // The cell's known solids, exactly, in both views (the table, fixtures).
   for (const motion::CollisionObject& object : parts.collision_objects) {
     CGRASP_RETURN_IF_ERROR(transit->add_object(object));
     CGRASP_RETURN_IF_ERROR(approach->add_object(object));
+    CGRASP_RETURN_IF_ERROR(lift->add_object(object));
   }
   m.checker.emplace(std::move(transit).value());
   m.approach_checker.emplace(std::move(approach).value());
+  m.lift_checker.emplace(std::move(lift).value());
   return lib::Status::ok_status();
+}
+
+lib::Status hold_target(PickContext& context, const lib::Isometry3& X_WT) {
+  PickPlanningState& m = context.planning;
+  if (!context.config.attach_target || !context.target_W || !m.lift_checker) return lib::Status::ok_status();
+  CGRASP_ASSIGN_OR_RETURN(motion::AttachedBody held,
+                          motion::AttachedBody::held_by_tool(*context.parts.robot, *context.target_W, X_WT,
+                                                             context.config.held_object_contacts));
+  return m.lift_checker->attach(held);
 }
 
 motion::GraspMotionViews grasp_motion_views(PickContext& context) {
@@ -49,6 +62,9 @@ motion::GraspMotionViews grasp_motion_views(PickContext& context) {
   motion::GraspMotionViews views;
   views.transit = {&*m.checker, contact_in(*m.transit_view)};
   views.approach = {&*m.approach_checker, contact_in(*m.approach_view)};
+  if (context.config.attach_target && context.target_W && m.lift_checker) {
+    views.lift = {&*m.lift_checker, contact_in(*m.approach_view)};
+  }
   views.segment_step_m = m.segment_step_m;
   return views;
 }

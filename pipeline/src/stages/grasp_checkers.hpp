@@ -12,14 +12,21 @@
 
 namespace cgrasp::pipeline::detail {
 
-// context.planning's checker (transit) and approach_checker, and their views, over the world's
-// current map and target (kept when they already are), each with the cell's collision objects
-// (PickParts::collision_objects).
+// context.planning's checker (transit), approach_checker and lift_checker, and their views,
+// over the world's current map and target (kept when they already are), each with the cell's
+// collision objects (PickParts::collision_objects).
 [[nodiscard]] lib::Status build_grasp_checkers(PickContext& context);
 
 // The views over the checkers build_grasp_checkers made (valid until the next build); a failure
-// reason says what the colliding body meets in that view's map (map_contact.hpp).
+// reason says what the colliding body meets in that view's map (map_contact.hpp). The lift's view
+// is the lift checker when the target is held (hold_target), else the approach's.
 [[nodiscard]] motion::GraspMotionViews grasp_motion_views(PickContext& context);
+
+// context.target_W attached to the lift checker's tool as it is with the tool at X_WT (the
+// grasp), replacing the one held before, touching PickConfig::held_object_contacts; nothing when
+// the config does not attach or the grasp stage gave no target shape. The attach's
+// kInvalidArgument otherwise (a contact the robot has no body for). Allocates.
+[[nodiscard]] lib::Status hold_target(PickContext& context, const lib::Isometry3& X_WT);
 
 // The pick's approach request: the config's pre-grasp distances and lift height.
 [[nodiscard]] motion::GraspApproach grasp_approach(const PickConfig& config);

@@ -1,3 +1,8 @@
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "cgrasp/motion/collision_checker.hpp"
 #include "cgrasp/motion/grasp_motion.hpp"
 #include "cgrasp/motion/time_parameterization.hpp"
 #include "cgrasp/pipeline/pick_pipeline.hpp"
@@ -13,6 +18,19 @@ using lib::Status;
 // How far from the planned grasp joints the arm may have stopped for the lift to start from
 // where it is (the servo loop's tracking lag at the approach's end, milliradians).
 constexpr double kMaxGraspOffsetRad = 0.02;
+
+// kNoSolution naming what meets what at the first invalid state of the segment a-b, in the
+// steps of motion::segment_free.
+Status first_contact(const motion::CollisionChecker& checker, const motion::JointVector& a,
+                     const motion::JointVector& b, double step_m) {
+  const int n = std::max(1, static_cast<int>(std::ceil(checker.displacement_bound_m(a, b) / step_m)));
+  for (int i = 0; i <= n; ++i) {
+    const motion::CheckResult why = checker.check(a + (b - a) * (static_cast<double>(i) / n));
+    if (!why.free())
+      return lib::make_error(ErrorCode::kNoSolution, "the lift collides: %s", motion::describe(checker, why).c_str());
+  }
+  return Status::ok_status();
+}
 
 class LiftStage final : public PickStage {
  public:
@@ -35,10 +53,12 @@ class LiftStage final : public PickStage {
                              offset_rad, kMaxGraspOffsetRad);
     }
     if (offset_rad > 0.0) {
-      if (!motion::segment_free(*context.planning.approach_checker, at_grasp.q_rad, context.q_lift,
-                                context.planning.segment_step_m)) {
-        return Status(ErrorCode::kNoSolution, "the lift collides");
-      }
+      // With the target in the hand when it is held (the close stage attached it).
+      const std::optional<motion::CollisionChecker>& lift_checker = context.planning.lift_checker;
+      const motion::CollisionChecker& checker =
+          lift_checker && lift_checker->attached_count() > 0 ? *lift_checker : *context.planning.approach_checker;
+      const Status lift_free = first_contact(checker, at_grasp.q_rad, context.q_lift, context.planning.segment_step_m);
+      if (!lift_free.ok()) return lift_free;
       motion::TimeParameterizationOptions options;
       options.period_s = context.period_s;
       auto lift = motion::time_parameterize(motion::JointPath{at_grasp.q_rad, context.q_lift}, context.limits, options);

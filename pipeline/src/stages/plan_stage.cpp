@@ -87,6 +87,7 @@ class PlanStage final : public PickStage {
       options.time_limit_s = std::max(1e-3, share * ms_to_s(lib::to_ms(budget.remaining())));
       options.simplify_time_limit_s = c.simplify_time_limit_s;
       // The grasp stage's goals while they are still this candidate's, else found here.
+      CGRASP_RETURN_IF_ERROR(detail::hold_target(context, X_WT));  // the lift is checked with it in the hand
       const bool goals_hold = k < context.candidate_goals.size() &&
                               context.candidate_goals[k].X_FG.matrix() == candidates[k].X_FG.matrix() &&
                               context.candidate_goals[k].q_start == q_start;

@@ -24,6 +24,10 @@ Eigen::AlignedBox3d shadow_box_W(std::span<const Eigen::Vector3f> object_W, std:
   return box;
 }
 
+// The held object's box starts this far above the object's lowest observed point: the object
+// standing on its support does not touch it at the grasp.
+constexpr double kHeldFootClearanceM = 0.005;
+
 }  // namespace
 
 lib::Status ReachFilter::begin_object(std::span<const Eigen::Vector3f> object_F,
@@ -39,9 +43,13 @@ lib::Status ReachFilter::begin_object(std::span<const Eigen::Vector3f> object_F,
   object_W_.reserve(object_F.size());
   for (const Eigen::Vector3f& p : object_F) object_W_.push_back(X_WCf * p);
   CGRASP_RETURN_IF_ERROR(world.set_target_points(object_W_, c.target_margin_m));
-  if (c.target_shadow) {
-    CGRASP_RETURN_IF_ERROR(world.set_target_shadow_box(shadow_box_W(object_W_, unseen_F, X_WCf, c.target_margin_m)));
-  }
+  Eigen::AlignedBox3d shadow = shadow_box_W(object_W_, unseen_F, X_WCf, c.target_margin_m);
+  if (c.target_shadow) CGRASP_RETURN_IF_ERROR(world.set_target_shadow_box(shadow));
+  // What the hand will hold: the same box, from just above the object's foot.
+  shadow.min().z() = std::min(shadow.min().z() + kHeldFootClearanceM, shadow.max().z() - kHeldFootClearanceM);
+  lib::Isometry3 X_WO = lib::Isometry3::Identity();
+  X_WO.translation() = shadow.center();
+  context_.target_W = motion::CollisionObject::box("target", X_WO, shadow.sizes());
   CGRASP_RETURN_IF_ERROR(build_grasp_checkers(context_));
   if (!context_.planning.checker->is_valid(context_.arm_state.q_rad)) {
     return lib::Status(lib::ErrorCode::kFailedPrecondition, "the arm's measured joints are in collision with the map");
@@ -54,6 +62,11 @@ lib::Status ReachFilter::begin_object(std::span<const Eigen::Vector3f> object_F,
 bool ReachFilter::accepts(const grasp::Grasp& grasp) {
   const motion::JointVector& q_start = context_.arm_state.q_rad;
   const lib::Isometry3 X_WT = context_.X_WC * grasp.X_FG * context_.config.X_GT;
+  const lib::Status held = hold_target(context_, X_WT);
+  if (!held.ok()) {
+    rejections_.push_back(held);
+    return false;
+  }
   auto goals = motion::find_grasp_goals(*context_.parts.robot, views_, q_start, X_WT, approach_);
   if (!goals.ok()) {
     rejections_.push_back(goals.status());

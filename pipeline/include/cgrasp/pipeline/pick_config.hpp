@@ -5,6 +5,7 @@
 // "pick" section of a cell file (sim_cell.hpp) with lib::ConfigReader.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "cgrasp/lib/config.hpp"
@@ -38,6 +39,14 @@ struct PickConfig {
   // point) count as the object's hidden part for the planner; observed voxels there still
   // collide (world_model.hpp, set_target_shadow_box). false: unknown there counts like any other.
   bool target_shadow = true;
+  // The target in the hand (docs/pipeline.md, "The object in the hand"): the box of the target's
+  // points and unseen part (the shadow box above) is attached to the tool for the lift, so the
+  // plan stage checks the planned lift, and the lift stage the lift from the measured joints,
+  // with the object moving with the hand; it may touch the arm's bodies named in
+  // held_object_contacts (set in code; names of the robot's collision bodies). false: the lift
+  // is checked with the hand empty.
+  bool attach_target = true;
+  std::vector<std::string> held_object_contacts = {"fingers", "gripper_body"};
   // The grasp search sees only the frame's points inside the world's workspace box grown by
   // grasp_crop_margin_m (the rest set to NaN); false: the whole frame.
   bool grasp_crop_to_workspace = true;

@@ -42,6 +42,9 @@ struct PickPlanningState {
   std::optional<motion::CollisionChecker> checker;
   // The same map with the target left out: the approach, grasp and lift (grasp_motion.hpp).
   std::optional<motion::CollisionChecker> approach_checker;
+  // The approach's map with the target held by the tool (PickContext::target_W attached, its
+  // voxels left out as in the approach's): the lift, when PickConfig::attach_target.
+  std::optional<motion::CollisionChecker> lift_checker;
   std::shared_ptr<const world::OctreeCollisionView> transit_view;  // the checkers' maps
   std::shared_ptr<const world::OctreeCollisionView> approach_view;
   std::unique_ptr<motion::Planner> planner;
@@ -86,6 +89,10 @@ struct PickContext {
   // object is left); the plan stage calls it once no candidate of the current object is
   // planned to. Empty: no other object is offered.
   std::function<lib::Status(PickContext&, lib::Deadline)> next_object;
+  // grasp: the target's shape in W, a box from its lowest observed point up over its points
+  // and unseen part (the world's target shadow box), named "target": what the hand holds once
+  // the gripper closes (PickConfig::attach_target). Empty: the lift is checked with the hand empty.
+  std::optional<motion::CollisionObject> target_W;
   // plan: the joints at the grasp and at the end of the lift (report.path ends at q_grasp).
   motion::JointVector q_grasp = motion::JointVector::Zero();
   motion::JointVector q_lift = motion::JointVector::Zero();

@@ -9,14 +9,17 @@
 //                 in its order until one has a grasp whose pre-grasp, approach and lift have
 //                 free IK solutions from arm_state (motion::find_grasp_goals, inside this
 //                 stage's budget): context.candidates (those, best first) and their goals;
-//                 the object and its shadow set as the world's target; report.grasp,
+//                 the object and its shadow set as the world's target, its box as
+//                 context.target_W (held for the lift checks); report.grasp,
 //                 report.ranked_X_WG, report.X_WG/X_WT of the best reachable
 //   plan          the candidates in order until one is planned to (plan_stage.cpp):
 //                 report.path, context.q_grasp, context.q_lift, report.grasp_rank, ...
 //   parameterise  report.approach and report.lift from the path, at context.period_s
 //   execute       opens the gripper, streams report.approach            (moves hardware)
-//   close         closes the gripper until it reports the object         (moves hardware)
-//   lift          streams the lift from the measured joints, checks the hold (moves hardware)
+//   close         closes the gripper until it reports the object, then attaches
+//                 context.target_W to the lift checker's tool there       (moves hardware)
+//   lift          streams the lift from the measured joints (checked with the target held),
+//                 checks the hold                                          (moves hardware)
 #pragma once
 
 #include <memory>

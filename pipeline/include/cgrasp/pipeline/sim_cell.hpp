@@ -39,6 +39,8 @@ struct CellInput {
   std::optional<hal::sim::ObjectKind> kind;  // with seed: make_scene(kind, seed)
   // With seed: make_clutter_scene(seed, *clutter); not together with kind.
   std::optional<hal::sim::ClutterRandomization> clutter;
+  // One object of this truth on the default table (hal::sim::build_scene); alone only.
+  std::optional<hal::sim::ObjectTruth> object;
   std::uint64_t seed = 1;
   std::optional<std::filesystem::path> cloud_file;
 };
