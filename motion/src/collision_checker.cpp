@@ -433,7 +433,8 @@ struct CollisionChecker::Impl {
       const auto hits_cube = [&s](const lib::Vector3& lo, const lib::Vector3& hi) {
         return shape_obb_overlap(s, detail::Obb{0.5 * (lo + hi), lib::Matrix3::Identity(), 0.5 * (hi - lo)});
       };
-      if (has_octree && aabb_overlap(s.lo, s.hi, occupied_lo, occupied_hi) && octree_hits(s.lo, s.hi, hits_cube)) {
+      if (a.body.check_octree && has_octree && aabb_overlap(s.lo, s.hi, occupied_lo, occupied_hi) &&
+          octree_hits(s.lo, s.hi, hits_cube)) {
         return {StateVerdict::kOctree, -1, -1, index};
       }
     }

@@ -119,6 +119,10 @@ TEST(AttachedBody, MovesWithTheToolAgainstTheOctree) {
     EXPECT_EQ(describe(*checker, why), "attached 'held' against the map");
     // Straight up from the plate's side: clear of the voxels.
     EXPECT_TRUE(checker->check(moved_by(ur5.robot, {0.0, 0.0, 0.15})).free());
+    // Not tested against the map: free where it meets the voxels.
+    held->check_octree = false;
+    ASSERT_TRUE(checker->attach(*held).ok());
+    EXPECT_TRUE(checker->check(q_moved).free());
   }
 }
 

@@ -3,8 +3,8 @@
 // every check of a CollisionChecker it is attached to (CollisionChecker::attach), as MoveIt's
 // attached collision objects do.
 //
-// The body is checked against every collision object, the octree and every arm body except
-// those named in allowed_contacts (the fingers holding it, the palm it rests on): contact with
+// The body is checked against every collision object, the octree (unless check_octree is
+// false) and every arm body except those named in allowed_contacts (the fingers holding it, the palm it rests on): contact with
 // those is allowed, as MoveIt's touch links. Two attached bodies are not checked against each
 // other.
 // Frames: W world, Li the link frame (robot_model.hpp, 0..6; 6 carries the flange and the tool),
@@ -34,6 +34,9 @@ struct AttachedBody {
   lib::Isometry3 X_LO = lib::Isometry3::Identity();
   // Names of the arm's collision bodies (CollisionModel::bodies) it may touch.
   std::vector<std::string> allowed_contacts;
+  // false: not tested against the octree (collision objects and the arm's bodies only), for a
+  // body whose own region the map does not leave out exactly.
+  bool check_octree = true;
 
   // object_W (posed in W) held by the tool as it is when the tool is at X_WT: on link 6 with
   // X_LO = X_6T X_WT^-1 X_WO. kInvalidArgument for a pose X_WT that is not finite and rigid.
