@@ -106,6 +106,14 @@ lib::Result<std::unique_ptr<PickPipeline>> PickPipeline::create(const PickConfig
     known.push_back(known_object(object));
   }
   CGRASP_RETURN_IF_ERROR(impl->parts.world->set_known_objects(known));
+  // The held target's allowed contacts (hold_target attaches it for every grasp tried).
+  for (const std::string& name : config.attach_target ? config.held_object_contacts : std::vector<std::string>{}) {
+    if (impl->parts.collision_model->find(name) < 0) {
+      return lib::make_error(ErrorCode::kInvalidArgument,
+                             "pick: held_object_contacts names '%s', no body of the robot's collision model",
+                             name.c_str());
+    }
+  }
   motion::PlannerConfig planner_config = impl->parts.planner;
   planner_config.sweep_radius_m = bare->sweep_radius_m();
   planning.segment_step_m = planner_config.sweep_radius_m.norm() * planner_config.motion_resolution_rad;

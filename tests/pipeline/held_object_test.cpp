@@ -146,5 +146,16 @@ TEST(HeldObject, TheLiftIsCheckedWithTheObjectInTheHand) {
   for (const lib::Status& s : held.report.grasp_failures) std::printf("  %s\n", s.to_string().c_str());
 }
 
+TEST(HeldObject, AContactTheRobotHasNoBodyForIsRefusedAtCreate) {
+  SimCellConfig config = test_config();
+  config.pick.held_object_contacts = {"fingers", "thumb"};
+  CellInput input;
+  input.object = long_box();
+  auto cell = SimCell::create(config, input);
+  ASSERT_FALSE(cell.ok());
+  EXPECT_EQ(cell.status().code(), lib::ErrorCode::kInvalidArgument);
+  EXPECT_NE(cell.status().to_string().find("'thumb'"), std::string::npos) << cell.status().to_string();
+}
+
 }  // namespace
 }  // namespace cgrasp::pipeline

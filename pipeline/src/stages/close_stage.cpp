@@ -25,6 +25,7 @@ class CloseStage final : public PickStage {
           return Status(ErrorCode::kNoSolution, "the gripper closed without detecting the object");
         }
         // The hand holds the target where the tool is now (detail::hold_target).
+        if (!detail::holds_target(context)) return Status::ok_status();
         hal::JointState closed_at;
         CGRASP_RETURN_IF_ERROR(parts.arm->read(closed_at));
         const motion::RobotModel& robot = *parts.robot;

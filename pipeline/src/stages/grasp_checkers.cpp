@@ -41,12 +41,19 @@ lib::Status build_grasp_checkers(PickContext& context) {
   return lib::Status::ok_status();
 }
 
+bool holds_target(const PickContext& context) noexcept {
+  return context.config.attach_target && context.target_W && context.planning.lift_checker;
+}
+
 lib::Status hold_target(PickContext& context, const lib::Isometry3& X_WT) {
   PickPlanningState& m = context.planning;
-  if (!context.config.attach_target || !context.target_W || !m.lift_checker) return lib::Status::ok_status();
+  if (!holds_target(context)) return lib::Status::ok_status();
   CGRASP_ASSIGN_OR_RETURN(motion::AttachedBody held,
                           motion::AttachedBody::held_by_tool(*context.parts.robot, *context.target_W, X_WT,
                                                              context.config.held_object_contacts));
+  // Not against the map: the approach view can hold a coarse occupied leaf over the target's
+  // own place (docs/pipeline.md, "The object in the hand"), which every grasp's lift would meet.
+  held.check_octree = false;
   return m.lift_checker->attach(held);
 }
 
@@ -62,7 +69,7 @@ motion::GraspMotionViews grasp_motion_views(PickContext& context) {
   motion::GraspMotionViews views;
   views.transit = {&*m.checker, contact_in(*m.transit_view)};
   views.approach = {&*m.approach_checker, contact_in(*m.approach_view)};
-  if (context.config.attach_target && context.target_W && m.lift_checker) {
+  if (holds_target(context)) {
     views.lift = {&*m.lift_checker, contact_in(*m.approach_view)};
   }
   views.segment_step_m = m.segment_step_m;

@@ -27,6 +27,8 @@ namespace cgrasp::pipeline::detail {
 // the config does not attach or the grasp stage gave no target shape. The attach's
 // kInvalidArgument otherwise (a contact the robot has no body for). Allocates.
 [[nodiscard]] lib::Status hold_target(PickContext& context, const lib::Isometry3& X_WT);
+// Whether hold_target attaches anything in this context.
+[[nodiscard]] bool holds_target(const PickContext& context) noexcept;
 
 // The pick's approach request: the config's pre-grasp distances and lift height.
 [[nodiscard]] motion::GraspApproach grasp_approach(const PickConfig& config);

@@ -43,13 +43,13 @@ lib::Status ReachFilter::begin_object(std::span<const Eigen::Vector3f> object_F,
   object_W_.reserve(object_F.size());
   for (const Eigen::Vector3f& p : object_F) object_W_.push_back(X_WCf * p);
   CGRASP_RETURN_IF_ERROR(world.set_target_points(object_W_, c.target_margin_m));
-  Eigen::AlignedBox3d shadow = shadow_box_W(object_W_, unseen_F, X_WCf, c.target_margin_m);
-  if (c.target_shadow) CGRASP_RETURN_IF_ERROR(world.set_target_shadow_box(shadow));
+  Eigen::AlignedBox3d held = shadow_box_W(object_W_, unseen_F, X_WCf, c.target_margin_m);
+  if (c.target_shadow) CGRASP_RETURN_IF_ERROR(world.set_target_shadow_box(held));
   // What the hand will hold: the same box, from just above the object's foot.
-  shadow.min().z() = std::min(shadow.min().z() + kHeldFootClearanceM, shadow.max().z() - kHeldFootClearanceM);
+  held.min().z() = std::min(held.min().z() + kHeldFootClearanceM, held.max().z() - kHeldFootClearanceM);
   lib::Isometry3 X_WO = lib::Isometry3::Identity();
-  X_WO.translation() = shadow.center();
-  context_.target_W = motion::CollisionObject::box("target", X_WO, shadow.sizes());
+  X_WO.translation() = held.center();
+  context_.target_W = motion::CollisionObject::box("target", X_WO, held.sizes());
   CGRASP_RETURN_IF_ERROR(build_grasp_checkers(context_));
   if (!context_.planning.checker->is_valid(context_.arm_state.q_rad)) {
     return lib::Status(lib::ErrorCode::kFailedPrecondition, "the arm's measured joints are in collision with the map");

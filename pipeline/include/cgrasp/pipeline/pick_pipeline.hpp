@@ -139,7 +139,8 @@ struct PickStageInfo {
 
 class PickPipeline {
  public:
-  // kInvalidArgument for a missing part, an invalid config, an invalid collision object or an
+  // kInvalidArgument for a missing part, an invalid config, an invalid collision object, a held
+  // object contact that names no collision body (PickConfig::held_object_contacts), or an
   // arm whose limit guard does not hold the robot description's limits
   // (lib::check_same_limits); builds the planner once.
   // The default stages (default_pick_stages(config)).
