@@ -4,9 +4,9 @@
 // attached collision objects do.
 //
 // The body is checked against every collision object, the octree (unless check_octree is
-// false) and every arm body except those named in allowed_contacts (the fingers holding it, the palm it rests on): contact with
-// those is allowed, as MoveIt's touch links. Two attached bodies are not checked against each
-// other.
+// false) and every arm body except those named in allowed_contacts (the fingers holding it,
+// the palm it rests on): contact with those is allowed, as MoveIt's touch links. Two attached
+// bodies are not checked against each other.
 // Frames: W world, Li the link frame (robot_model.hpp, 0..6; 6 carries the flange and the tool),
 // O the body's own frame (collision_object.hpp gives the shapes in O), T the tool frame.
 // Units: metres. Plain data; validate() allocates nothing.
