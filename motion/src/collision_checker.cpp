@@ -775,8 +775,8 @@ CheckResult CollisionChecker::Impl::check(const JointVector& q, const double* ex
     m.pose_bodies(q, extra_m, posed);
     const int n = static_cast<int>(m.model.bodies.size());
     // Self pairs first (a few AABB and segment tests, far cheaper than an octree descent), then
-    // the world. Measured on uniform states (bench_motion_collision, same run as plain FCL):
-    // 12.8x plain FCL in this order, 11.1x with the world first and distal bodies first.
+    // the world, proximal bodies first: the faster order on uniform states
+    // (bench_motion_collision; the figures are in docs/benchmarks.md).
     // Both culls first compute every box gap without a branch (most pairs are apart, and a
     // branch per pair mispredicts), then test exactly only where the boxes meet.
     const std::size_t pairs = m.model.self_pairs.size();
