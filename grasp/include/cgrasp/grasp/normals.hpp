@@ -8,8 +8,7 @@
 // replaced by its nearest object point, whose normal becomes a candidate approach. Only those
 // points' normals are ever used, and the search stops at the first normals that give a grasp,
 // so a normal is computed when the search first asks for it (the same values as a dense pass
-// over every point; a dense pass was 10-30% of a plan(), the candidates' normals computed up
-// front up to 20%).
+// over every point, without its cost: docs/benchmarks.md).
 // Frames: everything in the cloud frame F.
 // Real-time safety: buffers sized in the constructor; no heap allocation after it.
 #pragma once
