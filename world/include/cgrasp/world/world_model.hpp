@@ -15,7 +15,7 @@
 // configured threads), free voxels are deduplicated in a second bitmap (endpoints win over
 // free, as in OcTree::computeUpdate), and the update is applied in one Morton-ordered walk of
 // the tree that visits each touched node once, updating inner nodes and pruning on the way
-// (as a non-lazy updateNode does). docs/world.md has the measured numbers.
+// (as a non-lazy updateNode does). docs/benchmarks.md, "World integration", has the measured numbers.
 //
 // Memory: memory_usage_bytes() = octree memoryUsage() (OctoMap's own formula, tracked exactly)
 // + the model's buffers, and never exceeds WorldConfig::memory_cap_bytes. Before applying a
