@@ -38,9 +38,9 @@ struct MbmRunConfig {
   PlannerConfig planner;            // planner name, resolution, state cap
   // RRTConnect's "range" (rad), unless planner.params sets one. OMPL's own choice, 0.2 of the
   // space's extent (3.08 rad for the URDF's +-pi joints), makes most extensions long motions
-  // that fail in these scenes: measured on table_pick (3 x 59 queries, load 8), 4,742 checks
-  // median and 6 of 177 unsolved at 2 s, against 2,429 checks and none unsolved at 0.5 rad
-  // (0.3 rad: 2,433; 1 rad: 3,029 and 2 unsolved). BiTRRT's automatic range here is 0.539 rad.
+  // that fail in these scenes; 0.5 rad halves the checks and leaves none unsolved on
+  // table_pick (docs/motion-planning.md, "RRTConnect's range"). BiTRRT's automatic range here
+  // is 0.539 rad.
   double rrtconnect_range_rad = 0.5;
   PlanOptions plan;                 // time limit, simplification
   // The scene's primitives as collision objects, checked exactly (the default); true: as an
