@@ -124,9 +124,9 @@ struct PlannerConfig {
   // Independent searches of the same planner racing on their own threads; the first exact
   // solution stops the others (ompl::tools::ParallelPlan, no hybridisation). 1 = one search
   // on the calling thread. The validity function, free stretches and margins must then be
-  // thread-safe (CollisionChecker's are). Run times are heavy-tailed: on the 2-core VM two
-  // searches cut MotionBenchMaker's p95 by 30-40% but raise its median (each runs slower
-  // beside the other; docs/motion-planning.md). The CPU is that of every search. max_states
+  // thread-safe (CollisionChecker's are). Run times are heavy-tailed: on a 2-core machine two
+  // searches cut MotionBenchMaker's tail but raise its median (each runs slower beside the
+  // other; docs/benchmarks.md, "Motion planning runs"). The CPU is that of every search. max_states
   // caps them together. Per query it starts and joins the threads.
   int parallel_searches = 1;
   MarginValidity margin;                // off when empty: exact checks at every step
