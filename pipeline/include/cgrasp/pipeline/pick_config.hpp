@@ -55,9 +55,8 @@ struct PickConfig {
   // Certified free stretches in the planner's motion validation (motion/planner.hpp), from a
   // clearance grid of the transit view built for each map (CollisionChecker::build_clearance:
   // cells of at least clearance_cell_m over the occupied bounds grown by clearance_margin_m).
-  // Off by default: on the 56-pick benchmark building the grid per frame (15 ms median) costs
-  // more than the stretches save (plan stage CPU median 18.5 ms with, 13.3 ms without;
-  // docs/pipeline.md).
+  // Off by default: on the 56-pick benchmark building the grid per frame costs more than the
+  // stretches save (docs/benchmarks.md, "Certified free stretches in the pick").
   bool free_stretches = false;
   double clearance_cell_m = 0.02;
   double clearance_margin_m = 0.3;
