@@ -26,6 +26,116 @@ std::uint64_t next(std::uint64_t& s) noexcept {  // xorshift64*
 lib::Status timeout(const char* stage) {
   return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired during %s", stage);
 }
+
+// find_plane()'s steps.
+
+// Every stride-th point copied into arrays of x, y and z, so that the scoring loop vectorizes;
+// the number of samples.
+std::size_t copy_score_sample(std::span<const Eigen::Vector3f> points, std::size_t stride, float* x, float* y,
+                              float* z) noexcept {
+  std::size_t samples = 0;
+  for (std::size_t i = 0; i < points.size(); i += stride, ++samples) {
+    x[samples] = points[i].x();
+    y[samples] = points[i].y();
+    z[samples] = points[i].z();
+  }
+  return samples;
+}
+
+struct PlaneHypothesis {
+  std::size_t score = 0;  // sample points within the band
+  Eigen::Vector3f n = Eigen::Vector3f::Zero();
+  float d = 0.f;
+};
+
+// RANSAC: planes through three random points, the one with most sample points within band.
+PlaneHypothesis best_ransac_plane(std::span<const Eigen::Vector3f> points, const float* sx, const float* sy,
+                                  const float* sz, std::size_t samples, float band, int iterations, std::uint64_t& rng,
+                                  lib::Deadline deadline) noexcept {
+  const std::size_t n = points.size();
+  PlaneHypothesis best;
+  for (int it = 0; it < iterations && !deadline.expired(); ++it) {
+    const Eigen::Vector3f& a = points[next(rng) % n];
+    const Eigen::Vector3f& b = points[next(rng) % n];
+    const Eigen::Vector3f& c = points[next(rng) % n];
+    Eigen::Vector3f normal = (b - a).cross(c - a);
+    const float len = normal.norm();
+    if (!(len > 1e-9f)) continue;
+    normal /= len;
+    const float d = -normal.dot(a);
+    const float nx = normal.x(), ny = normal.y(), nz = normal.z();  // summed as Eigen's dot() sums
+    unsigned score = 0;
+#pragma omp simd reduction(+ : score)
+    for (std::size_t k = 0; k < samples; ++k)
+      score += std::fabs(nx * sx[k] + (ny * sy[k] + nz * sz[k]) + d) <= band ? 1u : 0u;
+    if (score > best.score) {
+      best.score = score;
+      best.n = normal;
+      best.d = d;
+    }
+  }
+  return best;
+}
+
+// The indices of the points within band of the hypothesis (written to inlier, whose capacity is
+// at least the point count), their count, and their mean summed into mean.
+std::size_t band_inliers(std::span<const Eigen::Vector3f> points, const PlaneHypothesis& plane, float band,
+                         std::uint32_t* inlier, Eigen::Vector3d& mean) noexcept {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    inlier[count] = static_cast<std::uint32_t>(i);
+    const bool in_band = std::fabs(plane.n.dot(points[i]) + plane.d) <= band;
+    if (in_band) mean += points[i].cast<double>();
+    count += static_cast<std::size_t>(in_band);
+  }
+  return count;
+}
+
+struct PlaneFit {
+  Eigen::Vector3f normal, short_axis, long_axis;  // the inliers' principal axes, smallest first
+  float d = 0.f;
+};
+
+// Least-squares plane of the inliers about their mean.
+PlaneFit fit_plane(std::span<const Eigen::Vector3f> points, const std::uint32_t* inlier, std::size_t count,
+                   const Eigen::Vector3d& mean) noexcept {
+  ScatterSum scatter;
+  for (std::size_t k = 0; k < count; ++k) scatter.add(points[inlier[k]].cast<double>() - mean);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(scatter.matrix());
+  PlaneFit fit;
+  fit.normal = es.eigenvectors().col(0).cast<float>().normalized();
+  fit.short_axis = es.eigenvectors().col(1).cast<float>();
+  fit.long_axis = es.eigenvectors().col(2).cast<float>();
+  fit.d = -fit.normal.dot(mean.cast<float>());
+  return fit;
+}
+
+struct PlaneBand {
+  Eigen::Vector2f lo, hi;  // the inliers' box in plane coordinates (long, short axis)
+  std::size_t inliers = 0, above = 0, below = 0;
+};
+
+// The fitted plane's inliers in plane coordinates (written to uv, whose capacity is at least
+// the point count), and the points beyond its band on either side.
+PlaneBand plane_band(std::span<const Eigen::Vector3f> points, const PlaneFit& fit, float band,
+                     Eigen::Vector2f* uv) noexcept {
+  PlaneBand out;
+  out.lo = Eigen::Vector2f::Constant(std::numeric_limits<float>::max());
+  out.hi = -out.lo;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const float dist = fit.normal.dot(points[i]) + fit.d;
+    out.above += static_cast<std::size_t>(dist > band);
+    out.below += static_cast<std::size_t>(dist < -band);
+    if (std::fabs(dist) <= band) {
+      const Eigen::Vector2f s(fit.long_axis.dot(points[i]), fit.short_axis.dot(points[i]));
+      out.lo = out.lo.cwiseMin(s);
+      out.hi = out.hi.cwiseMax(s);
+      uv[out.inliers++] = s;
+    }
+  }
+  return out;
+}
 }  // namespace
 
 ObjectCloud::ObjectCloud(const GraspConfig& config)
@@ -89,94 +199,40 @@ bool ObjectCloud::find_plane(const Eigen::Vector3f& p_camera, bool orient_by_cam
                              Plane& out) noexcept {
   const std::size_t n = remaining_.size();
   if (n < 3 || n < static_cast<std::size_t>(config_.min_cluster_points)) return false;
+  const std::span<const Eigen::Vector3f> points(remaining_.data(), n);
   const float band = static_cast<float>(config_.plane_distance_m);
-  // Hypotheses are scored on every stride-th point, copied once into arrays of x, y and z so
-  // that the scoring loop vectorizes (fewer than 2 kScoreSample points: see the constructor).
+  // Hypotheses are scored on a sample of fewer than 2 kScoreSample points (see the constructor).
   const std::size_t stride = std::max<std::size_t>(1, n / kScoreSample);
-  std::size_t samples = 0;
-  for (std::size_t i = 0; i < n; i += stride, ++samples) {
-    sample_x_[samples] = remaining_[i].x();
-    sample_y_[samples] = remaining_[i].y();
-    sample_z_[samples] = remaining_[i].z();
-  }
-  const float* sx = sample_x_.data();
-  const float* sy = sample_y_.data();
-  const float* sz = sample_z_.data();
-  std::size_t best_score = 0;
-  Eigen::Vector3f best_n = Eigen::Vector3f::Zero();
-  float best_d = 0.f;
-  for (int it = 0; it < config_.plane_iterations && !deadline.expired(); ++it) {
-    const Eigen::Vector3f& a = remaining_[next(rng_) % n];
-    const Eigen::Vector3f& b = remaining_[next(rng_) % n];
-    const Eigen::Vector3f& c = remaining_[next(rng_) % n];
-    Eigen::Vector3f normal = (b - a).cross(c - a);
-    const float len = normal.norm();
-    if (!(len > 1e-9f)) continue;
-    normal /= len;
-    const float d = -normal.dot(a);
-    const float nx = normal.x(), ny = normal.y(), nz = normal.z();  // summed as Eigen's dot() sums
-    unsigned score = 0;
-#pragma omp simd reduction(+ : score)
-    for (std::size_t k = 0; k < samples; ++k) score += std::fabs(nx * sx[k] + (ny * sy[k] + nz * sz[k]) + d) <= band ? 1u : 0u;
-    if (score > best_score) {
-      best_score = score;
-      best_n = normal;
-      best_d = d;
-    }
-  }
-  if (best_score < 3 || deadline.expired()) return false;  // remove_planes reports the timeout
+  const std::size_t samples = copy_score_sample(points, stride, sample_x_.data(), sample_y_.data(), sample_z_.data());
+  const PlaneHypothesis best = best_ransac_plane(points, sample_x_.data(), sample_y_.data(), sample_z_.data(), samples,
+                                                 band, config_.plane_iterations, rng_, deadline);
+  if (best.score < 3 || deadline.expired()) return false;  // remove_planes reports the timeout
   // Least-squares refit on every inlier, then the plane's extent in its short direction. The
   // inliers' indices are kept for the covariance, and each refit inlier's coordinates in the
   // plane for its patches: two passes over every point instead of four.
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   std::uint32_t* inlier = queue_.data();  // capacity max_scene_voxels >= n
-  std::size_t count = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    inlier[count] = static_cast<std::uint32_t>(i);
-    const bool in_band = std::fabs(best_n.dot(remaining_[i]) + best_d) <= band;
-    if (in_band) mean += remaining_[i].cast<double>();
-    count += static_cast<std::size_t>(in_band);
-  }
+  const std::size_t count = band_inliers(points, best, band, inlier, mean);
   if (static_cast<double>(count) < config_.plane_min_inlier_fraction * static_cast<double>(n)) return false;
   if (deadline.expired()) return false;
   mean /= static_cast<double>(count);
-  ScatterSum scatter;
-  for (std::size_t k = 0; k < count; ++k) scatter.add(remaining_[inlier[k]].cast<double>() - mean);
+  const PlaneFit fit = fit_plane(points, inlier, count, mean);
   if (deadline.expired()) return false;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(scatter.matrix());
-  const Eigen::Vector3f normal = es.eigenvectors().col(0).cast<float>().normalized();
-  const Eigen::Vector3f short_axis = es.eigenvectors().col(1).cast<float>();
-  const Eigen::Vector3f long_axis = es.eigenvectors().col(2).cast<float>();
-  const float d = -normal.dot(mean.cast<float>());
-  // The refit plane's inliers in plane coordinates, and the points beyond its band on either
-  // side (the side holding more is up when the camera cannot tell).
-  Eigen::Vector2f lo = Eigen::Vector2f::Constant(std::numeric_limits<float>::max()), hi = -lo;
+  // The side holding more points beyond the band is up when the camera cannot tell.
   Eigen::Vector2f* uv = plane_uv_.data();  // capacity max_scene_voxels >= n
-  std::size_t inliers = 0, above = 0, below = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const float dist = normal.dot(remaining_[i]) + d;
-    above += static_cast<std::size_t>(dist > band);
-    below += static_cast<std::size_t>(dist < -band);
-    if (std::fabs(dist) <= band) {
-      const Eigen::Vector2f s(long_axis.dot(remaining_[i]), short_axis.dot(remaining_[i]));
-      lo = lo.cwiseMin(s);
-      hi = hi.cwiseMax(s);
-      uv[inliers++] = s;
-    }
-  }
+  const PlaneBand plane = plane_band(points, fit, band, uv);
   const float min_extent = static_cast<float>(config_.plane_min_extent_m);
-  if (!(hi.y() - lo.y() >= min_extent)) return false;
+  if (!(plane.hi.y() - plane.lo.y() >= min_extent)) return false;
   // The band of a plane through several objects' faces (tops of equal height, bottoms) spans
   // the table without being a surface: only one connected patch that wide is a table or wall.
-  if (!(largest_patch_extent_m({uv, inliers}, lo, hi) >= min_extent)) return false;
-  out.n_F = normal;
-  out.d = d;
-  out.inliers = static_cast<std::uint32_t>(inliers);
+  if (!(largest_patch_extent_m({uv, plane.inliers}, plane.lo, plane.hi) >= min_extent)) return false;
+  out.n_F = fit.normal;
+  out.d = fit.d;
+  out.inliers = static_cast<std::uint32_t>(plane.inliers);
   bool flip = out.signed_distance(p_camera) < 0.f;
   // A camera in the plane tells no side (the planner reports a measured one there).
   if (!orient_by_camera || std::fabs(out.signed_distance(p_camera)) < static_cast<float>(config_.min_camera_height_m)) {
-    flip = below > above;
+    flip = plane.below > plane.above;
   }
   if (flip) {
     out.n_F = -out.n_F;
