@@ -57,6 +57,71 @@ namespace {
 lib::Status grid_timeout() {
   return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired while indexing points");
 }
+
+// VoxelFilter::sum()'s steps over one block of points, on the block's coordinates copied into
+// arrays of x, y and z so that these loops vectorize: each is called once and inlined.
+constexpr std::size_t kVoxelBlock = 512;
+
+struct CropCounts {
+  std::int32_t finite = 0, kept = 0;
+};
+
+// keep_flag[j] = 1 for a finite point inside the box and range, without a branch per point (the
+// NaN holes and box edges of a frame would mispredict). x - x == 0 only for a finite x; an
+// ordered comparison fails for NaN, so the box test of a finite point is the same as
+// !(x < lo || x > hi).
+inline CropCounts crop_block(const std::array<float, kVoxelBlock>& xs, const std::array<float, kVoxelBlock>& ys,
+                             const std::array<float, kVoxelBlock>& zs, std::size_t count, const VoxelCrop& box,
+                             std::array<std::int32_t, kVoxelBlock>& keep_flag) noexcept {
+  const float lx = box.lo_F.x(), ly = box.lo_F.y(), lz = box.lo_F.z();
+  const float hx = box.hi_F.x(), hy = box.hi_F.y(), hz = box.hi_F.z();
+  const float cx = box.p_F.x(), cy = box.p_F.y(), cz = box.p_F.z();
+  const float r_min2 = box.r_min2, r_max2 = box.r_max2;
+  CropCounts counts;
+  for (std::size_t j = 0; j < count; ++j) {
+    const float x = xs[j], y = ys[j], z = zs[j];
+    const std::int32_t is_finite = (x - x == 0.f) & (y - y == 0.f) & (z - z == 0.f);
+    const std::int32_t in_box = (x >= lx) & (x <= hx) & (y >= ly) & (y <= hy) & (z >= lz) & (z <= hz);
+    const float dx = x - cx, dy = y - cy, dz = z - cz;
+    const float r2 = dx * dx + dy * dy + dz * dz;  // summed as squaredNorm() sums
+    const std::int32_t in_range = (r2 >= r_min2) & (r2 <= r_max2);
+    keep_flag[j] = is_finite & in_box & in_range;
+    counts.finite += is_finite;
+    counts.kept += keep_flag[j];
+  }
+  return counts;
+}
+
+// The block's voxel keys: voxel_of() and pack_voxel() without a branch, floor as a truncation
+// corrected by one where it rounded up (exact below kVoxelLimit), a coordinate out of range
+// replaced by 0 before the conversion. Nonzero when a kept point was out of range.
+inline std::int32_t voxel_keys_of_block(const std::array<float, kVoxelBlock>& xs,
+                                        const std::array<float, kVoxelBlock>& ys,
+                                        const std::array<float, kVoxelBlock>& zs, std::size_t count, float inv,
+                                        const std::array<std::int32_t, kVoxelBlock>& keep_flag,
+                                        std::array<std::uint64_t, kVoxelBlock>& keys) noexcept {
+  std::array<std::uint32_t, kVoxelBlock> ux, uy, uz;  // voxel coordinates + kVoxelOffset
+  std::int32_t out_of_range = 0;
+  constexpr auto kOffset = static_cast<std::int32_t>(kVoxelOffset);
+  for (std::size_t j = 0; j < count; ++j) {
+    const float sx = xs[j] * inv, sy = ys[j] * inv, sz = zs[j] * inv;
+    const std::int32_t bad = (std::fabs(sx) < kVoxelLimit ? 0 : 1) | (std::fabs(sy) < kVoxelLimit ? 0 : 1) |
+                             (std::fabs(sz) < kVoxelLimit ? 0 : 1);
+    out_of_range |= bad & keep_flag[j];
+    const float cx = bad == 0 ? sx : 0.f, cy = bad == 0 ? sy : 0.f, cz = bad == 0 ? sz : 0.f;
+    const std::int32_t tx = static_cast<std::int32_t>(cx), ty = static_cast<std::int32_t>(cy),
+                       tz = static_cast<std::int32_t>(cz);
+    // ix + kVoxelOffset lies in [0, 2^21): unsigned 32-bit halves of the key.
+    ux[j] = static_cast<std::uint32_t>(tx - (cx < static_cast<float>(tx) ? 1 : 0) + kOffset);
+    uy[j] = static_cast<std::uint32_t>(ty - (cy < static_cast<float>(ty) ? 1 : 0) + kOffset);
+    uz[j] = static_cast<std::uint32_t>(tz - (cz < static_cast<float>(tz) ? 1 : 0) + kOffset);
+  }
+  for (std::size_t j = 0; j < count; ++j) {
+    keys[j] = (static_cast<std::uint64_t>(ux[j]) << 42) | (static_cast<std::uint64_t>(uy[j]) << 21) |
+              static_cast<std::uint64_t>(uz[j]);
+  }
+  return out_of_range;
+}
 }  // namespace
 
 lib::Status PointGrid::build(std::span<const Eigen::Vector3f> points, float cell_m, lib::Deadline deadline) noexcept {
@@ -139,6 +204,10 @@ lib::Result<std::size_t> VoxelFilter::filter(std::span<const Eigen::Vector3f> in
   return centroids(out);
 }
 
+// About 110 lines: the block loop keeps the probe of the cell table inline, with the last
+// cell's sums held in registers across a run of its points (run_x..run_count, flush); as a
+// helper it would take that state and five members by reference in the hottest loop of the
+// grasp stage. The per-block crop and key passes are the helpers above.
 lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, float voxel_m, const VoxelCrop* crop,
                                         lib::Deadline deadline) noexcept {
   hash_.reset(in.size());  // voxels <= points
@@ -170,70 +239,32 @@ lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, flo
   // without probing the hash table, whose slots miss the cache on a full frame; a key not among
   // the recent ones has its slot prefetched kAhead points early. The cloud is read once (no
   // cropped copy of it is written), and a block's arrays (18 kB) stay in L1.
-  constexpr std::size_t kBlock = 512, kAhead = 64;
+  constexpr std::size_t kBlock = kVoxelBlock, kAhead = 64;
   std::array<std::uint64_t, kBlock> keys;
   std::array<std::int32_t, kBlock> keep_flag;  // 1: the point is kept
   std::array<float, kBlock> xs, ys, zs;
-  std::array<std::uint32_t, kBlock> ux, uy, uz;  // voxel coordinates + kVoxelOffset
   for (std::size_t begin = 0; begin < in.size(); begin += kBlock) {
     if (begin > 0 && deadline.expired()) {
       return fail(lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired during voxel down-sampling"));
     }
     const std::size_t count = std::min(kBlock, in.size() - begin);
-    // The crop and voxel_of() and pack_voxel() without a branch per point (the NaN holes and
-    // box edges of a frame would mispredict), on the coordinates copied into arrays of x, y
-    // and z so that these loops vectorize: floor as a truncation corrected by one where it
-    // rounded up (exact below kVoxelLimit), a coordinate out of range replaced by 0 before the
-    // conversion and reported after the block when its point is kept.
+    // A coordinate out of range is reported after the block when its point is kept.
     const Eigen::Vector3f* block = in.data() + begin;
     for (std::size_t j = 0; j < count; ++j) {
       xs[j] = block[j].x();
       ys[j] = block[j].y();
       zs[j] = block[j].z();
     }
-    std::int32_t finite = 0, kept = 0;
+    CropCounts crop_counts;
     if (cropping) {
-      // x - x == 0 only for a finite x; an ordered comparison fails for NaN, so the box test
-      // of a finite point is the same as !(x < lo || x > hi).
-      const float lx = box.lo_F.x(), ly = box.lo_F.y(), lz = box.lo_F.z();
-      const float hx = box.hi_F.x(), hy = box.hi_F.y(), hz = box.hi_F.z();
-      const float cx = box.p_F.x(), cy = box.p_F.y(), cz = box.p_F.z();
-      const float r_min2 = box.r_min2, r_max2 = box.r_max2;
-      for (std::size_t j = 0; j < count; ++j) {
-        const float x = xs[j], y = ys[j], z = zs[j];
-        const std::int32_t is_finite = (x - x == 0.f) & (y - y == 0.f) & (z - z == 0.f);
-        const std::int32_t in_box = (x >= lx) & (x <= hx) & (y >= ly) & (y <= hy) & (z >= lz) & (z <= hz);
-        const float dx = x - cx, dy = y - cy, dz = z - cz;
-        const float r2 = dx * dx + dy * dy + dz * dz;  // summed as squaredNorm() sums
-        const std::int32_t in_range = (r2 >= r_min2) & (r2 <= r_max2);
-        keep_flag[j] = is_finite & in_box & in_range;
-        finite += is_finite;
-        kept += keep_flag[j];
-      }
+      crop_counts = crop_block(xs, ys, zs, count, box, keep_flag);
     } else {
       std::fill(keep_flag.begin(), keep_flag.begin() + static_cast<std::ptrdiff_t>(count), 1);
-      kept = static_cast<std::int32_t>(count);
+      crop_counts.kept = static_cast<std::int32_t>(count);
     }
-    sums.finite += static_cast<std::size_t>(finite);
-    sums.kept += static_cast<std::size_t>(kept);
-    std::int32_t out_of_range = 0;
-    constexpr auto kOffset = static_cast<std::int32_t>(kVoxelOffset);
-    for (std::size_t j = 0; j < count; ++j) {
-      const float sx = xs[j] * inv, sy = ys[j] * inv, sz = zs[j] * inv;
-      const std::int32_t bad = (std::fabs(sx) < kVoxelLimit ? 0 : 1) | (std::fabs(sy) < kVoxelLimit ? 0 : 1) |
-                               (std::fabs(sz) < kVoxelLimit ? 0 : 1);
-      out_of_range |= bad & keep_flag[j];
-      const float cx = bad == 0 ? sx : 0.f, cy = bad == 0 ? sy : 0.f, cz = bad == 0 ? sz : 0.f;
-      const std::int32_t tx = static_cast<std::int32_t>(cx), ty = static_cast<std::int32_t>(cy),
-                         tz = static_cast<std::int32_t>(cz);
-      // ix + kVoxelOffset lies in [0, 2^21): unsigned 32-bit halves of the key.
-      ux[j] = static_cast<std::uint32_t>(tx - (cx < static_cast<float>(tx) ? 1 : 0) + kOffset);
-      uy[j] = static_cast<std::uint32_t>(ty - (cy < static_cast<float>(ty) ? 1 : 0) + kOffset);
-      uz[j] = static_cast<std::uint32_t>(tz - (cz < static_cast<float>(tz) ? 1 : 0) + kOffset);
-    }
-    for (std::size_t j = 0; j < count; ++j) {
-      keys[j] = (static_cast<std::uint64_t>(ux[j]) << 42) | (static_cast<std::uint64_t>(uy[j]) << 21) | static_cast<std::uint64_t>(uz[j]);
-    }
+    sums.finite += static_cast<std::size_t>(crop_counts.finite);
+    sums.kept += static_cast<std::size_t>(crop_counts.kept);
+    const std::int32_t out_of_range = voxel_keys_of_block(xs, ys, zs, count, inv, keep_flag, keys);
     if (out_of_range != 0) {
       for (std::size_t j = 0; j < count; ++j) {
         Eigen::Vector3i ijk;
