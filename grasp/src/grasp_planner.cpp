@@ -248,6 +248,10 @@ lib::Status GraspPlanner::index_obstacles(std::span<const Eigen::Vector3f> objec
   return lib::Status::ok_status();
 }
 
+// About 90 lines: the gather's vectorized block loop reads the rotation and the reach bounds
+// hoisted into scalars once per approach, and writes two prefix-compacted copies whose counts
+// the cell walk below also reads (local_observed_, local_target_); split up, each piece would
+// take a dozen of those by reference in the search's inner loop.
 void GraspPlanner::load_local(std::uint32_t idx, Eigen::Matrix3f& R_NF) noexcept {
   const std::span<const Eigen::Vector3f> object = object_.object();
   const Eigen::Vector3f p = object[idx];
