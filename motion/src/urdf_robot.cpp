@@ -106,6 +106,64 @@ std::size_t element_depth(std::string_view xml) {
   return deepest;
 }
 
+// parse()'s steps.
+
+// The joints from base to tip, walked from the tip up and reversed. liburdfdom accepts a link
+// that is its own ancestor (a loop beside the tree's root): a walk longer than the link count
+// is one.
+lib::Result<std::vector<urdf::JointConstSharedPtr>> joints_from_base_to_tip(const urdf::ModelInterface& model,
+                                                                            const std::string& base,
+                                                                            const std::string& tip,
+                                                                            const std::string& source) {
+  const std::size_t max_steps = model.links_.size();
+  std::vector<urdf::JointConstSharedPtr> chain;
+  for (urdf::LinkConstSharedPtr link = model.getLink(tip); link->name != base;) {
+    if (!link->parent_joint) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                             "URDF %s: '%s' is not below '%s'", source.c_str(), tip.c_str(),
+                             base.c_str());
+    }
+    if (chain.size() == max_steps) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "URDF %s: the links above '%s' form a loop",
+                             source.c_str(), tip.c_str());
+    }
+    chain.insert(chain.begin(), link->parent_joint);
+    link = model.getLink(link->parent_joint->parent_link_name);
+    if (!link) {
+      return lib::make_error(lib::ErrorCode::kParseError, "URDF %s: joint '%s' names a missing parent link",
+                             source.c_str(), chain.front()->name.c_str());
+    }
+  }
+  return chain;
+}
+
+// The base mount X_RB: the fixed joints from the root down to base.
+lib::Result<lib::Isometry3> base_mount(const urdf::ModelInterface& model, const std::string& base,
+                                       const std::string& source) {
+  const std::size_t max_steps = model.links_.size();
+  lib::Isometry3 X_RB = lib::Isometry3::Identity();
+  std::size_t steps = 0;
+  for (urdf::LinkConstSharedPtr link = model.getLink(base); link->parent_joint;) {
+    if (++steps > max_steps) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "URDF %s: the links above '%s' form a loop",
+                             source.c_str(), base.c_str());
+    }
+    if (link->parent_joint->type != urdf::Joint::FIXED) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                             "URDF %s: base '%s' hangs from a movable joint '%s'", source.c_str(),
+                             base.c_str(), link->parent_joint->name.c_str());
+    }
+    X_RB = to_isometry(link->parent_joint->parent_to_joint_origin_transform) * X_RB;
+    const std::string& parent = link->parent_joint->parent_link_name;
+    link = model.getLink(parent);
+    if (!link) {
+      return lib::make_error(lib::ErrorCode::kParseError, "URDF %s: link '%s' is missing", source.c_str(),
+                             parent.c_str());
+    }
+  }
+  return X_RB;
+}
+
 }  // namespace
 
 lib::Result<UrdfChain> UrdfChain::load(const std::filesystem::path& file,
@@ -132,27 +190,8 @@ lib::Result<UrdfChain> UrdfChain::parse(std::string_view xml, std::string_view s
     return lib::make_error(lib::ErrorCode::kNotFound, "URDF %s: link '%s' or '%s' missing",
                            source.c_str(), base.c_str(), tip.c_str());
   }
-  // Walk from the tip up to the base, then reverse. liburdfdom accepts a link that is its own
-  // ancestor (a loop beside the tree's root): a walk longer than the link count is one.
-  const std::size_t max_steps = model->links_.size();
-  std::vector<urdf::JointConstSharedPtr> chain;
-  for (urdf::LinkConstSharedPtr link = model->getLink(tip); link->name != base;) {
-    if (!link->parent_joint) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "URDF %s: '%s' is not below '%s'", source.c_str(), tip.c_str(),
-                             base.c_str());
-    }
-    if (chain.size() == max_steps) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument, "URDF %s: the links above '%s' form a loop",
-                             source.c_str(), tip.c_str());
-    }
-    chain.insert(chain.begin(), link->parent_joint);
-    link = model->getLink(link->parent_joint->parent_link_name);
-    if (!link) {
-      return lib::make_error(lib::ErrorCode::kParseError, "URDF %s: joint '%s' names a missing parent link",
-                             source.c_str(), chain.front()->name.c_str());
-    }
-  }
+  CGRASP_ASSIGN_OR_RETURN(const std::vector<urdf::JointConstSharedPtr> chain,
+                          joints_from_base_to_tip(*model, base, tip, source));
   UrdfChain c;
   c.robot_name_ = model->getName();
   int n = 0;
@@ -192,26 +231,7 @@ lib::Result<UrdfChain> UrdfChain::parse(std::string_view xml, std::string_view s
     return lib::make_error(limits.code(), "URDF %s: %.*s", source.c_str(), static_cast<int>(limits.message().size()),
                            limits.message().data());
   }
-  // The base mount: fixed joints from the root down to base_link.
-  std::size_t steps = 0;
-  for (urdf::LinkConstSharedPtr link = model->getLink(base); link->parent_joint;) {
-    if (++steps > max_steps) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument, "URDF %s: the links above '%s' form a loop",
-                             source.c_str(), base.c_str());
-    }
-    if (link->parent_joint->type != urdf::Joint::FIXED) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "URDF %s: base '%s' hangs from a movable joint '%s'", source.c_str(),
-                             base.c_str(), link->parent_joint->name.c_str());
-    }
-    c.X_RB_ = to_isometry(link->parent_joint->parent_to_joint_origin_transform) * c.X_RB_;
-    const std::string& parent = link->parent_joint->parent_link_name;
-    link = model->getLink(parent);
-    if (!link) {
-      return lib::make_error(lib::ErrorCode::kParseError, "URDF %s: link '%s' is missing", source.c_str(),
-                             parent.c_str());
-    }
-  }
+  CGRASP_ASSIGN_OR_RETURN(c.X_RB_, base_mount(*model, base, source));
   return c;
 }
 
