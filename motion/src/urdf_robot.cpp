@@ -119,9 +119,8 @@ lib::Result<std::vector<urdf::JointConstSharedPtr>> joints_from_base_to_tip(cons
   std::vector<urdf::JointConstSharedPtr> chain;
   for (urdf::LinkConstSharedPtr link = model.getLink(tip); link->name != base;) {
     if (!link->parent_joint) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "URDF %s: '%s' is not below '%s'", source.c_str(), tip.c_str(),
-                             base.c_str());
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "URDF %s: '%s' is not below '%s'", source.c_str(),
+                             tip.c_str(), base.c_str());
     }
     if (chain.size() == max_steps) {
       return lib::make_error(lib::ErrorCode::kInvalidArgument, "URDF %s: the links above '%s' form a loop",
@@ -149,9 +148,8 @@ lib::Result<lib::Isometry3> base_mount(const urdf::ModelInterface& model, const 
                              source.c_str(), base.c_str());
     }
     if (link->parent_joint->type != urdf::Joint::FIXED) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "URDF %s: base '%s' hangs from a movable joint '%s'", source.c_str(),
-                             base.c_str(), link->parent_joint->name.c_str());
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "URDF %s: base '%s' hangs from a movable joint '%s'",
+                             source.c_str(), base.c_str(), link->parent_joint->name.c_str());
     }
     X_RB = to_isometry(link->parent_joint->parent_to_joint_origin_transform) * X_RB;
     const std::string& parent = link->parent_joint->parent_link_name;
@@ -162,6 +160,98 @@ lib::Result<lib::Isometry3> base_mount(const urdf::ModelInterface& model, const 
     }
   }
   return X_RB;
+}
+
+// to_ur_description()'s steps.
+
+// UR alphas (robot_model.hpp): the sign of each x axis is chosen to match them.
+constexpr std::array<double, 5> kUrAlpha = {kPi / 2, 0.0, 0.0, kPi / 2, -kPi / 2};
+
+// DH frame k: origin O[k], axes x[k], z[k] (z[k] = axis of joint k+1), k = 0..6, and the DH
+// parameters of frame k relative to frame k-1.
+struct DhFrames {
+  std::array<lib::Vector3, 7> O;
+  std::array<lib::Vector3, 7> x;
+  std::array<lib::Vector3, 7> z;
+  std::array<double, 7> a{};
+  std::array<double, 7> d{};
+  std::array<double, 7> alpha{};
+};
+
+// Frames 0..5 from the joint axes (p[k], u[k]) at zero: each x along the common normal of two
+// consecutive axes, or, between parallel axes, from one to the other.
+lib::Status dh_frames_from_axes(const std::array<lib::Vector3, kNumJoints>& p,
+                                const std::array<lib::Vector3, kNumJoints>& u, const std::string& robot_name,
+                                DhFrames& f) {
+  constexpr double kParallelSin = 1e-6;
+  f.z[0] = u[0];
+  f.O[0] = foot_on_line(p[0], u[0], lib::Vector3::Zero());
+  for (int k = 1; k <= 5; ++k) {
+    f.z[k] = u[k];
+    const lib::Vector3 cross = f.z[k - 1].cross(f.z[k]);
+    lib::Vector3 c_prev;
+    lib::Vector3 c_k;
+    if (cross.norm() > kParallelSin) {
+      closest_points(f.O[k - 1], f.z[k - 1], p[k], u[k], c_prev, c_k);
+      f.x[k] = (kUrAlpha[k - 1] >= 0.0 ? 1.0 : -1.0) * cross.normalized();
+    } else {
+      c_prev = f.O[k - 1];
+      c_k = foot_on_line(p[k], u[k], f.O[k - 1]);
+      const lib::Vector3 v = c_k - c_prev;
+      if (v.norm() < 1e-9) {
+        return lib::make_error(lib::ErrorCode::kInvalidArgument, "URDF %s: joints %d and %d share one axis",
+                               robot_name.c_str(), k, k + 1);
+      }
+      f.x[k] = -v.normalized();  // UR convention: a2, a3 < 0
+    }
+    f.a[k] = (c_k - c_prev).dot(f.x[k]);
+    f.d[k] = (c_prev - f.O[k - 1]).dot(f.z[k - 1]);
+    f.alpha[k] = signed_angle(f.z[k - 1], f.z[k], f.x[k]);
+    f.O[k] = c_k;
+  }
+  f.x[0] = f.x[1];
+  return lib::Status::ok_status();
+}
+
+// The UR structure: the UR alphas, a1 = a4 = a5 = 0 and d2 = d3 = 0, within the tolerances.
+lib::Status check_ur_geometry(const DhFrames& f, double tolerance_m, double tolerance_rad,
+                              const std::string& robot_name) {
+  for (int k = 1; k <= 5; ++k) {
+    const bool wants_zero_a = (k == 1 || k == 4 || k == 5);
+    const bool wants_zero_d = (k == 2 || k == 3);
+    if (std::abs(f.alpha[k] - kUrAlpha[k - 1]) > tolerance_rad || (wants_zero_a && std::abs(f.a[k]) > tolerance_m) ||
+        (wants_zero_d && std::abs(f.d[k]) > tolerance_m)) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                             "URDF %s: joint %d does not have the UR geometry (alpha %.6f, a %.6f "
+                             "m, d %.6f m)",
+                             robot_name.c_str(), k, f.alpha[k], f.a[k], f.d[k]);
+    }
+  }
+  return lib::Status::ok_status();
+}
+
+// The DH model must reproduce the chain: compared at 64 deterministic sample configurations.
+lib::Status check_dh_reproduces_chain(const UrdfChain& chain, const RobotModel::Description& desc, double tolerance_m,
+                                      double tolerance_rad) {
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  for (int sample = 0; sample < 64; ++sample) {
+    JointVector q;
+    for (int j = 0; j < kNumJoints; ++j) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      const double unit = static_cast<double>(state >> 11) * 0x1.0p-53;
+      q[j] = -kPi + 2.0 * kPi * unit;
+    }
+    const lib::Isometry3 X_urdf = chain.forward_kinematics(q);
+    const lib::Isometry3 X_dh = desc.X_B0 * ur_dh_forward(desc.dh, q + desc.theta_offset_rad) * desc.X_6E;
+    const double dp = (X_urdf.translation() - X_dh.translation()).norm();
+    const double dr = Eigen::AngleAxisd(X_urdf.linear().transpose() * X_dh.linear()).angle();
+    if (dp > tolerance_m || dr > tolerance_rad) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                             "URDF %s: extracted DH differs from the chain by %.3g m / %.3g rad", desc.name.c_str(), dp,
+                             dr);
+    }
+  }
+  return lib::Status::ok_status();
 }
 
 }  // namespace
@@ -248,103 +338,37 @@ void UrdfChain::axis_at_zero(int joint, lib::Vector3& p_B, lib::Vector3& u_B) co
   u_B = X.linear() * axis_[joint];
 }
 
-lib::Result<RobotModel::Description> UrdfChain::to_ur_description(double tolerance_m,
-                                                                  double tolerance_rad) const {
-  constexpr double kParallelSin = 1e-6;
-  // UR alphas (robot_model.hpp): the sign of each x axis is chosen to match them.
-  constexpr std::array<double, 5> kAlpha = {kPi / 2, 0.0, 0.0, kPi / 2, -kPi / 2};
+lib::Result<RobotModel::Description> UrdfChain::to_ur_description(double tolerance_m, double tolerance_rad) const {
   std::array<lib::Vector3, kNumJoints> p;
   std::array<lib::Vector3, kNumJoints> u;
   for (int i = 0; i < kNumJoints; ++i) axis_at_zero(i, p[i], u[i]);
-
-  // DH frame k: origin O[k], axes x[k], z[k] (z[k] = axis of joint k+1), k = 0..6.
-  std::array<lib::Vector3, 7> O;
-  std::array<lib::Vector3, 7> x;
-  std::array<lib::Vector3, 7> z;
-  std::array<double, 7> a{};
-  std::array<double, 7> d{};
-  std::array<double, 7> alpha{};
+  DhFrames f;
+  CGRASP_RETURN_IF_ERROR(dh_frames_from_axes(p, u, robot_name_, f));
   JointVector offset = JointVector::Zero();
-  z[0] = u[0];
-  O[0] = foot_on_line(p[0], u[0], lib::Vector3::Zero());
-  for (int k = 1; k <= 5; ++k) {
-    z[k] = u[k];
-    const lib::Vector3 cross = z[k - 1].cross(z[k]);
-    lib::Vector3 c_prev;
-    lib::Vector3 c_k;
-    if (cross.norm() > kParallelSin) {
-      closest_points(O[k - 1], z[k - 1], p[k], u[k], c_prev, c_k);
-      x[k] = (kAlpha[k - 1] >= 0.0 ? 1.0 : -1.0) * cross.normalized();
-    } else {
-      c_prev = O[k - 1];
-      c_k = foot_on_line(p[k], u[k], O[k - 1]);
-      const lib::Vector3 v = c_k - c_prev;
-      if (v.norm() < 1e-9) {
-        return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                               "URDF %s: joints %d and %d share one axis", robot_name_.c_str(), k,
-                               k + 1);
-      }
-      x[k] = -v.normalized();  // UR convention: a2, a3 < 0
-    }
-    a[k] = (c_k - c_prev).dot(x[k]);
-    d[k] = (c_prev - O[k - 1]).dot(z[k - 1]);
-    alpha[k] = signed_angle(z[k - 1], z[k], x[k]);
-    O[k] = c_k;
-  }
-  x[0] = x[1];
-  for (int k = 1; k <= 5; ++k) offset[k - 1] = signed_angle(x[k - 1], x[k], z[k - 1]);
+  for (int k = 1; k <= 5; ++k) offset[k - 1] = signed_angle(f.x[k - 1], f.x[k], f.z[k - 1]);
   // Flange frame: along joint 6's axis to the tip's foot on it, x kept from frame 5.
   const lib::Isometry3 X_BE0 = forward_kinematics(JointVector::Zero());
-  d[6] = (X_BE0.translation() - O[5]).dot(z[5]);
+  f.d[6] = (X_BE0.translation() - f.O[5]).dot(f.z[5]);
   offset[5] = 0.0;
+  CGRASP_RETURN_IF_ERROR(check_ur_geometry(f, tolerance_m, tolerance_rad, robot_name_));
 
-  for (int k = 1; k <= 5; ++k) {
-    const bool wants_zero_a = (k == 1 || k == 4 || k == 5);
-    const bool wants_zero_d = (k == 2 || k == 3);
-    if (std::abs(alpha[k] - kAlpha[k - 1]) > tolerance_rad ||
-        (wants_zero_a && std::abs(a[k]) > tolerance_m) ||
-        (wants_zero_d && std::abs(d[k]) > tolerance_m)) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "URDF %s: joint %d does not have the UR geometry (alpha %.6f, a %.6f "
-                             "m, d %.6f m)",
-                             robot_name_.c_str(), k, alpha[k], a[k], d[k]);
-    }
-  }
   RobotModel::Description desc;
   desc.name = robot_name_;
-  desc.dh = {d[1], a[2], a[3], d[4], d[5], d[6]};
+  desc.dh = {f.d[1], f.a[2], f.a[3], f.d[4], f.d[5], f.d[6]};
   desc.theta_offset_rad = offset;
   desc.limits = limits_;
   desc.X_WB = X_RB_;
   desc.X_B0.setIdentity();
-  desc.X_B0.linear().col(0) = x[0];
-  desc.X_B0.linear().col(1) = z[0].cross(x[0]);
-  desc.X_B0.linear().col(2) = z[0];
-  desc.X_B0.translation() = O[0];
+  desc.X_B0.linear().col(0) = f.x[0];
+  desc.X_B0.linear().col(1) = f.z[0].cross(f.x[0]);
+  desc.X_B0.linear().col(2) = f.z[0];
+  desc.X_B0.translation() = f.O[0];
   const lib::Isometry3 X_B6 = desc.X_B0 * ur_dh_forward(desc.dh, offset);
   desc.X_6E = X_B6.inverse() * X_BE0;
   // Re-orthonormalise (the URDF's rounded angles leave ~1e-9 skew).
   desc.X_6E.linear() = lib::Quaternion(desc.X_6E.linear()).normalized().toRotationMatrix();
 
-  // The DH model must reproduce the chain: compare at deterministic sample configurations.
-  std::uint64_t state = 0x9E3779B97F4A7C15ull;
-  for (int sample = 0; sample < 64; ++sample) {
-    JointVector q;
-    for (int j = 0; j < kNumJoints; ++j) {
-      state = state * 6364136223846793005ull + 1442695040888963407ull;
-      const double unit = static_cast<double>(state >> 11) * 0x1.0p-53;
-      q[j] = -kPi + 2.0 * kPi * unit;
-    }
-    const lib::Isometry3 X_urdf = forward_kinematics(q);
-    const lib::Isometry3 X_dh = desc.X_B0 * ur_dh_forward(desc.dh, q + offset) * desc.X_6E;
-    const double dp = (X_urdf.translation() - X_dh.translation()).norm();
-    const double dr = Eigen::AngleAxisd(X_urdf.linear().transpose() * X_dh.linear()).angle();
-    if (dp > tolerance_m || dr > tolerance_rad) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "URDF %s: extracted DH differs from the chain by %.3g m / %.3g rad",
-                             robot_name_.c_str(), dp, dr);
-    }
-  }
+  CGRASP_RETURN_IF_ERROR(check_dh_reproduces_chain(*this, desc, tolerance_m, tolerance_rad));
   return desc;
 }
 
