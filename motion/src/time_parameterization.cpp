@@ -73,10 +73,10 @@ void evaluate(const SegmentProfile& p, double tau, double& s, double& sd, double
   s = std::clamp(s, 0.0, 1.0);
 }
 
-}  // namespace
+// time_parameterize()'s steps.
 
-lib::Result<Trajectory> time_parameterize(const JointPath& path, const JointLimits& limits,
-                                          const TimeParameterizationOptions& options) {
+// The options, the limits and every waypoint (finite, within the limits).
+lib::Status check_inputs(const JointPath& path, const JointLimits& limits, const TimeParameterizationOptions& options) {
   if (path.empty()) return make_error(ErrorCode::kInvalidArgument, "time parameterisation: empty path");
   if (!(options.period_s > 0.0) || !std::isfinite(options.period_s)) {
     return make_error(ErrorCode::kInvalidArgument, "time parameterisation: period_s %g must be > 0",
@@ -97,37 +97,30 @@ lib::Result<Trajectory> time_parameterize(const JointPath& path, const JointLimi
       return make_error(ErrorCode::kOutOfRange, "time parameterisation: waypoint %zu outside the joint limits", i);
     }
   }
+  return lib::Status::ok_status();
+}
 
-  const JointVector v_max = limits.velocity_max_rad_s * options.velocity_scaling;
-  const JointVector a_max = limits.acceleration_max_rad_s2 * options.acceleration_scaling;
+// One rest-to-rest profile per step that is not negligible; their durations summed in total_s.
+std::vector<SegmentProfile> segment_profiles(const JointPath& path, const JointVector& v_max, const JointVector& a_max,
+                                             double& total_s) {
   std::vector<SegmentProfile> segments;
   segments.reserve(path.size());
-  double total_s = 0.0;
+  total_s = 0.0;
   for (std::size_t i = 1; i < path.size(); ++i) {
     if ((path[i] - path[i - 1]).cwiseAbs().maxCoeff() < kNegligibleStepRad) continue;
     segments.push_back(make_profile(path[i - 1], path[i], v_max, a_max));
     total_s += segments.back().duration_s;
   }
+  return segments;
+}
 
-  // Whole number of periods, stretched so that no limit is exceeded (stretch >= 1).
-  const double periods = std::ceil(total_s / options.period_s);
-  if (!(periods + 1.0 <= static_cast<double>(options.max_samples))) {
-    return make_error(ErrorCode::kCapacityExceeded,
-                      "time parameterisation: %.0f samples exceed the cap of %zu", periods + 1.0,
-                      options.max_samples);
-  }
-  auto sample_count = static_cast<std::size_t>(periods);
-  if (static_cast<double>(sample_count) * options.period_s < total_s) ++sample_count;
-  const double duration_s = static_cast<double>(sample_count) * options.period_s;
-  const double stretch = total_s > 0.0 ? duration_s / total_s : 1.0;
-
-  Trajectory out;
-  out.period_s = options.period_s;
-  out.duration_s = duration_s;
+// Samples k = 0..sample_count of the segments at period_s, on a time axis stretched by stretch;
+// the goal exactly and at rest at the end.
+void sample_segments(const std::vector<SegmentProfile>& segments, const JointPath& path, std::size_t sample_count,
+                     double period_s, double stretch, Trajectory& out) {
   out.positions.resize(sample_count + 1);
   out.velocities.resize(sample_count + 1);
   out.accelerations.resize(sample_count + 1);
-
   std::size_t seg = 0;
   double seg_start_s = 0.0;  // start of segment seg on the stretched time axis
   for (std::size_t k = 0; k <= sample_count; ++k) {
@@ -137,7 +130,7 @@ lib::Result<Trajectory> time_parameterize(const JointPath& path, const JointLimi
       out.accelerations[k].setZero();
       continue;
     }
-    const double t = static_cast<double>(k) * options.period_s;
+    const double t = static_cast<double>(k) * period_s;
     while (seg + 1 < segments.size() && t >= seg_start_s + segments[seg].duration_s * stretch) {
       seg_start_s += segments[seg].duration_s * stretch;
       ++seg;
@@ -155,6 +148,33 @@ lib::Result<Trajectory> time_parameterize(const JointPath& path, const JointLimi
   out.positions.back() = path.back();
   out.velocities.back().setZero();
   out.accelerations.back().setZero();
+}
+
+}  // namespace
+
+lib::Result<Trajectory> time_parameterize(const JointPath& path, const JointLimits& limits,
+                                          const TimeParameterizationOptions& options) {
+  CGRASP_RETURN_IF_ERROR(check_inputs(path, limits, options));
+  const JointVector v_max = limits.velocity_max_rad_s * options.velocity_scaling;
+  const JointVector a_max = limits.acceleration_max_rad_s2 * options.acceleration_scaling;
+  double total_s = 0.0;
+  const std::vector<SegmentProfile> segments = segment_profiles(path, v_max, a_max, total_s);
+
+  // Whole number of periods, stretched so that no limit is exceeded (stretch >= 1).
+  const double periods = std::ceil(total_s / options.period_s);
+  if (!(periods + 1.0 <= static_cast<double>(options.max_samples))) {
+    return make_error(ErrorCode::kCapacityExceeded, "time parameterisation: %.0f samples exceed the cap of %zu",
+                      periods + 1.0, options.max_samples);
+  }
+  auto sample_count = static_cast<std::size_t>(periods);
+  if (static_cast<double>(sample_count) * options.period_s < total_s) ++sample_count;
+  const double duration_s = static_cast<double>(sample_count) * options.period_s;
+  const double stretch = total_s > 0.0 ? duration_s / total_s : 1.0;
+
+  Trajectory out;
+  out.period_s = options.period_s;
+  out.duration_s = duration_s;
+  sample_segments(segments, path, sample_count, options.period_s, stretch, out);
   return out;
 }
 
