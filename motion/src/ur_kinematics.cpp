@@ -94,6 +94,11 @@ lib::Isometry3 ur_dh_forward(const UrDhParameters& dh, const JointVector& theta_
   return frames[6];
 }
 
+// One function of about 80 lines on purpose: the closed form reads top to bottom as its
+// derivation (shoulder pan, wrist 2, wrist 3, the planar shoulder-elbow pair, wrist 1), and
+// the three nested sign loops are the 2 x 2 x 2 solution branches. Helpers per step would
+// each take and return most of the dozen intermediates (t1, z1, t5, t6, X_14, c3) that the
+// later steps read.
 int ur_dh_inverse(const UrDhParameters& dh, const lib::Isometry3& X_06,
                   std::array<JointVector, 8>& out, double theta6_hint_rad) noexcept {
   if (!X_06.matrix().allFinite()) return 0;
