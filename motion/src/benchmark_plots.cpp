@@ -167,21 +167,78 @@ lib::Status finish(Chart& c, const std::filesystem::path& file) {
   return lib::Status::ok_status();
 }
 
-lib::Status box_plot(const ComparisonResult& r, bool time, const std::filesystem::path& file) {
-  std::vector<std::string> labels;
-  std::vector<std::vector<double>> values;  // finite ones: a log read back may hold inf or nan
+// box_plot()'s steps.
+
+struct PlotValues {
+  std::vector<std::vector<double>> per_planner;  // finite ones: a log read back may hold inf or nan
   double lo = 1e300;
   double hi = 0;
+};
+
+// Every planner's finite times (time) or path lengths, and their range over all planners.
+PlotValues finite_values(const ComparisonResult& r, bool time) {
+  PlotValues out;
   for (const auto& p : r.planners) {
-    labels.push_back(p.planner);
-    values.emplace_back();
+    out.per_planner.emplace_back();
     for (const double v : time ? p.time_s : p.length_rad) {
       if (!std::isfinite(v)) continue;
-      values.back().push_back(v);
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
+      out.per_planner.back().push_back(v);
+      out.lo = std::min(out.lo, v);
+      out.hi = std::max(out.hi, v);
     }
   }
+  return out;
+}
+
+// Column i's box (quartiles, median line), whiskers (the farthest values within 1.5 IQR of
+// the box) and the values beyond them as circles.
+void draw_box(const Chart& c, std::size_t i, const std::vector<double>& v) {
+  cairo_t* cr = c.cr;
+  const double q1 = percentile(v, 0.25);
+  const double q2 = percentile(v, 0.5);
+  const double q3 = percentile(v, 0.75);
+  const double iqr = q3 - q1;
+  double wlo = q3;
+  double whi = q1;
+  for (const double x : v) {
+    if (x >= q1 - 1.5 * iqr) wlo = std::min(wlo, x);
+    if (x <= q3 + 1.5 * iqr) whi = std::max(whi, x);
+  }
+  const double cx = c.x(i);
+  const double w = 0.3 * c.column_width();
+  cairo_set_source_rgb(cr, 0.55, 0.70, 0.90);
+  cairo_rectangle(cr, cx - w, c.y(q3), 2 * w, c.y(q1) - c.y(q3));
+  cairo_fill_preserve(cr);
+  cairo_set_source_rgb(cr, 0, 0, 0);
+  cairo_stroke(cr);
+  cairo_set_line_width(cr, 2);
+  cairo_move_to(cr, cx - w, c.y(q2));
+  cairo_line_to(cr, cx + w, c.y(q2));
+  cairo_stroke(cr);
+  cairo_set_line_width(cr, 1);
+  cairo_move_to(cr, cx, c.y(q3));
+  cairo_line_to(cr, cx, c.y(whi));
+  cairo_move_to(cr, cx, c.y(q1));
+  cairo_line_to(cr, cx, c.y(wlo));
+  cairo_move_to(cr, cx - w / 2, c.y(whi));
+  cairo_line_to(cr, cx + w / 2, c.y(whi));
+  cairo_move_to(cr, cx - w / 2, c.y(wlo));
+  cairo_line_to(cr, cx + w / 2, c.y(wlo));
+  cairo_stroke(cr);
+  for (const double x : v) {
+    if (x < wlo || x > whi) {
+      cairo_arc(cr, cx, c.y(x), 2.5, 0, 2 * M_PI);
+      cairo_stroke(cr);
+    }
+  }
+}
+
+lib::Status box_plot(const ComparisonResult& r, bool time, const std::filesystem::path& file) {
+  std::vector<std::string> labels;
+  for (const auto& p : r.planners) labels.push_back(p.planner);
+  const PlotValues values = finite_values(r, time);
+  double lo = values.lo;
+  double hi = values.hi;
   if (hi <= 0) {
     lo = 1e-4;
     hi = 1;
@@ -200,53 +257,15 @@ lib::Status box_plot(const ComparisonResult& r, bool time, const std::filesystem
                                   : ": path length of solved runs (lower is better)"),
                   std::string(time ? "time [s]" : "length [rad]") + (log_scale ? ", log scale" : ""), labels, lo, hi,
                   log_scale);
-  cairo_t* cr = c.cr;
   for (std::size_t i = 0; i < r.planners.size(); ++i) {
-    const std::vector<double>& v = values[i];
-    if (v.empty()) {
+    if (values.per_planner[i].empty()) {
       // An empty column says why, instead of looking like a missing planner.
-      cairo_set_source_rgb(cr, 0.45, 0.45, 0.45);
-      text(cr, c.x(i) + 4, kHeight - kBottom - 8, time ? "no runs" : "no solved run", 11, -M_PI / 2);
-      cairo_set_source_rgb(cr, 0, 0, 0);
+      cairo_set_source_rgb(c.cr, 0.45, 0.45, 0.45);
+      text(c.cr, c.x(i) + 4, kHeight - kBottom - 8, time ? "no runs" : "no solved run", 11, -M_PI / 2);
+      cairo_set_source_rgb(c.cr, 0, 0, 0);
       continue;
     }
-    const double q1 = percentile(v, 0.25);
-    const double q2 = percentile(v, 0.5);
-    const double q3 = percentile(v, 0.75);
-    const double iqr = q3 - q1;
-    double wlo = q3;
-    double whi = q1;
-    for (const double x : v) {
-      if (x >= q1 - 1.5 * iqr) wlo = std::min(wlo, x);
-      if (x <= q3 + 1.5 * iqr) whi = std::max(whi, x);
-    }
-    const double cx = c.x(i);
-    const double w = 0.3 * c.column_width();
-    cairo_set_source_rgb(cr, 0.55, 0.70, 0.90);
-    cairo_rectangle(cr, cx - w, c.y(q3), 2 * w, c.y(q1) - c.y(q3));
-    cairo_fill_preserve(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_stroke(cr);
-    cairo_set_line_width(cr, 2);
-    cairo_move_to(cr, cx - w, c.y(q2));
-    cairo_line_to(cr, cx + w, c.y(q2));
-    cairo_stroke(cr);
-    cairo_set_line_width(cr, 1);
-    cairo_move_to(cr, cx, c.y(q3));
-    cairo_line_to(cr, cx, c.y(whi));
-    cairo_move_to(cr, cx, c.y(q1));
-    cairo_line_to(cr, cx, c.y(wlo));
-    cairo_move_to(cr, cx - w / 2, c.y(whi));
-    cairo_line_to(cr, cx + w / 2, c.y(whi));
-    cairo_move_to(cr, cx - w / 2, c.y(wlo));
-    cairo_line_to(cr, cx + w / 2, c.y(wlo));
-    cairo_stroke(cr);
-    for (const double x : v) {
-      if (x < wlo || x > whi) {
-        cairo_arc(cr, cx, c.y(x), 2.5, 0, 2 * M_PI);
-        cairo_stroke(cr);
-      }
-    }
+    draw_box(c, i, values.per_planner[i]);
   }
   return finish(c, file);
 }
