@@ -65,47 +65,63 @@ nlohmann::json stats_json(const world::IntegrationStats& s) {
           {"total_ms", s.total_ms}};
 }
 
-int run_integrate(const IntegrateOptions& o) {
-  const char* cmd = "world integrate";
+// run_integrate()'s steps.
+
+// The world config: the file's (or the defaults), then --resolution and --workspace.
+lib::Result<world::WorldConfig> integrate_config(const IntegrateOptions& o) {
   world::WorldConfig config;
   if (!o.config_file.empty()) {
-    auto loaded = world::load_world_config(o.config_file);
-    if (!loaded.ok()) return app::report_error(cmd, loaded.status(), o.json);
-    config = *loaded;
+    CGRASP_ASSIGN_OR_RETURN(config, world::load_world_config(o.config_file));
   }
   if (o.resolution_m > 0.0) config.resolution_m = o.resolution_m;
   if (!o.workspace.empty()) {
     if (o.workspace.size() != 6)
-      return app::report_error(cmd, lib::make_error(lib::ErrorCode::kInvalidArgument, "--workspace takes 6 numbers"),
-                               o.json);
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "--workspace takes 6 numbers");
     for (int axis = 0; axis < 3; ++axis) {
       if (!(o.workspace[axis] < o.workspace[axis + 3])) {
-        return app::report_error(
-            cmd,
-            lib::make_error(lib::ErrorCode::kInvalidArgument, "--workspace: %c min %g is not below %c max %g",
-                            'x' + axis, o.workspace[axis], 'x' + axis, o.workspace[axis + 3]),
-            o.json);
+        return lib::make_error(lib::ErrorCode::kInvalidArgument, "--workspace: %c min %g is not below %c max %g",
+                               'x' + axis, o.workspace[axis], 'x' + axis, o.workspace[axis + 3]);
       }
     }
     config.workspace_min_W = lib::Vector3(o.workspace[0], o.workspace[1], o.workspace[2]);
     config.workspace_max_W = lib::Vector3(o.workspace[3], o.workspace[4], o.workspace[5]);
   }
-  lib::Isometry3 X_WC = lib::Isometry3::Identity();
-  if (!o.camera_pose.empty()) {
-    if (o.camera_pose.size() != 7)
-      return app::report_error(
-          cmd, lib::make_error(lib::ErrorCode::kInvalidArgument, "--camera-pose takes 7 numbers: x y z qx qy qz qw"),
-          o.json);
-    auto pose = lib::pose_from_position_quaternion(lib::Vector3(o.camera_pose[0], o.camera_pose[1], o.camera_pose[2]),
-                                                   o.camera_pose[3], o.camera_pose[4], o.camera_pose[5],
-                                                   o.camera_pose[6]);
-    if (!pose.ok()) {
-      return app::report_error(
-          cmd, lib::make_error(pose.status().code(), "--camera-pose: %s", std::string(pose.status().message()).c_str()),
-          o.json);
-    }
-    X_WC = *pose;
+  return config;
+}
+
+// X_WC from --camera-pose; identity without it.
+lib::Result<lib::Isometry3> integrate_camera_pose(const IntegrateOptions& o) {
+  if (o.camera_pose.empty()) return lib::Isometry3(lib::Isometry3::Identity());
+  if (o.camera_pose.size() != 7) {
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "--camera-pose takes 7 numbers: x y z qx qy qz qw");
   }
+  auto pose =
+      lib::pose_from_position_quaternion(lib::Vector3(o.camera_pose[0], o.camera_pose[1], o.camera_pose[2]),
+                                         o.camera_pose[3], o.camera_pose[4], o.camera_pose[5], o.camera_pose[6]);
+  if (!pose.ok()) {
+    return lib::make_error(pose.status().code(), "--camera-pose: %s", std::string(pose.status().message()).c_str());
+  }
+  return *pose;
+}
+
+void print_frame_stats(const std::string& file, const world::IntegrationStats& s) {
+  std::printf(
+      "%s: %llu points (%llu NaN, %llu infinite, %llu behind camera, %llu beyond range, %llu outside the "
+      "workspace), %llu occupied + %llu free voxels in %.2f ms (cast %.2f, predict %.2f, apply %.2f)\n",
+      file.c_str(), (unsigned long long)s.points_in, (unsigned long long)s.nan, (unsigned long long)s.infinite,
+      (unsigned long long)s.behind_camera, (unsigned long long)s.beyond_range, (unsigned long long)s.outside_workspace,
+      (unsigned long long)s.endpoint_voxels, (unsigned long long)s.free_voxels, s.total_ms, s.cast_ms, s.predict_ms,
+      s.apply_ms);
+}
+
+int run_integrate(const IntegrateOptions& o) {
+  const char* cmd = "world integrate";
+  const lib::Result<world::WorldConfig> configured = integrate_config(o);
+  if (!configured.ok()) return app::report_error(cmd, configured.status(), o.json);
+  const world::WorldConfig& config = *configured;
+  const lib::Result<lib::Isometry3> camera_pose = integrate_camera_pose(o);
+  if (!camera_pose.ok()) return app::report_error(cmd, camera_pose.status(), o.json);
+  const lib::Isometry3 X_WC = *camera_pose;
   auto model = world::WorldModel::create(config);
   if (!model.ok()) return app::report_error(cmd, model.status(), o.json);
 
@@ -124,15 +140,7 @@ int run_integrate(const IntegrateOptions& o) {
     nlohmann::json entry = stats_json(s);
     entry["file"] = o.files[i];
     frames.push_back(entry);
-    if (!o.json) {
-      std::printf("%s: %llu points (%llu NaN, %llu infinite, %llu behind camera, %llu beyond range, %llu outside the "
-                  "workspace), %llu occupied + %llu free voxels in %.2f ms (cast %.2f, predict %.2f, apply %.2f)\n",
-                  o.files[i].c_str(), (unsigned long long)s.points_in, (unsigned long long)s.nan,
-                  (unsigned long long)s.infinite,
-                  (unsigned long long)s.behind_camera, (unsigned long long)s.beyond_range,
-                  (unsigned long long)s.outside_workspace, (unsigned long long)s.endpoint_voxels,
-                  (unsigned long long)s.free_voxels, s.total_ms, s.cast_ms, s.predict_ms, s.apply_ms);
-    }
+    if (!o.json) print_frame_stats(o.files[i], s);
   }
   const octomap::OcTree& tree = (*model)->octree();
   std::size_t occupied = 0, free = 0;
