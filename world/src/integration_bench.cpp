@@ -135,6 +135,114 @@ double BenchRow::speedup() const noexcept {
   return timings[0].median_ms / timings[2].median_ms;
 }
 
+namespace {
+
+// run_integration_bench()'s steps.
+
+// The maps of frame 0 (ours into an emptied map, stock's first runs), for memory and the
+// confusion tables.
+lib::Status measure_frame0_maps(WorldModel& first, const BenchFrame& frame0, const WorldConfig& config,
+                                const octomap::OcTree* stock_tree, const octomap::OcTree* stock_discrete_tree,
+                                BenchRow& row) {
+  first.clear();
+  CGRASP_RETURN_IF_ERROR(first.integrate(frame0.points_C, frame0.X_WC));
+  row.endpoint_voxels = first.last_stats().endpoint_voxels;
+  row.free_voxels = first.last_stats().free_voxels;
+  row.rays = first.last_stats().rays;
+  row.ours_tree_bytes = first.tree_bytes();
+  const lib::TimePoint view_start = lib::SteadyClock::now();
+  const OctreeCollisionView view = first.collision_view();
+  row.view_build_ms = lib::to_ms(lib::SteadyClock::now() - view_start);
+  (void)view;
+  if (stock_tree != nullptr) {
+    row.stock_tree_bytes = stock_tree->memoryUsage();
+    KeyRange ws;
+    const auto& mn = config.workspace_min_W;
+    const auto& mx = config.workspace_max_W;
+    ws.min = stock_tree->coordToKey(octomap::point3d(float(mn.x()), float(mn.y()), float(mn.z())));
+    ws.max = stock_tree->coordToKey(octomap::point3d(float(mx.x()), float(mx.y()), float(mx.z())));
+    row.vs_stock = compare(*stock_tree, first.octree(), ws);
+    row.vs_stock_discretized = compare(*stock_discrete_tree, first.octree(), ws);
+  }
+  return lib::Status::ok_status();
+}
+
+// One input at one resolution: stock's runs, ours (first frame with 2 and 1 threads, steady map)
+// and the maps of frame 0.
+lib::Result<BenchRow> bench_input_at(const BenchInput& input, double resolution_m, const BenchOptions& options) {
+  WorldConfig config = input.config;
+  config.resolution_m = resolution_m;
+  config.outside_points_clear = false;
+  config.unknown_policy = UnknownPolicy::kOccupiedInWorkspace;
+  config.memory_cap_bytes = std::size_t{4} << 30;
+  WorldConfig single = config;
+  single.threads = 1;
+  CGRASP_ASSIGN_OR_RETURN(std::unique_ptr<WorldModel> first, WorldModel::create(config));
+  CGRASP_ASSIGN_OR_RETURN(std::unique_ptr<WorldModel> one_thread, WorldModel::create(single));
+  CGRASP_ASSIGN_OR_RETURN(std::unique_ptr<WorldModel> steady, WorldModel::create(config));
+
+  BenchRow row;
+  row.input = input.name;
+  row.resolution_m = resolution_m;
+  row.ours_buffer_bytes = first->buffer_bytes();
+  const BenchFrame& frame0 = input.frames.front();
+  for (const Eigen::Vector3f& p : frame0.points_C) row.points += p.allFinite() ? 1 : 0;
+
+  std::vector<double> stock_ms, stock_discrete_ms, first_ms, single_ms, steady_ms, cast, predict, apply;
+  std::vector<double> stock_cpu, stock_discrete_cpu, first_cpu, single_cpu, steady_cpu;
+  std::vector<double> first_caller, single_caller, steady_caller;
+  const auto timed = [](WorldModel& m, const BenchFrame& f, std::vector<double>& cpu, std::vector<double>& caller) {
+    const double c0 = lib::process_cpu_ms();
+    const double t0 = lib::thread_cpu_ms();
+    const lib::Status st = m.integrate(f.points_C, f.X_WC);
+    caller.push_back(lib::thread_cpu_ms() - t0);
+    cpu.push_back(lib::process_cpu_ms() - c0);
+    return st;
+  };
+  std::unique_ptr<octomap::OcTree> stock_tree, stock_discrete_tree;
+  for (int i = 0; i < options.stock_runs; ++i) {
+    const BenchFrame& f = input.frames[std::size_t(i) % input.frames.size()];
+    StockRun a = run_stock(f, config, false);
+    stock_ms.push_back(a.ms);
+    stock_cpu.push_back(a.cpu_ms);
+    StockRun b = run_stock(f, config, true);
+    stock_discrete_ms.push_back(b.ms);
+    stock_discrete_cpu.push_back(b.cpu_ms);
+    if (i == 0) {
+      stock_tree = std::move(a.tree);
+      stock_discrete_tree = std::move(b.tree);
+    }
+  }
+  for (int i = 0; i < options.runs; ++i) {
+    const BenchFrame& f = input.frames[std::size_t(i) % input.frames.size()];
+    first->clear();
+    CGRASP_RETURN_IF_ERROR(timed(*first, f, first_cpu, first_caller));
+    first_ms.push_back(first->last_stats().total_ms);
+    cast.push_back(first->last_stats().cast_ms);
+    predict.push_back(first->last_stats().predict_ms);
+    apply.push_back(first->last_stats().apply_ms);
+    one_thread->clear();
+    CGRASP_RETURN_IF_ERROR(timed(*one_thread, f, single_cpu, single_caller));
+    single_ms.push_back(one_thread->last_stats().total_ms);
+    CGRASP_RETURN_IF_ERROR(timed(*steady, f, steady_cpu, steady_caller));
+    steady_ms.push_back(steady->last_stats().total_ms);
+  }
+  row.steady_tree_bytes = steady->tree_bytes();
+  row.timings.push_back(summarize("stock insertPointCloud", stock_ms, stock_cpu, stock_cpu));
+  row.timings.push_back(summarize("stock, discretize=true", stock_discrete_ms, stock_discrete_cpu, stock_discrete_cpu));
+  row.timings.push_back(summarize("ours, first frame, 2 threads", first_ms, first_cpu, first_caller));
+  row.timings.push_back(summarize("ours, first frame, 1 thread", single_ms, single_cpu, single_caller));
+  row.timings.push_back(summarize("ours, steady map, 2 threads", steady_ms, steady_cpu, steady_caller));
+  row.phase_cast_ms = median(cast);
+  row.phase_predict_ms = median(predict);
+  row.phase_apply_ms = median(apply);
+
+  CGRASP_RETURN_IF_ERROR(measure_frame0_maps(*first, frame0, config, stock_tree.get(), stock_discrete_tree.get(), row));
+  return row;
+}
+
+}  // namespace
+
 lib::Result<std::vector<BenchRow>> run_integration_bench(const std::vector<BenchInput>& inputs,
                                                          const BenchOptions& options) {
   std::vector<BenchRow> rows;
@@ -142,94 +250,7 @@ lib::Result<std::vector<BenchRow>> run_integration_bench(const std::vector<Bench
     if (input.frames.empty())
       return lib::make_error(lib::ErrorCode::kInvalidArgument, "bench input '%s' has no frames", input.name.c_str());
     for (const double resolution_m : options.resolutions_m) {
-      WorldConfig config = input.config;
-      config.resolution_m = resolution_m;
-      config.outside_points_clear = false;
-      config.unknown_policy = UnknownPolicy::kOccupiedInWorkspace;
-      config.memory_cap_bytes = std::size_t{4} << 30;
-      WorldConfig single = config;
-      single.threads = 1;
-      CGRASP_ASSIGN_OR_RETURN(std::unique_ptr<WorldModel> first, WorldModel::create(config));
-      CGRASP_ASSIGN_OR_RETURN(std::unique_ptr<WorldModel> one_thread, WorldModel::create(single));
-      CGRASP_ASSIGN_OR_RETURN(std::unique_ptr<WorldModel> steady, WorldModel::create(config));
-
-      BenchRow row;
-      row.input = input.name;
-      row.resolution_m = resolution_m;
-      row.ours_buffer_bytes = first->buffer_bytes();
-      const BenchFrame& frame0 = input.frames.front();
-      for (const Eigen::Vector3f& p : frame0.points_C) row.points += p.allFinite() ? 1 : 0;
-
-      std::vector<double> stock_ms, stock_discrete_ms, first_ms, single_ms, steady_ms, cast, predict, apply;
-      std::vector<double> stock_cpu, stock_discrete_cpu, first_cpu, single_cpu, steady_cpu;
-      std::vector<double> first_caller, single_caller, steady_caller;
-      const auto timed = [](WorldModel& m, const BenchFrame& f, std::vector<double>& cpu, std::vector<double>& caller) {
-        const double c0 = lib::process_cpu_ms();
-        const double t0 = lib::thread_cpu_ms();
-        const lib::Status st = m.integrate(f.points_C, f.X_WC);
-        caller.push_back(lib::thread_cpu_ms() - t0);
-        cpu.push_back(lib::process_cpu_ms() - c0);
-        return st;
-      };
-      std::unique_ptr<octomap::OcTree> stock_tree, stock_discrete_tree;
-      for (int i = 0; i < options.stock_runs; ++i) {
-        const BenchFrame& f = input.frames[std::size_t(i) % input.frames.size()];
-        StockRun a = run_stock(f, config, false);
-        stock_ms.push_back(a.ms);
-        stock_cpu.push_back(a.cpu_ms);
-        StockRun b = run_stock(f, config, true);
-        stock_discrete_ms.push_back(b.ms);
-        stock_discrete_cpu.push_back(b.cpu_ms);
-        if (i == 0) {
-          stock_tree = std::move(a.tree);
-          stock_discrete_tree = std::move(b.tree);
-        }
-      }
-      for (int i = 0; i < options.runs; ++i) {
-        const BenchFrame& f = input.frames[std::size_t(i) % input.frames.size()];
-        first->clear();
-        CGRASP_RETURN_IF_ERROR(timed(*first, f, first_cpu, first_caller));
-        first_ms.push_back(first->last_stats().total_ms);
-        cast.push_back(first->last_stats().cast_ms);
-        predict.push_back(first->last_stats().predict_ms);
-        apply.push_back(first->last_stats().apply_ms);
-        one_thread->clear();
-        CGRASP_RETURN_IF_ERROR(timed(*one_thread, f, single_cpu, single_caller));
-        single_ms.push_back(one_thread->last_stats().total_ms);
-        CGRASP_RETURN_IF_ERROR(timed(*steady, f, steady_cpu, steady_caller));
-        steady_ms.push_back(steady->last_stats().total_ms);
-      }
-      row.steady_tree_bytes = steady->tree_bytes();
-      row.timings.push_back(summarize("stock insertPointCloud", stock_ms, stock_cpu, stock_cpu));
-      row.timings.push_back(summarize("stock, discretize=true", stock_discrete_ms, stock_discrete_cpu, stock_discrete_cpu));
-      row.timings.push_back(summarize("ours, first frame, 2 threads", first_ms, first_cpu, first_caller));
-      row.timings.push_back(summarize("ours, first frame, 1 thread", single_ms, single_cpu, single_caller));
-      row.timings.push_back(summarize("ours, steady map, 2 threads", steady_ms, steady_cpu, steady_caller));
-      row.phase_cast_ms = median(cast);
-      row.phase_predict_ms = median(predict);
-      row.phase_apply_ms = median(apply);
-
-      // The maps of frame 0, for memory and the confusion tables.
-      first->clear();
-      CGRASP_RETURN_IF_ERROR(first->integrate(frame0.points_C, frame0.X_WC));
-      row.endpoint_voxels = first->last_stats().endpoint_voxels;
-      row.free_voxels = first->last_stats().free_voxels;
-      row.rays = first->last_stats().rays;
-      row.ours_tree_bytes = first->tree_bytes();
-      const lib::TimePoint view_start = lib::SteadyClock::now();
-      const OctreeCollisionView view = first->collision_view();
-      row.view_build_ms = lib::to_ms(lib::SteadyClock::now() - view_start);
-      (void)view;
-      if (stock_tree) {
-        row.stock_tree_bytes = stock_tree->memoryUsage();
-        KeyRange ws;
-        const auto& mn = config.workspace_min_W;
-        const auto& mx = config.workspace_max_W;
-        ws.min = stock_tree->coordToKey(octomap::point3d(float(mn.x()), float(mn.y()), float(mn.z())));
-        ws.max = stock_tree->coordToKey(octomap::point3d(float(mx.x()), float(mx.y()), float(mx.z())));
-        row.vs_stock = compare(*stock_tree, first->octree(), ws);
-        row.vs_stock_discretized = compare(*stock_discrete_tree, first->octree(), ws);
-      }
+      CGRASP_ASSIGN_OR_RETURN(BenchRow row, bench_input_at(input, resolution_m, options));
       rows.push_back(std::move(row));
     }
   }
