@@ -80,7 +80,7 @@ struct GraspConfig {
   int ranked_extra_normals = 32;
 
   // Capacities.
-  std::size_t max_input_points = 640 * 480;
+  std::size_t max_input_points = std::size_t{640} * 480;
   std::size_t max_scene_voxels = 200000;   // occupied voxels after cropping (table included)
   std::size_t max_object_points = 30000;   // the object's cluster
   std::size_t max_clusters = 64;           // object clusters above the support plane(s)

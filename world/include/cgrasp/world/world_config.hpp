@@ -48,7 +48,7 @@ struct WorldConfig {
   lib::Vector3 workspace_max_W{1.0, 1.0, 1.5};
   double max_range_m = 3.0;                            // sensor range; longer rays are truncated
   std::size_t memory_cap_bytes = 512u << 20;           // octree memoryUsage() + the model's buffers
-  std::size_t max_points_per_frame = 640 * 480;        // integrate() refuses larger frames
+  std::size_t max_points_per_frame = std::size_t{640} * 480;  // integrate() refuses larger frames
   // Points outside the workspace (or beyond max_range_m, truncated) still clear the free space
   // their rays cross inside the box. false = stock OctoMap's bounding-box behaviour (such rays
   // are dropped), kept for comparison with insertPointCloud.
