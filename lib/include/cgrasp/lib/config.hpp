@@ -220,7 +220,7 @@ bool ConfigReader::convert(const YAML::Node& node, T& out, std::string& reason) 
     for (std::size_t i = 0; i < node.size(); ++i) {
       typename T::value_type v{};
       if (!config_detail::convert_scalar(node[i], v, reason)) {
-        reason = "element " + std::to_string(i) + ": " + reason;
+        reason.insert(0, "element " + std::to_string(i) + ": ");
         return false;
       }
       values.push_back(v);
