@@ -316,8 +316,8 @@ Status check_unique_keys(const YAML::Node& root, std::string_view source_name) {
   return find_duplicate_key(root, source_name, path, visited);
 }
 
-ConfigReader::ConfigReader(YAML::Node node, std::string source, std::string prefix)
-    : node_(std::move(node)), source_(std::move(source)), prefix_(std::move(prefix)) {}
+ConfigReader::ConfigReader(const YAML::Node& node, std::string source, std::string prefix)
+    : node_(node), source_(std::move(source)), prefix_(std::move(prefix)) {}
 
 // A config is one YAML document whose keys are plain names, each given once with a value, nested
 // at most 64 levels (check_unique_keys, find_null_value).

@@ -89,7 +89,7 @@ class ConfigReader {
   [[nodiscard]] Status finish();
 
  private:
-  ConfigReader(YAML::Node node, std::string source, std::string prefix);
+  ConfigReader(const YAML::Node& node, std::string source, std::string prefix);
 
   template <typename B>
   struct Bounds {
