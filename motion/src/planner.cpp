@@ -612,6 +612,24 @@ std::optional<PlanResult> Planner::plan_direct(const JointVector& start, std::sp
   return std::nullopt;
 }
 
+namespace {
+// The goal reached: the nearest to end of the goals handed to OMPL (goal_ids); fallback when
+// none is nearer than infinity.
+std::size_t nearest_goal(std::span<const JointVector> goals, const std::vector<std::size_t>& goal_ids,
+                         const JointVector& end, std::size_t fallback) {
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t nearest = fallback;
+  for (const std::size_t id : goal_ids) {
+    const double d = (goals[id] - end).norm();
+    if (d < best) {
+      best = d;
+      nearest = id;
+    }
+  }
+  return nearest;
+}
+}  // namespace
+
 lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const JointVector> goals,
                                       const PlanOptions& options) {
   CGRASP_RETURN_IF_ERROR(check_options(options));
@@ -685,15 +703,7 @@ lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const 
   impl_->fill_counts(before, result);
   result.simplify_checks = result.validity_checks - search_checks;
 
-  // The goal reached: the nearest of the goals handed to OMPL.
-  double best = std::numeric_limits<double>::infinity();
-  for (const std::size_t id : goal_ids) {
-    const double d = (goals[id] - result.path.back()).norm();
-    if (d < best) {
-      best = d;
-      result.goal_index = id;
-    }
-  }
+  result.goal_index = nearest_goal(goals, goal_ids, result.path.back(), result.goal_index);
   return result;
 }
 
