@@ -43,10 +43,13 @@ struct PickConfig {
   // points and unseen part (the shadow box above) is attached to the tool for the lift, so the
   // plan stage checks the planned lift, and the lift stage the lift from the measured joints,
   // with the object moving with the hand; it may touch the arm's bodies named in
-  // held_object_contacts (set in code; names of the robot's collision bodies). false: the lift
-  // is checked with the hand empty.
+  // held_object_contacts (set in code; names of the robot's collision bodies): by default the
+  // bodies on the tool link, which move rigidly with what the hand holds, so a contact with them
+  // is the same in every state of a motion (the grasp search tests the hand against the object
+  // where it grasps), and the box, grown over the unseen part, can reach the coupling behind the
+  // gripper on a top grasp. false: the lift is checked with the hand empty.
   bool attach_target = true;
-  std::vector<std::string> held_object_contacts = {"fingers", "gripper_body"};
+  std::vector<std::string> held_object_contacts = {"fingers", "gripper_body", "ft_coupling", "wrist_3"};
   // The grasp search sees only the frame's points inside the world's workspace box grown by
   // grasp_crop_margin_m (the rest set to NaN); false: the whole frame.
   bool grasp_crop_to_workspace = true;
