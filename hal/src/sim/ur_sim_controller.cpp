@@ -167,6 +167,10 @@ Result<std::unique_ptr<UrSimController>> UrSimController::start(const UrSimConfi
                            config.control_rate_hz);
   }
   CGRASP_RETURN_IF_ERROR(validate(config.limits));
+  if (config.realtime_priority < 0 || config.realtime_priority > 99) {
+    return lib::make_error(ErrorCode::kInvalidArgument, "sim: realtime_priority %d outside [0, 99] (SCHED_FIFO)",
+                           config.realtime_priority);
+  }
   if (config.max_rtde_clients < 1 || config.max_rtde_clients > 64) {
     return lib::make_error(ErrorCode::kInvalidArgument, "sim: max_rtde_clients %d outside [1, 64]",
                            config.max_rtde_clients);

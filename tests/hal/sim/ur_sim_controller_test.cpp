@@ -911,5 +911,18 @@ TEST(UrSim, PortsInUseAreReported) {
   EXPECT_EQ(second.status().code(), lib::ErrorCode::kIoError);
 }
 
+TEST(UrSimConfigCheck, RealtimePriorityOutsideSchedFifosRangeIsRefused) {
+  for (int priority : {-1, 100}) {
+    UrSimConfig config;  // ephemeral ports
+    config.realtime_priority = priority;
+    auto sim = UrSimController::start(config);
+    ASSERT_FALSE(sim.ok()) << priority;
+    EXPECT_EQ(sim.status().code(), lib::ErrorCode::kInvalidArgument);
+    EXPECT_NE(sim.status().message().find("realtime_priority " + std::to_string(priority) + " outside [0, 99]"),
+              std::string_view::npos)
+        << sim.status().to_string();
+  }
+}
+
 }  // namespace
 }  // namespace cgrasp::hal::sim
