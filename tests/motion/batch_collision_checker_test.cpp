@@ -18,6 +18,7 @@
 #include "cgrasp/motion/batch_collision_checker.hpp"
 #include "cgrasp/motion/collision_checker.hpp"
 #include "cluttered_scene.hpp"
+#include "primitive_scene.hpp"
 #include "ur5_fixture.hpp"
 
 namespace cgrasp::motion {
@@ -32,23 +33,14 @@ constexpr int kContacts = 300;
 #endif
 
 using test::load_ur5;
+using test::pose;
 using test::Ur5;
 
-lib::Isometry3 pose(const lib::Vector3& p_W, double angle_rad, const lib::Vector3& axis) {
-  lib::Isometry3 X = lib::Isometry3::Identity();
-  X.linear() = Eigen::AngleAxisd(angle_rad, axis.normalized()).toRotationMatrix();
-  X.translation() = p_W;
-  return X;
-}
-
-// A table under the arm, a tilted crate, a post and a ball within its reach, and a board far
-// out of it (the reach cull drops it).
+// The objects within the arm's reach and a board far out of it (the reach cull drops it).
 std::vector<CollisionObject> scene_objects() {
-  return {CollisionObject::box("table", pose({0.4, 0.0, -0.03}, 0.0, {0, 0, 1}), {1.2, 1.0, 0.04}),
-          CollisionObject::box("crate", pose({0.45, 0.3, 0.25}, 0.6, {1, 1, 0}), {0.2, 0.3, 0.15}),
-          CollisionObject::cylinder("post", pose({-0.3, 0.45, 0.3}, 0.4, {1, 0, 0}), 0.05, 0.6),
-          CollisionObject::sphere("ball", {0.1, -0.5, 0.35}, 0.12),
-          CollisionObject::box("far board", pose({5.0, 0.0, 0.5}, 0.3, {0, 1, 1}), {0.3, 2.0, 0.02})};
+  std::vector<CollisionObject> objects = test::objects_within_reach();
+  objects.push_back(CollisionObject::box("far board", pose({5.0, 0.0, 0.5}, 0.3, {0, 1, 1}), {0.3, 2.0, 0.02}));
+  return objects;
 }
 
 struct Checkers {

@@ -12,6 +12,7 @@
 #include "cgrasp/motion/collision_checker.hpp"
 #include "cgrasp/motion/collision_object.hpp"
 #include "cluttered_scene.hpp"
+#include "primitive_scene.hpp"
 #include "ur5_fixture.hpp"
 
 namespace cgrasp::motion {
@@ -28,20 +29,8 @@ constexpr int kContacts = 150;
 using test::load_ur5;
 using test::Ur5;
 
-lib::Isometry3 pose(const lib::Vector3& p_W, double angle_rad, const lib::Vector3& axis) {
-  lib::Isometry3 X = lib::Isometry3::Identity();
-  X.linear() = Eigen::AngleAxisd(angle_rad, axis.normalized()).toRotationMatrix();
-  X.translation() = p_W;
-  return X;
-}
-
 // A tilted box, cylinder and ball, and a table under the arm, all within its reach.
-std::vector<CollisionObject> scene_objects() {
-  return {CollisionObject::box("table", pose({0.4, 0.0, -0.03}, 0.0, {0, 0, 1}), {1.2, 1.0, 0.04}),
-          CollisionObject::box("crate", pose({0.45, 0.3, 0.25}, 0.6, {1, 1, 0}), {0.2, 0.3, 0.15}),
-          CollisionObject::cylinder("post", pose({-0.3, 0.45, 0.3}, 0.4, {1, 0, 0}), 0.05, 0.6),
-          CollisionObject::sphere("ball", {0.1, -0.5, 0.35}, 0.12)};
-}
+std::vector<CollisionObject> scene_objects() { return test::objects_within_reach(); }
 
 TEST(CollisionObject, AgreesWithPlainFclOnRandomStates) {
   const Ur5 ur5 = load_ur5();
