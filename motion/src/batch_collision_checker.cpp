@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "exact_geometry.hpp"
+#include "sincos.hpp"
 
 namespace cgrasp::motion {
 namespace {
@@ -43,30 +44,11 @@ struct LaneFrame {
   return u.x * v.x + u.y * v.y + u.z * v.z;
 }
 
-// sincos_rad (sincos.hpp) in lanes: the same reduction and polynomials, so each lane's result
-// is the scalar one; the quadrant from n mod 4 computed in doubles (n is an integer).
+// sincos_rad (sincos.hpp) in lanes: the same reduction and polynomials (reduce_by_half_pi), so
+// each lane's result is the scalar one; the quadrant from n mod 4 computed in doubles (n is an integer).
 [[gnu::always_inline]] inline void sincos_lanes(const Lane& x, Lane& sin_out, Lane& cos_out) {
-  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
-  constexpr double kPio2_1 = 1.57079632673412561417e+00;
-  constexpr double kPio2_2 = 6.07710050630396597660e-11;
-  constexpr double kPio2_2t = 2.02226624879595063154e-21;
-  constexpr double kRound = 6755399441055744.0;
-  const Lane n = (x * kTwoOverPi + kRound) - kRound;
-  const Lane r = ((x - n * kPio2_1) - n * kPio2_2) - n * kPio2_2t;
-  const Lane z = r * r;
-  const Lane sin_r = r + r * z *
-                             (-1.66666666666666324348e-01 +
-                              z * (8.33333333332248946124e-03 +
-                                   z * (-1.98412698298579493134e-04 +
-                                        z * (2.75573137070700676789e-06 +
-                                             z * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10)))));
-  const Lane cos_r = 1.0 - 0.5 * z +
-                     z * z *
-                         (4.16666666666666019037e-02 +
-                          z * (-1.38888888888741095749e-03 +
-                               z * (2.48015872894767294178e-05 +
-                                    z * (-2.75573143513906633035e-07 +
-                                         z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11)))));
+  Lane n, sin_r, cos_r;
+  detail::reduce_by_half_pi(x, n, sin_r, cos_r);
   // Selects as products with 0 and 1 (exact: x * 1 = x, x * 0 + y = y), which vectorise where
   // Eigen's select on a comparison does not. The floor of a multiple of 1/4 is the rounding of
   // it less 3/8 (no ties), without floor(), which baseline SSE2 lacks.
