@@ -16,6 +16,12 @@ cgrasp_add_module(motion
   SOURCES ${motion_sources}
   PUBLIC_DEPENDS cgrasp_lib cgrasp_world fcl ompl::ompl urdfdom::urdfdom octomap
   EXCLUDE_HEADERS ${motion_bench_headers})
+# The batch check's clones for wider vector units must round as the baseline scalar check
+# does (batch_collision_checker.cpp); its lane helpers are inlined, so their vector ABI is moot.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/batch_collision_checker.cpp PROPERTIES
+    COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
+endif()
 # Robot descriptions shipped with the module (ur5.yaml, ur10.yaml, ...).
 target_compile_definitions(cgrasp_motion PUBLIC
   $<BUILD_INTERFACE:CGRASP_MOTION_ROBOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/robots">)

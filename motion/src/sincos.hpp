@@ -11,8 +11,8 @@
 
 namespace cgrasp::motion::detail {
 
-// The reduction of x by pi/2 and the two polynomials, for one double or for the lanes of an
-// Eigen array (the same operations in the same order, so each lane is the scalar result): n,
+// The reduction of x by pi/2 and the two polynomials, for one double or for the lanes of a
+// vector of doubles (the same operations in the same order, so each lane is the scalar result): n,
 // the multiple of pi/2 taken off, and the sine and cosine of what is left.
 template <typename T>
 [[gnu::always_inline]] inline void reduce_by_half_pi(const T& x, T& n, T& sin_r, T& cos_r) noexcept {

@@ -3,7 +3,8 @@
 // link (how an attached object enters), at contact (states a 1e-12 step either side of the
 // boundary found by bisection on a joint-space line) and 0.1 mm beyond it; partial packets,
 // states that are not finite or outside the limits, a short verdict span, a bad object, and no
-// heap per call.
+// heap per call. The random, attached-ball and contact cases run on every vector unit this CPU
+// has (the units it lacks are named on stdout).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -43,9 +44,31 @@ std::vector<CollisionObject> scene_objects() {
   return objects;
 }
 
+using VectorUnit = BatchCollisionChecker::VectorUnit;
+
+std::vector<std::uint8_t> batch_verdicts(const BatchCollisionChecker& batch, const std::vector<JointVector>& states) {
+  std::vector<std::uint8_t> free(states.size(), 2);
+  auto count = batch.check(states, free);
+  if (!count.ok()) std::abort();
+  return free;
+}
+
+std::vector<VectorUnit> units_of_this_cpu() {
+  std::vector<VectorUnit> units;
+  for (const VectorUnit unit : {VectorUnit::kBaseline, VectorUnit::kAvx2, VectorUnit::kAvx512}) {
+    if (BatchCollisionChecker::cpu_has(unit)) {
+      units.push_back(unit);
+    } else {
+      std::printf("not compared: this CPU has no %s unit\n", BatchCollisionChecker::name(unit));
+    }
+  }
+  return units;
+}
+
 struct Checkers {
   CollisionChecker single;
   BatchCollisionChecker batch;
+  std::vector<BatchCollisionChecker> per_unit;  // one per unit of units_of_this_cpu()
 };
 
 Checkers make_checkers(const Ur5& ur5, const CollisionModel& model) {
@@ -57,14 +80,24 @@ Checkers make_checkers(const Ur5& ur5, const CollisionModel& model) {
   }
   auto batch = BatchCollisionChecker::create(ur5.robot, model, objects);
   if (!batch.ok()) std::abort();
-  return {std::move(single).value(), std::move(batch).value()};
+  std::vector<BatchCollisionChecker> per_unit;
+  for (const VectorUnit unit : units_of_this_cpu()) {
+    auto on_unit = BatchCollisionChecker::create(ur5.robot, model, objects, unit);
+    if (!on_unit.ok() || on_unit->vector_unit() != unit) std::abort();
+    per_unit.push_back(std::move(on_unit).value());
+  }
+  return {std::move(single).value(), std::move(batch).value(), std::move(per_unit)};
 }
 
-std::vector<std::uint8_t> batch_verdicts(const BatchCollisionChecker& batch, const std::vector<JointVector>& states) {
-  std::vector<std::uint8_t> free(states.size(), 2);
-  auto count = batch.check(states, free);
-  if (!count.ok()) std::abort();
-  return free;
+// Every unit's verdicts are the default checker's.
+void expect_every_unit_agrees(const Checkers& c, const std::vector<JointVector>& states,
+                              const std::vector<std::uint8_t>& free) {
+  for (const BatchCollisionChecker& on_unit : c.per_unit) {
+    const std::vector<std::uint8_t> unit_free = batch_verdicts(on_unit, states);
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      ASSERT_EQ(unit_free[i], free[i]) << BatchCollisionChecker::name(on_unit.vector_unit()) << ", state " << i;
+    }
+  }
 }
 
 TEST(BatchCollisionChecker, AgreesWithSingleCheckAndFclOnRandomStates) {
@@ -80,6 +113,7 @@ TEST(BatchCollisionChecker, AgreesWithSingleCheckAndFclOnRandomStates) {
     std::vector<JointVector> states(kRandomStates);
     for (auto& q : states) q = test::random_state(ur5.robot.limits(), rng);
     const std::vector<std::uint8_t> free = batch_verdicts(c.batch, states);
+    expect_every_unit_agrees(c, states, free);
     int self = 0;
     int object = 0;
     int free_count = 0;
@@ -117,6 +151,7 @@ TEST(BatchCollisionChecker, ExtraBallOnTheToolLinkAgrees) {
   std::vector<JointVector> states(kRandomStates / 4);
   for (auto& q : states) q = test::random_state(ur5.robot.limits(), rng);
   const std::vector<std::uint8_t> free = batch_verdicts(c.batch, states);
+  expect_every_unit_agrees(c, states, free);
   int ball_hits = 0;
   int free_count = 0;
   for (std::size_t i = 0; i < states.size(); ++i) {
@@ -164,6 +199,7 @@ TEST(BatchCollisionChecker, AgreesAtContact) {
     states.push_back(hit_side);
   }
   const std::vector<std::uint8_t> free = batch_verdicts(c.batch, states);
+  expect_every_unit_agrees(c, states, free);
   int contact_free = 0;
   for (std::size_t i = 0; i < states.size(); ++i) {
     ASSERT_EQ(free[i] == 1, c.single.is_valid(states[i])) << "state " << i << " (" << i % 4 << " of its bracket)";
@@ -209,6 +245,28 @@ TEST(BatchCollisionChecker, BadObjectIsRefusedByName) {
   auto batch = BatchCollisionChecker::create(ur5.robot, ur5.model, objects);
   ASSERT_FALSE(batch.ok());
   EXPECT_NE(batch.status().to_string().find("negative crate"), std::string::npos) << batch.status().to_string();
+}
+
+TEST(BatchCollisionChecker, DefaultUnitIsTheWidest) {
+  const Ur5 ur5 = load_ur5();
+  auto batch = BatchCollisionChecker::create(ur5.robot, ur5.model, scene_objects());
+  ASSERT_TRUE(batch.ok());
+  EXPECT_EQ(batch->vector_unit(), BatchCollisionChecker::widest_vector_unit());
+  EXPECT_TRUE(BatchCollisionChecker::cpu_has(batch->vector_unit()));
+}
+
+TEST(BatchCollisionChecker, AUnitTheCpuLacksIsRefused) {
+  const Ur5 ur5 = load_ur5();
+  const std::vector<CollisionObject> objects = scene_objects();
+  for (const VectorUnit unit : {VectorUnit::kAvx2, VectorUnit::kAvx512}) {
+    if (BatchCollisionChecker::cpu_has(unit)) continue;
+    auto refused = BatchCollisionChecker::create(ur5.robot, ur5.model, objects, unit);
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.status().code(), lib::ErrorCode::kUnavailable);
+    EXPECT_NE(refused.status().to_string().find(BatchCollisionChecker::name(unit)), std::string::npos);
+    return;
+  }
+  GTEST_SKIP() << "this CPU has every vector unit, so none can be refused here";
 }
 
 TEST(BatchCollisionChecker, CheckAllocatesNothing) {

@@ -1,12 +1,12 @@
 // Robot-state checks against a planning scene's collision objects (the MotionBenchMaker UR5
 // scenes' boxes and cylinders, no octree) on one core: the checker's single-state check, its
-// batched check (several states per call) and plain FCL (fcl::collide of the same capsules and
-// boxes against the same fcl shapes, and the self pairs) on the same uniform random states in
-// the same run. A check is the whole verdict: forward kinematics, self pairs and every object.
-// checks/s = states / thread CPU time of one pass over every scene's states; the table gives the
-// median and the spread over the repeats. Every method's verdicts are compared state by state.
-// Usage: bench_motion_scene_collision [scenes_per_family=20] [states_per_scene=5000] [repeats=5]
-// Target: >= 5 M checks/s and >= 10x plain FCL.
+// batched check (several states per call, on each vector unit this CPU has) and plain FCL
+// (fcl::collide of the same capsules and boxes against the same fcl shapes, and the self pairs)
+// on the same uniform random states in the same run. A check is the whole verdict: forward kinematics, self pairs and
+// every object. checks/s = states / thread CPU time of one pass over every scene's states; the table gives the median
+// and the spread over the repeats. Every method's verdicts are compared state by state. Usage:
+// bench_motion_scene_collision [scenes_per_family=20] [states_per_scene=5000] [repeats=5] Target: >= 5 M checks/s and
+// >= 10x plain FCL.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -31,7 +31,7 @@ namespace {
 struct SceneStates {
   std::string name;
   CollisionChecker checker;
-  BatchCollisionChecker batch;
+  std::vector<BatchCollisionChecker> batch;  // one per unit of `units`, widest first
   std::vector<JointVector> states;
   std::vector<std::uint8_t> fcl_free;  // plain FCL's verdicts, the reference
 };
@@ -60,6 +60,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   const CollisionModel model = with_open_fingers(*yaml_model);
+  using VectorUnit = BatchCollisionChecker::VectorUnit;
+  std::vector<VectorUnit> units;
+  for (const VectorUnit unit : {VectorUnit::kAvx512, VectorUnit::kAvx2, VectorUnit::kBaseline}) {
+    if (BatchCollisionChecker::cpu_has(unit)) units.push_back(unit);
+  }
   std::mt19937_64 rng(2026);
   std::vector<SceneStates> scenes;
   std::size_t objects = 0;
@@ -85,13 +90,16 @@ int main(int argc, char** argv) {
       objects += checker->static_obstacle_count();
       std::vector<CollisionObject> scene_objects;
       for (std::size_t o = 0; o < checker->static_obstacle_count(); ++o) scene_objects.push_back(checker->object(o));
-      auto batch = BatchCollisionChecker::create(*robot, model, scene_objects);
-      if (!batch.ok()) {
-        std::printf("error: %s: %s\n", p.name.c_str(), batch.status().to_string().c_str());
-        return 1;
+      SceneStates s{p.name, std::move(*checker), {}, {}, {}};
+      for (const VectorUnit unit : units) {
+        auto batch = BatchCollisionChecker::create(*robot, model, scene_objects, unit);
+        if (!batch.ok()) {
+          std::printf("error: %s: %s\n", p.name.c_str(), batch.status().to_string().c_str());
+          return 1;
+        }
+        s.batch.push_back(std::move(*batch));
       }
-      object_pairs += batch->object_pair_count();
-      SceneStates s{p.name, std::move(*checker), std::move(*batch), {}, {}};
+      object_pairs += s.batch.front().object_pair_count();
       const JointLimits& lim = robot->limits();
       for (int i = 0; i < states_per_scene; ++i) {
         JointVector q;
@@ -121,13 +129,16 @@ int main(int argc, char** argv) {
       model.bodies.size(), model.self_pairs.size(), total_states, fcl_free, repeats, load_average().c_str());
 
   struct Method {
-    const char* name;
-    int kind;  // 0 plain FCL, 1 single-state check, 2 batch
+    std::string name;
+    int kind;  // 0 plain FCL, 1 single-state check, 2 + k the batch check on units[k]
   };
-  const Method methods[] = {{"plain FCL", 0}, {"check", 1}, {"batch", 2}};
-  std::vector<double> median_rate(3, 0.0);
-  std::printf("\n| method      | checks/s median | min        | max        | vs plain FCL | disagreements |\n");
-  std::printf("|-------------|-----------------|------------|------------|--------------|---------------|\n");
+  std::vector<Method> methods = {{"plain FCL", 0}, {"check", 1}};
+  for (std::size_t k = 0; k < units.size(); ++k) {
+    methods.push_back({std::string("batch ") + BatchCollisionChecker::name(units[k]), 2 + static_cast<int>(k)});
+  }
+  std::vector<double> median_rate(methods.size(), 0.0);
+  std::printf("\n| method          | checks/s median | min        | max        | vs plain FCL | disagreements |\n");
+  std::printf("|-----------------|-----------------|------------|------------|--------------|---------------|\n");
   std::vector<std::uint8_t> verdicts;
   for (const Method& m : methods) {
     std::vector<double> rates;
@@ -141,7 +152,7 @@ int main(int argc, char** argv) {
           for (std::size_t i = 0; i < s.states.size(); ++i) verdicts[i] = s.checker.is_valid_plain_fcl(s.states[i]);
         } else if (m.kind == 1) {
           for (std::size_t i = 0; i < s.states.size(); ++i) verdicts[i] = s.checker.is_valid(s.states[i]);
-        } else if (!s.batch.check(s.states, verdicts).ok()) {
+        } else if (!s.batch[static_cast<std::size_t>(m.kind - 2)].check(s.states, verdicts).ok()) {
           std::printf("error: batch check refused %zu states\n", s.states.size());
           return 1;
         }
@@ -154,11 +165,12 @@ int main(int argc, char** argv) {
     }
     const double med = median(rates);
     median_rate[static_cast<std::size_t>(m.kind)] = med;
-    std::printf("| %-11s | %15.0f | %10.0f | %10.0f | %11.1fx | %13zu |\n", m.name, med,
+    std::printf("| %-15s | %15.0f | %10.0f | %10.0f | %11.1fx | %13zu |\n", m.name.c_str(), med,
                 *std::min_element(rates.begin(), rates.end()), *std::max_element(rates.begin(), rates.end()),
                 med / median_rate[0], disagreements);
   }
-  std::printf("\nbatch vs check: %.1fx\n", median_rate[2] / median_rate[1]);
+  std::printf("\nbatch on the widest unit (%s, what create() picks here) vs check: %.1fx\n",
+              BatchCollisionChecker::name(units.front()), median_rate[2] / median_rate[1]);
   std::printf("\ntargets: >= 5000000 checks/s and >= 10x plain FCL on one core; load average at end: %s\n",
               load_average().c_str());
   return 0;

@@ -50,10 +50,22 @@ class BatchCollisionChecker {
   // Below this distance margin (m) a lane's pair goes to the exact scalar test.
   static constexpr double kDecisionSlack_m = 1e-9;
 
-  // Copies the robot, the model and the objects. kInvalidArgument for a model with no bodies
-  // or more than 32, or an object whose validate() fails (named).
+  // The vector unit the packets run on. kBaseline is what every CPU of the target has (SSE2 on
+  // x86-64, NEON on aarch64: two doubles per operation); kAvx2 (four) and kAvx512 (eight)
+  // exist on x86-64 CPUs that have them. Every unit gives the same verdicts.
+  enum class VectorUnit { kBaseline, kAvx2, kAvx512 };
+  [[nodiscard]] static VectorUnit widest_vector_unit() noexcept;
+  [[nodiscard]] static bool cpu_has(VectorUnit unit) noexcept;
+  [[nodiscard]] static const char* name(VectorUnit unit) noexcept;
+
+  // Copies the robot, the model and the objects; runs on the widest unit of this CPU.
+  // kInvalidArgument for a model with no bodies or more than 32, or an object whose validate()
+  // fails (named).
   static lib::Result<BatchCollisionChecker> create(const RobotModel& robot, const CollisionModel& model,
                                                    std::span<const CollisionObject> objects);
+  // The same on a chosen unit; kUnavailable when this CPU does not have it.
+  static lib::Result<BatchCollisionChecker> create(const RobotModel& robot, const CollisionModel& model,
+                                                   std::span<const CollisionObject> objects, VectorUnit unit);
 
   // free_out[i] = 1 when states[i] is finite, within the limits and collision free, else 0.
   // Returns the number of free states. kInvalidArgument (nothing written) when free_out is
@@ -61,6 +73,7 @@ class BatchCollisionChecker {
   [[nodiscard]] lib::Result<std::size_t> check(std::span<const JointVector> states,
                                                std::span<std::uint8_t> free_out) const noexcept;
 
+  [[nodiscard]] VectorUnit vector_unit() const noexcept { return unit_; }
   [[nodiscard]] std::size_t object_count() const noexcept { return objects_.size(); }
   // Body-object pairs left after the reach cull (of bodies checked against the world).
   [[nodiscard]] std::size_t object_pair_count() const noexcept { return object_pairs_.size(); }
@@ -70,8 +83,16 @@ class BatchCollisionChecker {
 
  private:
   BatchCollisionChecker() = default;
-  // Decides the lanes of one packet; free_out gets 1 or 0 for the first `count` lanes.
+  // Decides the lanes of one packet; free_out gets 1 or 0 for the first `count` lanes. Inlined
+  // into one function per vector unit (Kernels, in the .cpp), each with Lane of its width;
+  // packet_check_ points at the one of unit_.
+  template <typename Lane>
   void check_packet(const JointVector* states, int count, std::uint8_t* free_out) const noexcept;
+  struct Kernels;
+  using PacketCheck = void (*)(const BatchCollisionChecker&, const JointVector*, int, std::uint8_t*) noexcept;
+
+  VectorUnit unit_ = VectorUnit::kBaseline;
+  PacketCheck packet_check_ = nullptr;
 
   RobotModel::Description robot_;
   std::vector<Body> bodies_;
