@@ -531,4 +531,38 @@ lib::Result<std::size_t> BatchCollisionChecker::check(std::span<const JointVecto
   return free_count;
 }
 
+bool BatchCollisionChecker::segment_free(const JointVector& a, const JointVector& b, int steps,
+                                         std::size_t* states_checked) const noexcept {
+  steps = std::max(steps, 1);
+  const int stride = (steps + kLanes - 1) / kLanes;
+  int bits = 0;
+  while ((1 << bits) < stride) ++bits;
+  const JointVector delta = b - a;
+  std::array<JointVector, kLanes> packet;
+  std::array<std::uint8_t, kLanes> free{};
+  std::size_t checked = 0;
+  bool all_free = true;
+  // Offsets into the stride in bit-reversed order (0, half, quarters, ...): each packet lands
+  // in the middle of the largest gaps the earlier ones left.
+  for (int r = 0; r < (1 << bits) && all_free; ++r) {
+    int offset = 0;
+    for (int bit = 0; bit < bits; ++bit) offset |= ((r >> bit) & 1) << (bits - 1 - bit);
+    if (offset >= stride) continue;
+    int count = 0;
+    for (int k = 0; k < kLanes; ++k) {
+      const int i = steps - offset - k * stride;
+      if (i < 1) break;
+      // As OMPL's RealVectorStateSpace::interpolate: a + (b - a) t; b itself at the end (a + (b -
+      // a) may round past a b on a joint limit).
+      packet[static_cast<std::size_t>(count++)] =
+          i == steps ? b : JointVector(a + delta * (static_cast<double>(i) / steps));
+    }
+    packet_check_(*this, packet.data(), count, free.data());
+    checked += static_cast<std::size_t>(count);
+    for (int k = 0; k < count; ++k) all_free = all_free && free[static_cast<std::size_t>(k)] != 0;
+  }
+  if (states_checked != nullptr) *states_checked += checked;
+  return all_free;
+}
+
 }  // namespace cgrasp::motion

@@ -83,7 +83,18 @@ lib::Result<std::unique_ptr<MbmRunner>> MbmRunner::create(const RobotModel& robo
     CGRASP_ASSIGN_OR_RETURN(CollisionChecker bare, CollisionChecker::create(robot, runner->model_, OctreeObstacles{}));
     planner_config.sweep_radius_m = bare.sweep_radius_m();
   }
-  if (config.free_stretches && !config.margin_checks) {
+  const bool batch_segments = config.batch_segments && !config.voxel && !config.margin_checks;
+  if (batch_segments) {
+    planner_config.segment_free = [self](const JointVector& a, const JointVector& b, int steps,
+                                         std::size_t* states_checked) {
+      if (!self->plain_fcl_) return self->current_batch_->segment_free(a, b, steps, states_checked);
+      for (int i = steps; i >= 1; --i) {
+        ++*states_checked;
+        if (!self->current_->is_valid_plain_fcl(a + (b - a) * (static_cast<double>(i) / steps))) return false;
+      }
+      return true;
+    };
+  } else if (config.free_stretches && !config.margin_checks) {
     // The plain FCL baseline has no distance bounds: each state certifies only itself.
     planner_config.free_stretch = [self](const JointVector& q, const JointVector& delta, double cap, double floor) {
       if (self->plain_fcl_) return self->current_->is_valid_plain_fcl(q) ? 0.0 : -1.0;
@@ -114,11 +125,18 @@ lib::Result<MbmOutcome> MbmRunner::run_with(const MbmProblem& problem, bool plai
   const lib::TimePoint t0 = lib::SteadyClock::now();
   std::unique_ptr<PlanningScene> scene;
   std::optional<CollisionChecker> objects;
+  std::optional<BatchCollisionChecker> batch;
   if (config_.voxel) {
     CGRASP_ASSIGN_OR_RETURN(scene, PlanningScene::create(robot_, model_, problem.scene.primitives, config_.scene));
   } else {
     CGRASP_ASSIGN_OR_RETURN(CollisionChecker c, exact_checker(robot_, model_, problem.scene));
     objects.emplace(std::move(c));
+    if (config_.batch_segments && !config_.margin_checks) {
+      std::vector<CollisionObject> scene_objects;
+      for (const ScenePrimitive& p : problem.scene.primitives) scene_objects.push_back(to_collision_object(p));
+      CGRASP_ASSIGN_OR_RETURN(BatchCollisionChecker b, BatchCollisionChecker::create(robot_, model_, scene_objects));
+      batch.emplace(std::move(b));
+    }
   }
   out.scene_build_s = std::chrono::duration<double>(lib::SteadyClock::now() - t0).count();
   const CollisionChecker& checker = config_.voxel ? scene->checker() : *objects;
@@ -143,6 +161,7 @@ lib::Result<MbmOutcome> MbmRunner::run_with(const MbmProblem& problem, bool plai
   }
   out.valid = true;
   current_ = &checker;
+  current_batch_ = batch ? &*batch : nullptr;
   plain_fcl_ = plain_fcl;
   // The CPU of every thread: racing searches (PlannerConfig::parallel_searches) run on their own.
   const double cpu0_ms = lib::process_cpu_ms();
@@ -151,6 +170,7 @@ lib::Result<MbmOutcome> MbmRunner::run_with(const MbmProblem& problem, bool plai
   out.call_wall_s = std::chrono::duration<double>(lib::SteadyClock::now() - w0).count();
   out.call_cpu_s = 1e-3 * (lib::process_cpu_ms() - cpu0_ms);
   current_ = nullptr;
+  current_batch_ = nullptr;
   if (!result.ok()) {
     out.status = result.status();
     return out;
@@ -161,6 +181,7 @@ lib::Result<MbmOutcome> MbmRunner::run_with(const MbmProblem& problem, bool plai
   out.checks = result->validity_checks;
   out.simplify_checks = result->simplify_checks;
   out.waypoints = result->path.size();
+  out.path = std::move(result->path);
   out.direct = result->direct;
   return out;
 }

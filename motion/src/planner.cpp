@@ -89,16 +89,23 @@ class ValidityChecker final : public ob::StateValidityChecker {
 class JointMotionValidator final : public ob::MotionValidator {
  public:
   JointMotionValidator(const ob::SpaceInformationPtr& si, double step_rad, const JointVector& sweep_radius_m,
-                       MarginValidity margin, FreeStretchFn free_stretch)
+                       MarginValidity margin, FreeStretchFn free_stretch, SegmentFreeFn segment_free)
       : ob::MotionValidator(si),
         step_rad_(step_rad),
         sweep_radius_m_(sweep_radius_m),
         margin_(std::move(margin)),
-        free_stretch_(std::move(free_stretch)) {
+        free_stretch_(std::move(free_stretch)),
+        segment_free_(std::move(segment_free)) {
     sweep_norm_m_ = sweep_radius_m_.norm();
   }
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    if (segment_free_) {
+      std::size_t states = 0;
+      const bool ok = segment_free_(to_joints(s1), to_joints(s2), segments(s1, s2), &states);
+      segment_states_.fetch_add(states, std::memory_order_relaxed);
+      return count(ok);
+    }
     if (free_stretch_) return count(check_with_stretches(s1, s2));
     if (!si_->isValid(s2)) return count(false);
     const int n = segments(s1, s2);
@@ -108,6 +115,7 @@ class JointMotionValidator final : public ob::MotionValidator {
 
   std::size_t margin_checks() const noexcept { return margin_checks_.load(std::memory_order_relaxed); }
   std::size_t stretch_checks() const noexcept { return stretch_checks_.load(std::memory_order_relaxed); }
+  std::size_t segment_states() const noexcept { return segment_states_.load(std::memory_order_relaxed); }
 
   bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const override {
     const int n = segments(s1, s2);
@@ -249,8 +257,10 @@ class JointMotionValidator final : public ob::MotionValidator {
   double sweep_norm_m_ = 0.0;
   MarginValidity margin_;
   FreeStretchFn free_stretch_;
+  SegmentFreeFn segment_free_;
   mutable std::atomic<std::size_t> margin_checks_{0};
   mutable std::atomic<std::size_t> stretch_checks_{0};
+  mutable std::atomic<std::size_t> segment_states_{0};
 };
 
 // Numeric values compare as numbers (OMPL prints them its own way), others as text.
@@ -403,8 +413,12 @@ lib::Result<std::unique_ptr<Planner>> Planner::create(const JointLimits& limits,
   if (config.margin.enabled() && config.free_stretch) {
     return make_error(ErrorCode::kInvalidArgument, "planner: margin checks and free stretches are exclusive");
   }
-  impl->motion_validator = std::make_shared<JointMotionValidator>(si, config.motion_resolution_rad, config.sweep_radius_m,
-                                                                  config.margin, config.free_stretch);
+  if (config.segment_free && (config.margin.enabled() || config.free_stretch)) {
+    return make_error(ErrorCode::kInvalidArgument,
+                      "planner: batch segment checks exclude margin checks and free stretches");
+  }
+  impl->motion_validator = std::make_shared<JointMotionValidator>(
+      si, config.motion_resolution_rad, config.sweep_radius_m, config.margin, config.free_stretch, config.segment_free);
   si->setMotionValidator(impl->motion_validator);
   si->setup();
   std::unique_ptr<Planner> planner(new Planner(std::move(impl)));
@@ -517,8 +531,13 @@ lib::Status solve_error(const ob::PlannerStatus& status, const std::string& plan
 }
 
 // Shortcuts and vertex reduction until a pass changes nothing or the time is up, then an
-// optional B-spline smoothing.
-void simplify_path(const ob::SpaceInformationPtr& si, og::PathGeometric& path, const PlanOptions& options) {
+// optional B-spline smoothing. A shortcut joins two states interpolated on checked segments, and
+// the pieces of those segments it keeps were checked at the segment's steps, not at their own:
+// so every segment of the result is checked again as a motion. When one fails, the path is the
+// planner's with vertex reductions only (each new segment is the motion it checked). Returns
+// whether it fell back.
+bool simplify_path(const ob::SpaceInformationPtr& si, og::PathGeometric& path, const PlanOptions& options) {
+  const og::PathGeometric planned(path);
   const ob::PlannerTerminationCondition simplify_ptc =
       ob::timedPlannerTerminationCondition(options.simplify_time_limit_s);
   og::PathSimplifier simplifier(si);
@@ -529,6 +548,15 @@ void simplify_path(const ob::SpaceInformationPtr& si, og::PathGeometric& path, c
     if (!reduced && !shortened) break;
   }
   if (options.smooth && !simplify_ptc()) simplifier.smoothBSpline(path);
+  for (std::size_t i = 1; i < path.getStateCount(); ++i) {
+    if (si->checkMotion(path.getState(i - 1), path.getState(i))) continue;
+    path = planned;
+    for (int pass = 0; pass < options.simplify_passes && !simplify_ptc(); ++pass) {
+      if (!simplifier.reduceVertices(path)) break;
+    }
+    return true;
+  }
+  return false;
 }
 
 JointPath joints_of(const og::PathGeometric& path) {
@@ -542,17 +570,19 @@ JointPath joints_of(const og::PathGeometric& path) {
 
 // The checkers' counters at one moment, so a query reports its own counts.
 struct Planner::Impl::Counts {
-  std::size_t checks = 0, margin = 0, stretch = 0;
+  std::size_t checks = 0, margin = 0, stretch = 0, segment = 0;
 };
 
 Planner::Impl::Counts Planner::Impl::counts() const {
-  return {checker->calls(), motion_validator->margin_checks(), motion_validator->stretch_checks()};
+  return {checker->calls(), motion_validator->margin_checks(), motion_validator->stretch_checks(),
+          motion_validator->segment_states()};
 }
 
 void Planner::Impl::fill_counts(const Counts& before, PlanResult& result) const {
   const Counts now = counts();
   result.stretch_checks = now.stretch - before.stretch;
-  result.validity_checks = now.checks - before.checks + result.stretch_checks;
+  result.segment_states = now.segment - before.segment;
+  result.validity_checks = now.checks - before.checks + result.stretch_checks + result.segment_states;
   result.margin_checks = now.margin - before.margin;
 }
 
@@ -692,10 +722,12 @@ lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const 
   og::PathGeometric& path = ss.getSolutionPath();
   result.raw_path = joints_of(path);
   result.raw_length_rad = path_length_rad(result.raw_path);
-  const std::size_t search_checks = impl_->counts().checks - before.checks + impl_->counts().stretch - before.stretch;
+  const Impl::Counts searched = impl_->counts();
+  const std::size_t search_checks =
+      searched.checks - before.checks + searched.stretch - before.stretch + searched.segment - before.segment;
   if (options.simplify && path.getStateCount() > 2) {
     const lib::TimePoint s0 = lib::SteadyClock::now();
-    simplify_path(si, path, options);
+    result.simplify_fell_back = simplify_path(si, path, options);
     result.simplify_time_s = std::chrono::duration<double>(lib::SteadyClock::now() - s0).count();
   }
   result.path = joints_of(path);

@@ -3,8 +3,9 @@
 // link (how an attached object enters), at contact (states a 1e-12 step either side of the
 // boundary found by bisection on a joint-space line) and 0.1 mm beyond it; partial packets,
 // states that are not finite or outside the limits, a short verdict span, a bad object, and no
-// heap per call. The random, attached-ball and contact cases run on every vector unit this CPU
-// has (the units it lacks are named on stdout).
+// heap per call; segment_free against the single check of every step. The random, attached-ball
+// and contact cases run on every vector unit this CPU has (the units it lacks are named on
+// stdout).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -207,6 +208,45 @@ TEST(BatchCollisionChecker, AgreesAtContact) {
   }
   EXPECT_EQ(contact_free, kContacts);  // every bracket's free end is free for both
   EXPECT_EQ(fcl_compared, 2 * kContacts);
+}
+
+// segment_free against the single check of every step; a free segment checks every step once,
+// a colliding one stops at its packet.
+TEST(BatchCollisionChecker, SegmentFreeIsEveryStepFree) {
+  const Ur5 ur5 = load_ur5();
+  const Checkers c = make_checkers(ur5, ur5.model);
+  std::mt19937_64 rng(46);
+  int free_segments = 0;
+  int colliding_segments = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const JointVector a = test::random_state(ur5.robot.limits(), rng);
+    if (!c.single.is_valid(a)) continue;
+    // Short and long segments, from one step to more than a packet's worth of strides.
+    const JointVector b = a + 0.3 * (test::random_state(ur5.robot.limits(), rng) - a);
+    const int steps = 1 + trial % 70;
+    bool every_step_free = true;
+    for (int i = 1; i <= steps; ++i) {
+      every_step_free = every_step_free && c.single.is_valid(a + (b - a) * (static_cast<double>(i) / steps));
+    }
+    std::size_t checked = 0;
+    const bool free = c.batch.segment_free(a, b, steps, &checked);
+    ASSERT_EQ(free, every_step_free) << "trial " << trial << ", " << steps << " steps";
+    if (free) {
+      EXPECT_EQ(checked, static_cast<std::size_t>(steps));
+      ++free_segments;
+    } else {
+      EXPECT_GE(checked, 1u);
+      EXPECT_LE(checked, static_cast<std::size_t>(steps));
+      ++colliding_segments;
+    }
+  }
+  EXPECT_GT(free_segments, 20);
+  EXPECT_GT(colliding_segments, 20);
+  // steps below 1 check b alone.
+  const JointVector q = JointVector::Zero();
+  std::size_t checked = 0;
+  EXPECT_EQ(c.batch.segment_free(q, q, 0, &checked), c.single.is_valid(q));
+  EXPECT_EQ(checked, 1u);
 }
 
 TEST(BatchCollisionChecker, PartialPacketsAndInvalidStates) {

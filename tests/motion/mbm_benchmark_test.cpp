@@ -1,13 +1,15 @@
 // The MotionBenchMaker runner against the real UR5 families: MoveIt accepted every start and
 // goal of the dataset with the robot's meshes, so our model may call them colliding only with
 // a reason it names. Invalid problems are split into what the voxels' growth blocks and what
-// the robot model blocks (exact_checker), and the bookshelf goals that the former forearm
-// capsule cut off are planned.
+// the robot model blocks (exact_checker), the bookshelf goals that the former forearm
+// capsule cut off are planned, and the plans against the exact objects (motions checked in
+// batches) are free at every step by the single-state check and by plain FCL.
 #include "cgrasp/motion/mbm_benchmark.hpp"
 
 #include <gtest/gtest.h>
 #include <ompl/util/Console.h>
 
+#include <cmath>
 #include <map>
 #include <optional>
 #include <set>
@@ -176,6 +178,57 @@ TEST(MbmBenchmark, BookshelfGoalsBeyondTheForearmArePlanned) {
     ++planned;
   }
   EXPECT_EQ(planned, wanted.size());
+}
+
+// The batch motion checks (MbmRunConfig::batch_segments) decide what the planner keeps; every
+// step of every returned path (the steps the planner's validator takes: the sweep's, at the
+// motion resolution) is checked again by the single-state check and by plain FCL.
+TEST(MbmBenchmark, ExactPlansAreFreeAtEveryStep) {
+  CGRASP_REQUIRE_DATA(urdf, "mbm_ur5/ur5_robotiq85.urdf");
+  CGRASP_REQUIRE_DATA(root, "mbm_ur5");
+  const auto mbm = load(urdf);
+  ASSERT_TRUE(mbm.has_value());
+  MbmRunConfig config;
+  ASSERT_FALSE(config.voxel);
+  ASSERT_TRUE(config.batch_segments);
+  config.plan.time_limit_s = 20.0;  // typically milliseconds; generous for ASan and a loaded machine
+  auto runner = MbmRunner::create(mbm->robot, mbm->model, config);
+  ASSERT_TRUE(runner.ok()) << runner.status().to_string();
+  auto bare = CollisionChecker::create(mbm->robot, mbm->model, OctreeObstacles{});
+  ASSERT_TRUE(bare.ok());
+  const JointVector r = bare->sweep_radius_m();
+  std::size_t paths = 0;
+  std::size_t states = 0;
+  for (const char* name : {"table_pick_ur5", "bookshelf_small_ur5"}) {
+    const std::vector<MbmProblem>* problems = family(root / name);
+    ASSERT_NE(problems, nullptr);
+    for (std::size_t k = 0; k < 12; ++k) {
+      const MbmProblem& p = (*problems)[k];
+      auto outcome = (*runner)->run(p);
+      ASSERT_TRUE(outcome.ok());
+      if (!outcome->valid) continue;
+      ASSERT_TRUE(outcome->status.ok()) << p.name << ": " << outcome->status.to_string();
+      ASSERT_GE(outcome->path.size(), 2u);
+      auto exact = exact_checker(mbm->robot, mbm->model, p.scene);
+      ASSERT_TRUE(exact.ok());
+      for (std::size_t w = 0; w + 1 < outcome->path.size(); ++w) {
+        const JointVector& a = outcome->path[w];
+        const JointVector& b = outcome->path[w + 1];
+        const double moved_m = r.dot((b - a).cwiseAbs());
+        const int steps =
+            std::max(1, static_cast<int>(std::ceil(moved_m / (r.norm() * config.planner.motion_resolution_rad))));
+        for (int i = 0; i <= steps; ++i) {
+          const JointVector q = i == steps ? b : JointVector(a + (b - a) * (static_cast<double>(i) / steps));
+          ASSERT_TRUE(exact->is_valid(q)) << p.name << ", segment " << w << ", step " << i << " of " << steps;
+          ASSERT_TRUE(exact->is_valid_plain_fcl(q)) << p.name << ", segment " << w << ", step " << i;
+          ++states;
+        }
+      }
+      ++paths;
+    }
+  }
+  EXPECT_GE(paths, 20u);
+  EXPECT_GT(states, 20u * paths);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <ompl/util/Console.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -387,6 +388,47 @@ TEST_F(PlannerTest, FreeStretchesCoverSegmentsAndNeverPassAWall) {
   PlannerConfig both = config;
   both.margin.free_within = grown_wall_with_hole_within;
   EXPECT_EQ(Planner::create(box_limits(), wall_with_hole, both).status().code(), lib::ErrorCode::kInvalidArgument);
+}
+
+// A batch segment check that checks every step one by one against the grown wall: the
+// validator must ask it with the steps of the motion resolution, its verdicts decide, and its
+// states count as checks.
+TEST_F(PlannerTest, SegmentChecksTakeTheResolutionsStepsAndDecide) {
+  PlannerConfig config;
+  config.sweep_radius_m = JointVector::Ones();
+  config.motion_resolution_rad = 0.004;
+  std::atomic<std::size_t> calls{0};
+  std::atomic<int> wrong_steps{0};
+  config.segment_free = [&](const JointVector& a, const JointVector& b, int steps, std::size_t* checked) {
+    ++calls;
+    // The sweep's steps: ceil(r . |b - a| / (|r| resolution)).
+    const double wanted = std::ceil(JointVector::Ones().dot((b - a).cwiseAbs()) / (std::sqrt(6.0) * 0.004));
+    if (steps != std::max(1, static_cast<int>(wanted))) ++wrong_steps;
+    for (int i = steps; i >= 1; --i) {
+      ++*checked;
+      if (!grown_wall_with_hole(a + (b - a) * (static_cast<double>(i) / steps))) return false;
+    }
+    return true;
+  };
+  auto planner = Planner::create(box_limits(), grown_wall_with_hole, config);
+  ASSERT_TRUE(planner.ok()) << planner.status().to_string();
+  auto result = (*planner)->plan(at(-1.0), at(1.0), {.time_limit_s = 5.0});
+  ASSERT_TRUE(result.ok()) << result.status().to_string();
+  EXPECT_GT(calls.load(), 0u);
+  EXPECT_EQ(wrong_steps.load(), 0);
+  EXPECT_GT(result->segment_states, 0u);
+  EXPECT_GE(result->validity_checks, result->segment_states);
+  expect_path_free(result->raw_path, wall_with_hole, 0.001);
+  expect_path_free(result->path, wall_with_hole, 0.001);
+
+  PlannerConfig with_stretches = config;
+  with_stretches.free_stretch = grown_wall_with_hole_stretch;
+  EXPECT_EQ(Planner::create(box_limits(), wall_with_hole, with_stretches).status().code(),
+            lib::ErrorCode::kInvalidArgument);
+  PlannerConfig with_margins = config;
+  with_margins.margin.free_within = grown_wall_with_hole_within;
+  EXPECT_EQ(Planner::create(box_limits(), wall_with_hole, with_margins).status().code(),
+            lib::ErrorCode::kInvalidArgument);
 }
 
 TEST_F(PlannerTest, EveryRegisteredPlannerRunsAndMoveItsSolve) {

@@ -2,18 +2,21 @@
 // geometry, solved %, median and p95 of planning and of plan + simplify time (wall), the whole
 // plan() call in wall and CPU time (every thread), exact checks and path length, for BiTRRT and
 // RRTConnect, each with the joint-step baseline (every 0.01 rad checked, search always), the
-// default (sweep steps, certified free stretches on the scene's clearance grid, straight
-// segment first) and the default with two searches racing on the two cores (race2). The scene
-// build (octree, clearance grid) is not planning time; its median is printed. Scenes: octree (the
-// primitives voxelised, the default before collision objects), objects (the primitives as exact
-// collision objects, `cgrasp plan mbm`'s default) and plain FCL (the same objects, every check by
-// fcl::collide). Invalid problems (start or goal colliding under our geometry) are counted apart,
-// split into those free against the exact primitives (the voxels' growth) and those the robot
-// model itself refuses, which are named with their reason. RRTConnect runs with
-// MbmRunConfig::rrtconnect_range_rad. CGRASP_BENCH_RETRY_S=T plans every unsolved problem of the default variants
-// again with T seconds. Target: every valid problem solved, median plan + simplify <= 5 ms on the 2-core
-// machine. Reference (VAMP, RRT-Connect, SIMD spheres): 39 us / 111.5 us median on a Ryzen 9
-// 7950X. Usage: bench_motion_mbm [voxel_m=0.01] [time_limit_s=2] [simplify_limit_s=0.2] [repeats=1]
+// default and the default with two searches racing on the two cores (race2). Default: sweep
+// steps and the straight segment first; against the octree, certified free stretches on the
+// scene's clearance grid ("stretch"); against the objects, every step checked by the batch
+// check, eight states per packet ("batch", `cgrasp plan mbm`'s default), beside the free
+// stretches on the same objects. The scene build (octree, clearance grid, checkers) is not
+// planning time; its median is printed. Scenes: octree (the primitives voxelised), objects (the
+// primitives as exact collision objects) and plain FCL (the same objects, every check by
+// fcl::collide). Invalid problems (start or goal colliding under our geometry) are counted
+// apart, split into those free against the exact primitives (the voxels' growth) and those the
+// robot model itself refuses, which are named with their reason. RRTConnect runs with
+// MbmRunConfig::rrtconnect_range_rad. CGRASP_BENCH_RETRY_S=T plans every unsolved problem of the
+// default variants again with T seconds. Targets (objects): every valid problem solved, plan +
+// simplify median <= 1 ms and p95 <= 10 ms on the 2-core machine. Reference (VAMP, RRT-Connect,
+// SIMD spheres): 39 us / 111.5 us median on a Ryzen 9 7950X.
+// Usage: bench_motion_mbm [voxel_m=0.01] [time_limit_s=2] [simplify_limit_s=0.2] [repeats=1]
 // repeats > 1 plans every problem that many times (fresh random seeds): a family's median over
 // 59 or 38 single runs moves by up to 30% between runs of the bench; the counts then cover
 // every plan (valid = problems x repeats).
@@ -53,12 +56,14 @@ int main(int argc, char** argv) {
   std::printf("MotionBenchMaker UR5, voxel %.3f m, time limit %.1f s per problem, simplification on (cap %.3f s), "
               "%d run(s) per problem; load average at start: %s\n",
               voxel_m, time_limit_s, simplify_limit_s, repeats, load_average().c_str());
-  std::printf("joint: checks every 0.01 rad in joint space, search always (the baseline); stretch: steps scaled by\n"
-              "the arm's motion (same bound on point motion), certified free stretches, straight segment first\n"
-              "(direct = solved by it); race2: the same with two searches racing on two threads, the first path\n"
-              "wins. Times over solved problems; plan/total = search / search + simplify (wall), call = the whole\n"
-              "plan() call (wall, and CPU of every thread); checks = median exact checks of a query (both searches'),\n"
-              "simpl = median of those the simplification made.\n");
+  std::printf(
+      "joint: checks every 0.01 rad in joint space, search always (the baseline); stretch: steps scaled by\n"
+      "the arm's motion (same bound on point motion), certified free stretches, straight segment first\n"
+      "(direct = solved by it); batch: the same steps, every one checked by the batch check (objects only);\n"
+      "race2: the default with two searches racing on two threads, the first path wins. Times over solved\n"
+      "problems; plan/total = search / search + simplify (wall), call = the whole plan() call (wall, and CPU\n"
+      "of every thread); checks = median exact checks of a query (both searches'), simpl = median of those\n"
+      "the simplification made.\n");
   std::printf("%-20s %-10s %-7s %-9s %5s %6s %6s %5s %15s %15s %9s %15s %7s %6s %6s %7s\n", "family", "planner",
               "checks", "scene", "valid", "solved", "%", "direct", "plan med/p95", "total med/p95", "call wall",
               "call cpu med/p95", "checks", "simpl", "len", "build");
@@ -76,10 +81,12 @@ int main(int argc, char** argv) {
       int searches = 1;  // PlannerConfig::parallel_searches ("race2": two racing searches)
       bool voxel = true;       // the octree of the primitives; false: the primitives as collision objects
       bool plain_fcl = false;  // checks by plain fcl::collide (MbmRunner::run_plain_fcl)
+      bool batch = true;       // objects: motions by the batch check at every step; false: free stretches
     };
     const Variant variants[] = {Variant{"BiTRRT", false},
                                 Variant{"BiTRRT", true},
                                 Variant{"BiTRRT", true, 1, false},
+                                Variant{"BiTRRT", true, 1, false, false, false},
                                 Variant{"BiTRRT", true, 1, false, true},
                                 Variant{"BiTRRT", true, 2, false},
                                 Variant{"RRTConnect", true},
@@ -95,6 +102,7 @@ int main(int argc, char** argv) {
       config.plan.try_direct = v.faster;
       config.sweep_steps = v.faster;
       config.free_stretches = v.faster;
+      config.batch_segments = v.batch;
       config.scene.voxel_m = voxel_m;
       config.voxel = v.voxel;
       auto runner = MbmRunner::create(*robot, *model, config);
@@ -157,9 +165,10 @@ int main(int argc, char** argv) {
           "%-20s %-10s %-7s %-9s %5zu %6zu %5.1f%% %5zu %7.2f/%7.1f %7.2f/%7.1f %8.2fms %7.2f/%7.1f %7.0f %6.0f %6.2f "
           "%5.0fms\n",
           family, planner,
-          v.searches > 1 ? "race2"
-          : v.faster     ? "stretch"
-                         : "joint",
+          v.searches > 1        ? "race2"
+          : !v.faster           ? "joint"
+          : v.batch && !v.voxel ? "batch"
+                                : "stretch",
           v.voxel       ? "octree"
           : v.plain_fcl ? "plain FCL"
                         : "objects",

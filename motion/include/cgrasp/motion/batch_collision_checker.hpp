@@ -73,6 +73,14 @@ class BatchCollisionChecker {
   [[nodiscard]] lib::Result<std::size_t> check(std::span<const JointVector> states,
                                                std::span<std::uint8_t> free_out) const noexcept;
 
+  // True when every state a + (b - a) i / steps, i = 1..steps, is free (a itself is not
+  // checked; steps < 1 counts as 1). The packets spread their lanes along the segment, every
+  // ceil(steps / kLanes)-th state, the first holding b, the later ones filling in the gaps
+  // halfway first, so that a collision shows early; it stops at the first packet with one.
+  // states_checked (when given) grows by the states checked. Const, thread-safe, no heap.
+  [[nodiscard]] bool segment_free(const JointVector& a, const JointVector& b, int steps,
+                                  std::size_t* states_checked = nullptr) const noexcept;
+
   [[nodiscard]] VectorUnit vector_unit() const noexcept { return unit_; }
   [[nodiscard]] std::size_t object_count() const noexcept { return objects_.size(); }
   // Body-object pairs left after the reach cull (of bodies checked against the world).

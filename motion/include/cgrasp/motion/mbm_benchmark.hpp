@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cgrasp/lib/result.hpp"
+#include "cgrasp/motion/batch_collision_checker.hpp"
 #include "cgrasp/motion/collision_model.hpp"
 #include "cgrasp/motion/mbm_problem.hpp"
 #include "cgrasp/motion/planner.hpp"
@@ -57,6 +58,10 @@ struct MbmRunConfig {
   // Motion validation with certified free stretches (CollisionChecker::free_stretch on the
   // scene's clearance grid; planner.hpp FreeStretchFn); not with margin_checks.
   bool free_stretches = true;
+  // Objects mode: every step of a motion checked by the batch check, eight states per packet
+  // spread along it (BatchCollisionChecker::segment_free; planner.hpp SegmentFreeFn), instead
+  // of free stretches. The plain FCL baseline then checks the same steps one by one.
+  bool batch_segments = true;
 };
 
 struct MbmOutcome {
@@ -78,6 +83,7 @@ struct MbmOutcome {
   std::size_t simplify_checks = 0;  // of which the simplification's
   double length_rad = 0.0;
   std::size_t waypoints = 0;
+  JointPath path;                   // the simplified plan when solved
   bool direct = false;              // the straight start-goal segment was free (no search)
   double scene_build_s = 0.0;       // octree + checker (not part of planning time)
 };
@@ -104,6 +110,7 @@ class MbmRunner {
   MbmRunConfig config_;
   std::unique_ptr<Planner> planner_;
   const CollisionChecker* current_ = nullptr;
+  const BatchCollisionChecker* current_batch_ = nullptr;  // objects mode with batch_segments
   bool plain_fcl_ = false;
 };
 

@@ -107,6 +107,13 @@ struct MarginValidity {
 using FreeStretchFn =
     std::function<double(const JointVector& q, const JointVector& delta_rad, double cap, double floor)>;
 
+// Optional batch motion validation (BatchCollisionChecker::segment_free): true when every state
+// a + (b - a) i / steps, i = 1..steps, is free, adding the states it checked to states_checked.
+// The validator asks it once per segment with the steps of motion_resolution_rad (the sweep's
+// when sweep_radius_m is known), so the guarantee is that of the exact checks at every step.
+using SegmentFreeFn =
+    std::function<bool(const JointVector& a, const JointVector& b, int steps, std::size_t* states_checked)>;
+
 inline constexpr int kMaxParallelSearches = 8;
 
 struct PlannerConfig {
@@ -131,6 +138,7 @@ struct PlannerConfig {
   int parallel_searches = 1;
   MarginValidity margin;                // off when empty: exact checks at every step
   FreeStretchFn free_stretch;           // off when empty; not together with margin
+  SegmentFreeFn segment_free;           // off when empty; not together with margin or free_stretch
   BiTrrtParams bitrrt;                  // applied when planner == "BiTRRT"
   // Further parameters by OMPL name ("range", "goal_bias", ...), applied after the above; an
   // unknown name or a value that does not read back is an error at create().
@@ -157,11 +165,15 @@ struct PlanResult {
   double raw_length_rad = 0.0;
   double length_rad = 0.0;
   std::size_t peak_states = 0;     // live OMPL states at the end of the search
-  std::size_t validity_checks = 0; // exact state checks (validity calls and free stretches)
+  std::size_t validity_checks = 0;  // exact state checks (validity calls, free stretches, batches)
   std::size_t stretch_checks = 0;  // of which free stretches (FreeStretchFn calls)
+  std::size_t segment_states = 0;  // of which states checked in batches (SegmentFreeFn)
   std::size_t simplify_checks = 0; // of validity_checks, those made by the simplification
   std::size_t margin_checks = 0;   // margin checks of motion validation (MarginValidity)
   bool direct = false;             // the straight segment start-goal was free (no search)
+  // A shortcut's segment failed its own check: path has the planner's states less vertex
+  // reductions only (planner.cpp simplify_path).
+  bool simplify_fell_back = false;
 };
 
 class Planner {
