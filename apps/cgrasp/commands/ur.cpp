@@ -41,6 +41,7 @@ int run_sim(const SimOptions& o) {
   c.script_port = static_cast<std::uint16_t>(o.script_port);
   c.control_rate_hz = o.rate_hz;
   c.realtime_priority = o.realtime_priority;
+  c.lock_memory = true;  // this process is the simulator's own
   if (o.cb3) {
     // A CB3: 125 Hz, its field set, a 3.x version (the backend refuses 500 Hz from it).
     c.control_rate_hz = std::min(o.rate_hz, 125.0);
@@ -79,7 +80,8 @@ int run_sim(const SimOptions& o) {
                      {"scripts_refused", s.scripts_refused},
                      {"refused_connections", s.refused_connections},
                      {"late_ticks", s.late_ticks},
-                     {"realtime", s.realtime}});
+                     {"realtime", s.realtime},
+                     {"memory_locked", s.memory_locked}});
   } else {
     std::printf("stopped after %.1f s of robot time: %llu data packages sent, %llu scripts run, %llu refused, "
                 "%llu connections refused, %llu late ticks\n",
@@ -162,7 +164,8 @@ const app::CommandRegistration kUr{"ur", [](CLI::App& root) {
   s->add_option("--duration", sim->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
       ->check(cgrasp::app::number_in(0.0, 1e7));
   s->add_option("--realtime-priority", sim->realtime_priority,
-                "SCHED_FIFO priority of the control thread, as a real controller's (0 = normal scheduling)")
+                "SCHED_FIFO priority of the control thread, as a real controller's, with the memory locked (0 = "
+                "normal scheduling)")
       ->check(cgrasp::app::integer_in(0, 99));
   s->add_flag("--cb3", sim->cb3, "A CB3 controller: 125 Hz, the CB3 field set, version 3.15");
   s->add_flag("--json", sim->json, "Print the final counters as JSON");

@@ -41,7 +41,8 @@ def main():
     c.close()
     counters = json.loads(sim.communicate(timeout=20)[0])
     print(f"{len(names) + 1} outputs in recipes {recipes}: {packages} data packages in 10 s; simulator over "
-          f"{counters['robot_time_s']:.1f} s: late ticks {counters['late_ticks']}, SCHED_FIFO {counters['realtime']}")
+          f"{counters['robot_time_s']:.1f} s: late ticks {counters['late_ticks']}, SCHED_FIFO {counters['realtime']}, "
+          f"memory locked {counters['memory_locked']}")
 
 
 if __name__ == "__main__":
