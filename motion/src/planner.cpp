@@ -470,6 +470,21 @@ bool Planner::check_motion(const JointVector& a, const JointVector& b) const {
   return impl_->setup->getSpaceInformation()->checkMotion(sa.get(), sb.get());
 }
 
+ompl::base::PlannerStatus Planner::solve_restarting(const ompl::base::PlannerTerminationCondition& ptc,
+                                                    double first_attempt_s, int& restarts) {
+  og::SimpleSetup& ss = *impl_->setup;
+  double attempt_s = first_attempt_s;
+  while (true) {
+    const ob::PlannerStatus status =
+        ss.solve(ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(attempt_s)));
+    if (ob::PlannerStatus::StatusType(status) == ob::PlannerStatus::EXACT_SOLUTION || ptc()) return status;
+    ss.getPlanner()->clear();  // an empty tree, the same start and goals
+    ss.getProblemDefinition()->clearSolutionPaths();
+    ++restarts;
+    attempt_s *= 2.0;
+  }
+}
+
 ompl::base::PlannerStatus Planner::solve_racing(const ompl::base::PlannerTerminationCondition& ptc) {
   og::SimpleSetup& ss = *impl_->setup;
   ss.setup();
@@ -490,6 +505,9 @@ namespace {
 lib::Status check_options(const PlanOptions& options) {
   if (!(options.time_limit_s > 0.0) || !std::isfinite(options.time_limit_s)) {
     return make_error(ErrorCode::kInvalidArgument, "plan: time limit %g s must be > 0", options.time_limit_s);
+  }
+  if (!(options.restart_after_s >= 0.0) || !std::isfinite(options.restart_after_s)) {
+    return make_error(ErrorCode::kInvalidArgument, "plan: restart time %g s must be >= 0", options.restart_after_s);
   }
   if (options.simplify && (!(options.simplify_time_limit_s >= 0.0) || !std::isfinite(options.simplify_time_limit_s))) {
     return make_error(ErrorCode::kInvalidArgument, "plan: simplify time limit %g s must be >= 0",
@@ -710,8 +728,13 @@ lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const 
     return deadline.expired();
   });
   const lib::TimePoint t0 = lib::SteadyClock::now();
-  const ob::PlannerStatus status = impl_->racers.empty() ? ss.solve(ptc) : solve_racing(ptc);
+  int restarts = 0;
+  const ob::PlannerStatus status = !impl_->racers.empty() ? solve_racing(ptc)
+                                   : options.restart_after_s > 0.0
+                                       ? solve_restarting(ptc, options.restart_after_s, restarts)
+                                       : ss.solve(ptc);
   PlanResult result;
+  result.restarts = restarts;
   result.plan_time_s = std::chrono::duration<double>(lib::SteadyClock::now() - t0).count();
   result.peak_states = space->peak();
   if (ob::PlannerStatus::StatusType(status) != ob::PlannerStatus::EXACT_SOLUTION) {

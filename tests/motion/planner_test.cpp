@@ -431,6 +431,27 @@ TEST_F(PlannerTest, SegmentChecksTakeTheResolutionsStepsAndDecide) {
             lib::ErrorCode::kInvalidArgument);
 }
 
+// Restarts: a first attempt far too short for the narrow passage (1 us) makes the search start
+// again from an empty tree, with doubling time, until it finds the hole; the path is as free as
+// without restarts. A negative or non-finite restart time is refused.
+TEST_F(PlannerTest, RestartsStartTheSearchAgainUntilItFinds) {
+  auto planner = Planner::create(box_limits(), grown_wall_with_hole);
+  ASSERT_TRUE(planner.ok());
+  auto result = (*planner)->plan(at(-1.0), at(1.0), {.time_limit_s = 5.0, .restart_after_s = 1e-6});
+  ASSERT_TRUE(result.ok()) << result.status().to_string();
+  EXPECT_GT(result->restarts, 0);
+  expect_path_free(result->raw_path, wall_with_hole, 0.001);
+  expect_path_free(result->path, wall_with_hole, 0.001);
+  auto without = (*planner)->plan(at(-1.0), at(1.0), {.time_limit_s = 5.0});
+  ASSERT_TRUE(without.ok());
+  EXPECT_EQ(without->restarts, 0);
+  for (const double bad : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    auto refused = (*planner)->plan(at(-1.0), at(1.0), {.restart_after_s = bad});
+    ASSERT_FALSE(refused.ok()) << bad;
+    EXPECT_EQ(refused.status().code(), lib::ErrorCode::kInvalidArgument);
+  }
+}
+
 TEST_F(PlannerTest, EveryRegisteredPlannerRunsAndMoveItsSolve) {
   // Planned around a ball of 0.31 rad, checked against one of 0.3 (as grown_wall_with_hole).
   auto planner = Planner::create(box_limits(), [](const JointVector& q) { return q.norm() > 0.31; });

@@ -212,6 +212,7 @@ struct MbmOptions {
   bool voxel = false;  // --voxel given: the octree of the primitives instead of the primitives
   double voxel_m = 0.01;
   double time_limit_s = 2.0;
+  double restart_after_s = 0.0;
   int searches = 1;
   bool json = false;
 };
@@ -232,6 +233,7 @@ int plan_mbm(const MbmOptions& o) {
   config.planner.planner = o.planner;
   config.planner.parallel_searches = o.searches;
   config.plan.time_limit_s = o.time_limit_s;
+  config.plan.restart_after_s = o.restart_after_s;
   config.voxel = o.voxel;
   config.scene.voxel_m = o.voxel_m;
   auto runner = MbmRunner::create(*robot, *model, config);
@@ -413,6 +415,9 @@ const cgrasp::app::CommandRegistration kPlan{"plan", [](CLI::App& root) {
   mbm->add_option("--time-limit", mo->time_limit_s, "Planning time limit per problem (s)")->check(app::number_in(0.001, 3600.0));
   mbm->add_option("--searches", mo->searches, "Searches racing on their own threads (the first path wins)")
       ->check(app::integer_in(1, kMaxParallelSearches));
+  mbm->add_option("--restart-after", mo->restart_after_s,
+                  "Start a search that found nothing again after this long (s), doubling each time (0 = never)")
+      ->check(app::number_in(0.0, 3600.0));
   mbm->add_flag("--json", mo->json, "Print as JSON on stdout");
   mbm->callback([mo, voxel] {
     mo->voxel = voxel->count() > 0;

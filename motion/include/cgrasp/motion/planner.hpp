@@ -154,6 +154,11 @@ struct PlanOptions {
   // Before searching, try the straight segment from the start to each goal: when it is free
   // that segment is the plan (PlanResult::direct) and the planner does not run.
   bool try_direct = true;
+  // Restarts: when > 0, a search that has found nothing after this long starts again from an
+  // empty tree with twice the time, and so on until time_limit_s (one search; racing searches
+  // do not restart). Sampling planners' run times are heavy-tailed on some queries: a fresh
+  // tree often finds in a few milliseconds what a stuck one keeps missing.
+  double restart_after_s = 0.0;
 };
 
 struct PlanResult {
@@ -174,6 +179,7 @@ struct PlanResult {
   // A shortcut's segment failed its own check: path has the planner's states less vertex
   // reductions only (planner.cpp simplify_path).
   bool simplify_fell_back = false;
+  int restarts = 0;  // PlanOptions::restart_after_s: how often the search started again
 };
 
 class Planner {
@@ -218,6 +224,10 @@ class Planner {
   struct Impl;
   explicit Planner(std::unique_ptr<Impl> impl);
   ompl::base::PlannerStatus solve_racing(const ompl::base::PlannerTerminationCondition& ptc);
+  // One search, started again from an empty tree after first_attempt_s, then twice as long,
+  // ... (PlanOptions::restart_after_s); restarts counts the new starts.
+  ompl::base::PlannerStatus solve_restarting(const ompl::base::PlannerTerminationCondition& ptc, double first_attempt_s,
+                                             int& restarts);
   // plan()'s steps: the goals within the limits and free into goal_states (their indices in
   // goal_ids), or why none is; a free straight segment from start to one of them.
   lib::Status collect_goals(std::span<const JointVector> goals, ompl::base::GoalStates& goal_states,
