@@ -818,6 +818,10 @@ bool CollisionChecker::build_clearance(double min_cell_m, double margin_m, std::
 
 bool CollisionChecker::has_clearance() const noexcept { return !impl_->clearance.empty(); }
 
+// One function of about 100 lines on purpose: the world loop and the self-pair loop share the
+// running tau and exact_only, and each bound is skipped by what the earlier ones already
+// limited (the world first, distal bodies first), so split into steps they would pass both
+// back and forth at every pair.
 double CollisionChecker::free_stretch(const JointVector& q, const JointVector& delta_rad, double cap,
                                       double floor) const noexcept {
   const Impl& m = *impl_;
