@@ -359,9 +359,16 @@ struct BatchCollisionChecker::Kernels {
 bool BatchCollisionChecker::cpu_has(VectorUnit unit) noexcept {
   switch (unit) {
     case VectorUnit::kBaseline: return true;
-#if defined(__x86_64__)
+#if defined(__x86_64__) && !defined(__clang__)
     case VectorUnit::kAvx2: return __builtin_cpu_supports("x86-64-v3") > 0;
     case VectorUnit::kAvx512: return __builtin_cpu_supports("x86-64-v4") > 0;
+#elif defined(__x86_64__)
+    // Clang names no x86-64 level here: the levels' vector features.
+    case VectorUnit::kAvx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2");
+    case VectorUnit::kAvx512:
+      return cpu_has(VectorUnit::kAvx2) && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+             __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
 #else
     case VectorUnit::kAvx2:
     case VectorUnit::kAvx512: return false;
@@ -530,6 +537,9 @@ lib::Result<std::size_t> BatchCollisionChecker::check(std::span<const JointVecto
   }
   return free_count;
 }
+
+std::size_t BatchCollisionChecker::object_count() const noexcept { return objects_.size(); }
+std::size_t BatchCollisionChecker::object_pair_count() const noexcept { return object_pairs_.size(); }
 
 bool BatchCollisionChecker::segment_free(const JointVector& a, const JointVector& b, int steps,
                                          std::size_t* states_checked) const noexcept {

@@ -82,9 +82,9 @@ class BatchCollisionChecker {
                                   std::size_t* states_checked = nullptr) const noexcept;
 
   [[nodiscard]] VectorUnit vector_unit() const noexcept { return unit_; }
-  [[nodiscard]] std::size_t object_count() const noexcept { return objects_.size(); }
+  [[nodiscard]] std::size_t object_count() const noexcept;
   // Body-object pairs left after the reach cull (of bodies checked against the world).
-  [[nodiscard]] std::size_t object_pair_count() const noexcept { return object_pairs_.size(); }
+  [[nodiscard]] std::size_t object_pair_count() const noexcept;
 
   struct Body;
   struct Object;
