@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -78,6 +79,19 @@ const JointVector* nearest_on_branch(std::span<const JointVector> candidates, co
   return best;
 }
 
+// The lift solutions within max_jump of the grasp state q (max-norm), nearest first.
+std::vector<JointVector> lift_goals_on_branch(std::span<const JointVector> lift_q, const JointVector& q,
+                                              double max_jump) {
+  std::vector<JointVector> goals;
+  for (const JointVector& l : lift_q) {
+    if ((l - q).cwiseAbs().maxCoeff() <= max_jump) goals.push_back(l);
+  }
+  std::sort(goals.begin(), goals.end(), [&q](const JointVector& x, const JointVector& y) {
+    return (x - q).cwiseAbs().maxCoeff() < (y - q).cwiseAbs().maxCoeff();
+  });
+  return goals;
+}
+
 // The goals one pre-grasp distance gives, or why it gives none.
 struct DistanceOutcome {
   std::vector<GraspGoal> goals;
@@ -98,6 +112,7 @@ DistanceOutcome goals_at(const RobotModel& robot, const ViewOps& transit, const 
     return out;
   }
   const bool lifting = a.lift_height_m > 0.0;
+  std::vector<GraspGoal> planned;  // branches whose straight lift is blocked (plan_blocked_lift)
   int pre_free = 0, no_branch = 0, approach_hits = 0, deviating = 0, no_lift = 0;
   std::string lift_contact;  // of the first branch without a free lift: what its nearest lift meets
   for (int i = 0; i < n_pre; ++i) {
@@ -124,16 +139,22 @@ DistanceOutcome goals_at(const RobotModel& robot, const ViewOps& transit, const 
       l = nearest_on_branch(lift_q, *g, a.max_branch_jump_rad,
                             [&](const JointVector& q) { return lift_view.segment_free(*g, q); });
       if (l == nullptr) {
-        if (no_lift++ == 0 && lift_view.segment_contact) {
-          const JointVector* nearest =
-              nearest_on_branch(lift_q, *g, a.max_branch_jump_rad, [](const JointVector&) { return true; });
-          if (nearest != nullptr) lift_contact = lift_view.segment_contact(*g, *nearest);
+        const JointVector* nearest =
+            nearest_on_branch(lift_q, *g, a.max_branch_jump_rad, [](const JointVector&) { return true; });
+        std::string contact;
+        if (nearest != nullptr && lift_view.segment_contact) contact = lift_view.segment_contact(*g, *nearest);
+        if (no_lift++ == 0) lift_contact = contact;
+        if (a.plan_blocked_lift && nearest != nullptr) {
+          planned.push_back(GraspGoal{p, *g, *nearest, deviation, lift_goals_on_branch(lift_q, *g, a.max_branch_jump_rad),
+                                      std::move(contact)});
         }
         continue;
       }
     }
-    out.goals.push_back(GraspGoal{p, *g, *l, deviation});
+    out.goals.push_back(GraspGoal{p, *g, *l, deviation, {}, {}});
   }
+  // Straight lifts first: a planned lift only where no branch of this distance has one.
+  if (out.goals.empty()) out.goals = std::move(planned);
   if (!out.goals.empty()) return out;
   if (pre_free == 0) {
     char what[48];
@@ -280,7 +301,21 @@ lib::Result<GraspMotion> plan_to_grasp_goals(Planner& planner, const GraspGoals&
   out.path = plan.path;
   out.path.push_back(chosen.grasp);
   out.transit = std::move(plan);
+  out.lift_goals = chosen.lift_goals;
+  out.straight_lift_contact = chosen.straight_lift_contact;
   return out;
+}
+
+lib::Result<PlanResult> plan_lift(Planner& lift_planner, const GraspMotion& motion, const PlanOptions& options) {
+  if (motion.lift_goals.empty()) {
+    return make_error(ErrorCode::kInvalidArgument, "lift: no lift goals to plan to (the straight lift is free)");
+  }
+  auto lift = lift_planner.plan(motion.grasp, motion.lift_goals, options);
+  if (lift.ok()) return lift;
+  const lib::Status& why = lift.status();
+  return make_error(why.code(), "lift: the straight lift collides (%s) and the planner found no way around: %.*s",
+                    motion.straight_lift_contact.empty() ? "-" : motion.straight_lift_contact.c_str(),
+                    static_cast<int>(why.message().size()), why.message().data());
 }
 
 lib::Result<GraspMotion> plan_to_grasp(Planner& planner, const RobotModel& robot, const JointVector& start,

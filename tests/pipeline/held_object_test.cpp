@@ -1,7 +1,9 @@
 // The lift with the object in the hand (PickConfig::attach_target): a long box on the table, a
 // plate over its far end that the empty hand's straight lift clears but the lifted box meets.
-// The pick must plan a lift that keeps the true box clear of the plate or fail naming the
-// attached target; with attach_target off (the hand checked empty) it plans the lift through.
+// With the box held the pick plans the lift around the plate, and plain FCL of the arm and the
+// held box along the densely interpolated lift shows it clear; with a plate that
+// also covers the lifted pose there is no way around and the failure names the attached target;
+// with attach_target off (the hand checked empty) it plans the lift through.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +11,7 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/narrowphase/collision.h>
@@ -30,6 +33,8 @@ SimCellConfig test_config() {
   StageBudgetsMs& b = config->pick.budgets_ms;
   for (double* budget : {&b.perceive, &b.integrate, &b.grasp, &b.plan, &b.parameterise}) *budget *= 20.0;
   config->rtde_timeout_cycles = 25;
+  // A 12 cm lift: the lifted box's foot ends 1 cm above the thin plate below (top at 0.11 m).
+  config->pick.lift_height_m = 0.12;
   return *config;
 }
 
@@ -63,22 +68,41 @@ PlannedPick plan_pick(const SimCellConfig& config) {
   return out;
 }
 
-// Whether the true box, carried by the tool along the lift (rigidly from the grasp), meets the
-// plate anywhere on it (FCL box-box, every trajectory sample).
-bool true_box_meets(const motion::RobotModel& robot, const motion::Trajectory& lift,
-                    const motion::CollisionObject& plate) {
-  if (lift.empty()) return false;
-  const lib::Isometry3 X_WT0 = robot.X_WB() * robot.forward_kinematics(lift.positions.front());
-  const lib::Isometry3 X_WB0 = lib::Isometry3(Eigen::Translation3d(kBoxCentreW));
-  const fcl::Box<double> box(kBoxSizeW);
+// The lift's trajectory interpolated so that no joint moves more than 1 mrad between states.
+std::vector<motion::JointVector> dense(const motion::Trajectory& lift) {
+  std::vector<motion::JointVector> out;
+  for (std::size_t k = 0; k + 1 < lift.positions.size(); ++k) {
+    const motion::JointVector& a = lift.positions[k];
+    const motion::JointVector& b = lift.positions[k + 1];
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / 1e-3)));
+    for (int i = 0; i < n; ++i) out.push_back(a + (b - a) * (static_cast<double>(i) / n));
+  }
+  if (!lift.positions.empty()) out.push_back(lift.positions.back());
+  return out;
+}
+
+// Whether a box of size_W centred at p_W (axis-aligned in W at the lift's start), carried by the
+// tool rigidly from the lift's start, meets the plate at any of the states (FCL box-box).
+bool carried_box_meets(const motion::RobotModel& robot, const std::vector<motion::JointVector>& states,
+                       const lib::Isometry3& X_W_box0, const lib::Vector3& size_m, const motion::CollisionObject& plate) {
+  if (states.empty()) return false;
+  const lib::Isometry3 X_WT0 = robot.X_WB() * robot.forward_kinematics(states.front());
+  const fcl::Box<double> box(size_m);
   const fcl::Box<double> plate_shape(plate.size_m);
-  for (const motion::JointVector& q : lift.positions) {
+  for (const motion::JointVector& q : states) {
     const lib::Isometry3 X_WT = robot.X_WB() * robot.forward_kinematics(q);
-    const lib::Isometry3 X_W_box = X_WT * X_WT0.inverse() * X_WB0;
+    const lib::Isometry3 X_W_box = X_WT * X_WT0.inverse() * X_W_box0;
     fcl::CollisionResult<double> result;
     if (fcl::collide(&box, X_W_box, &plate_shape, plate.X_WO, fcl::CollisionRequest<double>(), result) > 0) return true;
   }
   return false;
+}
+
+// Whether the true box, carried by the tool along the lift (rigidly from the grasp), meets the
+// plate anywhere on it (every trajectory sample).
+bool true_box_meets(const motion::RobotModel& robot, const motion::Trajectory& lift,
+                    const motion::CollisionObject& plate) {
+  return carried_box_meets(robot, lift.positions, lib::Isometry3(Eigen::Translation3d(kBoxCentreW)), kBoxSizeW, plate);
 }
 
 bool names_the_target(const PickReport& report) {
@@ -86,42 +110,60 @@ bool names_the_target(const PickReport& report) {
   return names(report.outcome) || std::any_of(report.grasp_failures.begin(), report.grasp_failures.end(), names);
 }
 
-TEST(HeldObject, TheLiftIsCheckedWithTheObjectInTheHand) {
-  const SimCellConfig base = test_config();
-  auto robot = motion::RobotModel::from_yaml(base.robot_file);
-  auto model = motion::CollisionModel::from_yaml(base.robot_file);
-  ASSERT_TRUE(robot.ok() && model.ok());
+// The pick without a plate, and two plates over the box's end away from its grasp, from as
+// near the grasp as that pick's empty-hand lift lets them (1 cm steps) to beyond the end,
+// 0.03 m above the box top: 0.02 m thick (the lifted box clears it) and 0.08 m thick (the
+// lifted box would stand in it).
+struct Plates {
+  PlannedPick free_pick;
+  motion::CollisionObject thin;
+  motion::CollisionObject thick;
+};
 
-  // Without the plate: where the pick grasps the box.
+Plates plates_over_the_far_end(const SimCellConfig& base, const motion::RobotModel& robot,
+                               const motion::CollisionModel& model) {
   const PlannedPick free_pick = plan_pick(base);
-  ASSERT_TRUE(free_pick.report.outcome.ok()) << free_pick.report.outcome.to_string();
-  ASSERT_FALSE(free_pick.report.lift.empty());
-  // The plate over the box's end away from the grasp, 0.02 m above the box top, 0.02 m thick,
-  // from as near the grasp as the empty hand's lift lets it (1 cm steps) to beyond the end.
+  EXPECT_TRUE(free_pick.report.outcome.ok()) << free_pick.report.outcome.to_string();
+  EXPECT_FALSE(free_pick.report.lift.empty());
+  EXPECT_FALSE(free_pick.report.lift_planned);
   const double y_grasp = free_pick.X_WT_grasp.translation().y();
   const double side = y_grasp <= 0.0 ? 1.0 : -1.0;
   const double far_y = side * (0.5 * kBoxSizeW.y() + 0.03);
-  const auto plate_from = [&](double near_y) {
+  const auto plate_from = [&](double near_y, double thickness_m) {
     lib::Isometry3 X_WP = lib::Isometry3::Identity();
-    X_WP.translation() = lib::Vector3(0.5, 0.5 * (near_y + far_y), kBoxSizeW.z() + 0.03);
-    return motion::CollisionObject::box("plate", X_WP, {kBoxSizeW.x() + 0.04, std::abs(far_y - near_y), 0.02});
+    X_WP.translation() = lib::Vector3(0.5, 0.5 * (near_y + far_y), kBoxSizeW.z() + 0.03 + 0.5 * thickness_m);
+    return motion::CollisionObject::box("plate", X_WP, {kBoxSizeW.x() + 0.04, std::abs(far_y - near_y), thickness_m});
   };
   const motion::JointPath& lift_path = free_pick.report.lift.positions;
   const auto empty_hand_clears = [&](const motion::CollisionObject& plate) {
-    auto checker = motion::CollisionChecker::create(*robot, *model, motion::OctreeObstacles{});
+    auto checker = motion::CollisionChecker::create(robot, model, motion::OctreeObstacles{});
     EXPECT_TRUE(checker.ok());
     EXPECT_TRUE(checker->add_object(plate).ok());
     return std::all_of(lift_path.begin(), lift_path.end(),
                        [&](const motion::JointVector& q) { return checker->check(q).free(); });
   };
-  // The premise: along that lift the empty hand clears the plate and the box held does not
-  // (at least 2 cm of the box lies under the plate).
-  double near_y = y_grasp;
-  while (side * near_y < 0.5 * kBoxSizeW.y() - 0.02 && !empty_hand_clears(plate_from(near_y))) near_y += side * 0.01;
-  ASSERT_LT(side * near_y, 0.5 * kBoxSizeW.y() - 0.02) << "the empty hand's lift leaves no room for the plate";
-  const motion::CollisionObject plate = plate_from(near_y);
-  ASSERT_TRUE(true_box_meets(*robot, free_pick.report.lift, plate));
-  std::printf("grasp at y %.3f m, plate from y %.3f to %.3f m\n", y_grasp, near_y, far_y);
+  // The empty hand's lift clears the plate, which covers at least the box's last 2 cm.
+  const auto plate_clear_of_the_hand = [&](double thickness_m) {
+    double near_y = y_grasp;
+    while (side * near_y < 0.5 * kBoxSizeW.y() - 0.02 && !empty_hand_clears(plate_from(near_y, thickness_m))) {
+      near_y += side * 0.01;
+    }
+    EXPECT_LT(side * near_y, 0.5 * kBoxSizeW.y() - 0.02) << "the empty hand's lift leaves no room for the plate";
+    return plate_from(near_y, thickness_m);
+  };
+  return {free_pick, plate_clear_of_the_hand(0.02), plate_clear_of_the_hand(0.08)};
+}
+
+TEST(HeldObject, TheLiftIsPlannedAroundWhatTheObjectInTheHandMeets) {
+  const SimCellConfig base = test_config();
+  auto robot = motion::RobotModel::from_yaml(base.robot_file);
+  auto model = motion::CollisionModel::from_yaml(base.robot_file);
+  ASSERT_TRUE(robot.ok() && model.ok());
+  const Plates plates = plates_over_the_far_end(base, *robot, *model);
+  const motion::CollisionObject& plate = plates.thin;
+  ASSERT_TRUE(true_box_meets(*robot, plates.free_pick.report.lift, plate));
+  std::printf("grasp at y %.3f m, plate from y %.3f to %.3f m\n", plates.free_pick.X_WT_grasp.translation().y(),
+              plate.X_WO.translation().y() - 0.5 * plate.size_m.y(), plate.X_WO.translation().y() + 0.5 * plate.size_m.y());
 
   SimCellConfig with_plate = base;
   with_plate.collision_objects.push_back(plate);
@@ -133,17 +175,51 @@ TEST(HeldObject, TheLiftIsCheckedWithTheObjectInTheHand) {
   ASSERT_TRUE(blind.report.outcome.ok()) << blind.report.outcome.to_string();
   EXPECT_TRUE(true_box_meets(*robot, blind.report.lift, plate));
 
-  // The box held: no lift through the plate; a failure names the attached target.
+  // The box held: the lift goes around the plate.
   const PlannedPick held = plan_pick(with_plate);
-  if (held.report.outcome.ok()) {
-    EXPECT_FALSE(true_box_meets(*robot, held.report.lift, plate))
-        << "the planned lift carries the box through the plate";
-  } else {
-    EXPECT_TRUE(names_the_target(held.report)) << held.report.outcome.to_string();
-  }
-  std::printf("with the box held: %s\n",
-              held.report.outcome.ok() ? "planned" : held.report.outcome.to_string().c_str());
   for (const lib::Status& s : held.report.grasp_failures) std::printf("  %s\n", s.to_string().c_str());
+  ASSERT_TRUE(held.report.outcome.ok()) << held.report.outcome.to_string();
+  ASSERT_TRUE(held.report.held_W.has_value());
+  const lib::Vector3 held_min = held.report.held_W->X_WO.translation() - 0.5 * held.report.held_W->size_m;
+  const lib::Vector3 held_max = held.report.held_W->X_WO.translation() + 0.5 * held.report.held_W->size_m;
+  std::printf("held box %.3f %.3f %.3f .. %.3f %.3f %.3f\n", held_min.x(), held_min.y(), held_min.z(), held_max.x(),
+              held_max.y(), held_max.z());
+  std::printf("with the box held: lift %s, %zu samples, planned in %.3f s\n",
+              held.report.lift_planned ? "planned around" : "straight", held.report.lift.size(),
+              held.report.lift_plan_time_s);
+  // Independent of the pick's checker: plain FCL of the arm against the plate, and of the held
+  // box carried by the tool, at states no joint moves more than 1 mrad apart.
+  const std::vector<motion::JointVector> states = dense(held.report.lift);
+  auto plate_only = motion::CollisionChecker::create(*robot, *model, motion::OctreeObstacles{});
+  ASSERT_TRUE(plate_only.ok());
+  ASSERT_TRUE(plate_only->add_object(plate).ok());
+  std::size_t arm_hits = 0;
+  for (const motion::JointVector& q : states) arm_hits += plate_only->check_plain_fcl(q).free() ? 0 : 1;
+  EXPECT_EQ(arm_hits, 0u) << "of " << states.size() << " states";
+  EXPECT_FALSE(carried_box_meets(*robot, states, held.report.held_W->X_WO, held.report.held_W->size_m, plate))
+      << "the held box meets the plate on the lift";
+  // It ends the configured height above the grasp, the tool's orientation kept.
+  const lib::Isometry3 X_WT_end = robot->X_WB() * robot->forward_kinematics(held.report.lift.positions.back());
+  const lib::Isometry3 X_WT_lift = Eigen::Translation3d(0, 0, base.pick.lift_height_m) * held.X_WT_grasp;
+  EXPECT_LT((X_WT_end.translation() - X_WT_lift.translation()).norm(), 1e-6);
+  EXPECT_LT((X_WT_end.linear() - X_WT_lift.linear()).norm(), 1e-6);
+  // A grasp whose straight lift is free needs no plan: this one's straight lift met the plate.
+  EXPECT_TRUE(held.report.lift_planned);
+}
+
+TEST(HeldObject, NoWayAroundFailsNamingTheAttachedTarget) {
+  const SimCellConfig base = test_config();
+  auto robot = motion::RobotModel::from_yaml(base.robot_file);
+  auto model = motion::CollisionModel::from_yaml(base.robot_file);
+  ASSERT_TRUE(robot.ok() && model.ok());
+  // An 8 cm plate: where the lift ends the box held would stand in it.
+  SimCellConfig with_plate = base;
+  with_plate.collision_objects.push_back(plates_over_the_far_end(base, *robot, *model).thick);
+  const PlannedPick held = plan_pick(with_plate);
+  std::printf("with the box held under an 8 cm plate: %s\n", held.report.outcome.to_string().c_str());
+  for (const lib::Status& s : held.report.grasp_failures) std::printf("  %s\n", s.to_string().c_str());
+  EXPECT_FALSE(held.report.outcome.ok());
+  EXPECT_TRUE(names_the_target(held.report)) << held.report.outcome.to_string();
 }
 
 TEST(HeldObject, AContactTheRobotHasNoBodyForIsRefusedAtCreate) {

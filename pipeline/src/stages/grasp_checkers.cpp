@@ -1,5 +1,6 @@
 #include "stages/grasp_checkers.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -8,6 +9,26 @@
 #include "map_contact.hpp"
 
 namespace cgrasp::pipeline::detail {
+namespace {
+
+// The held body's pad for a planned lift (plan_lift_around); below the held box's clearance
+// above the object's foot (reach_filter.cpp), so the box at the grasp stays off the support.
+constexpr double kHeldLiftPadM = 0.002;
+
+// object grown by pad_m on every side.
+motion::CollisionObject grown(motion::CollisionObject object, double pad_m) {
+  switch (object.shape) {
+    case motion::CollisionObject::Shape::kBox: object.size_m.array() += 2.0 * pad_m; break;
+    case motion::CollisionObject::Shape::kCylinder:
+      object.radius_m += pad_m;
+      object.length_m += 2.0 * pad_m;
+      break;
+    case motion::CollisionObject::Shape::kSphere: object.radius_m += pad_m; break;
+  }
+  return object;
+}
+
+}  // namespace
 
 lib::Status build_grasp_checkers(PickContext& context) {
   PickParts& parts = context.parts;
@@ -80,7 +101,44 @@ motion::GraspApproach grasp_approach(const PickConfig& config) {
   motion::GraspApproach approach;
   approach.pre_grasp_distances_m = config.pregrasp_distances_m;
   approach.lift_height_m = config.lift_height_m;
+  approach.plan_blocked_lift = true;
   return approach;
+}
+
+lib::Result<motion::PlanResult> plan_lift_around(PickContext& context, const motion::GraspMotion& motion,
+                                                 const motion::PlanOptions& options) {
+  PickPlanningState& m = context.planning;
+  const bool held = holds_target(context) && m.lift_checker->attached_count() > 0;
+  motion::CollisionChecker& checker = held ? *m.lift_checker : *m.approach_checker;
+  motion::PlannerConfig config = context.parts.planner;
+  // The configuration's free stretches and margins answer for other checkers than this one.
+  config.free_stretch = {};
+  config.margin = {};
+  if (!held) {
+    config.sweep_radius_m = checker.sweep_radius_m();
+    CGRASP_ASSIGN_OR_RETURN(std::unique_ptr<motion::Planner> planner,
+                            motion::Planner::create(
+                                context.parts.robot->limits(),
+                                [&checker](const motion::JointVector& q) { return checker.is_valid(q); }, config));
+    return motion::plan_lift(*planner, motion, options);
+  }
+  // The held body grown by kHeldLiftPadM, and steps in which no point of it moves more than
+  // twice that: every state between two checked ones is within the pad of one of them, so the
+  // body itself is clear all along the path, not only at the checked states.
+  const motion::AttachedBody as_held = checker.attached(0);
+  motion::AttachedBody padded = as_held;
+  padded.object = grown(as_held.object, kHeldLiftPadM);
+  CGRASP_RETURN_IF_ERROR(checker.attach(padded));
+  config.sweep_radius_m = checker.sweep_radius_m();
+  config.motion_resolution_rad =
+      std::min(config.motion_resolution_rad, 2.0 * kHeldLiftPadM / config.sweep_radius_m.norm());
+  auto planner = motion::Planner::create(
+      context.parts.robot->limits(), [&checker](const motion::JointVector& q) { return checker.is_valid(q); },
+      config);
+  lib::Result<motion::PlanResult> lift =
+      planner.ok() ? motion::plan_lift(**planner, motion, options) : lib::Result<motion::PlanResult>(planner.status());
+  CGRASP_RETURN_IF_ERROR(checker.attach(as_held));  // the lift stage checks the path with the body as held
+  return lift;
 }
 
 }  // namespace cgrasp::pipeline::detail

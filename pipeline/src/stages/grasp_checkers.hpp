@@ -30,7 +30,18 @@ namespace cgrasp::pipeline::detail {
 // Whether hold_target attaches anything in this context.
 [[nodiscard]] bool holds_target(const PickContext& context) noexcept;
 
-// The pick's approach request: the config's pre-grasp distances and lift height.
+// The pick's approach request: the config's pre-grasp distances and lift height; a grasp whose
+// straight lift is blocked keeps its goals for a planned lift (GraspApproach::plan_blocked_lift).
 [[nodiscard]] motion::GraspApproach grasp_approach(const PickConfig& config);
+
+// The lift of motion planned around what blocks its straight lift (motion::plan_lift), with the
+// pipeline's planner configuration (PickParts::planner) over the lift view's checker: the lift
+// checker holding the target when it is held, else the approach's. The planner is made for
+// this query, its steps scaled by that checker's sweep radii, which cover the attached body.
+// With the target held, the query checks it grown by a few millimetres, in steps in which none
+// of its points moves more than twice that, so the target as held is clear all along the path
+// (the lift checker holds it as held again afterwards). The planner's errors. Allocates.
+[[nodiscard]] lib::Result<motion::PlanResult> plan_lift_around(PickContext& context, const motion::GraspMotion& motion,
+                                                               const motion::PlanOptions& options);
 
 }  // namespace cgrasp::pipeline::detail

@@ -19,15 +19,18 @@ using lib::Status;
 // where it is (the servo loop's tracking lag at the approach's end, milliradians).
 constexpr double kMaxGraspOffsetRad = 0.02;
 
-// kNoSolution naming what meets what at the first invalid state of the segment a-b, in the
-// steps of motion::segment_free.
-Status first_contact(const motion::CollisionChecker& checker, const motion::JointVector& a,
-                     const motion::JointVector& b, double step_m) {
-  const int n = std::max(1, static_cast<int>(std::ceil(checker.displacement_bound_m(a, b) / step_m)));
-  for (int i = 0; i <= n; ++i) {
-    const motion::CheckResult why = checker.check(a + (b - a) * (static_cast<double>(i) / n));
-    if (!why.free())
-      return lib::make_error(ErrorCode::kNoSolution, "the lift collides: %s", motion::describe(checker, why).c_str());
+// kNoSolution naming what meets what at the first invalid state of the path, each segment in
+// the steps of motion::segment_free.
+Status first_contact(const motion::CollisionChecker& checker, const motion::JointPath& path, double step_m) {
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const motion::JointVector& a = path[k];
+    const motion::JointVector& b = path[k + 1];
+    const int n = std::max(1, static_cast<int>(std::ceil(checker.displacement_bound_m(a, b) / step_m)));
+    for (int i = 0; i <= n; ++i) {
+      const motion::CheckResult why = checker.check(a + (b - a) * (static_cast<double>(i) / n));
+      if (!why.free())
+        return lib::make_error(ErrorCode::kNoSolution, "the lift collides: %s", motion::describe(checker, why).c_str());
+    }
   }
   return Status::ok_status();
 }
@@ -57,11 +60,16 @@ class LiftStage final : public PickStage {
       const std::optional<motion::CollisionChecker>& lift_checker = context.planning.lift_checker;
       const motion::CollisionChecker& checker =
           lift_checker && lift_checker->attached_count() > 0 ? *lift_checker : *context.planning.approach_checker;
-      const Status lift_free = first_contact(checker, at_grasp.q_rad, context.q_lift, context.planning.segment_step_m);
+      // The planned path (straight or around an obstacle) from where the arm is, all checked
+      // again: the close stage attached the target at the measured tool pose.
+      motion::JointPath path =
+          context.lift_path.size() >= 2 ? context.lift_path : motion::JointPath{context.q_grasp, context.q_lift};
+      path.front() = at_grasp.q_rad;
+      const Status lift_free = first_contact(checker, path, context.planning.segment_step_m);
       if (!lift_free.ok()) return lift_free;
       motion::TimeParameterizationOptions options;
       options.period_s = context.period_s;
-      auto lift = motion::time_parameterize(motion::JointPath{at_grasp.q_rad, context.q_lift}, context.limits, options);
+      auto lift = motion::time_parameterize(path, context.limits, options);
       if (!lift.ok()) return lift.status();
       report.lift = std::move(lift).value();
     }

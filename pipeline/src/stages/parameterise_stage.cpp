@@ -15,7 +15,9 @@ class ParameteriseStage final : public PickStage {
     auto approach = motion::time_parameterize(report.path, context.limits, options);
     if (!approach.ok()) return approach.status();
     report.approach = std::move(approach).value();
-    auto lift = motion::time_parameterize(motion::JointPath{context.q_grasp, context.q_lift}, context.limits, options);
+    auto lift = motion::time_parameterize(
+        context.lift_path.empty() ? motion::JointPath{context.q_grasp, context.q_lift} : context.lift_path,
+        context.limits, options);
     if (!lift.ok()) return lift.status();
     report.lift = std::move(lift).value();
     return lib::Status::ok_status();

@@ -1,7 +1,8 @@
 // The plan stage: the grasp stage's reachable grasps in rank order, each planned to over two
 // views of the map (to the goals the grasp stage found while they still hold, else with
 // motion::plan_to_grasp), until one is reached; when none of an object's is, the next
-// object's (PickContext::next_object).
+// object's (PickContext::next_object). A grasp whose straight lift the held object blocks has
+// its lift planned around (detail::plan_lift_around) once its transit is planned.
 #include <algorithm>
 #include <memory>
 
@@ -100,13 +101,32 @@ class PlanStage final : public PickStage {
         if (object_failure.ok()) object_failure = motion_to_grasp.status();
         continue;
       }
+      // A lift the held object blocks straight up is planned around, from what is left now.
+      motion::JointPath lift_path{motion_to_grasp->grasp, motion_to_grasp->lift};
+      double lift_plan_time_s = 0.0;
+      if (!motion_to_grasp->lift_goals.empty()) {
+        motion::PlanOptions lift_options = options;
+        lift_options.time_limit_s = std::max(1e-3, share * ms_to_s(lib::to_ms(budget.remaining())));
+        auto lift = detail::plan_lift_around(context, *motion_to_grasp, lift_options);
+        if (!lift.ok()) {
+          report.grasp_failures.push_back(lift.status());
+          if (object_failure.ok()) object_failure = lift.status();
+          continue;
+        }
+        lift_plan_time_s = lift->plan_time_s + lift->simplify_time_s;
+        lift_path = std::move(lift->path);
+      }
       report.grasp_rank = static_cast<int>(k);
       report.grasp->grasp = candidates[k];
       report.X_WG = X_WG;
       report.X_WT = X_WT;
       report.pregrasp_distance_m = motion_to_grasp->pre_grasp_distance_m;
       context.q_grasp = motion_to_grasp->grasp;
-      context.q_lift = motion_to_grasp->lift;
+      context.q_lift = lift_path.back();
+      context.lift_path = std::move(lift_path);
+      report.lift_planned = !motion_to_grasp->lift_goals.empty();
+      report.lift_plan_time_s = lift_plan_time_s;
+      if (detail::holds_target(context)) report.held_W = context.target_W;
       report.path = motion_to_grasp->path;
       report.path_length_rad = motion::path_length_rad(report.path);
       report.plan_time_s = motion_to_grasp->transit.plan_time_s + motion_to_grasp->transit.simplify_time_s;

@@ -45,8 +45,11 @@ lib::Status ReachFilter::begin_object(std::span<const Eigen::Vector3f> object_F,
   CGRASP_RETURN_IF_ERROR(world.set_target_points(object_W_, c.target_margin_m));
   Eigen::AlignedBox3d held = shadow_box_W(object_W_, unseen_F, X_WCf, c.target_margin_m);
   if (c.target_shadow) CGRASP_RETURN_IF_ERROR(world.set_target_shadow_box(held));
-  // What the hand will hold: the same box, from just above the object's foot.
-  held.min().z() = std::min(held.min().z() + kHeldFootClearanceM, held.max().z() - kHeldFootClearanceM);
+  // What the hand will hold: the same box, from just above the object's foot. The map leaves out
+  // the points within known_object_margin_m of a known object (the table), so the foot of an
+  // object standing on one lies up to that much below its lowest observed point.
+  const double foot_z = held.min().z() - world.config().known_object_margin_m;
+  held.min().z() = std::min(foot_z + kHeldFootClearanceM, held.max().z() - kHeldFootClearanceM);
   lib::Isometry3 X_WO = lib::Isometry3::Identity();
   X_WO.translation() = held.center();
   context_.target_W = motion::CollisionObject::box("target", X_WO, held.sizes());

@@ -4,7 +4,9 @@
 // the same branch (the nearest one within max_branch_jump_rad) completes the motion. That
 // approach segment is checked for collision, and the tool's deviation from the straight
 // Cartesian line between the two poses is bounded (max_approach_deviation_m). Optionally a
-// lift (lift_height_m straight up in W from the grasp) on the same branch must be free too.
+// lift (lift_height_m straight up in W from the grasp) on the same branch must be free too, or,
+// with GraspApproach::plan_blocked_lift, have free end states there for a planner query around
+// what blocks it (plan_lift).
 // The pre-grasp distances are tried in order; the first that gives at least one goal is
 // planned to (a grasp near the robot may have its 10 cm pre-grasp in self-collision and a
 // 5 cm one free). IK solutions are taken nearest the start for joints with more than 2 pi.
@@ -46,6 +48,12 @@ struct GraspApproach {
   double lift_height_m = 0.0;              // > 0: a free straight lift this far up in W is required
   double max_approach_deviation_m = 0.01;  // tool off the straight line during the approach
   double max_branch_jump_rad = 1.0;        // grasp and pre-grasp solutions further apart are other branches
+  // true: when no branch of a pre-grasp distance has a free straight lift, the branches whose
+  // lift pose has free IK solutions within max_branch_jump_rad of the grasp are its goals, with
+  // those solutions as GraspGoal::lift_goals, for plan_lift to plan the lift around what blocks
+  // it (as a MoveIt user plans to a pose goal when the Cartesian path fails). false: such a
+  // branch is no goal.
+  bool plan_blocked_lift = false;
 };
 
 // One goal of a grasp pose: a free pre-grasp IK solution with the grasp and lift solutions on
@@ -53,8 +61,14 @@ struct GraspApproach {
 struct GraspGoal {
   JointVector pre_grasp = JointVector::Zero();
   JointVector grasp = JointVector::Zero();
-  JointVector lift = JointVector::Zero();  // = grasp when no lift was asked for
+  // The straight lift's end (= grasp when no lift was asked for); with lift_goals, the nearest of them.
+  JointVector lift = JointVector::Zero();
   double approach_deviation_m = 0.0;
+  // Empty when the straight lift grasp-lift is free. Otherwise (GraspApproach::plan_blocked_lift)
+  // the free IK solutions of the lift pose on the grasp's branch, nearest first: the goals of the
+  // lift's planner query, and what meets what on the straight lift to the nearest (describe()).
+  std::vector<JointVector> lift_goals;
+  std::string straight_lift_contact;
 };
 
 // The goals of the first pre-grasp distance (GraspApproach::pre_grasp_distances_m, in order)
@@ -72,6 +86,9 @@ struct GraspMotion {
   double pre_grasp_distance_m = 0.0;       // of GraspApproach::pre_grasp_distances_m, the one used
   PlanResult transit;           // the planner's part (start to pre-grasp)
   double approach_deviation_m = 0.0;
+  // The chosen goal's (GraspGoal): not empty when the lift is to be planned (plan_lift).
+  std::vector<JointVector> lift_goals;
+  std::string straight_lift_contact;
 };
 
 // One view of the map for the two-view planning.
@@ -120,6 +137,15 @@ struct GraspMotionViews {
 // kInvalidArgument for no goal; the planner's errors otherwise.
 [[nodiscard]] lib::Result<GraspMotion> plan_to_grasp_goals(Planner& planner, const GraspGoals& goals,
                                                            const JointVector& start, const PlanOptions& options = {});
+
+// The lift of a motion whose straight lift is blocked (motion.lift_goals not empty): a query of
+// lift_planner, whose validity must be the lift view's (the checker with the object in the hand),
+// from motion.grasp to any of motion.lift_goals; the path ends at the goal reached.
+// kInvalidArgument when motion has no lift goals; otherwise the planner's error code with a
+// message naming what blocks the straight lift ("lift: the straight lift collides (attached
+// 'target' against a static obstacle 'plate') and the planner found no way around: ...").
+[[nodiscard]] lib::Result<PlanResult> plan_lift(Planner& lift_planner, const GraspMotion& motion,
+                                                const PlanOptions& options = {});
 
 // Two views: transit (the planner's) and approach (views.approach), see the header comment;
 // find_grasp_goals then plan_to_grasp_goals.

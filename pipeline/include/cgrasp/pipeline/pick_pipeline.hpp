@@ -15,7 +15,8 @@
 // motion/grasp_motion.hpp): IK of the pre-grasp pose (X_WT moved back along z_T by the first
 // of pregrasp_distances_m that works) gives the goals of BiTRRT from the arm's measured
 // joints; the approach (pre-grasp to grasp) and the lift (lift_height_m up in W) are straight
-// joint-space segments on the same IK branch, checked at the planner's motion resolution.
+// joint-space segments on the same IK branch, checked at the planner's motion resolution; a
+// lift that the object in the hand blocks straight up is planned around (motion::plan_lift).
 // With free_stretches the plan stage builds the transit checker's clearance grid for each map
 // and the planner's motion validation certifies free stretches from it (planner.hpp). Both
 // trajectories are parameterised within the robot's limits at the arm's control period and
@@ -112,6 +113,12 @@ struct PickReport {
   std::size_t stretch_checks = 0;    // of which free stretches (PickConfig::free_stretches)
   bool clearance_built = false;      // the transit checker's clearance grid was built
   double clearance_ms = 0.0;         // building it (wall, inside the plan stage)
+  // The lift: planned around what the object in the hand meets on the straight lift (its path
+  // has more than two states), and that query's planner time.
+  bool lift_planned = false;
+  double lift_plan_time_s = 0.0;
+  // The target's shape the lift was checked with, in W at the grasp (PickContext::target_W).
+  std::optional<motion::CollisionObject> held_W;
   motion::Trajectory approach;
   motion::Trajectory lift;
   std::optional<hal::control::ExecutionReport> approach_execution;

@@ -89,13 +89,17 @@ struct PickContext {
   // object is left); the plan stage calls it once no candidate of the current object is
   // planned to. Empty: no other object is offered.
   std::function<lib::Status(PickContext&, lib::Deadline)> next_object;
-  // grasp: the target's shape in W, a box from its lowest observed point up over its points
-  // and unseen part (the world's target shadow box), named "target": what the hand holds once
+  // grasp: the target's shape in W, a box from just above its foot up over its points and
+  // unseen part (the world's target shadow box), named "target": what the hand holds once
   // the gripper closes (PickConfig::attach_target). Empty: the lift is checked with the hand empty.
   std::optional<motion::CollisionObject> target_W;
-  // plan: the joints at the grasp and at the end of the lift (report.path ends at q_grasp).
+  // plan: the joints at the grasp and at the end of the lift (report.path ends at q_grasp), and
+  // the lift's path from q_grasp to q_lift: the straight segment's two ends, or the path planned
+  // around what the held object meets on it (motion::plan_lift); empty (a plan stage of the
+  // controller's own): the straight segment.
   motion::JointVector q_grasp = motion::JointVector::Zero();
   motion::JointVector q_lift = motion::JointVector::Zero();
+  motion::JointPath lift_path;
 };
 
 class PickStage {
