@@ -64,6 +64,7 @@ pick:
     execute: 15000
     close: 3000
     lift: 10000
+    release: 3000
   overrun_policy: keep_best_so_far
   # Tried in order: the first distance with a reachable, collision-free pre-grasp is used.
   pregrasp_distances_m: [0.10, 0.07, 0.05]
@@ -71,8 +72,12 @@ pick:
   close_force_n: 20
   target_margin_m: 0.01
   # The lift is checked with the target's box held by the tool (docs/pipeline.md, "The object
-  # in the hand"); false: with the hand empty.
+  # in the hand"); false: with the hand empty. A lift the box blocks straight up is planned
+  # around what it meets.
   attach_target: true
+  # true: after the lift the gripper opens and the box is detached where it is, left in the
+  # pick's checks as a collision object (the release stage); false: the pick ends holding it.
+  release_after_lift: false
   # Certified free stretches in the planner's motion validation, from a clearance grid of the
   # transit view built for every map (motion/planner.hpp, CollisionChecker::build_clearance).
   # Off: building the grid per frame costs more than the stretches save here (docs/pipeline.md).

@@ -21,7 +21,8 @@ lib::Isometry3 PickConfig::default_X_GT() noexcept {
 
 lib::Status validate(const PickConfig& c) noexcept {
   const StageBudgetsMs& b = c.budgets_ms;
-  const double budgets[] = {b.perceive, b.integrate, b.grasp, b.plan, b.parameterise, b.execute, b.close, b.lift};
+  const double budgets[] = {b.perceive, b.integrate, b.grasp,  b.plan,
+                            b.parameterise, b.execute,   b.close, b.lift, b.release};
   for (double budget : budgets) {
     if (!(budget > 0.0) || !std::isfinite(budget)) {
       return lib::make_error(lib::ErrorCode::kInvalidArgument, "pick: every stage budget must be > 0 ms (got %g)", budget);
@@ -68,7 +69,8 @@ lib::Status read_pick_config(lib::ConfigReader& r, PickConfig& c) {
              .optional_in("parameterise", c.budgets_ms.parameterise, kMinBudgetMs, kMaxBudgetMs)
              .optional_in("execute", c.budgets_ms.execute, kMinBudgetMs, kMaxBudgetMs)
              .optional_in("close", c.budgets_ms.close, kMinBudgetMs, kMaxBudgetMs)
-             .optional_in("lift", c.budgets_ms.lift, kMinBudgetMs, kMaxBudgetMs);
+             .optional_in("lift", c.budgets_ms.lift, kMinBudgetMs, kMaxBudgetMs)
+             .optional_in("release", c.budgets_ms.release, kMinBudgetMs, kMaxBudgetMs);
        },
        false)
       .optional("overrun_policy", policy)
@@ -79,6 +81,7 @@ lib::Status read_pick_config(lib::ConfigReader& r, PickConfig& c) {
       .optional_in("target_margin_m", c.target_margin_m, 0.0, 1.0)
       .optional("target_shadow", c.target_shadow)
       .optional("attach_target", c.attach_target)
+      .optional("release_after_lift", c.release_after_lift)
       .optional("grasp_crop_to_workspace", c.grasp_crop_to_workspace)
       .optional_in("grasp_crop_margin_m", c.grasp_crop_margin_m, 0.0, 1.0)
       .optional_in("simplify_time_limit_s", c.simplify_time_limit_s, 0.0, 60.0)

@@ -41,6 +41,7 @@ std::vector<PickStageSlot> default_pick_stages(const PickConfig& config) {
   stages.push_back({make_execute_stage(), b.execute});
   stages.push_back({make_close_stage(), b.close});
   stages.push_back({make_lift_stage(), b.lift});
+  if (config.release_after_lift) stages.push_back({make_release_stage(), b.release});
   return stages;
 }
 

@@ -3,7 +3,8 @@
 // With the box held the pick plans the lift around the plate, and plain FCL of the arm and the
 // held box along the densely interpolated lift shows it clear; with a plate that
 // also covers the lifted pose there is no way around and the failure names the attached target;
-// with attach_target off (the hand checked empty) it plans the lift through.
+// with attach_target off (the hand checked empty) it plans the lift through. The release stage
+// leaves the box in the world where the lift ended.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 
 #include "cgrasp/motion/collision_checker.hpp"
 #include "cgrasp/pipeline/pick_pipeline.hpp"
+#include "cgrasp/pipeline/pick_stages.hpp"
 #include "cgrasp/pipeline/sim_cell.hpp"
 #include "cgrasp/pipeline/sim_cell_config.hpp"
 
@@ -220,6 +222,71 @@ TEST(HeldObject, NoWayAroundFailsNamingTheAttachedTarget) {
   for (const lib::Status& s : held.report.grasp_failures) std::printf("  %s\n", s.to_string().c_str());
   EXPECT_FALSE(held.report.outcome.ok());
   EXPECT_TRUE(names_the_target(held.report)) << held.report.outcome.to_string();
+}
+
+// The release stage with what it leaves behind, probed at its end: whether the lift checker
+// still holds an attached body, and the verdict of the approach checker (the map with the
+// target's voxels left out) with the arm back at the lift's first state.
+class ProbedRelease final : public PickStage {
+ public:
+  std::size_t attached_after = 0;
+  motion::CheckResult at_lift_start_before;
+  motion::CheckResult at_lift_start_after;
+  std::string at_lift_start_after_text;
+  hal::JointState released_at;
+
+  [[nodiscard]] std::string_view name() const noexcept override { return "release"; }
+  [[nodiscard]] bool moves_hardware() const noexcept override { return true; }
+  lib::Status run(PickContext& context, const lib::Budget& budget) override {
+    const motion::JointVector& q0 = context.report.lift.positions.front();
+    at_lift_start_before = context.planning.approach_checker->check(q0);
+    CGRASP_RETURN_IF_ERROR(release_->run(context, budget));
+    CGRASP_RETURN_IF_ERROR(context.parts.arm->read(released_at));
+    attached_after = context.planning.lift_checker->attached_count();
+    at_lift_start_after = context.planning.approach_checker->check(q0);
+    at_lift_start_after_text = motion::describe(*context.planning.approach_checker, at_lift_start_after);
+    return lib::Status::ok_status();
+  }
+
+ private:
+  std::unique_ptr<PickStage> release_ = make_release_stage();
+};
+
+TEST(HeldObject, ReleaseLeavesTheTargetInTheWorldWhereTheLiftEnded) {
+  SimCellConfig config = test_config();
+  config.pick.release_after_lift = true;
+  CellInput input;
+  input.object = long_box();
+  auto cell = SimCell::create(config, input);
+  ASSERT_TRUE(cell.ok()) << cell.status().to_string();
+  auto probe = std::make_unique<ProbedRelease>();
+  ProbedRelease& probed = *probe;
+  ASSERT_TRUE((*cell)->pipeline().replace_stage("release", std::move(probe)).ok());
+  const PickReport r = (*cell)->pipeline().run();
+  ASSERT_TRUE(r.outcome.ok()) << r.outcome.to_string();
+  ASSERT_TRUE(r.held_W.has_value());
+  ASSERT_TRUE(r.released_W.has_value());
+  EXPECT_EQ(r.released_W->name, "target");
+  EXPECT_FALSE(r.gripper.object_detected) << "the gripper opened";
+  // Where the tool carried it: the box as held at the lift's first state, moved rigidly with
+  // the tool to the joints the arm stopped at, about the lift height above where it stood.
+  auto robot = motion::RobotModel::from_yaml(config.robot_file);
+  ASSERT_TRUE(robot.ok());
+  const lib::Isometry3 X_WT0 = robot->X_WB() * robot->forward_kinematics(r.lift.positions.front());
+  const lib::Isometry3 X_WT1 = robot->X_WB() * robot->forward_kinematics(probed.released_at.q_rad);
+  const lib::Isometry3 X_WO_expected = X_WT1 * X_WT0.inverse() * r.held_W->X_WO;
+  EXPECT_LT((r.released_W->X_WO.translation() - X_WO_expected.translation()).norm(), 1e-9);
+  EXPECT_LT((r.released_W->X_WO.linear() - X_WO_expected.linear()).norm(), 1e-9);
+  EXPECT_NEAR(r.released_W->X_WO.translation().z() - r.held_W->X_WO.translation().z(), config.pick.lift_height_m,
+              0.005);
+  EXPECT_EQ(r.released_W->size_m, r.held_W->size_m);
+  // No longer with the arm: nothing is attached, and with the arm back at the grasp the hand
+  // meets the box where it was left, which it held there before.
+  EXPECT_EQ(probed.attached_after, 0u);
+  EXPECT_TRUE(probed.at_lift_start_before.free()) << "the approach checker at the grasp, before the release";
+  EXPECT_EQ(probed.at_lift_start_after.verdict, motion::StateVerdict::kStaticObstacle);
+  EXPECT_NE(probed.at_lift_start_after_text.find("'target'"), std::string::npos) << probed.at_lift_start_after_text;
+  std::printf("after release, the arm at the grasp: %s\n", probed.at_lift_start_after_text.c_str());
 }
 
 TEST(HeldObject, AContactTheRobotHasNoBodyForIsRefusedAtCreate) {

@@ -112,6 +112,14 @@ TEST(PickStages, DefaultListIsTheEightStagesWithTheConfiguredBudgets) {
     EXPECT_EQ(stages[i].stage->moves_hardware(), i >= 5) << expected[i];
   }
   EXPECT_EQ(stages[3].budget_ms, 123.0);
+  // With the release after the lift, it ends the list with its own budget.
+  config.release_after_lift = true;
+  config.budgets_ms.release = 456.0;
+  const std::vector<PickStageSlot> releasing = default_pick_stages(config);
+  ASSERT_EQ(releasing.size(), expected.size() + 1);
+  EXPECT_EQ(releasing.back().stage->name(), "release");
+  EXPECT_TRUE(releasing.back().stage->moves_hardware());
+  EXPECT_EQ(releasing.back().budget_ms, 456.0);
 }
 
 lib::Result<SimCellConfig> plan_only_config() {

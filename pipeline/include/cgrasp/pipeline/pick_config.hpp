@@ -23,6 +23,7 @@ struct StageBudgetsMs {
   double execute = 15000.0;    // streaming the approach to the arm (real time)
   double close = 3000.0;       // closing the gripper until it reports the object
   double lift = 10000.0;       // streaming the lift
+  double release = 3000.0;     // opening the gripper after the lift (release_after_lift)
 };
 
 struct PickConfig {
@@ -50,6 +51,10 @@ struct PickConfig {
   // gripper on a top grasp. false: the lift is checked with the hand empty.
   bool attach_target = true;
   std::vector<std::string> held_object_contacts = {"fingers", "gripper_body", "ft_coupling", "wrist_3"};
+  // true: the pick ends with a release stage after the lift (pick_stages.hpp): the gripper
+  // opens and the target is detached where it is, left in the pick's checkers as a collision
+  // object. false: the pick ends holding the object.
+  bool release_after_lift = false;
   // The grasp search sees only the frame's points inside the world's workspace box grown by
   // grasp_crop_margin_m (the rest set to NaN); false: the whole frame.
   bool grasp_crop_to_workspace = true;

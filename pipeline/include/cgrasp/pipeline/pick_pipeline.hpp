@@ -80,7 +80,9 @@ struct PickParts {
 
 struct PickReport {
   std::vector<StageRecord> stages;
-  lib::Status outcome;               // ok when the object was lifted with the gripper holding it
+  // ok when the object was lifted with the gripper holding it (and then released, with
+  // PickConfig::release_after_lift)
+  lib::Status outcome;
   // Perception and grasp.
   std::size_t frame_points = 0;
   world::IntegrationStats integration;
@@ -119,6 +121,9 @@ struct PickReport {
   double lift_plan_time_s = 0.0;
   // The target's shape the lift was checked with, in W at the grasp (PickContext::target_W).
   std::optional<motion::CollisionObject> held_W;
+  // The release stage's (PickConfig::release_after_lift): the target detached where the arm
+  // left it, a collision object of the pick's checkers from then on.
+  std::optional<motion::CollisionObject> released_W;
   motion::Trajectory approach;
   motion::Trajectory lift;
   std::optional<hal::control::ExecutionReport> approach_execution;

@@ -20,6 +20,10 @@
 //                 context.target_W to the lift checker's tool there       (moves hardware)
 //   lift          streams the lift from the measured joints (checked with the target held),
 //                 checks the hold                                          (moves hardware)
+//   release       with PickConfig::release_after_lift: opens the gripper, detaches the
+//                 target from the lift checker where the arm is and adds it to the transit
+//                 and approach checkers as a collision object; report.released_W
+//                                                                          (moves hardware)
 #pragma once
 
 #include <memory>
@@ -38,8 +42,10 @@ namespace cgrasp::pipeline {
 [[nodiscard]] std::unique_ptr<PickStage> make_execute_stage();
 [[nodiscard]] std::unique_ptr<PickStage> make_close_stage();
 [[nodiscard]] std::unique_ptr<PickStage> make_lift_stage();
+[[nodiscard]] std::unique_ptr<PickStage> make_release_stage();
 
-// The eight stages above with their budgets from config.budgets_ms.
+// The eight stages from perceive to lift with their budgets from config.budgets_ms, and release
+// after them when config.release_after_lift.
 [[nodiscard]] std::vector<PickStageSlot> default_pick_stages(const PickConfig& config);
 
 }  // namespace cgrasp::pipeline
