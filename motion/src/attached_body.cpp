@@ -4,6 +4,14 @@
 
 namespace cgrasp::motion {
 
+std::vector<std::string> touch_links(const CollisionModel& model, int link) {
+  std::vector<std::string> names;
+  for (const CollisionBody& body : model.bodies) {
+    if (body.link == link) names.push_back(body.name);
+  }
+  return names;
+}
+
 lib::Result<AttachedBody> AttachedBody::held_by_tool(const RobotModel& robot, const CollisionObject& object_W,
                                                      const lib::Isometry3& X_WT,
                                                      std::vector<std::string> allowed_contacts) {

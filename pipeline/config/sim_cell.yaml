@@ -75,6 +75,10 @@ pick:
   # in the hand"); false: with the hand empty. A lift the box blocks straight up is planned
   # around what it meets.
   attach_target: true
+  # The robot's collision bodies (motion/robots/ur5.yaml) the held box may touch; every name
+  # must be one of them. Left out: the bodies on the tool link (wrist_3, ft_coupling,
+  # gripper_body, fingers), as MoveIt's touch links.
+  # held_object_contacts: [fingers, gripper_body, ft_coupling, wrist_3]
   # true: after the lift the gripper opens and the box is detached where it is, left in the
   # pick's checks as a collision object (the release stage); false: the pick ends holding it.
   release_after_lift: false

@@ -81,6 +81,9 @@ lib::Status read_pick_config(lib::ConfigReader& r, PickConfig& c) {
       .optional_in("target_margin_m", c.target_margin_m, 0.0, 1.0)
       .optional("target_shadow", c.target_shadow)
       .optional("attach_target", c.attach_target)
+      .optional("held_object_contacts", c.held_object_contacts)
+      .check(!r.has("held_object_contacts") || !c.held_object_contacts.empty(), "held_object_contacts",
+             "must name at least one body (leave the key out for the bodies on the tool link)")
       .optional("release_after_lift", c.release_after_lift)
       .optional("grasp_crop_to_workspace", c.grasp_crop_to_workspace)
       .optional_in("grasp_crop_margin_m", c.grasp_crop_margin_m, 0.0, 1.0)

@@ -107,11 +107,15 @@ lib::Result<std::unique_ptr<PickPipeline>> PickPipeline::create(const PickConfig
   }
   CGRASP_RETURN_IF_ERROR(impl->parts.world->set_known_objects(known));
   // The held target's allowed contacts (hold_target attaches it for every grasp tried).
-  for (const std::string& name : config.attach_target ? config.held_object_contacts : std::vector<std::string>{}) {
-    if (impl->parts.collision_model->find(name) < 0) {
+  const motion::CollisionModel& model = *impl->parts.collision_model;
+  for (std::size_t k = 0; k < config.held_object_contacts.size(); ++k) {
+    const std::string& name = config.held_object_contacts[k];
+    if (model.find(name) < 0) {
+      std::string bodies;
+      for (const motion::CollisionBody& body : model.bodies) bodies += (bodies.empty() ? "" : ", ") + body.name;
       return lib::make_error(ErrorCode::kInvalidArgument,
-                             "pick: held_object_contacts names '%s', no body of the robot's collision model",
-                             name.c_str());
+                             "pick.held_object_contacts[%zu]: '%s' is no collision body (bodies: %s)",
+                             k, name.c_str(), bodies.c_str());
     }
   }
   motion::PlannerConfig planner_config = impl->parts.planner;

@@ -185,6 +185,38 @@ TEST(AttachedBody, AllowedContactsDoNotCountAndOthersDo) {
   EXPECT_NE(ur5.model.bodies[static_cast<std::size_t>(tall_why.body)].name, "fingers");
 }
 
+TEST(AttachedBody, TouchLinksAreTheBodiesOnTheLinkAndLetItTouchTheWholeHand) {
+  const Ur5 ur5 = load_ur5();
+  // ur5.yaml's tool link carries the wrist_3 capsule, the coupling, the gripper and its fingers.
+  EXPECT_EQ(touch_links(ur5.model, kToolLink),
+            (std::vector<std::string>{"wrist_3", "ft_coupling", "gripper_body", "fingers"}));
+  EXPECT_EQ(touch_links(ur5.model, 1), std::vector<std::string>{"shoulder"});
+  // A box grown up into the gripper body: with the fingers alone allowed it collides, with the
+  // tool link's bodies it is free, and it still meets a body of another link.
+  CollisionObject tall = held_shapes(ur5.robot)[0];
+  tall.size_m.z() = 0.30;
+  const lib::Isometry3 X_WT = tool_pose(ur5.robot, kHome);
+  auto checker = CollisionChecker::create(ur5.robot, ur5.model, OctreeObstacles{});
+  ASSERT_TRUE(checker.ok());
+  auto fingers_only = AttachedBody::held_by_tool(ur5.robot, tall, X_WT, {"fingers"});
+  ASSERT_TRUE(fingers_only.ok());
+  ASSERT_TRUE(checker->attach(*fingers_only).ok());
+  EXPECT_EQ(checker->check(kHome).verdict, StateVerdict::kSelfCollision);
+  auto hand = AttachedBody::held_by_tool(ur5.robot, tall, X_WT, touch_links(ur5.model, kToolLink));
+  ASSERT_TRUE(hand.ok());
+  ASSERT_TRUE(checker->attach(*hand).ok());
+  EXPECT_TRUE(checker->check(kHome).free()) << describe(*checker, checker->check(kHome));
+  CollisionObject taller = tall;
+  taller.size_m.z() = 0.80;  // up past the wrist to the forearm's links
+  auto reaching = AttachedBody::held_by_tool(ur5.robot, taller, X_WT, touch_links(ur5.model, kToolLink));
+  ASSERT_TRUE(reaching.ok());
+  ASSERT_TRUE(checker->attach(*reaching).ok());
+  const CheckResult why = checker->check(kHome);
+  EXPECT_EQ(why.verdict, StateVerdict::kSelfCollision) << describe(*checker, why);
+  ASSERT_GE(why.body, 0);
+  EXPECT_NE(ur5.model.bodies[static_cast<std::size_t>(why.body)].link, kToolLink);
+}
+
 TEST(AttachedBody, DetachLeavesItInTheWorldWhereItIs) {
   const Ur5 ur5 = load_ur5();
   const CollisionObject box = held_shapes(ur5.robot)[0];

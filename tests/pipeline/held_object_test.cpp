@@ -4,11 +4,14 @@
 // held box along the densely interpolated lift shows it clear; with a plate that
 // also covers the lifted pose there is no way around and the failure names the attached target;
 // with attach_target off (the hand checked empty) it plans the lift through. The release stage
-// leaves the box in the world where the lift ended.
+// leaves the box in the world where the lift ended; the bodies the box may touch come from the
+// cell file (by default the tool link's), every name checked against the robot's bodies.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -289,15 +292,42 @@ TEST(HeldObject, ReleaseLeavesTheTargetInTheWorldWhereTheLiftEnded) {
   std::printf("after release, the arm at the grasp: %s\n", probed.at_lift_start_after_text.c_str());
 }
 
-TEST(HeldObject, AContactTheRobotHasNoBodyForIsRefusedAtCreate) {
-  SimCellConfig config = test_config();
-  config.pick.held_object_contacts = {"fingers", "thumb"};
+// The shipped cell file with extra lines after its attach_target key (the pick section).
+lib::Result<SimCellConfig> cell_with_pick_lines(const std::string& lines) {
+  std::ifstream in(cell_file());
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string key = "  attach_target: true\n";
+  const std::size_t at = text.find(key);
+  if (at == std::string::npos) return lib::Status(lib::ErrorCode::kNotFound, "sim_cell.yaml has no attach_target");
+  text.insert(at + key.size(), lines);
+  return parse_sim_cell_config(text, "sim_cell.yaml", cell_file().parent_path());
+}
+
+TEST(HeldObject, HeldObjectContactsComeFromTheCellFileAndDefaultToTheToolLink) {
+  // Left out: empty, the bodies on the tool link (what the other tests pick with).
+  EXPECT_TRUE(test_config().pick.held_object_contacts.empty());
+  auto listed = cell_with_pick_lines("  held_object_contacts: [fingers, gripper_body]\n");
+  ASSERT_TRUE(listed.ok()) << listed.status().to_string();
+  EXPECT_EQ(listed->pick.held_object_contacts, (std::vector<std::string>{"fingers", "gripper_body"}));
+  auto none = cell_with_pick_lines("  held_object_contacts: []\n");
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.status().to_string().find("pick.held_object_contacts"), std::string::npos) << none.status().to_string();
+  auto not_names = cell_with_pick_lines("  held_object_contacts: fingers\n");
+  EXPECT_FALSE(not_names.ok());
+}
+
+TEST(HeldObject, AContactTheRobotHasNoBodyForIsRefusedAtCreateNamingKeyAndBody) {
+  auto config = cell_with_pick_lines("  held_object_contacts: [fingers, thumb]\n");
+  ASSERT_TRUE(config.ok()) << config.status().to_string();
   CellInput input;
   input.object = long_box();
-  auto cell = SimCell::create(config, input);
+  auto cell = SimCell::create(*config, input);
   ASSERT_FALSE(cell.ok());
   EXPECT_EQ(cell.status().code(), lib::ErrorCode::kInvalidArgument);
-  EXPECT_NE(cell.status().to_string().find("'thumb'"), std::string::npos) << cell.status().to_string();
+  const std::string why = cell.status().to_string();
+  EXPECT_NE(why.find("pick.held_object_contacts[1]"), std::string::npos) << why;
+  EXPECT_NE(why.find("'thumb'"), std::string::npos) << why;
+  std::printf("%s\n", why.c_str());
 }
 
 }  // namespace

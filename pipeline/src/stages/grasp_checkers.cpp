@@ -62,6 +62,11 @@ lib::Status build_grasp_checkers(PickContext& context) {
   return lib::Status::ok_status();
 }
 
+std::vector<std::string> held_object_contacts(const PickConfig& config, const motion::CollisionModel& model) {
+  return config.held_object_contacts.empty() ? motion::touch_links(model, motion::kToolLink)
+                                             : config.held_object_contacts;
+}
+
 bool holds_target(const PickContext& context) noexcept {
   return context.config.attach_target && context.target_W && context.planning.lift_checker;
 }
@@ -71,7 +76,8 @@ lib::Status hold_target(PickContext& context, const lib::Isometry3& X_WT) {
   if (!holds_target(context)) return lib::Status::ok_status();
   CGRASP_ASSIGN_OR_RETURN(motion::AttachedBody held,
                           motion::AttachedBody::held_by_tool(*context.parts.robot, *context.target_W, X_WT,
-                                                             context.config.held_object_contacts));
+                                                             held_object_contacts(context.config,
+                                                                                  *context.parts.collision_model)));
   // Not against the map: the approach view can hold a coarse occupied leaf over the target's
   // own place (docs/pipeline.md, "The object in the hand"), which every grasp's lift would meet.
   held.check_octree = false;

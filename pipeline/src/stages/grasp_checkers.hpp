@@ -6,6 +6,9 @@
 // build them. Per-request code: allocates (the checkers, when rebuilt).
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "cgrasp/lib/status.hpp"
 #include "cgrasp/motion/grasp_motion.hpp"
 #include "cgrasp/pipeline/pick_stage.hpp"
@@ -23,10 +26,14 @@ namespace cgrasp::pipeline::detail {
 [[nodiscard]] motion::GraspMotionViews grasp_motion_views(PickContext& context);
 
 // context.target_W attached to the lift checker's tool as it is with the tool at X_WT (the
-// grasp), replacing the one held before, touching PickConfig::held_object_contacts; nothing when
+// grasp), replacing the one held before, touching held_object_contacts(); nothing when
 // the config does not attach or the grasp stage gave no target shape. The attach's
 // kInvalidArgument otherwise (a contact the robot has no body for). Allocates.
 [[nodiscard]] lib::Status hold_target(PickContext& context, const lib::Isometry3& X_WT);
+// The bodies the held target may touch: PickConfig::held_object_contacts, or when it is empty
+// the bodies on the tool link (motion::touch_links). Allocates.
+[[nodiscard]] std::vector<std::string> held_object_contacts(const PickConfig& config,
+                                                            const motion::CollisionModel& model);
 // Whether hold_target attaches anything in this context.
 [[nodiscard]] bool holds_target(const PickContext& context) noexcept;
 

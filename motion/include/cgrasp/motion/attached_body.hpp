@@ -27,6 +27,11 @@ namespace cgrasp::motion {
 // The link of the flange and the tool.
 inline constexpr int kToolLink = kNumLinkFrames - 1;
 
+// The names of model's bodies on link (in model order): the default allowed contacts of a body
+// attached to that link, as MoveIt's touch links (the link's own geometry may touch what it
+// carries). Allocates.
+[[nodiscard]] std::vector<std::string> touch_links(const CollisionModel& model, int link);
+
 struct AttachedBody {
   // Name, shape and sizes; object.X_WO is where the body was in W when it was attached.
   CollisionObject object;

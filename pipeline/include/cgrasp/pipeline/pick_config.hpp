@@ -43,14 +43,15 @@ struct PickConfig {
   // The target in the hand (docs/pipeline.md, "The object in the hand"): the box of the target's
   // points and unseen part (the shadow box above) is attached to the tool for the lift, so the
   // plan stage checks the planned lift, and the lift stage the lift from the measured joints,
-  // with the object moving with the hand; it may touch the arm's bodies named in
-  // held_object_contacts (set in code; names of the robot's collision bodies): by default the
-  // bodies on the tool link, which move rigidly with what the hand holds, so a contact with them
-  // is the same in every state of a motion (the grasp search tests the hand against the object
-  // where it grasps), and the box, grown over the unseen part, can reach the coupling behind the
-  // gripper on a top grasp. false: the lift is checked with the hand empty.
+  // with the object moving with the hand. false: the lift is checked with the hand empty.
   bool attach_target = true;
-  std::vector<std::string> held_object_contacts = {"fingers", "gripper_body", "ft_coupling", "wrist_3"};
+  // The robot's collision bodies the held target may touch. Empty (the default): every body on
+  // the tool link, as MoveIt's touch links (motion::touch_links): they move rigidly with what
+  // the hand holds, so a contact with them is the same in every state of a motion (the grasp
+  // search tests the hand against the object where it grasps), and the box, grown over the
+  // unseen part, can reach the coupling behind the gripper on a top grasp. PickPipeline::create
+  // refuses a name the robot has no body for.
+  std::vector<std::string> held_object_contacts;
   // true: the pick ends with a release stage after the lift (pick_stages.hpp): the gripper
   // opens and the target is detached where it is, left in the pick's checkers as a collision
   // object. false: the pick ends holding the object.
