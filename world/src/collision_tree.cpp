@@ -47,9 +47,15 @@ class Builder {
     } else {
       visit_children(src, false, 0.0f, 0, all, top);
     }
+    // A root left without children would read as a pruned leaf to setNodeValue (add_shadows),
+    // which expands it: its log-odds 0 (p = 0.5, occupied at the default threshold) would be
+    // copied to every sibling cube along each shadow voxel's path, from 2 cm up to the map's
+    // octants.
+    out_.drop_empty_root();
     if (spec_.shadows != nullptr) add_shadows();
-    if (out_.nodeHasChildren(root)) {
-      if (!out_.pruneNode(root)) root->updateOccupancyChildren();
+    Node* built = out_.getRoot();
+    if (built != nullptr && out_.nodeHasChildren(built)) {
+      if (!out_.pruneNode(built)) built->updateOccupancyChildren();
     }
     out_.drop_empty_root();
     return bounds_;
