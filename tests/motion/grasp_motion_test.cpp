@@ -3,7 +3,8 @@
 // collision, a goal outside the limits, a zero time limit, an unreachable or NaN grasp pose,
 // a grasp inside an obstacle) are typed errors, not crashes. With two views (the object an
 // obstacle for the transit, left out for the approach and lift) a grasp around the object is
-// reached that one view refuses, and the failure reasons name the body and what it meets.
+// reached that one view refuses, and the failure reasons name the body and what it meets. A
+// lift the object in the hand blocks straight up is planned around (plan_blocked_lift, plan_lift).
 #include "cgrasp/motion/grasp_motion.hpp"
 
 #include <gtest/gtest.h>
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "cgrasp/motion/attached_body.hpp"
 #include "cgrasp/motion/margin_validity.hpp"
 #include "cgrasp/motion/planner.hpp"
 #include "cgrasp/motion/planning_scene.hpp"
@@ -344,6 +346,93 @@ TEST_F(TwoViewCellTest, PreGraspDistancesAreTriedInOrder) {
   auto none = plan_to_grasp(**planner, ur5->robot, views, cell->start, cell->X_WT, {.pre_grasp_distances_m = {1.5}});
   EXPECT_EQ(none.status().code(), lib::ErrorCode::kNoSolution);
   EXPECT_NE(none.status().message().find("unreachable"), std::string_view::npos) << none.status().to_string();
+}
+
+
+// A long box held by its near end (0.20 m along W y from the grasp), a plate 2 cm over its far
+// end that the empty hand's straight lift clears: without plan_blocked_lift the grasp has no
+// goal and the reason names the attached box; with it the goals carry the lifted IK solutions,
+// and plan_lift (a planner over the lift checker) goes around the plate to one of them.
+TEST_F(TwoViewCellTest, ABlockedLiftIsPlannedAroundWithTheObjectInTheHand) {
+  const CollisionChecker& transit = cell->transit->checker();
+  lib::Isometry3 X_WB = lib::Isometry3::Identity();
+  X_WB.translation() = lib::Vector3(0.45, 0.18, 0.1325);
+  const CollisionObject box = CollisionObject::box("target", X_WB, {0.04, 0.20, 0.075});  // z 0.095..0.17
+  lib::Isometry3 X_WP = lib::Isometry3::Identity();
+  X_WP.translation() = lib::Vector3(0.45, 0.24, 0.20);
+  const CollisionObject plate = CollisionObject::box("plate", X_WP, {0.12, 0.16, 0.02});  // y 0.16..0.32
+  lib::Isometry3 X_WTable = lib::Isometry3::Identity();
+  X_WTable.translation() = lib::Vector3(0.45, 0.0, 0.08);
+  auto lift_checker = CollisionChecker::create(ur5->robot, ur5->model, OctreeObstacles{});
+  ASSERT_TRUE(lift_checker.ok());
+  ASSERT_TRUE(lift_checker->add_object(CollisionObject::box("table", X_WTable, {0.5, 0.8, 0.02})).ok());
+  ASSERT_TRUE(lift_checker->add_object(plate).ok());
+  const GraspApproach blocked{.pre_grasp_distances_m = {0.10}, .lift_height_m = 0.12};
+  GraspMotionViews views = cell->views();
+  views.segment_step_m = 0.02;
+  // The premise: with the hand empty the straight lift is free.
+  views.lift.checker = &*lift_checker;
+  auto empty_hand = find_grasp_goals(ur5->robot, views, cell->start, cell->X_WT, blocked);
+  ASSERT_TRUE(empty_hand.ok()) << empty_hand.status().to_string();
+  EXPECT_TRUE(empty_hand->goals.front().lift_goals.empty());
+
+  auto held = AttachedBody::held_by_tool(ur5->robot, box, cell->X_WT, touch_links(ur5->model, kToolLink));
+  ASSERT_TRUE(held.ok());
+  ASSERT_TRUE(lift_checker->attach(*held).ok());
+  auto refused = find_grasp_goals(ur5->robot, views, cell->start, cell->X_WT, blocked);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.status().message().find("no free lift: attached 'target'"),
+            std::string_view::npos)
+      << refused.status().to_string();
+
+  GraspApproach around = blocked;
+  around.plan_blocked_lift = true;
+  auto goals = find_grasp_goals(ur5->robot, views, cell->start, cell->X_WT, around);
+  ASSERT_TRUE(goals.ok()) << goals.status().to_string();
+  for (const GraspGoal& g : goals->goals) {
+    ASSERT_FALSE(g.lift_goals.empty());
+    EXPECT_TRUE(g.lift == g.lift_goals.front());
+    EXPECT_NE(g.straight_lift_contact.find("'plate'"), std::string::npos) << g.straight_lift_contact;
+    for (const JointVector& l : g.lift_goals) EXPECT_TRUE(lift_checker->is_valid(l));
+  }
+  auto transit_planner =
+      Planner::create(ur5->robot.limits(), [&](const JointVector& q) { return transit.is_valid(q); });
+  ASSERT_TRUE(transit_planner.ok());
+  auto motion = plan_to_grasp_goals(**transit_planner, *goals, cell->start, {.time_limit_s = 2.0});
+  ASSERT_TRUE(motion.ok()) << motion.status().to_string();
+  ASSERT_FALSE(motion->lift_goals.empty());
+
+  PlannerConfig config;
+  config.sweep_radius_m = lift_checker->sweep_radius_m();
+  auto lift_planner =
+      Planner::create(ur5->robot.limits(), [&](const JointVector& q) { return lift_checker->is_valid(q); }, config);
+  ASSERT_TRUE(lift_planner.ok());
+  auto lift = plan_lift(**lift_planner, *motion, {.time_limit_s = 5.0});
+  ASSERT_TRUE(lift.ok()) << lift.status().to_string();
+  EXPECT_FALSE(lift->direct) << "the straight segment to a lift goal meets the plate";
+  EXPECT_TRUE(lift->path.front() == motion->grasp);
+  EXPECT_TRUE(std::any_of(motion->lift_goals.begin(), motion->lift_goals.end(),
+                          [&](const JointVector& l) { return l == lift->path.back(); }));
+  const double step_m = config.sweep_radius_m.norm() * config.motion_resolution_rad;
+  for (std::size_t i = 0; i + 1 < lift->path.size(); ++i) {
+    EXPECT_TRUE(segment_free(*lift_checker, lift->path[i], lift->path[i + 1], step_m)) << "segment " << i;
+  }
+  const auto tool_W = [&](const JointVector& q) { return ur5->robot.X_WB() * ur5->robot.forward_kinematics(q); };
+  EXPECT_LT((tool_W(lift->path.back()).translation() - (cell->X_WT.translation() + lib::Vector3(0, 0, 0.12))).norm(),
+            1e-6);
+
+  // Without lift goals plan_lift is a caller error; a planner that gives up (here: out of
+  // time) fails naming what blocks the straight lift.
+  GraspMotion no_goals = *motion;
+  no_goals.lift_goals.clear();
+  EXPECT_EQ(plan_lift(**lift_planner, no_goals).status().code(), lib::ErrorCode::kInvalidArgument);
+  auto timed_out = plan_lift(**lift_planner, *motion, {.time_limit_s = 1e-4, .try_direct = false});
+  if (!timed_out.ok()) {
+    EXPECT_NE(timed_out.status().message().find("lift: the straight lift collides (attached 'target' against a "
+                                                "static obstacle 'plate')"),
+              std::string_view::npos)
+        << timed_out.status().to_string();
+  }
 }
 
 }  // namespace
