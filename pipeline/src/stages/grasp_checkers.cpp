@@ -117,9 +117,11 @@ lib::Result<motion::PlanResult> plan_lift_around(PickContext& context, const mot
   const bool held = holds_target(context) && m.lift_checker->attached_count() > 0;
   motion::CollisionChecker& checker = held ? *m.lift_checker : *m.approach_checker;
   motion::PlannerConfig config = context.parts.planner;
-  // The configuration's free stretches and margins answer for other checkers than this one.
+  // The configuration's free stretches, margins and batch segment checks answer for other
+  // checkers than this one.
   config.free_stretch = {};
   config.margin = {};
+  config.segment_free = {};
   if (!held) {
     config.sweep_radius_m = checker.sweep_radius_m();
     CGRASP_ASSIGN_OR_RETURN(std::unique_ptr<motion::Planner> planner,
