@@ -145,8 +145,8 @@ DistanceOutcome goals_at(const RobotModel& robot, const ViewOps& transit, const 
         if (nearest != nullptr && lift_view.segment_contact) contact = lift_view.segment_contact(*g, *nearest);
         if (no_lift++ == 0) lift_contact = contact;
         if (a.plan_blocked_lift && nearest != nullptr) {
-          planned.push_back(GraspGoal{p, *g, *nearest, deviation, lift_goals_on_branch(lift_q, *g, a.max_branch_jump_rad),
-                                      std::move(contact)});
+          planned.push_back(GraspGoal{p, *g, *nearest, deviation,
+                                      lift_goals_on_branch(lift_q, *g, a.max_branch_jump_rad), std::move(contact)});
         }
         continue;
       }

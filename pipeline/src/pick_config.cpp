@@ -21,8 +21,8 @@ lib::Isometry3 PickConfig::default_X_GT() noexcept {
 
 lib::Status validate(const PickConfig& c) noexcept {
   const StageBudgetsMs& b = c.budgets_ms;
-  const double budgets[] = {b.perceive, b.integrate, b.grasp,  b.plan,
-                            b.parameterise, b.execute,   b.close, b.lift, b.release};
+  const double budgets[] = {b.perceive, b.integrate, b.grasp, b.plan,   b.parameterise,
+                            b.execute,  b.close,     b.lift,  b.release};
   for (double budget : budgets) {
     if (!(budget > 0.0) || !std::isfinite(budget)) {
       return lib::make_error(lib::ErrorCode::kInvalidArgument, "pick: every stage budget must be > 0 ms (got %g)", budget);

@@ -114,8 +114,8 @@ lib::Result<std::unique_ptr<PickPipeline>> PickPipeline::create(const PickConfig
       std::string bodies;
       for (const motion::CollisionBody& body : model.bodies) bodies += (bodies.empty() ? "" : ", ") + body.name;
       return lib::make_error(ErrorCode::kInvalidArgument,
-                             "pick.held_object_contacts[%zu]: '%s' is no collision body (bodies: %s)",
-                             k, name.c_str(), bodies.c_str());
+                             "pick.held_object_contacts[%zu]: '%s' is no collision body (bodies: %s)", k, name.c_str(),
+                             bodies.c_str());
     }
   }
   motion::PlannerConfig planner_config = impl->parts.planner;

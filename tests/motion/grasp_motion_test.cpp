@@ -348,7 +348,6 @@ TEST_F(TwoViewCellTest, PreGraspDistancesAreTriedInOrder) {
   EXPECT_NE(none.status().message().find("unreachable"), std::string_view::npos) << none.status().to_string();
 }
 
-
 // A long box held by its near end (0.20 m along W y from the grasp), a plate 2 cm over its far
 // end that the empty hand's straight lift clears: without plan_blocked_lift the grasp has no
 // goal and the reason names the attached box; with it the goals carry the lifted IK solutions,
@@ -381,8 +380,7 @@ TEST_F(TwoViewCellTest, ABlockedLiftIsPlannedAroundWithTheObjectInTheHand) {
   ASSERT_TRUE(lift_checker->attach(*held).ok());
   auto refused = find_grasp_goals(ur5->robot, views, cell->start, cell->X_WT, blocked);
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.status().message().find("no free lift: attached 'target'"),
-            std::string_view::npos)
+  EXPECT_NE(refused.status().message().find("no free lift: attached 'target'"), std::string_view::npos)
       << refused.status().to_string();
 
   GraspApproach around = blocked;
@@ -404,8 +402,8 @@ TEST_F(TwoViewCellTest, ABlockedLiftIsPlannedAroundWithTheObjectInTheHand) {
 
   PlannerConfig config;
   config.sweep_radius_m = lift_checker->sweep_radius_m();
-  auto lift_planner =
-      Planner::create(ur5->robot.limits(), [&](const JointVector& q) { return lift_checker->is_valid(q); }, config);
+  auto lift_planner = Planner::create(
+      ur5->robot.limits(), [&](const JointVector& q) { return lift_checker->is_valid(q); }, config);
   ASSERT_TRUE(lift_planner.ok());
   auto lift = plan_lift(**lift_planner, *motion, {.time_limit_s = 5.0});
   ASSERT_TRUE(lift.ok()) << lift.status().to_string();

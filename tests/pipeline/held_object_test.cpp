@@ -89,7 +89,8 @@ std::vector<motion::JointVector> dense(const motion::Trajectory& lift) {
 // Whether a box of size_W centred at p_W (axis-aligned in W at the lift's start), carried by the
 // tool rigidly from the lift's start, meets the plate at any of the states (FCL box-box).
 bool carried_box_meets(const motion::RobotModel& robot, const std::vector<motion::JointVector>& states,
-                       const lib::Isometry3& X_W_box0, const lib::Vector3& size_m, const motion::CollisionObject& plate) {
+                       const lib::Isometry3& X_W_box0, const lib::Vector3& size_m,
+                       const motion::CollisionObject& plate) {
   if (states.empty()) return false;
   const lib::Isometry3 X_WT0 = robot.X_WB() * robot.forward_kinematics(states.front());
   const fcl::Box<double> box(size_m);
@@ -168,7 +169,8 @@ TEST(HeldObject, TheLiftIsPlannedAroundWhatTheObjectInTheHandMeets) {
   const motion::CollisionObject& plate = plates.thin;
   ASSERT_TRUE(true_box_meets(*robot, plates.free_pick.report.lift, plate));
   std::printf("grasp at y %.3f m, plate from y %.3f to %.3f m\n", plates.free_pick.X_WT_grasp.translation().y(),
-              plate.X_WO.translation().y() - 0.5 * plate.size_m.y(), plate.X_WO.translation().y() + 0.5 * plate.size_m.y());
+              plate.X_WO.translation().y() - 0.5 * plate.size_m.y(),
+              plate.X_WO.translation().y() + 0.5 * plate.size_m.y());
 
   SimCellConfig with_plate = base;
   with_plate.collision_objects.push_back(plate);
@@ -311,7 +313,8 @@ TEST(HeldObject, HeldObjectContactsComeFromTheCellFileAndDefaultToTheToolLink) {
   EXPECT_EQ(listed->pick.held_object_contacts, (std::vector<std::string>{"fingers", "gripper_body"}));
   auto none = cell_with_pick_lines("  held_object_contacts: []\n");
   ASSERT_FALSE(none.ok());
-  EXPECT_NE(none.status().to_string().find("pick.held_object_contacts"), std::string::npos) << none.status().to_string();
+  EXPECT_NE(none.status().to_string().find("pick.held_object_contacts"), std::string::npos)
+      << none.status().to_string();
   auto not_names = cell_with_pick_lines("  held_object_contacts: fingers\n");
   EXPECT_FALSE(not_names.ok());
 }

@@ -192,7 +192,6 @@ TEST(CollisionView, ShadowPolicyLeavesTheTargetsHiddenPartOut) {
   EXPECT_TRUE(collides(model->collision_view(TargetInView::kLeftOut), {0.95, 0.45, 0.69}, 0.005));
 }
 
-
 // With every observed voxel left out (the target's box) only shadow voxels collide: the view
 // holds nothing else, however far from them (an empty first pass must not leave the tree's
 // root to read as a pruned leaf, whose expansion would make every sibling cube occupied).
@@ -205,15 +204,16 @@ TEST(CollisionView, ShadowsAloneAddNoCubesBesideThem) {
   const std::vector<Eigen::Vector3f> points_C = {{0.01f, 0.01f, 0.51f}};
   ASSERT_TRUE(model->integrate(points_C, lib::Isometry3::Identity()).ok());
   ASSERT_GT(model->last_stats().shadow_voxels, 0u);
-  ASSERT_TRUE(model->set_target_box(Eigen::AlignedBox3d(Eigen::Vector3d(0.0, 0.0, 0.5), Eigen::Vector3d(0.02, 0.02, 0.52)))
-                  .ok());
+  ASSERT_TRUE(
+      model->set_target_box(Eigen::AlignedBox3d(Eigen::Vector3d(0.0, 0.0, 0.5), Eigen::Vector3d(0.02, 0.02, 0.52)))
+          .ok());
   const OctreeCollisionView view = model->collision_view(TargetInView::kLeftOut);
   ASSERT_FALSE(view.empty());
-  EXPECT_TRUE(collides(view, {0.01, 0.01, 0.65}, 0.005));    // behind the point
-  EXPECT_FALSE(collides(view, {0.01, 0.01, 0.51}, 0.005));   // the point itself: left out
-  EXPECT_FALSE(collides(view, {0.01, 0.01, 0.95}, 0.005));   // past the shadow depth
-  EXPECT_FALSE(collides(view, {0.11, 0.01, 0.65}, 0.005));   // beside the shadow
-  EXPECT_FALSE(collides(view, {-0.5, -0.5, 0.2}, 0.005));    // another octant of the map
+  EXPECT_TRUE(collides(view, {0.01, 0.01, 0.65}, 0.005));   // behind the point
+  EXPECT_FALSE(collides(view, {0.01, 0.01, 0.51}, 0.005));  // the point itself: left out
+  EXPECT_FALSE(collides(view, {0.01, 0.01, 0.95}, 0.005));  // past the shadow depth
+  EXPECT_FALSE(collides(view, {0.11, 0.01, 0.65}, 0.005));  // beside the shadow
+  EXPECT_FALSE(collides(view, {-0.5, -0.5, 0.2}, 0.005));   // another octant of the map
   // Every collidable cube is a shadow voxel or a merge of them, inside the view's bounds.
   for (auto it = view.octree->begin_leafs(); it != view.octree->end_leafs(); ++it) {
     if (!view.octree->isNodeOccupied(*it)) continue;

@@ -74,10 +74,10 @@ bool holds_target(const PickContext& context) noexcept {
 lib::Status hold_target(PickContext& context, const lib::Isometry3& X_WT) {
   PickPlanningState& m = context.planning;
   if (!holds_target(context)) return lib::Status::ok_status();
-  CGRASP_ASSIGN_OR_RETURN(motion::AttachedBody held,
-                          motion::AttachedBody::held_by_tool(*context.parts.robot, *context.target_W, X_WT,
-                                                             held_object_contacts(context.config,
-                                                                                  *context.parts.collision_model)));
+  CGRASP_ASSIGN_OR_RETURN(
+      motion::AttachedBody held,
+      motion::AttachedBody::held_by_tool(*context.parts.robot, *context.target_W, X_WT,
+                                         held_object_contacts(context.config, *context.parts.collision_model)));
   // Not against the map: the approach view can hold a coarse occupied leaf over the target's
   // own place (docs/pipeline.md, "The object in the hand"), which every grasp's lift would meet.
   held.check_octree = false;
@@ -141,8 +141,7 @@ lib::Result<motion::PlanResult> plan_lift_around(PickContext& context, const mot
   config.motion_resolution_rad =
       std::min(config.motion_resolution_rad, 2.0 * kHeldLiftPadM / config.sweep_radius_m.norm());
   auto planner = motion::Planner::create(
-      context.parts.robot->limits(), [&checker](const motion::JointVector& q) { return checker.is_valid(q); },
-      config);
+      context.parts.robot->limits(), [&checker](const motion::JointVector& q) { return checker.is_valid(q); }, config);
   lib::Result<motion::PlanResult> lift =
       planner.ok() ? motion::plan_lift(**planner, motion, options) : lib::Result<motion::PlanResult>(planner.status());
   CGRASP_RETURN_IF_ERROR(checker.attach(as_held));  // the lift stage checks the path with the body as held
