@@ -197,7 +197,10 @@ nlohmann::json path_json(const pipeline::PickReport& r) {
           {"plan_time_s", r.plan_time_s},
           {"validity_checks", r.validity_checks},
           {"approach_duration_s", r.approach.duration_s},
-          {"lift_duration_s", r.lift.duration_s}};
+          {"lift_duration_s", r.lift.duration_s},
+          {"lift_planned", r.lift_planned},
+          {"lift_plan_time_s", r.lift_plan_time_s},
+          {"released", r.released_W.has_value()}};
 }
 
 nlohmann::json pick_report_json(const pipeline::PickReport& r, const pipeline::SimCell& cell,
