@@ -1,7 +1,8 @@
 // The lift with the object in the hand (PickConfig::attach_target): a long box on the table, a
 // plate over its far end that the empty hand's straight lift clears but the lifted box meets.
 // With the box held the pick plans the lift around the plate, and plain FCL of the arm and the
-// held box along the densely interpolated lift shows it clear; with a plate that
+// held box along the densely interpolated lift shows it clear, and a full pick streams that
+// lift from where the arm stopped and still holds the box; with a plate that
 // also covers the lifted pose there is no way around and the failure names the attached target;
 // with attach_target off (the hand checked empty) it plans the lift through. The release stage
 // leaves the box in the world where the lift ended; the bodies the box may touch come from the
@@ -212,6 +213,28 @@ TEST(HeldObject, TheLiftIsPlannedAroundWhatTheObjectInTheHandMeets) {
   EXPECT_LT((X_WT_end.linear() - X_WT_lift.linear()).norm(), 1e-6);
   // A grasp whose straight lift is free needs no plan: this one's straight lift met the plate.
   EXPECT_TRUE(held.report.lift_planned);
+}
+
+TEST(HeldObject, APlannedLiftIsExecutedFromTheMeasuredJoints) {
+  const SimCellConfig base = test_config();
+  auto robot = motion::RobotModel::from_yaml(base.robot_file);
+  auto model = motion::CollisionModel::from_yaml(base.robot_file);
+  ASSERT_TRUE(robot.ok() && model.ok());
+  SimCellConfig with_plate = base;
+  with_plate.collision_objects.push_back(plates_over_the_far_end(base, *robot, *model).thin);
+  CellInput input;
+  input.object = long_box();
+  auto cell = SimCell::create(with_plate, input);
+  ASSERT_TRUE(cell.ok()) << cell.status().to_string();
+  const PickReport r = (*cell)->pipeline().run();
+  ASSERT_TRUE(r.outcome.ok()) << r.outcome.to_string();
+  EXPECT_TRUE(r.lift_planned);
+  ASSERT_TRUE(r.lift_execution.has_value());
+  EXPECT_TRUE(r.gripper.object_detected) << "the gripper holds the box after the lift";
+  // The lift stage streamed the planned path from where the arm stopped: it ends at the lifted pose.
+  const lib::Isometry3 X_WT_end = robot->X_WB() * robot->forward_kinematics(r.lift.positions.back());
+  EXPECT_LT((X_WT_end.translation() - (r.X_WT.translation() + lib::Vector3(0, 0, base.pick.lift_height_m))).norm(),
+            1e-6);
 }
 
 TEST(HeldObject, NoWayAroundFailsNamingTheAttachedTarget) {
