@@ -114,7 +114,14 @@ motion::GraspApproach grasp_approach(const PickConfig& config) {
 lib::Result<motion::PlanResult> plan_lift_around(PickContext& context, const motion::GraspMotion& motion,
                                                  const motion::PlanOptions& options) {
   PickPlanningState& m = context.planning;
-  const bool held = holds_target(context) && m.lift_checker->attached_count() > 0;
+  // The target as hold_target attached it, when it is held.
+  const motion::AttachedBody* target = nullptr;
+  if (holds_target(context)) {
+    for (std::size_t k = 0; k < m.lift_checker->attached_count(); ++k) {
+      if (m.lift_checker->attached(k).object.name == context.target_W->name) target = &m.lift_checker->attached(k);
+    }
+  }
+  const bool held = target != nullptr;
   motion::CollisionChecker& checker = held ? *m.lift_checker : *m.approach_checker;
   motion::PlannerConfig config = context.parts.planner;
   // The configuration's free stretches, margins and batch segment checks answer for other
@@ -133,7 +140,7 @@ lib::Result<motion::PlanResult> plan_lift_around(PickContext& context, const mot
   // The held body grown by kHeldLiftPadM, and steps in which no point of it moves more than
   // twice that: every state between two checked ones is within the pad of one of them, so the
   // body itself is clear all along the path, not only at the checked states.
-  const motion::AttachedBody as_held = checker.attached(0);
+  const motion::AttachedBody as_held = *target;
   motion::AttachedBody padded = as_held;
   padded.object = grown(as_held.object, kHeldLiftPadM);
   CGRASP_RETURN_IF_ERROR(checker.attach(padded));
