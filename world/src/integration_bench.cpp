@@ -153,7 +153,11 @@ lib::Status measure_frame0_maps(WorldModel& first, const BenchFrame& frame0, con
   const lib::TimePoint view_start = lib::SteadyClock::now();
   const OctreeCollisionView view = first.collision_view();
   row.view_build_ms = lib::to_ms(lib::SteadyClock::now() - view_start);
-  (void)view;
+  // The figure times the derived tree's build: a view that wraps the live map instead timed nothing.
+  if (!view.geometry || !view.unknown_is_occupied || view.octree.get() == &first.octree()) {
+    return lib::make_error(lib::ErrorCode::kInternal,
+                           "world bench: collision_view() under kOccupiedInWorkspace built no derived tree");
+  }
   if (stock_tree != nullptr) {
     row.stock_tree_bytes = stock_tree->memoryUsage();
     KeyRange ws;
