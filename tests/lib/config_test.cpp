@@ -248,10 +248,12 @@ TEST(Config, NestingPastTheParsersDepthNamesTheCause) {
 TEST(Config, AliasBombIsRefusedByItsNodeCount) {
   // Ten levels of ten aliases each: 10^10 nodes once expanded.
   std::string text = "a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  // Appended piece by piece: GCC 12's -Wrestrict misfires on "literal" + std::string.
   for (int i = 1; i <= 10; ++i) {
-    const std::string prev = "*a" + std::to_string(i - 1);
-    text += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
-    for (int k = 0; k < 10; ++k) text += prev + (k < 9 ? ", " : "]\n");
+    const std::string level = std::to_string(i);
+    const std::string prev = std::string("*a").append(std::to_string(i - 1));
+    text.append("a").append(level).append(": &a").append(level).append(" [");
+    for (int k = 0; k < 10; ++k) text.append(prev).append(k < 9 ? ", " : "]\n");
   }
   auto r = ConfigReader::from_string(text, "bomb.yaml");
   ASSERT_FALSE(r.ok());
