@@ -198,25 +198,30 @@ lib::Vector3 support(const Cylinder& c, const lib::Vector3& d) noexcept {
   return p;
 }
 
-// Boolean GJK on A - B. Correctness of "false" rests only on the support functions: it is
-// returned when support_{A-B}(d) . d < 0, a separating direction.
-template <typename ShapeA, typename ShapeB>
-bool gjk_overlap(const ShapeA& a, const ShapeB& b, const lib::Vector3& first_direction) noexcept {
-  const auto support_diff = [&](const lib::Vector3& d) -> lib::Vector3 {
-    return support(a, d) - support(b, -d);
-  };
-  constexpr int kMaxIterations = 64;
-  std::array<lib::Vector3, 4> s;  // simplex, newest last
+// The simplex of a boolean GJK on A - B (newest vertex last) and the direction of the next
+// support point. The reductions follow Casey's formulation: keep the feature nearest the origin
+// and point d at the origin from it; each returns true when the origin lies on or inside it.
+struct GjkSimplex {
+  std::array<lib::Vector3, 4> s;
   int n = 0;
-  lib::Vector3 d = first_direction.squaredNorm() > 0.0 ? first_direction : lib::Vector3::UnitX();
-  s[n++] = support_diff(d);
-  d = -s[0];
-  const auto triple = [](const lib::Vector3& x, const lib::Vector3& y, const lib::Vector3& z) {
+  lib::Vector3 d;
+
+  static lib::Vector3 triple(const lib::Vector3& x, const lib::Vector3& y, const lib::Vector3& z) noexcept {
     return lib::Vector3(x.cross(y).cross(z));
-  };
-  // Simplex reductions after Casey's formulation: keep the feature nearest the origin (newest
-  // vertex last) and point d at the origin from it.
-  const auto do_line = [&]() {
+  }
+
+  // Adds the support point p and reduces the simplex to the feature nearest the origin.
+  bool add(const lib::Vector3& p) noexcept {
+    s[n++] = p;
+    if (n == 2) {
+      reduce_line();
+      return false;
+    }
+    if (n == 3) return reduce_triangle();
+    return reduce_tetrahedron();
+  }
+
+  void reduce_line() noexcept {
     const lib::Vector3& A0 = s[1];
     const lib::Vector3 ab = s[0] - A0;
     const lib::Vector3 ao = -A0;
@@ -227,8 +232,9 @@ bool gjk_overlap(const ShapeA& a, const ShapeB& b, const lib::Vector3& first_dir
       n = 1;
       d = ao;
     }
-  };
-  const auto do_triangle = [&]() -> bool {
+  }
+
+  bool reduce_triangle() noexcept {
     const lib::Vector3 A0 = s[2];
     const lib::Vector3 ao = -A0;
     const lib::Vector3 ab = s[1] - A0;
@@ -244,59 +250,73 @@ bool gjk_overlap(const ShapeA& a, const ShapeB& b, const lib::Vector3& first_dir
       s[0] = s[1];  // edge B-A
       s[1] = A0;
       n = 2;
-      do_line();
+      reduce_line();
       return false;
     }
     if (ab.cross(abc).dot(ao) > 0.0) {
       s[0] = s[1];
       s[1] = A0;
       n = 2;
-      do_line();
+      reduce_line();
       return false;
     }
     const double side = abc.dot(ao);
     if (side == 0.0) return true;  // origin inside the triangle
     d = side > 0.0 ? abc : lib::Vector3(-abc);
     return false;
-  };
-  for (int it = 0; it < kMaxIterations; ++it) {
-    if (d.squaredNorm() == 0.0) return true;  // origin on the simplex: touching
-    const lib::Vector3 p = support_diff(d);
-    if (p.dot(d) < 0.0) return false;  // separating direction found
-    s[n++] = p;
-    if (n == 2) {
-      do_line();
-    } else if (n == 3) {
-      if (do_triangle()) return true;
-    } else {  // tetrahedron D, C, B, A
-      const lib::Vector3 A0 = s[3];
-      const lib::Vector3 ao = -A0;
-      const lib::Vector3 ab = s[2] - A0;
-      const lib::Vector3 ac = s[1] - A0;
-      const lib::Vector3 ad = s[0] - A0;
-      // Face normals oriented away from the opposite vertex.
-      const auto outward = [](const lib::Vector3& nrm, const lib::Vector3& opposite) {
-        return nrm.dot(opposite) > 0.0 ? lib::Vector3(-nrm) : nrm;
-      };
-      const lib::Vector3 n_abc = outward(ab.cross(ac), ad);
-      const lib::Vector3 n_acd = outward(ac.cross(ad), ab);
-      const lib::Vector3 n_adb = outward(ad.cross(ab), ac);
-      const lib::Vector3 B = s[2];
-      const lib::Vector3 C = s[1];
-      const lib::Vector3 D = s[0];
-      if (n_abc.dot(ao) > 0.0) {
-        s[0] = C; s[1] = B;
-      } else if (n_acd.dot(ao) > 0.0) {
-        s[0] = D; s[1] = C;
-      } else if (n_adb.dot(ao) > 0.0) {
-        s[0] = B; s[1] = D;
-      } else {
-        return true;  // origin inside the tetrahedron
-      }
-      s[2] = A0;
-      n = 3;
-      if (do_triangle()) return true;
+  }
+
+  // Tetrahedron D, C, B, A: keeps the face the origin is beyond, else the origin is inside.
+  bool reduce_tetrahedron() noexcept {
+    const lib::Vector3 A0 = s[3];
+    const lib::Vector3 ao = -A0;
+    const lib::Vector3 ab = s[2] - A0;
+    const lib::Vector3 ac = s[1] - A0;
+    const lib::Vector3 ad = s[0] - A0;
+    // Face normals oriented away from the opposite vertex.
+    const auto outward = [](const lib::Vector3& nrm, const lib::Vector3& opposite) {
+      return nrm.dot(opposite) > 0.0 ? lib::Vector3(-nrm) : nrm;
+    };
+    const lib::Vector3 n_abc = outward(ab.cross(ac), ad);
+    const lib::Vector3 n_acd = outward(ac.cross(ad), ab);
+    const lib::Vector3 n_adb = outward(ad.cross(ab), ac);
+    const lib::Vector3 B = s[2];
+    const lib::Vector3 C = s[1];
+    const lib::Vector3 D = s[0];
+    if (n_abc.dot(ao) > 0.0) {
+      s[0] = C;
+      s[1] = B;
+    } else if (n_acd.dot(ao) > 0.0) {
+      s[0] = D;
+      s[1] = C;
+    } else if (n_adb.dot(ao) > 0.0) {
+      s[0] = B;
+      s[1] = D;
+    } else {
+      return true;  // origin inside the tetrahedron
     }
+    s[2] = A0;
+    n = 3;
+    return reduce_triangle();
+  }
+};
+
+// Boolean GJK on A - B. Correctness of "false" rests only on the support functions: it is
+// returned when support_{A-B}(d) . d < 0, a separating direction.
+template <typename ShapeA, typename ShapeB>
+bool gjk_overlap(const ShapeA& a, const ShapeB& b, const lib::Vector3& first_direction) noexcept {
+  const auto support_diff = [&](const lib::Vector3& d) -> lib::Vector3 { return support(a, d) - support(b, -d); };
+  constexpr int kMaxIterations = 64;
+  const lib::Vector3 d0 = first_direction.squaredNorm() > 0.0 ? first_direction : lib::Vector3::UnitX();
+  GjkSimplex simplex;
+  simplex.s[0] = support_diff(d0);
+  simplex.n = 1;
+  simplex.d = -simplex.s[0];
+  for (int it = 0; it < kMaxIterations; ++it) {
+    if (simplex.d.squaredNorm() == 0.0) return true;  // origin on the simplex: touching
+    const lib::Vector3 p = support_diff(simplex.d);
+    if (p.dot(simplex.d) < 0.0) return false;  // separating direction found
+    if (simplex.add(p)) return true;
   }
   return true;  // no certificate of separation: report overlap (conservative)
 }
