@@ -703,7 +703,7 @@ lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> can
     }
     ++last_.search.normals_tried;
     load_local(idx, R_NF);
-    const Eigen::Vector3f p = object[idx];
+    const Eigen::Vector3f& p = object[idx];
     for (std::size_t k = 0; k < planes_F.size(); ++k) {
       planes_N[k].n_F = R_NF * planes_F[k].n_F;  // the plane in N (n_F holds N's components here)
       planes_N[k].d = planes_F[k].d + planes_F[k].n_F.dot(p);

@@ -40,28 +40,41 @@ lib::Status validate(const GripperDescription& g) noexcept {
   return lib::Status::ok_status();
 }
 
-lib::Status read_gripper(lib::ConfigReader& r, GripperDescription& g) {
-  g.body_half_depth_m = -1.0;  // absent: the finger slab, once width_m is known
-  r.required("name", g.name)
-      .optional("source", g.source)
-      .section("c_shape", [&](lib::ConfigReader& s) {
-        s.required_in("r1_m", g.r1_m, 0.001, 1.0).required_in("r2_m", g.r2_m, 0.001, 2.0).required_in("width_m", g.width_m, 0.001, 1.0);
-      })
-      .section("limits", [&](lib::ConfigReader& s) {
-        s.required_in("max_opening_m", g.max_opening_m, 0.001, 2.0).optional_in("min_object_width_m", g.min_object_width_m, 1e-4, 2.0);
-      })
-      .section("body", [&](lib::ConfigReader& s) {
-        s.required_in("length_m", g.body_length_m, 0.0, 2.0)
-            .required_in("half_width_m", g.body_half_width_m, 0.0, 1.0)
-            .optional_in("half_depth_m", g.body_half_depth_m, 0.0, 1.0)
-            .optional_in("front_m", g.body_front_m, 0.0, 2.0);
-      }, /*is_required=*/false)
-      .section("wrist", [&](lib::ConfigReader& s) {
-        s.required_in("radius_m", g.wrist_radius_m, 0.0, 1.0).required_in("front_m", g.wrist_front_m, 0.0, 2.0).required_in("back_m", g.wrist_back_m, 0.0, 2.0);
-      }, /*is_required=*/false);
+lib::Status read_gripper(lib::ConfigReader& r, GripperDescription& out) {
+  out.body_half_depth_m = -1.0;  // absent: the finger slab, once width_m is known
+  r.required("name", out.name)
+      .optional("source", out.source)
+      .section("c_shape",
+               [&](lib::ConfigReader& s) {
+                 s.required_in("r1_m", out.r1_m, 0.001, 1.0)
+                     .required_in("r2_m", out.r2_m, 0.001, 2.0)
+                     .required_in("width_m", out.width_m, 0.001, 1.0);
+               })
+      .section("limits",
+               [&](lib::ConfigReader& s) {
+                 s.required_in("max_opening_m", out.max_opening_m, 0.001, 2.0)
+                     .optional_in("min_object_width_m", out.min_object_width_m, 1e-4, 2.0);
+               })
+      .section(
+          "body",
+          [&](lib::ConfigReader& s) {
+            s.required_in("length_m", out.body_length_m, 0.0, 2.0)
+                .required_in("half_width_m", out.body_half_width_m, 0.0, 1.0)
+                .optional_in("half_depth_m", out.body_half_depth_m, 0.0, 1.0)
+                .optional_in("front_m", out.body_front_m, 0.0, 2.0);
+          },
+          /*is_required=*/false)
+      .section(
+          "wrist",
+          [&](lib::ConfigReader& s) {
+            s.required_in("radius_m", out.wrist_radius_m, 0.0, 1.0)
+                .required_in("front_m", out.wrist_front_m, 0.0, 2.0)
+                .required_in("back_m", out.wrist_back_m, 0.0, 2.0);
+          },
+          /*is_required=*/false);
   CGRASP_RETURN_IF_ERROR(r.finish());
-  if (g.body_half_depth_m == -1.0) g.body_half_depth_m = 0.5 * g.width_m;
-  const lib::Status st = validate(g);
+  if (out.body_half_depth_m == -1.0) out.body_half_depth_m = 0.5 * out.width_m;
+  const lib::Status st = validate(out);
   if (!st.ok()) {
     return lib::make_error(st.code(), "%s: %.*s", r.source().c_str(), static_cast<int>(st.message().size()),
                            st.message().data());

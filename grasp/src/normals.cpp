@@ -10,37 +10,40 @@
 
 namespace cgrasp::grasp {
 
-Eigen::Vector3f estimate_normal(std::span<const Eigen::Vector3f> nb, const Eigen::Vector3f& p,
-                                const Eigen::Vector3f& viewpoint) noexcept {
-  const Eigen::Vector3f nan = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
-  if (nb.size() < 3) return nan;
+namespace {
+Eigen::Vector3f nan_vector() noexcept { return Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()); }
+}  // namespace
+
+Eigen::Vector3f estimate_normal(std::span<const Eigen::Vector3f> neighbours_F, const Eigen::Vector3f& p_F,
+                                const Eigen::Vector3f& viewpoint_F) noexcept {
+  if (neighbours_F.size() < 3) return nan_vector();
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& q : nb) mean += q.cast<double>();
-  mean /= static_cast<double>(nb.size());
+  for (const auto& q : neighbours_F) mean += q.cast<double>();
+  mean /= static_cast<double>(neighbours_F.size());
   ScatterSum scatter;
-  for (const auto& q : nb) scatter.add(q.cast<double>() - mean);
-  const Eigen::Matrix3d cov = scatter.matrix() / static_cast<double>(nb.size());
+  for (const auto& q : neighbours_F) scatter.add(q.cast<double>() - mean);
+  const Eigen::Matrix3d cov = scatter.matrix() / static_cast<double>(neighbours_F.size());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
   es.computeDirect(cov);
   const Eigen::Vector3d ev = es.eigenvalues();
   // Collinear (or coincident) neighbours: the two smallest eigenvalues vanish together.
-  if (!(ev(2) > 0.0) || !(ev(1) > 1e-6 * ev(2))) return nan;
+  if (!(ev(2) > 0.0) || !(ev(1) > 1e-6 * ev(2))) return nan_vector();
   Eigen::Vector3f n = es.eigenvectors().col(0).cast<float>().normalized();
-  if (n.dot(viewpoint - p) < 0.f) n = -n;
+  if (n.dot(viewpoint_F - p_F) < 0.f) n = -n;
   return n;
 }
 
-Eigen::Vector3f principal_axis(std::span<const Eigen::Vector3f> pts, const Eigen::Vector3f& n) noexcept {
-  const Eigen::Vector3f helper = std::fabs(n.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitY();
-  const Eigen::Vector3f a = n.cross(helper).normalized();
-  const Eigen::Vector3f b = n.cross(a);
-  if (pts.size() < 2) return a;
+Eigen::Vector3f principal_axis(std::span<const Eigen::Vector3f> points_F, const Eigen::Vector3f& n_F) noexcept {
+  const Eigen::Vector3f helper = std::fabs(n_F.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitY();
+  Eigen::Vector3f a = n_F.cross(helper).normalized();
+  const Eigen::Vector3f b = n_F.cross(a);
+  if (points_F.size() < 2) return a;
   double mu_a = 0, mu_b = 0;
-  for (const auto& p : pts) mu_a += a.dot(p), mu_b += b.dot(p);
-  mu_a /= static_cast<double>(pts.size());
-  mu_b /= static_cast<double>(pts.size());
+  for (const auto& p : points_F) mu_a += a.dot(p), mu_b += b.dot(p);
+  mu_a /= static_cast<double>(points_F.size());
+  mu_b /= static_cast<double>(points_F.size());
   double saa = 0, sab = 0, sbb = 0;
-  for (const auto& p : pts) {
+  for (const auto& p : points_F) {
     const double da = a.dot(p) - mu_a, db = b.dot(p) - mu_b;
     saa += da * da, sab += da * db, sbb += db * db;
   }
@@ -89,20 +92,22 @@ const Eigen::Vector3f& Normals::normal(std::uint32_t i) noexcept {
   return normals_[i];
 }
 
-lib::Result<std::span<const std::uint32_t>> Normals::candidates(std::span<const Eigen::Vector3f> object,
-                                                                const PointGrid& grid, const Eigen::Vector3f& cam,
+lib::Result<std::span<const std::uint32_t>> Normals::candidates(std::span<const Eigen::Vector3f> object_F,
+                                                                const PointGrid& grid,
+                                                                const Eigen::Vector3f& p_camera_F,
                                                                 lib::Deadline deadline) noexcept {
   candidates_.clear();
   normals_.clear();
-  object_ = object;
+  object_ = object_F;
   grid_ = &grid;
-  camera_ = cam;
-  CGRASP_RETURN_IF_ERROR(normals_.resize(object.size()));
-  std::fill(normals_.begin(), normals_.end(), Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  camera_ = p_camera_F;
+  CGRASP_RETURN_IF_ERROR(normals_.resize(object_F.size()));
+  std::fill(normals_.begin(), normals_.end(), nan_vector());
   CGRASP_RETURN_IF_ERROR(centroids_.resize(centroids_.capacity()));
-  CGRASP_ASSIGN_OR_RETURN(const std::size_t voxels,
-                          voxels_.filter(object, static_cast<float>(config_.candidate_voxel_m), centroids_.span(), deadline));
-  CGRASP_RETURN_IF_ERROR(state_.resize(object.size()));
+  CGRASP_ASSIGN_OR_RETURN(
+      const std::size_t voxels,
+      voxels_.filter(object_F, static_cast<float>(config_.candidate_voxel_m), centroids_.span(), deadline));
+  CGRASP_RETURN_IF_ERROR(state_.resize(object_F.size()));
   std::fill(state_.begin(), state_.end(), std::uint8_t{0});
   const float search = static_cast<float>(config_.candidate_voxel_m) * 1.7320508f;  // voxel diagonal
   for (std::size_t v = 0; v < voxels; ++v) {

@@ -23,7 +23,7 @@ UnseenPart::UnseenPart(const GraspConfig& config)
       boundary_(config.max_object_points),
       points_(config.max_unseen_points) {}
 
-lib::Status UnseenPart::generate(std::span<const Eigen::Vector3f> object, const Eigen::Vector3f& cam,
+lib::Status UnseenPart::generate(std::span<const Eigen::Vector3f> object, const Eigen::Vector3f& p_camera_F,
                                  lib::Deadline deadline) noexcept {
   points_.clear();
   boundary_.clear();
@@ -35,19 +35,19 @@ lib::Status UnseenPart::generate(std::span<const Eigen::Vector3f> object, const 
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
   for (const auto& p : object) centroid += p;
   centroid /= static_cast<float>(object.size());
-  const float range = (centroid - cam).norm();
+  const float range = (centroid - p_camera_F).norm();
   if (!(range > 1e-6f)) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "unseen part: the camera sits at the object's centroid");
   }
   // Image plane facing the centroid: forward f, right r, up u.
-  const Eigen::Vector3f f = (centroid - cam) / range;
+  const Eigen::Vector3f f = (centroid - p_camera_F) / range;
   const Eigen::Vector3f helper = std::fabs(f.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitY();
   const Eigen::Vector3f r = f.cross(helper).normalized();
   const Eigen::Vector3f u = f.cross(r);
   float umin = std::numeric_limits<float>::max(), umax = -umin, vmin = umin, vmax = -umin;
   std::size_t in_front = 0;
   for (const auto& p : object) {
-    const Eigen::Vector3f d = p - cam;
+    const Eigen::Vector3f d = p - p_camera_F;
     const float depth = d.dot(f);
     if (depth <= 1e-6f) continue;
     ++in_front;
@@ -65,7 +65,7 @@ lib::Status UnseenPart::generate(std::span<const Eigen::Vector3f> object, const 
   const int w = static_cast<int>((umax - umin) / step) + 3, h = static_cast<int>((vmax - vmin) / step) + 3;
   std::fill(image_.get(), image_.get() + static_cast<std::size_t>(w) * h, -1);
   for (std::size_t i = 0; i < object.size(); ++i) {
-    const Eigen::Vector3f d = object[i] - cam;
+    const Eigen::Vector3f d = object[i] - p_camera_F;
     const float depth = d.dot(f);
     if (depth <= 1e-6f) continue;
     const int px = 1 + std::clamp(static_cast<int>((d.dot(r) / depth - umin) / step), 0, w - 3);
@@ -96,8 +96,8 @@ lib::Status UnseenPart::generate(std::span<const Eigen::Vector3f> object, const 
         return lib::make_error(lib::ErrorCode::kCapacityExceeded,
                                "unseen part: rays need more than max_unseen_points = %zu points", points_.capacity());
       }
-      const Eigen::Vector3f p = object[static_cast<std::size_t>(idx)];
-      const Eigen::Vector3f ray = (p - cam).normalized();
+      const Eigen::Vector3f& p = object[static_cast<std::size_t>(idx)];
+      const Eigen::Vector3f ray = (p - p_camera_F).normalized();
       for (int s = 1; s <= samples; ++s) out[count++] = p + ray * (step_m * static_cast<float>(s));
       CGRASP_INVARIANT(points_.resize(count).ok(), "buffers are sized for every point at construction");
     }

@@ -75,8 +75,6 @@ namespace cgrasp::lib {
 
 AllocationProbe::AllocationProbe(Scope scope) noexcept : scope_(scope) { reset(); }
 
-AllocationProbe::~AllocationProbe() = default;
-
 void AllocationProbe::reset() noexcept {
   start_allocations_ = scope_ == Scope::kThisThread ? t_allocations : g_allocations.load();
   start_bytes_ = scope_ == Scope::kThisThread ? t_bytes : g_bytes.load();

@@ -74,7 +74,7 @@ void dilate_by_one_cell(std::vector<std::uint8_t>& occupied, const Eigen::Vector
       for (int t = 0; t < len; ++t) line[std::size_t(t)] = at(t);
       for (int t = 0; t < len; ++t) {
         const bool v =
-            line[std::size_t(t)] || (t > 0 && line[std::size_t(t - 1)]) || (t + 1 < len && line[std::size_t(t + 1)]);
+            line[std::size_t(t)] || (t > 0 && line[std::size_t(t) - 1]) || (t + 1 < len && line[std::size_t(t) + 1]);
         at(t) = v ? 1 : 0;
       }
     });

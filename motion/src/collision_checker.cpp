@@ -575,9 +575,8 @@ CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
 CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
 CollisionChecker::~CollisionChecker() = default;
 
-lib::Result<CollisionChecker> CollisionChecker::create(
-    const RobotModel& robot, const CollisionModel& model,
-    std::shared_ptr<const world::OctreeCollisionView> view) {
+lib::Result<CollisionChecker> CollisionChecker::create(const RobotModel& robot, const CollisionModel& model,
+                                                       const std::shared_ptr<const world::OctreeCollisionView>& view) {
   OctreeObstacles obstacles;
   if (view && !view->empty()) {
     obstacles.octree = view->octree;
@@ -684,6 +683,7 @@ lib::Status CollisionChecker::attach(const AttachedBody& body) {
   // The corners of the shape's bounding box on the link bound how far it moves per joint.
   const PosedShape s = pose_shape(body.object, body.X_LO, m.model.padding_m);
   std::vector<lib::Vector3> corners;
+  corners.reserve(8);
   const lib::Vector3 h = s.obb.half_m;
   for (int k = 0; k < 8; ++k) {
     corners.push_back(s.obb.center + s.obb.R * lib::Vector3((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(),

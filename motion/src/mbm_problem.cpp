@@ -156,6 +156,14 @@ lib::Result<ScenePrimitive> parse_primitive(const YamlDoc& doc, const YAML::Node
   return out;
 }
 
+// "list_path[index]", appended: GCC 12 (aarch64, -O3) flags "[" + to_string(index) with -Wrestrict.
+std::string indexed(std::string list_path, std::size_t index) {
+  list_path += '[';
+  list_path += std::to_string(index);
+  list_path += ']';
+  return list_path;
+}
+
 // "<value> rad is outside [-4 pi, 4 pi]": a joint angle no UR joint (two turns) reaches.
 std::string joint_outside(double value_rad) {
   char text[96];
@@ -224,12 +232,8 @@ lib::Result<MbmScene> read_scene(const YamlDoc& doc, const YAML::Node& root) {
       return doc.error(obj, path, "primitives and primitive_poses must be lists of the same length");
     }
     for (std::size_t j = 0; j < prims.size(); ++j) {
-      // Appended, not "[" + to_string(j): GCC 12 (aarch64, -O3) flags that operator+ with -Wrestrict.
-      std::string suffix = "[";
-      suffix += std::to_string(j);
-      suffix += ']';
-      CGRASP_ASSIGN_OR_RETURN(ScenePrimitive p, parse_primitive(doc, prims[j], path + ".primitives" + suffix,
-                                                                poses[j], path + ".primitive_poses" + suffix));
+      CGRASP_ASSIGN_OR_RETURN(ScenePrimitive p, parse_primitive(doc, prims[j], indexed(path + ".primitives", j),
+                                                                poses[j], indexed(path + ".primitive_poses", j)));
       p.object_id = id;
       p.X_WP = X_WO * p.X_WP;
       scene.primitives.push_back(std::move(p));
@@ -349,7 +353,7 @@ lib::Result<std::vector<MbmProblem>> load_mbm_family(const std::filesystem::path
   problems.reserve(numbers.size());
   for (const std::string& n : numbers) {
     MbmProblem p;
-    p.name = family + "/" + n;
+    p.name.append(family).append("/").append(n);
     const std::filesystem::path request = folder / ("request" + n + ".yaml");
     if (!std::filesystem::exists(request, ec)) {
       return make_error(ErrorCode::kNotFound, "%s: scene%s.yaml has no request%s.yaml", folder.c_str(), n.c_str(),

@@ -65,25 +65,25 @@ bool is_new(const std::array<JointVector, 8>& sols, int count, const JointVector
 
 }  // namespace
 
-void ur_dh_frames(const UrDhParameters& dh, const JointVector& theta_rad,
-                  std::array<lib::Isometry3, 7>& X_0i, const lib::Isometry3& X_A0) noexcept {
+void ur_dh_frames(const UrDhParameters& dh, const JointVector& theta_rad, std::array<lib::Isometry3, 7>& X_Ai,
+                  const lib::Isometry3& X_A0) noexcept {
   const auto d = d_of(dh);
   const auto a = a_of(dh);
-  X_0i[0] = X_A0;
+  X_Ai[0] = X_A0;
   for (int i = 0; i < kNumJoints; ++i) {
     double s = 0.0;
     double c = 0.0;
     detail::sincos_rad(theta_rad[i], s, c);
-    // X_0i[i] A_i with A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha) written out by columns (r0, r1, r2
-    // of X_0i[i]'s rotation): a third of the flops of a general transform product.
-    const auto& R = X_0i[i].linear();
+    // X_Ai[i] A_i with A_i = Rz(theta) Tz(d) Tx(a) Rx(alpha) written out by columns (r0, r1, r2
+    // of X_Ai[i]'s rotation): a third of the flops of a general transform product.
+    const auto& R = X_Ai[i].linear();
     const lib::Vector3 c0 = c * R.col(0) + s * R.col(1);
     const lib::Vector3 perp = c * R.col(1) - s * R.col(0);
-    auto& out = X_0i[i + 1].matrix();
+    auto& out = X_Ai[i + 1].matrix();
     out.block<3, 1>(0, 0) = c0;
     out.block<3, 1>(0, 1) = kCosAlpha[i] * perp + kSinAlpha[i] * R.col(2);
     out.block<3, 1>(0, 2) = kCosAlpha[i] * R.col(2) - kSinAlpha[i] * perp;
-    out.block<3, 1>(0, 3) = X_0i[i].translation() + a[i] * c0 + d[i] * R.col(2);
+    out.block<3, 1>(0, 3) = X_Ai[i].translation() + a[i] * c0 + d[i] * R.col(2);
     out.row(3) << 0.0, 0.0, 0.0, 1.0;
   }
 }
@@ -99,13 +99,13 @@ lib::Isometry3 ur_dh_forward(const UrDhParameters& dh, const JointVector& theta_
 // the three nested sign loops are the 2 x 2 x 2 solution branches. Helpers per step would
 // each take and return most of the dozen intermediates (t1, z1, t5, t6, X_14, c3) that the
 // later steps read.
-int ur_dh_inverse(const UrDhParameters& dh, const lib::Isometry3& X_06,
-                  std::array<JointVector, 8>& out, double theta6_hint_rad) noexcept {
-  if (!X_06.matrix().allFinite()) return 0;
+int ur_dh_inverse(const UrDhParameters& dh, const lib::Isometry3& X_06_target, std::array<JointVector, 8>& theta_rad,
+                  double theta6_hint_rad) noexcept {
+  if (!X_06_target.matrix().allFinite()) return 0;
   const auto d = d_of(dh);
   const auto a = a_of(dh);
-  const lib::Matrix3 R = X_06.linear();
-  const lib::Vector3 p = X_06.translation();
+  const lib::Matrix3 R = X_06_target.linear();
+  const lib::Vector3 p = X_06_target.translation();
   const lib::Vector3 n = R.col(0);
   const lib::Vector3 o = R.col(1);
   const lib::Vector3 z6 = R.col(2);
@@ -142,10 +142,9 @@ int ur_dh_inverse(const UrDhParameters& dh, const lib::Isometry3& X_06,
       double y = 0.0;
       double c3 = 0.0;
       lib::Isometry3 X_14;
-      // Planar 2R (shoulder lift, elbow) on X_14 = A1^-1 X_06 A6^-1 A5^-1.
+      // Planar 2R (shoulder lift, elbow) on X_14 = A1^-1 X_06_target A6^-1 A5^-1.
       const auto solve_planar = [&](double theta6) {
-        X_14 = dh_transform(0, t1, d[0], a[0]).inverse() * X_06 *
-               dh_transform(5, theta6, d[5], a[5]).inverse() *
+        X_14 = dh_transform(0, t1, d[0], a[0]).inverse() * X_06_target * dh_transform(5, theta6, d[5], a[5]).inverse() *
                dh_transform(4, t5, d[4], a[4]).inverse();
         x = X_14.translation().x();
         y = X_14.translation().y();
@@ -177,8 +176,8 @@ int ur_dh_inverse(const UrDhParameters& dh, const lib::Isometry3& X_06,
         const double t4 = t234 - t2 - t3;
         JointVector t;
         t << wrap_pi(t1), wrap_pi(t2), wrap_pi(t3), wrap_pi(t4), wrap_pi(t5), wrap_pi(t6);
-        if (!t.allFinite() || !is_new(out, count, t)) continue;
-        out[count++] = t;
+        if (!t.allFinite() || !is_new(theta_rad, count, t)) continue;
+        theta_rad[count++] = t;
       }
     }
   }

@@ -80,7 +80,7 @@ struct SimCell::Impl {
   SimCellConfig config;
   std::optional<hal::sim::Scene> scene;
   std::unique_ptr<hal::DepthCamera> camera;
-  hal::CameraFrame frame{640 * 480};
+  hal::CameraFrame frame{hal::kVgaFramePoints};
   lib::Isometry3 X_WC = lib::Isometry3::Identity();
   std::optional<CapturePlacement> placement;  // a replayed capture's place in the cell
   std::unique_ptr<world::WorldModel> world;

@@ -149,22 +149,25 @@ int Scene::object_at(const lib::Vector3& p_W) const noexcept {
   return -1;
 }
 
-RayHit Scene::cast_ray(const lib::Vector3& o_W, const lib::Vector3& d_W, const lib::Vector3& inv_d_W,
-                       double max_distance_m, bool consider_object) const noexcept {
+RayHit Scene::cast_ray(const lib::Vector3& origin_W, const lib::Vector3& direction_W,
+                       const lib::Vector3& inverse_direction_W, double max_distance_m,
+                       bool consider_object) const noexcept {
   RayHit hit;
-  const double t_table = table_.ray_distance_W(o_W, d_W, inv_d_W, max_distance_m);
+  const double t_table = table_.ray_distance_W(origin_W, direction_W, inverse_direction_W, max_distance_m);
   if (t_table < max_distance_m) hit = {t_table, RayHit::Surface::kTable};
   if (!consider_object) return hit;
   constexpr double kMiss = std::numeric_limits<double>::infinity();
-  if (ray_box_entry(object_bounds_W_, o_W, inv_d_W, std::min(max_distance_m, hit.distance_m)) == kMiss) return hit;
+  if (ray_box_entry(object_bounds_W_, origin_W, inverse_direction_W, std::min(max_distance_m, hit.distance_m)) == kMiss)
+    return hit;
   for (std::size_t i = 0; i < objects_.size(); ++i) {
     const SceneObject& object = objects_[i];
-    if (objects_.size() > 1 &&
-        ray_box_entry(object.bounds_W, o_W, inv_d_W, std::min(max_distance_m, hit.distance_m)) == kMiss) {
+    if (objects_.size() > 1 && ray_box_entry(object.bounds_W, origin_W, inverse_direction_W,
+                                             std::min(max_distance_m, hit.distance_m)) == kMiss) {
       continue;
     }
     for (const PlacedShape& p : object.parts) {
-      const double t = p.ray_distance_W(o_W, d_W, inv_d_W, std::min(max_distance_m, hit.distance_m));
+      const double t =
+          p.ray_distance_W(origin_W, direction_W, inverse_direction_W, std::min(max_distance_m, hit.distance_m));
       if (t < hit.distance_m) hit = {t, RayHit::Surface::kObject, i};
     }
   }

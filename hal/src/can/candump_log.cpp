@@ -14,6 +14,10 @@ namespace cgrasp::hal::can {
 using lib::ErrorCode;
 using lib::Status;
 
+namespace {
+constexpr std::size_t kHexDigitsPerByte = 2;  // a payload byte is two hex digits in candump's log
+}  // namespace
+
 std::size_t format_candump_line(const CanFrame& frame, std::string_view interface_name,
                                 std::span<char> out) noexcept {
   const std::int64_t ts = frame.timestamp_ns;
@@ -26,11 +30,12 @@ std::size_t format_candump_line(const CanFrame& frame, std::string_view interfac
   } else {
     std::snprintf(id, sizeof(id), "%03X", static_cast<unsigned>(frame.can_id & kStandardIdMask));
   }
-  char payload[2 * kMaxDataBytes + 2] = "R";
+  char payload[kHexDigitsPerByte * kMaxDataBytes + 2] = "R";
   if (!frame.is_remote()) {
     const std::uint8_t len = std::min(frame.len, kMaxDataBytes);
-    for (std::uint8_t i = 0; i < len; ++i) std::snprintf(payload + 2 * i, 3, "%02X", frame.data[i]);
-    payload[2 * len] = '\0';
+    for (std::uint8_t i = 0; i < len; ++i)
+      std::snprintf(payload + kHexDigitsPerByte * i, kHexDigitsPerByte + 1, "%02X", frame.data[i]);
+    payload[kHexDigitsPerByte * len] = '\0';
   }
   const int n = std::snprintf(out.data(), out.size(), "(%lld.%06lld) %.*s %s#%s\n", sec, usec,
                               static_cast<int>(std::min<std::size_t>(interface_name.size(), 15)),
@@ -94,10 +99,13 @@ lib::Result<CanFrame> parse_candump_line(std::string_view line) noexcept {
     f.can_id |= kRemoteFlag;
     return f;
   }
-  if (payload.size() % 2 != 0 || payload.size() > 2 * kMaxDataBytes) return bad("bad payload length");
-  f.len = static_cast<std::uint8_t>(payload.size() / 2);
+  if (payload.size() % kHexDigitsPerByte != 0 || payload.size() > kHexDigitsPerByte * kMaxDataBytes) {
+    return bad("bad payload length");
+  }
+  f.len = static_cast<std::uint8_t>(payload.size() / kHexDigitsPerByte);
   for (std::uint8_t i = 0; i < f.len; ++i) {
-    if (!parse_field(payload.substr(2 * i, 2), f.data[i], 16)) return bad("bad payload digit");
+    if (!parse_field(payload.substr(kHexDigitsPerByte * i, kHexDigitsPerByte), f.data[i], 16))
+      return bad("bad payload digit");
   }
   return f;
 }

@@ -459,14 +459,14 @@ double DataPackageReader::get_double(std::size_t i) noexcept {
 lib::Vector3 DataPackageReader::get_vector3d(std::size_t i) noexcept {
   lib::Vector3 v = lib::Vector3::Zero();
   if (const std::uint8_t* p = field(i, DataType::kVector3d)) {
-    for (int k = 0; k < 3; ++k) v[k] = load_f64(p + 8 * k);
+    for (int k = 0; k < 3; ++k) v[k] = load_f64(p + sizeof(double) * k);
   }
   return v;
 }
 lib::Vector6 DataPackageReader::get_vector6d(std::size_t i) noexcept {
   lib::Vector6 v = lib::Vector6::Zero();
   if (const std::uint8_t* p = field(i, DataType::kVector6d)) {
-    for (int k = 0; k < 6; ++k) v[k] = load_f64(p + 8 * k);
+    for (int k = 0; k < 6; ++k) v[k] = load_f64(p + sizeof(double) * k);
   }
   return v;
 }

@@ -20,7 +20,7 @@ class AllocationProbe {
   explicit AllocationProbe(Scope scope = Scope::kThisThread) noexcept;
   AllocationProbe(const AllocationProbe&) = delete;
   AllocationProbe& operator=(const AllocationProbe&) = delete;
-  ~AllocationProbe();
+  ~AllocationProbe() = default;
 
   // Allocations and bytes requested since construction (or the last reset()).
   [[nodiscard]] std::uint64_t allocations() const noexcept;

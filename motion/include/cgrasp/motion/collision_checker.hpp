@@ -92,10 +92,9 @@ class CollisionChecker;
 
 class CollisionChecker {
  public:
-  // world may be null (no octree). Copies the robot and collision models.
-  static lib::Result<CollisionChecker> create(
-      const RobotModel& robot, const CollisionModel& model,
-      std::shared_ptr<const world::OctreeCollisionView> world);
+  // view may be null (no octree). Copies the robot and collision models.
+  static lib::Result<CollisionChecker> create(const RobotModel& robot, const CollisionModel& model,
+                                              const std::shared_ptr<const world::OctreeCollisionView>& view);
   static lib::Result<CollisionChecker> create(const RobotModel& robot,
                                               const CollisionModel& model,
                                               OctreeObstacles world);

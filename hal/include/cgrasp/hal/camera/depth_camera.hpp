@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -37,9 +38,12 @@ struct CameraIntrinsics {
 // the image and 0 < min_range_m < max_range_m, all finite.
 [[nodiscard]] lib::Status validate(const CameraIntrinsics& k) noexcept;
 
+// The points of one 640x480 frame (the Xtion's depth image, CameraIntrinsics' default).
+inline constexpr std::size_t kVgaFramePoints = std::size_t{640} * 480;
+
 struct CameraFrame {
   // Reserves capacity for max_points; the only allocation a frame makes.
-  explicit CameraFrame(std::size_t max_points = 640 * 480) { points_C.reserve(max_points); }
+  explicit CameraFrame(std::size_t max_points = kVgaFramePoints) { points_C.reserve(max_points); }
 
   std::vector<Eigen::Vector3f> points_C;  // size() == width * height; never grows past capacity
   int width = 0;
