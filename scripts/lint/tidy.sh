@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# clang-tidy (.clang-tidy's checks) over the library's sources, by hand:
+# clang-tidy (.clang-tidy's checks) over the library's sources:
 #   scripts/lint/tidy.sh [-j N] [FILE_REGEX]
 # Configures the release preset for its compile_commands.json, then runs run-clang-tidy-14 on
-# every lib, hal, world, grasp, motion, firmware_bridge and pipeline source that matches
-# FILE_REGEX (all by default). Exits non-zero on any warning. Over the whole library it takes
-# longer than a CI stage can spend on 2 cores (docs/benchmarks.md, Lint), so CI does not run it.
+# every source under src/ of the modules CMakeLists.txt lists in CGRASP_MODULES (their runtime
+# targets and their simulator and benchmark components) that matches FILE_REGEX (all by
+# default). Exits non-zero on any warning. CI runs it over the whole library
+# (scripts/ci/15-lint.sh; its time is in docs/benchmarks.md, Lint). The OpenNI2 grabber
+# (hal/src/camera/openni2/) is checked only in a build with CGRASP_WITH_OPENNI2=ON: without
+# that option it is not compiled, so it has no compile command.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -14,10 +17,12 @@ filter=${1:-.}
 ./scripts/install-packages.sh scripts/packages/lint.txt
 cmake --preset release >/dev/null
 db=build/release/compile_commands.json
-files=$(python3 - "$db" "$root" "$filter" <<'PY'
+modules=$(sed -n 's/^set(CGRASP_MODULES \(.*\))$/\1/p' CMakeLists.txt)
+[ -n "$modules" ] || { echo "tidy: no set(CGRASP_MODULES ...) line in CMakeLists.txt" >&2; exit 2; }
+files=$(python3 - "$db" "$root" "$filter" "$modules" <<'PY'
 import json, re, sys
 db, root, pattern = sys.argv[1], sys.argv[2], re.compile(sys.argv[3])
-modules = ("lib", "hal", "world", "grasp", "motion", "firmware_bridge", "pipeline")
+modules = tuple(sys.argv[4].split())
 seen = set()
 for entry in json.load(open(db)):
     rel = entry["file"][len(root) + 1:] if entry["file"].startswith(root + "/") else ""
@@ -27,6 +32,6 @@ for entry in json.load(open(db)):
 PY
 )
 [ -n "$files" ] || { echo "tidy: no library source matches '$filter'" >&2; exit 2; }
-echo "tidy: $(echo "$files" | wc -l) sources, $jobs jobs"
+echo "tidy: $(echo "$files" | wc -l) sources of $modules, $jobs jobs"
 # shellcheck disable=SC2086
 run-clang-tidy-14 -quiet -j "$jobs" -p build/release $files
