@@ -28,8 +28,8 @@ int exit_code_for(lib::ErrorCode code) noexcept {
 int report_error(std::string_view command, const lib::Status& status, bool json) {
   const std::string code(lib::to_string(status.code()));
   const std::string message(status.message());
-  std::fprintf(stderr, "cgrasp %.*s: error: %s: %s\n", static_cast<int>(command.size()),
-               command.data(), code.c_str(), message.c_str());
+  std::fprintf(stderr, "cgrasp %.*s: error: %s: %s\n", static_cast<int>(command.size()), command.data(), code.c_str(),
+               message.c_str());
   if (json) print_json({{"status", code}, {"error", message}});
   return exit_code_for(status.code());
 }

@@ -9,7 +9,7 @@
 namespace cgrasp::app {
 
 std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> c_shape_edges(const grasp::GripperDescription& g,
-                                                                        const Eigen::Isometry3d& X_FG) {
+                                                                       const Eigen::Isometry3d& X_FG) {
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> edges;
   const double start = std::atan2(std::sqrt(g.r2_m * g.r2_m - g.r1_m * g.r1_m), g.r1_m);  // the fingertip
   const int n = 36;

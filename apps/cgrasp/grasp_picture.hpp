@@ -20,7 +20,7 @@ namespace cgrasp::app {
     const grasp::GripperDescription& gripper, const Eigen::Isometry3d& X_FG);
 
 struct GraspPictureInput {
-  std::span<const Eigen::Vector3f> scene_C;      // the whole frame, camera frame C
+  std::span<const Eigen::Vector3f> scene_C;  // the whole frame, camera frame C
   std::span<const Eigen::Vector3f> object_C;
   std::span<const Eigen::Vector3f> enveloped_C;
   Eigen::Isometry3d X_CG = Eigen::Isometry3d::Identity();

@@ -52,7 +52,8 @@ std::string unknown_option(CLI::App& app, int argc, char** argv) {
     if (end != word.c_str() && *end == '\0') continue;
     const std::string name = word.substr(0, word.find('='));
     bool known = false;
-    for (CLI::App* a = level; a != nullptr && !known; a = a->get_parent()) known = a->get_option_no_throw(name) != nullptr;
+    for (CLI::App* a = level; a != nullptr && !known; a = a->get_parent())
+      known = a->get_option_no_throw(name) != nullptr;
     if (!known) return "unknown option '" + name.substr(0, 64) + "' of '" + level->get_name() + "'";
   }
   return {};
@@ -61,8 +62,10 @@ std::string unknown_option(CLI::App& app, int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"cgrasp: fast C-shape grasping of unknown objects on a UR5 with an "
-               "under-actuated gripper", "cgrasp"};
+  CLI::App app{
+      "cgrasp: fast C-shape grasping of unknown objects on a UR5 with an "
+      "under-actuated gripper",
+      "cgrasp"};
   app.set_version_flag("--version", "cgrasp " CGRASP_VERSION);
   app.require_subcommand(1);
   cgrasp::app::add_registered_commands(app);

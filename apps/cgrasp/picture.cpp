@@ -60,7 +60,8 @@ lib::Status Picture::save_png(const std::filesystem::path& file) const {
   cairo_surface_flush(surface_);
   const cairo_status_t status = cairo_surface_write_to_png(surface_, file.c_str());
   if (status != CAIRO_STATUS_SUCCESS) {
-    return lib::make_error(lib::ErrorCode::kIoError, "cannot write %s: %s", file.c_str(), cairo_status_to_string(status));
+    return lib::make_error(lib::ErrorCode::kIoError, "cannot write %s: %s", file.c_str(),
+                           cairo_status_to_string(status));
   }
   return lib::Status::ok_status();
 }

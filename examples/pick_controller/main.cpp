@@ -98,10 +98,11 @@ int main(int argc, char** argv) {
   std::printf("pick_controller: stages (outcome, time against budget, process CPU):\n");
   const cgrasp::pipeline::PickReport report = (*cell)->pipeline().run(print_stage);
   const cgrasp::hal::ur::UrRtdeCounters& arm = (*cell)->arm().counters();
-  std::printf("pick_controller: perceive to trajectory %.1f ms, total %.1f ms; arm: %llu targets sent, %llu samples "
-              "read over RTDE\n",
-              report.perceive_to_trajectory_ms, report.total_ms, static_cast<unsigned long long>(arm.targets_sent),
-              static_cast<unsigned long long>(arm.samples));
+  std::printf(
+      "pick_controller: perceive to trajectory %.1f ms, total %.1f ms; arm: %llu targets sent, %llu samples "
+      "read over RTDE\n",
+      report.perceive_to_trajectory_ms, report.total_ms, static_cast<unsigned long long>(arm.targets_sent),
+      static_cast<unsigned long long>(arm.samples));
   if (!report.outcome.ok()) {
     std::fprintf(stderr, "pick_controller: pick failed: %s\n", report.outcome.to_string().c_str());
     return 1;

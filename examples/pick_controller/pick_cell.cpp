@@ -61,31 +61,37 @@ lib::Result<PickCellConfig> load_pick_cell_config(const std::filesystem::path& f
       .required("gripper_file", gripper_file)
       .optional_in("robot_base_xyz_m", base_xyz, -100.0, 100.0)
       .optional_in("robot_base_yaw_rad", base_yaw_rad, -kTwoPi, kTwoPi)
-      .section("arm", [&](lib::ConfigReader& s) {
-        s.required("address", c.arm_address)
-            .optional_in("rtde_port", rtde_port, 1, 65535)
-            .optional_in("script_port", script_port, 1, 65535)
-            .optional("control_rate_hz", c.control_rate_hz)
-            .check(c.control_rate_hz == 125.0 || c.control_rate_hz == 500.0, "control_rate_hz", "must be 125 or 500")
-            .optional_in("rtde_timeout_cycles", c.rtde_timeout_cycles, 1, 1000);
-      })
-      .section("gripper", [&](lib::ConfigReader& s) {
-        s.optional_in("node_id", node_id, 1, 127)
-            .optional_in("heartbeat_ms", heartbeat_ms, 10, 10000);
-      })
-      .section("camera", [&](lib::ConfigReader& s) {
-        s.optional("scene", c.scene)
-            .optional("seed", c.camera_seed)
-            .required_in("target_W", c.camera_target_W, -100.0, 100.0)
-            .optional_in("distance_m", c.camera_distance_m, 0.05, 20.0)
-            .optional_in("elevation_rad", c.camera_elevation_rad, -kTwoPi, kTwoPi)
-            .optional_in("azimuth_rad", c.camera_azimuth_rad, -kTwoPi, kTwoPi);
-      })
-      .section("planner", [&](lib::ConfigReader& s) {
-        s.optional("name", planner)
-            .optional_in("motion_resolution_rad", c.planner.motion_resolution_rad, 1e-4, 1.0)
-            .optional_in("max_states", c.planner.max_states, std::size_t{1}, std::size_t{1} << 26);
-      }, false)
+      .section("arm",
+               [&](lib::ConfigReader& s) {
+                 s.required("address", c.arm_address)
+                     .optional_in("rtde_port", rtde_port, 1, 65535)
+                     .optional_in("script_port", script_port, 1, 65535)
+                     .optional("control_rate_hz", c.control_rate_hz)
+                     .check(c.control_rate_hz == 125.0 || c.control_rate_hz == 500.0, "control_rate_hz",
+                            "must be 125 or 500")
+                     .optional_in("rtde_timeout_cycles", c.rtde_timeout_cycles, 1, 1000);
+               })
+      .section("gripper",
+               [&](lib::ConfigReader& s) {
+                 s.optional_in("node_id", node_id, 1, 127).optional_in("heartbeat_ms", heartbeat_ms, 10, 10000);
+               })
+      .section("camera",
+               [&](lib::ConfigReader& s) {
+                 s.optional("scene", c.scene)
+                     .optional("seed", c.camera_seed)
+                     .required_in("target_W", c.camera_target_W, -100.0, 100.0)
+                     .optional_in("distance_m", c.camera_distance_m, 0.05, 20.0)
+                     .optional_in("elevation_rad", c.camera_elevation_rad, -kTwoPi, kTwoPi)
+                     .optional_in("azimuth_rad", c.camera_azimuth_rad, -kTwoPi, kTwoPi);
+               })
+      .section(
+          "planner",
+          [&](lib::ConfigReader& s) {
+            s.optional("name", planner)
+                .optional_in("motion_resolution_rad", c.planner.motion_resolution_rad, 1e-4, 1.0)
+                .optional_in("max_states", c.planner.max_states, std::size_t{1}, std::size_t{1} << 26);
+          },
+          false)
       .section("world", [&](lib::ConfigReader& s) { nested = cgrasp::world::read_world_config(s, c.world); })
       .section("pick", [&](lib::ConfigReader& s) {
         if (nested.ok()) nested = cgrasp::pipeline::read_pick_config(s, c.pick);
@@ -200,7 +206,8 @@ struct PickCell::Parts {
   Status build_gripper() {
     driver_endpoint = bus.endpoint();
     node_endpoint = bus.endpoint();
-    if (!driver_endpoint || !node_endpoint) return Status(ErrorCode::kInternal, "gripper: no virtual CAN endpoint left");
+    if (!driver_endpoint || !node_endpoint)
+      return Status(ErrorCode::kInternal, "gripper: no virtual CAN endpoint left");
     fw::firmware::GripperNodeConfig node_config;
     node_config.node_id = config.gripper_node_id;
     node_port = std::make_unique<fw::firmware::CanBusPort>(*node_endpoint);

@@ -24,10 +24,12 @@ lib::Result<NmtMessage> decode_nmt(const CanFrame& frame) noexcept {
   if (frame.len != 2) return lib::make_error(ErrorCode::kParseError, "nmt: %u bytes, want 2", frame.len);
   const std::uint8_t cs = frame.data[0];
   switch (cs) {
-    case 0x01: case 0x02: case 0x80: case 0x81: case 0x82:
-      return NmtMessage{static_cast<NmtCommand>(cs), frame.data[1]};
-    default:
-      return lib::make_error(ErrorCode::kParseError, "nmt: unknown command 0x%02X", cs);
+    case 0x01:
+    case 0x02:
+    case 0x80:
+    case 0x81:
+    case 0x82: return NmtMessage{static_cast<NmtCommand>(cs), frame.data[1]};
+    default: return lib::make_error(ErrorCode::kParseError, "nmt: unknown command 0x%02X", cs);
   }
 }
 
@@ -41,7 +43,10 @@ lib::Result<NmtState> decode_heartbeat(const CanFrame& frame) noexcept {
   }
   if (frame.len != 1) return lib::make_error(ErrorCode::kParseError, "heartbeat: %u bytes, want 1", frame.len);
   switch (frame.data[0]) {
-    case 0x00: case 0x04: case 0x05: case 0x7F: return static_cast<NmtState>(frame.data[0]);
+    case 0x00:
+    case 0x04:
+    case 0x05:
+    case 0x7F: return static_cast<NmtState>(frame.data[0]);
     default: return lib::make_error(ErrorCode::kParseError, "heartbeat: unknown state 0x%02X", frame.data[0]);
   }
 }

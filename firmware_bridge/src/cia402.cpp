@@ -51,11 +51,11 @@ std::uint16_t statusword_state_bits(DriveState state) noexcept {
 
 Command decode_controlword(std::uint16_t cw, std::uint16_t previous_cw) noexcept {
   if ((cw & 0x80) != 0) return (previous_cw & 0x80) == 0 ? Command::kFaultReset : Command::kNone;
-  if ((cw & 0x02) == 0) return Command::kDisableVoltage;       // xxxx xx0x
-  if ((cw & 0x06) == 0x02) return Command::kQuickStop;         // xxxx x01x
-  if ((cw & 0x07) == 0x06) return Command::kShutdown;          // xxxx x110
-  if ((cw & 0x0F) == 0x07) return Command::kSwitchOn;          // xxxx 0111 (also disable operation)
-  if ((cw & 0x0F) == 0x0F) return Command::kEnableOperation;   // xxxx 1111
+  if ((cw & 0x02) == 0) return Command::kDisableVoltage;      // xxxx xx0x
+  if ((cw & 0x06) == 0x02) return Command::kQuickStop;        // xxxx x01x
+  if ((cw & 0x07) == 0x06) return Command::kShutdown;         // xxxx x110
+  if ((cw & 0x0F) == 0x07) return Command::kSwitchOn;         // xxxx 0111 (also disable operation)
+  if ((cw & 0x0F) == 0x0F) return Command::kEnableOperation;  // xxxx 1111
   return Command::kNone;
 }
 
@@ -64,34 +64,33 @@ DriveState next_state(DriveState state, Command command, bool fault_active, bool
     return DriveState::kFaultReactionActive;  // 13
   }
   switch (state) {
-    case DriveState::kNotReadyToSwitchOn:
-      return DriveState::kSwitchOnDisabled;  // 1, after the self-test
+    case DriveState::kNotReadyToSwitchOn: return DriveState::kSwitchOnDisabled;  // 1, after the self-test
     case DriveState::kSwitchOnDisabled:
       return command == Command::kShutdown ? DriveState::kReadyToSwitchOn : state;  // 2
     case DriveState::kReadyToSwitchOn:
       if (command == Command::kSwitchOn || command == Command::kEnableOperation) return DriveState::kSwitchedOn;  // 3
-      if (command == Command::kDisableVoltage || command == Command::kQuickStop) return DriveState::kSwitchOnDisabled;  // 7
+      if (command == Command::kDisableVoltage || command == Command::kQuickStop)
+        return DriveState::kSwitchOnDisabled;  // 7
       return state;
     case DriveState::kSwitchedOn:
       if (command == Command::kEnableOperation) return DriveState::kOperationEnabled;  // 4
       if (command == Command::kShutdown) return DriveState::kReadyToSwitchOn;          // 6
-      if (command == Command::kDisableVoltage || command == Command::kQuickStop) return DriveState::kSwitchOnDisabled;  // 10
+      if (command == Command::kDisableVoltage || command == Command::kQuickStop)
+        return DriveState::kSwitchOnDisabled;  // 10
       return state;
     case DriveState::kOperationEnabled:
-      if (command == Command::kSwitchOn) return DriveState::kSwitchedOn;         // 5
-      if (command == Command::kShutdown) return DriveState::kReadyToSwitchOn;    // 8
+      if (command == Command::kSwitchOn) return DriveState::kSwitchedOn;              // 5
+      if (command == Command::kShutdown) return DriveState::kReadyToSwitchOn;         // 8
       if (command == Command::kDisableVoltage) return DriveState::kSwitchOnDisabled;  // 9
-      if (command == Command::kQuickStop) return DriveState::kQuickStopActive;   // 11
+      if (command == Command::kQuickStop) return DriveState::kQuickStopActive;        // 11
       return state;
     case DriveState::kQuickStopActive:
       if (command == Command::kDisableVoltage || reaction_done) return DriveState::kSwitchOnDisabled;  // 12
       return state;
-    case DriveState::kFaultReactionActive:
-      return reaction_done ? DriveState::kFault : state;  // 14
+    case DriveState::kFaultReactionActive: return reaction_done ? DriveState::kFault : state;  // 14
     case DriveState::kFault:
       return command == Command::kFaultReset && !fault_active ? DriveState::kSwitchOnDisabled : state;  // 15
-    case DriveState::kUnknown:
-      return DriveState::kNotReadyToSwitchOn;
+    case DriveState::kUnknown: return DriveState::kNotReadyToSwitchOn;
   }
   return state;
 }

@@ -41,7 +41,8 @@ lib::Result<double> decode_fetch_pwm(const FetchGripperConfig& config, const Can
     return Status(ErrorCode::kParseError, "fetch: not a standard data frame");
   }
   if (config.firmware == FetchGripperConfig::Firmware::kFloatPwm) {
-    if (frame.id() != config.can_id || frame.len != 4) return Status(ErrorCode::kParseError, "fetch: want 4 bytes on its id");
+    if (frame.id() != config.can_id || frame.len != 4)
+      return Status(ErrorCode::kParseError, "fetch: want 4 bytes on its id");
     std::uint32_t bits = 0;
     for (int i = 0; i < 4; ++i) bits |= static_cast<std::uint32_t>(frame.data[i]) << (8 * i);
     float value = 0;
@@ -64,11 +65,14 @@ lib::Result<double> decode_fetch_pwm(const FetchGripperConfig& config, const Can
 }
 
 Status FetchGripper::configure() {
-  if (lifecycle_ == hal::LifecycleState::kActive) return Status(ErrorCode::kFailedPrecondition, "fetch: configure() while active");
-  const bool id_ok = config_.firmware == FetchGripperConfig::Firmware::kLegacyPic || config_.can_id == 64 || config_.can_id == 65;
+  if (lifecycle_ == hal::LifecycleState::kActive)
+    return Status(ErrorCode::kFailedPrecondition, "fetch: configure() while active");
+  const bool id_ok =
+      config_.firmware == FetchGripperConfig::Firmware::kLegacyPic || config_.can_id == 64 || config_.can_id == 65;
   if (!id_ok || !(config_.max_force_n > 0) || !(config_.open_pwm_percent > 0 && config_.open_pwm_percent <= 100)) {
     lifecycle_ = hal::LifecycleState::kError;
-    return Status(ErrorCode::kInvalidArgument, "fetch: float firmware needs id 64 or 65, max force > 0, open PWM in (0, 100]");
+    return Status(ErrorCode::kInvalidArgument,
+                  "fetch: float firmware needs id 64 or 65, max force > 0, open PWM in (0, 100]");
   }
   hal::can::CanBusOptions options;
   options.receive_data_frames = false;  // the hand never answers
@@ -80,7 +84,8 @@ Status FetchGripper::configure() {
 }
 
 Status FetchGripper::activate() {
-  if (lifecycle_ != hal::LifecycleState::kInactive) return Status(ErrorCode::kFailedPrecondition, "fetch: configure() first");
+  if (lifecycle_ != hal::LifecycleState::kInactive)
+    return Status(ErrorCode::kFailedPrecondition, "fetch: configure() first");
   CGRASP_RETURN_IF_ERROR(bus_.activate());
   lifecycle_ = hal::LifecycleState::kActive;
   running_ = false;
@@ -114,7 +119,8 @@ Status FetchGripper::open() noexcept {
 Status FetchGripper::close(double force_n) noexcept {
   if (lifecycle_ != hal::LifecycleState::kActive) return Status(ErrorCode::kFailedPrecondition, "fetch: not active");
   if (!(force_n > 0) || force_n > config_.max_force_n) {
-    return lib::make_error(ErrorCode::kOutOfRange, "fetch: force %.2f N not in (0, %.1f]", force_n, config_.max_force_n);
+    return lib::make_error(ErrorCode::kOutOfRange, "fetch: force %.2f N not in (0, %.1f]", force_n,
+                           config_.max_force_n);
   }
   const double magnitude = force_n / config_.max_force_n * 100.0;
   ++commands_;

@@ -12,7 +12,10 @@ hal::can::VirtualCanBusOptions cosim_bus_options() {
 }  // namespace
 
 GripperCoSim::GripperCoSim(const GripperCoSimConfig& config)
-    : config_(config), bus_(cosim_bus_options()), node_ep_(bus_.endpoint()), driver_ep_(bus_.endpoint()),
+    : config_(config),
+      bus_(cosim_bus_options()),
+      node_ep_(bus_.endpoint()),
+      driver_ep_(bus_.endpoint()),
       monitor_ep_(bus_.endpoint()) {
   port_ = std::make_unique<firmware::CanBusPort>(*node_ep_);
   node_ = std::make_unique<firmware::GripperNode>(config_.node, *port_);

@@ -158,9 +158,7 @@ void GripperDriver::enter(DriverPhase phase) noexcept {
       config_step_started_ = false;
       heartbeat_configured_ = false;
       break;
-    case DriverPhase::kStarting:
-      send(canopen::encode_nmt(canopen::NmtCommand::kStart, config_.node_id));
-      break;
+    case DriverPhase::kStarting: send(canopen::encode_nmt(canopen::NmtCommand::kStart, config_.node_id)); break;
     case DriverPhase::kEnabling:
       status_.ready = false;
       resend_controlword_ = true;
@@ -177,9 +175,7 @@ void GripperDriver::enter(DriverPhase phase) noexcept {
       break;
     case DriverPhase::kBusOff:
     case DriverPhase::kInactive:
-    case DriverPhase::kRefused:
-      status_.ready = false;
-      break;
+    case DriverPhase::kRefused: status_.ready = false; break;
   }
 }
 
@@ -202,8 +198,10 @@ void GripperDriver::on_frame(const CanFrame& frame) noexcept {
   } else if (id == canopen::sdo_tx_cob_id(n)) {
     sdo_.on_frame(frame);
   } else if (id == canopen::emcy_cob_id(n)) {
-    if (emcy_count_ < kEmcyQueue) emcy_queue_[emcy_count_++] = frame;
-    else ++counters_.emcy_overruns;
+    if (emcy_count_ < kEmcyQueue)
+      emcy_queue_[emcy_count_++] = frame;
+    else
+      ++counters_.emcy_overruns;
   }
 }
 
@@ -319,8 +317,7 @@ void GripperDriver::step_configuring() noexcept {
   }
   switch (sdo_.state()) {
     case SdoClient::State::kBusy:
-    case SdoClient::State::kIdle:
-      return;
+    case SdoClient::State::kIdle: return;
     case SdoClient::State::kAborted:
       if (boot_check) {
         // A CiA 301 node answers 0x1000 and 0x1018:1; an abort there (or of an object the
@@ -332,14 +329,15 @@ void GripperDriver::step_configuring() noexcept {
       }
       [[fallthrough]];
     case SdoClient::State::kTimedOut:
-      if (sdo_.state() == SdoClient::State::kAborted) ++counters_.sdo_aborts;
-      else ++counters_.sdo_timeouts;
+      if (sdo_.state() == SdoClient::State::kAborted)
+        ++counters_.sdo_aborts;
+      else
+        ++counters_.sdo_timeouts;
       raise_fault(GripperFault::kProtocolError);
       retry_after_us_ = now_us_ + config_.fault_retry_us;
       enter(DriverPhase::kResetting);
       return;
-    case SdoClient::State::kDone:
-      break;
+    case SdoClient::State::kDone: break;
   }
   if (boot_check && !check_identity(step.index, step.sub, sdo_.value())) return;
   if (step.index == od::kMaxWidth) max_width_m_ = sdo_.value() * 1e-6;
@@ -358,8 +356,9 @@ bool GripperDriver::check_identity(std::uint16_t index, std::uint8_t sub, std::u
   const unsigned node = config_.node_id;
   if (index == od::kDeviceType) {
     if ((value & 0xFFFFU) != gripper::kCia402Profile) {
-      refuse(lib::make_error(ErrorCode::kNotFound, "gripper node %u: 0x1000 device type 0x%08X is not CiA 402 (low word 0x%04X)",
-                             node, value, gripper::kCia402Profile));
+      refuse(lib::make_error(ErrorCode::kNotFound,
+                             "gripper node %u: 0x1000 device type 0x%08X is not CiA 402 (low word 0x%04X)", node, value,
+                             gripper::kCia402Profile));
       return false;
     }
     if (want.device_type != 0 && value != want.device_type) {
@@ -400,9 +399,7 @@ void GripperDriver::step_enabling() noexcept {
   std::uint16_t want = 0;
   std::uint64_t resend_us = config_.state_timeout_us;
   switch (drive_state_) {
-    case DriveState::kOperationEnabled:
-      enter(DriverPhase::kReady);
-      return;
+    case DriveState::kOperationEnabled: enter(DriverPhase::kReady); return;
     case DriveState::kSwitchOnDisabled: want = cw::kShutdown; break;
     case DriveState::kReadyToSwitchOn: want = cw::kSwitchOn; break;
     case DriveState::kSwitchedOn: want = cw::kEnableOperation; break;
@@ -414,8 +411,7 @@ void GripperDriver::step_enabling() noexcept {
       want = (last_controlword_ & cw::kFaultReset) != 0 ? cw::kDisableVoltage : cw::kFaultReset;
       resend_us = config_.fault_retry_us / 2;
       break;
-    default:
-      return;  // not ready to switch on / fault reaction: the drive moves on by itself
+    default: return;  // not ready to switch on / fault reaction: the drive moves on by itself
   }
   const bool due = resend_controlword_ || now_us_ - last_controlword_us_ >= resend_us;
   const bool changed = want != last_controlword_;
@@ -476,8 +472,10 @@ void GripperDriver::step_command() noexcept {
         send_controlword(cw::kEnableOperation | cw::kNewSetPoint | cw::kChangeSetImmediately);
         return;
       }
-      if (sdo_.state() == SdoClient::State::kAborted) ++counters_.sdo_aborts;
-      else ++counters_.sdo_timeouts;
+      if (sdo_.state() == SdoClient::State::kAborted)
+        ++counters_.sdo_aborts;
+      else
+        ++counters_.sdo_timeouts;
       sdo_.reset();
       command_ = Command::kNone;
       raise_fault(GripperFault::kCommandRejected);
@@ -599,8 +597,9 @@ bool GripperDriver::track_bus_off() noexcept {
 void GripperDriver::check_heartbeat_timeout() noexcept {
   // While configuring, the consumer waits for 0x1017 to be written: before it, the node (a CiA
   // 301 default is 0, off) need not produce heartbeats, e.g. while the boot-up check pauses.
-  const bool consuming = (phase_ == DriverPhase::kConfiguring && heartbeat_configured_) || phase_ == DriverPhase::kStarting ||
-                         phase_ == DriverPhase::kEnabling || phase_ == DriverPhase::kReady;
+  const bool consuming = (phase_ == DriverPhase::kConfiguring && heartbeat_configured_) ||
+                         phase_ == DriverPhase::kStarting || phase_ == DriverPhase::kEnabling ||
+                         phase_ == DriverPhase::kReady;
   if (consuming && heartbeat_seen_ && now_us_ - last_heartbeat_us_ > config_.heartbeat_timeout_us) {
     ++counters_.heartbeat_losses;
     raise_fault(GripperFault::kHeartbeatLost);

@@ -28,7 +28,8 @@ Status SdoClient::start_upload(std::uint16_t index, std::uint8_t sub) noexcept {
   return send_request();
 }
 
-Status SdoClient::start_download(std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint8_t size) noexcept {
+Status SdoClient::start_download(std::uint16_t index, std::uint8_t sub, std::uint32_t value,
+                                 std::uint8_t size) noexcept {
   if (state_ == State::kBusy) return Status(ErrorCode::kFailedPrecondition, "sdo: a transfer is busy");
   upload_ = false;
   index_ = index;
@@ -83,7 +84,8 @@ void SdoClient::process(std::uint32_t elapsed_us) noexcept {
     (void)send_request();  // a failed send times out again and is retried
     return;
   }
-  (void)bus_.send(canopen::encode_sdo_abort(canopen::sdo_rx_cob_id(node_id_), index_, sub_, canopen::sdo_abort::kTimeout));
+  (void)bus_.send(
+      canopen::encode_sdo_abort(canopen::sdo_rx_cob_id(node_id_), index_, sub_, canopen::sdo_abort::kTimeout));
   abort_code_ = canopen::sdo_abort::kTimeout;
   state_ = State::kTimedOut;
 }

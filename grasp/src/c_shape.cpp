@@ -7,11 +7,16 @@
 namespace cgrasp::grasp {
 
 CShape CShape::from(const GripperDescription& g) noexcept {
-  return CShape{static_cast<float>(g.r1_m),           static_cast<float>(g.r2_m),
-                static_cast<float>(g.width_m),        static_cast<float>(g.body_length_m),
-                static_cast<float>(g.body_half_width_m), static_cast<float>(g.body_half_depth_m),
-                static_cast<float>(g.body_front_m),   static_cast<float>(g.wrist_radius_m),
-                static_cast<float>(g.wrist_front_m),  static_cast<float>(g.wrist_back_m)};
+  return CShape{static_cast<float>(g.r1_m),
+                static_cast<float>(g.r2_m),
+                static_cast<float>(g.width_m),
+                static_cast<float>(g.body_length_m),
+                static_cast<float>(g.body_half_width_m),
+                static_cast<float>(g.body_half_depth_m),
+                static_cast<float>(g.body_front_m),
+                static_cast<float>(g.wrist_radius_m),
+                static_cast<float>(g.wrist_front_m),
+                static_cast<float>(g.wrist_back_m)};
 }
 
 namespace {

@@ -30,15 +30,24 @@ lib::Status validate(const GraspConfig& c) noexcept {
   if (!(c.min_range_m >= 0.0 && c.max_range_m > c.min_range_m && std::isfinite(c.max_range_m))) {
     return bad("range", "needs 0 <= min_range_m < max_range_m");
   }
-  struct Positive { const char* name; double v; };
-  const Positive positives[] = {
-      {"voxel_m", c.voxel_m}, {"plane_distance_m", c.plane_distance_m},
-      {"plane_min_extent_m", c.plane_min_extent_m}, {"cluster_tolerance_m", c.cluster_tolerance_m},
-      {"unseen_depth_m", c.unseen_depth_m}, {"unseen_step_m", c.unseen_step_m},
-      {"boundary_pixel_scale", c.boundary_pixel_scale}, {"normal_radius_m", c.normal_radius_m},
-      {"candidate_voxel_m", c.candidate_voxel_m}, {"delta_rad", c.delta_rad},
-      {"side_bin_m", c.side_bin_m}, {"max_side_variance_m", c.max_side_variance_m},
-      {"estimated_camera_distance_m", c.estimated_camera_distance_m}, {"min_camera_height_m", c.min_camera_height_m}};
+  struct Positive {
+    const char* name;
+    double v;
+  };
+  const Positive positives[] = {{"voxel_m", c.voxel_m},
+                                {"plane_distance_m", c.plane_distance_m},
+                                {"plane_min_extent_m", c.plane_min_extent_m},
+                                {"cluster_tolerance_m", c.cluster_tolerance_m},
+                                {"unseen_depth_m", c.unseen_depth_m},
+                                {"unseen_step_m", c.unseen_step_m},
+                                {"boundary_pixel_scale", c.boundary_pixel_scale},
+                                {"normal_radius_m", c.normal_radius_m},
+                                {"candidate_voxel_m", c.candidate_voxel_m},
+                                {"delta_rad", c.delta_rad},
+                                {"side_bin_m", c.side_bin_m},
+                                {"max_side_variance_m", c.max_side_variance_m},
+                                {"estimated_camera_distance_m", c.estimated_camera_distance_m},
+                                {"min_camera_height_m", c.min_camera_height_m}};
   for (const Positive& p : positives) {
     if (!(p.v > 0.0) || !std::isfinite(p.v)) return bad(p.name, "must be a finite number > 0");
   }
@@ -47,13 +56,15 @@ lib::Status validate(const GraspConfig& c) noexcept {
     return bad("plane_min_inlier_fraction", "must be in (0, 1]");
   }
   if (!(c.table_clearance_m >= 0.0)) return bad("table_clearance_m", "must be >= 0");
-  if (!(c.clearance_m >= 0.0 && c.clearance_m < 0.5 * c.gripper.r1_m)) return bad("clearance_m", "must be in [0, r1/2)");
+  if (!(c.clearance_m >= 0.0 && c.clearance_m < 0.5 * c.gripper.r1_m))
+    return bad("clearance_m", "must be in [0, r1/2)");
   if (c.max_planes < 0 || c.plane_iterations < 1) return bad("max_planes/plane_iterations", "out of range");
   if (c.min_cluster_points < 1) return bad("min_cluster_points", "must be >= 1");
   if (c.normal_k < 3 || c.normal_k > kMaxNormalK) return bad("normal_k", "must be in [3, 32]");
   if (c.min_enveloped_points < 1 || c.min_side_bins < 2) return bad("min_enveloped_points/min_side_bins", "too small");
   if (c.successful_normals_to_compare < 1) return bad("successful_normals_to_compare", "must be >= 1");
-  if (c.max_ranked_grasps < 1 || c.max_ranked_grasps > kMaxRankedGrasps) return bad("max_ranked_grasps", "must be in [1, 256]");
+  if (c.max_ranked_grasps < 1 || c.max_ranked_grasps > kMaxRankedGrasps)
+    return bad("max_ranked_grasps", "must be in [1, 256]");
   if (!(c.ranked_min_angle_rad >= 0.0 && c.ranked_min_angle_rad <= std::numbers::pi)) {
     return bad("ranked_min_angle_rad", "must be in [0, pi]");
   }
@@ -80,54 +91,81 @@ lib::Result<GraspConfig> parse_grasp_config(std::string_view yaml, std::string_v
                 max_neighbours = c.max_neighbour_points;
   lib::ConfigReader& r = *reader;
   r.required("gripper_file", gripper_file)
-      .section("workspace", [&](lib::ConfigReader& s) {
-        s.optional_in("min_F", c.workspace_min_F, -100.0, 100.0).optional_in("max_F", c.workspace_max_F, -100.0, 100.0)
-            .optional_in("min_range_m", c.min_range_m, 0.0, 100.0).optional_in("max_range_m", c.max_range_m, 0.01, 100.0);
-      }, false)
-      .section("object_cloud", [&](lib::ConfigReader& s) {
-        s.optional_in("voxel_m", c.voxel_m, kMinCellM, 0.1).optional_in("max_planes", c.max_planes, 0, 8)
-            .optional_in("plane_iterations", c.plane_iterations, 1, 100000).optional_in("plane_distance_m", c.plane_distance_m, kMinCellM, 1.0)
-            .optional_in("plane_min_extent_m", c.plane_min_extent_m, kMinCellM, 10.0)
-            .optional_in("plane_min_inlier_fraction", c.plane_min_inlier_fraction, 1e-6, 1.0)
-            .optional_in("cluster_tolerance_m", c.cluster_tolerance_m, kMinCellM, 1.0)
-            .optional_in("min_cluster_points", c.min_cluster_points, 1, 1 << 24)
-            .optional_in("estimated_camera_distance_m", c.estimated_camera_distance_m, 0.01, 100.0)
-            .optional_in("min_camera_height_m", c.min_camera_height_m, kMinCellM, 100.0);
-      }, false)
-      .section("unseen", [&](lib::ConfigReader& s) {
-        s.optional_in("depth_m", c.unseen_depth_m, kMinCellM, 2.0).optional_in("step_m", c.unseen_step_m, kMinCellM, 1.0)
-            .optional_in("boundary_pixel_scale", c.boundary_pixel_scale, 0.1, 100.0);
-      }, false)
-      .section("normals", [&](lib::ConfigReader& s) {
-        s.optional_in("k", c.normal_k, 3, kMaxNormalK).optional_in("radius_m", c.normal_radius_m, kMinCellM, 1.0)
-            .optional_in("candidate_voxel_m", c.candidate_voxel_m, kMinCellM, 0.5).optional("seed", c.seed);
-      }, false)
-      .section("search", [&](lib::ConfigReader& s) {
-        s.optional_in("delta_rad", c.delta_rad, 1e-3, std::numbers::pi).optional_in("min_enveloped_points", c.min_enveloped_points, 1, 1 << 24)
-            .optional_in("side_bin_m", c.side_bin_m, kMinCellM, 0.1).optional_in("min_side_bins", c.min_side_bins, 2, 10000)
-            .optional_in("max_side_variance_m", c.max_side_variance_m, 1e-6, 100.0)
-            .optional("sigma_preference", preference)
-            .check(preference == "largest" || preference == "smallest", "sigma_preference",
-                   "must be 'largest' (the paper) or 'smallest'")
-            .optional_in("successful_normals_to_compare", c.successful_normals_to_compare, 1, 1 << 24)
-            .optional("avoid_planes", c.avoid_planes)
-            .optional_in("table_clearance_m", c.table_clearance_m, 0.0, 1.0)
-            .optional_in("clearance_m", c.clearance_m, 0.0, 0.5)
-            .optional_in("max_ranked_grasps", c.max_ranked_grasps, 1, kMaxRankedGrasps)
-            .optional_in("ranked_min_angle_rad", c.ranked_min_angle_rad, 0.0, std::numbers::pi)
-            .optional_in("ranked_min_separation_m", c.ranked_min_separation_m, 0.0, 10.0)
-            .optional_in("ranked_extra_normals", c.ranked_extra_normals, 0, 1 << 24);
-      }, false)
-      .section("capacity", [&](lib::ConfigReader& s) {
-        s.optional_in("max_input_points", max_input, std::uint64_t{1}, kMaxCapacity)
-            .optional_in("max_scene_voxels", max_scene, std::uint64_t{1}, kMaxCapacity)
-            .optional_in("max_object_points", max_object, std::uint64_t{1}, kMaxCapacity)
-            .optional_in("max_unseen_points", max_unseen, std::uint64_t{1}, kMaxCapacity)
-            .optional_in("max_candidates", max_candidates, std::uint64_t{1}, kMaxCapacity)
-            .optional_in("max_clusters", max_clusters, std::uint64_t{1}, std::uint64_t{1} << 16)
-            .optional_in("max_neighbour_points", max_neighbours, std::uint64_t{1}, kMaxCapacity)
-            .optional_in("max_boundary_image_px", c.max_boundary_image_px, 8, 4096);
-      }, false);
+      .section(
+          "workspace",
+          [&](lib::ConfigReader& s) {
+            s.optional_in("min_F", c.workspace_min_F, -100.0, 100.0)
+                .optional_in("max_F", c.workspace_max_F, -100.0, 100.0)
+                .optional_in("min_range_m", c.min_range_m, 0.0, 100.0)
+                .optional_in("max_range_m", c.max_range_m, 0.01, 100.0);
+          },
+          false)
+      .section(
+          "object_cloud",
+          [&](lib::ConfigReader& s) {
+            s.optional_in("voxel_m", c.voxel_m, kMinCellM, 0.1)
+                .optional_in("max_planes", c.max_planes, 0, 8)
+                .optional_in("plane_iterations", c.plane_iterations, 1, 100000)
+                .optional_in("plane_distance_m", c.plane_distance_m, kMinCellM, 1.0)
+                .optional_in("plane_min_extent_m", c.plane_min_extent_m, kMinCellM, 10.0)
+                .optional_in("plane_min_inlier_fraction", c.plane_min_inlier_fraction, 1e-6, 1.0)
+                .optional_in("cluster_tolerance_m", c.cluster_tolerance_m, kMinCellM, 1.0)
+                .optional_in("min_cluster_points", c.min_cluster_points, 1, 1 << 24)
+                .optional_in("estimated_camera_distance_m", c.estimated_camera_distance_m, 0.01, 100.0)
+                .optional_in("min_camera_height_m", c.min_camera_height_m, kMinCellM, 100.0);
+          },
+          false)
+      .section(
+          "unseen",
+          [&](lib::ConfigReader& s) {
+            s.optional_in("depth_m", c.unseen_depth_m, kMinCellM, 2.0)
+                .optional_in("step_m", c.unseen_step_m, kMinCellM, 1.0)
+                .optional_in("boundary_pixel_scale", c.boundary_pixel_scale, 0.1, 100.0);
+          },
+          false)
+      .section(
+          "normals",
+          [&](lib::ConfigReader& s) {
+            s.optional_in("k", c.normal_k, 3, kMaxNormalK)
+                .optional_in("radius_m", c.normal_radius_m, kMinCellM, 1.0)
+                .optional_in("candidate_voxel_m", c.candidate_voxel_m, kMinCellM, 0.5)
+                .optional("seed", c.seed);
+          },
+          false)
+      .section(
+          "search",
+          [&](lib::ConfigReader& s) {
+            s.optional_in("delta_rad", c.delta_rad, 1e-3, std::numbers::pi)
+                .optional_in("min_enveloped_points", c.min_enveloped_points, 1, 1 << 24)
+                .optional_in("side_bin_m", c.side_bin_m, kMinCellM, 0.1)
+                .optional_in("min_side_bins", c.min_side_bins, 2, 10000)
+                .optional_in("max_side_variance_m", c.max_side_variance_m, 1e-6, 100.0)
+                .optional("sigma_preference", preference)
+                .check(preference == "largest" || preference == "smallest", "sigma_preference",
+                       "must be 'largest' (the paper) or 'smallest'")
+                .optional_in("successful_normals_to_compare", c.successful_normals_to_compare, 1, 1 << 24)
+                .optional("avoid_planes", c.avoid_planes)
+                .optional_in("table_clearance_m", c.table_clearance_m, 0.0, 1.0)
+                .optional_in("clearance_m", c.clearance_m, 0.0, 0.5)
+                .optional_in("max_ranked_grasps", c.max_ranked_grasps, 1, kMaxRankedGrasps)
+                .optional_in("ranked_min_angle_rad", c.ranked_min_angle_rad, 0.0, std::numbers::pi)
+                .optional_in("ranked_min_separation_m", c.ranked_min_separation_m, 0.0, 10.0)
+                .optional_in("ranked_extra_normals", c.ranked_extra_normals, 0, 1 << 24);
+          },
+          false)
+      .section(
+          "capacity",
+          [&](lib::ConfigReader& s) {
+            s.optional_in("max_input_points", max_input, std::uint64_t{1}, kMaxCapacity)
+                .optional_in("max_scene_voxels", max_scene, std::uint64_t{1}, kMaxCapacity)
+                .optional_in("max_object_points", max_object, std::uint64_t{1}, kMaxCapacity)
+                .optional_in("max_unseen_points", max_unseen, std::uint64_t{1}, kMaxCapacity)
+                .optional_in("max_candidates", max_candidates, std::uint64_t{1}, kMaxCapacity)
+                .optional_in("max_clusters", max_clusters, std::uint64_t{1}, std::uint64_t{1} << 16)
+                .optional_in("max_neighbour_points", max_neighbours, std::uint64_t{1}, kMaxCapacity)
+                .optional_in("max_boundary_image_px", c.max_boundary_image_px, 8, 4096);
+          },
+          false);
   CGRASP_RETURN_IF_ERROR(r.finish());
   c.sigma_preference = preference == "smallest" ? SigmaPreference::kSmallest : SigmaPreference::kLargest;
   c.max_input_points = max_input;

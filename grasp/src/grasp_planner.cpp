@@ -160,7 +160,8 @@ GraspPlanner::GraspPlanner(const GraspConfig& c)
   reach_xy_m_ = std::sqrt(half_x * half_x + half_y * half_y) + 1e-3f;
   reach_z_min_m_ = -(g.r1_m + g.back_m()) - 1e-3f;
   reach_z_max_m_ = g.r1_m + g.r2_m + 1e-3f;
-  hand_reach_m_ = std::sqrt(reach_xy_m_ * reach_xy_m_ + std::max(-reach_z_min_m_, reach_z_max_m_) * std::max(-reach_z_min_m_, reach_z_max_m_));
+  hand_reach_m_ = std::sqrt(reach_xy_m_ * reach_xy_m_ +
+                            std::max(-reach_z_min_m_, reach_z_max_m_) * std::max(-reach_z_min_m_, reach_z_max_m_));
   // Eq. 6 uses a point only where |x| <= w/2 and |y| <= r1, so only where x^2 + y^2 =
   // x_N^2 + y_N^2 <= w^2/4 + r1^2 (a rotation keeps it; the margin covers float rounding).
   centre_reach_xy2_ = (0.25f * g.width_m * g.width_m + g.r1_m * g.r1_m) * 1.001f + 1e-8f;
@@ -186,7 +187,8 @@ GraspPlanner::GraspPlanner(const GraspConfig& c)
   if (h.body_length_m > 0.f && h.body_half_width_m > 0.f) {
     for (const float x : {-h.body_half_depth_m, h.body_half_depth_m}) {
       for (const float y : {-h.body_half_width_m, h.body_half_width_m}) {
-        for (const float z : {-h.body_front_m, -(h.r2_m + h.body_length_m)}) hand_samples_G_[hand_sample_count_++] = {x, y, z};
+        for (const float z : {-h.body_front_m, -(h.r2_m + h.body_length_m)})
+          hand_samples_G_[hand_sample_count_++] = {x, y, z};
       }
     }
   }
@@ -203,7 +205,8 @@ GraspPlanner::GraspPlanner(const GraspConfig& c)
   }
 }
 
-lib::Status GraspPlanner::index_obstacles(std::span<const Eigen::Vector3f> object, std::span<const Eigen::Vector3f> unseen,
+lib::Status GraspPlanner::index_obstacles(std::span<const Eigen::Vector3f> object,
+                                          std::span<const Eigen::Vector3f> unseen,
                                           std::span<const Eigen::Vector3f> neighbours,
                                           std::span<const Eigen::Vector3f> neighbours_unseen,
                                           lib::Deadline deadline) noexcept {
@@ -236,10 +239,12 @@ lib::Status GraspPlanner::index_obstacles(std::span<const Eigen::Vector3f> objec
       cell.centre = 0.5f * (lo + hi);
       float r2 = 0.f;
       for (std::uint32_t j = cell.begin; j < cell.end; ++j) {
-        r2 = std::max(r2, (Eigen::Vector3f(obstacle_x_[j], obstacle_y_[j], obstacle_z_[j]) - cell.centre).squaredNorm());
+        r2 =
+            std::max(r2, (Eigen::Vector3f(obstacle_x_[j], obstacle_y_[j], obstacle_z_[j]) - cell.centre).squaredNorm());
       }
       cell.radius = std::sqrt(r2) + 1e-4f;  // + float rounding of the transforms that use it
-      CGRASP_INVARIANT(obstacle_cells_.push_back(cell).ok(), "buffers are sized for every point at create()");  // cells <= points: capacity suffices
+      CGRASP_INVARIANT(obstacle_cells_.push_back(cell).ok(),
+                       "buffers are sized for every point at create()");  // cells <= points: capacity suffices
     }
     if (part_index == 0) object_cells_ = obstacle_cells_.size();
     if (part_index == 1) target_cells_ = obstacle_cells_.size();
@@ -330,7 +335,8 @@ void GraspPlanner::load_local(std::uint32_t idx, Eigen::Matrix3f& R_NF) noexcept
     const detail::ObstacleCell& cell = obstacle_cells_[c];
     const Eigen::Vector3f q = R_NF * (cell.centre - p);
     const float reach = reach_xy_m_ + cell.radius;
-    if (q.x() * q.x() + q.y() * q.y() > reach * reach || q.z() < z_min - cell.radius || q.z() > z_max + cell.radius) continue;
+    if (q.x() * q.x() + q.y() * q.y() > reach * reach || q.z() < z_min - cell.radius || q.z() > z_max + cell.radius)
+      continue;
     gather(cell.begin, cell.end, c < target_cells_ ? 1 : 0);  // eq. 6 on the object alone
   }
   if (object_cells_ == obstacle_cells_.size()) local_observed_ = n;
@@ -535,7 +541,8 @@ void GraspPlanner::rank(const detail::RankedEntry& candidate) noexcept {
   }
   std::size_t kept = 0;
   for (std::size_t i = 0; i < ranked_entries_.size(); ++i) {
-    if (distinct_grasps(ranked_entries_[i].grasp, candidate.grasp, config_)) ranked_entries_[kept++] = ranked_entries_[i];
+    if (distinct_grasps(ranked_entries_[i].grasp, candidate.grasp, config_))
+      ranked_entries_[kept++] = ranked_entries_[i];
   }
   CGRASP_INVARIANT(ranked_entries_.resize(kept).ok(), "buffers are sized for every point at create()");
   if (ranked_entries_.full()) {
@@ -545,7 +552,8 @@ void GraspPlanner::rank(const detail::RankedEntry& candidate) noexcept {
   // Sorted insert, best first; equal scores keep the order found.
   std::size_t pos = ranked_entries_.size();
   while (pos > 0 && ranked_entries_[pos - 1].score < candidate.score) --pos;
-  CGRASP_INVARIANT(ranked_entries_.resize(ranked_entries_.size() + 1).ok(), "buffers are sized for every point at create()");
+  CGRASP_INVARIANT(ranked_entries_.resize(ranked_entries_.size() + 1).ok(),
+                   "buffers are sized for every point at create()");
   for (std::size_t i = ranked_entries_.size() - 1; i > pos; --i) ranked_entries_[i] = ranked_entries_[i - 1];
   ranked_entries_[pos] = candidate;
 }
@@ -553,12 +561,14 @@ void GraspPlanner::rank(const detail::RankedEntry& candidate) noexcept {
 void GraspPlanner::shuffle_candidates(std::span<const std::uint32_t> candidates) noexcept {
   // The paper takes "another random normal": a seeded shuffle keeps runs repeatable.
   order_.clear();
-  for (std::uint32_t c : candidates) CGRASP_INVARIANT(order_.push_back(c).ok(), "buffers are sized for every point at create()");
+  for (std::uint32_t c : candidates)
+    CGRASP_INVARIANT(order_.push_back(c).ok(), "buffers are sized for every point at create()");
   std::uint64_t rng = config_.seed * 0xD1B54A32D192ED03ULL + 7;
   for (std::size_t i = order_.size(); i > 1; --i) std::swap(order_[i - 1], order_[next(rng) % i]);
 }
 
-int GraspPlanner::table_axis_angles(std::span<const Plane> planes_N, std::array<float, kMaxPlanes>& angles) const noexcept {
+int GraspPlanner::table_axis_angles(std::span<const Plane> planes_N,
+                                    std::array<float, kMaxPlanes>& angles) const noexcept {
   // Beside the delta series from the principal axis, one C-shape axis per removed plane: the
   // plane's normal projected on the tangent plane. With x_G along it the fingers sweep parallel
   // to the table, the only attitude in which a hand reaches round a low object (a ball) without
@@ -576,8 +586,8 @@ int GraspPlanner::table_axis_angles(std::span<const Plane> planes_N, std::array<
   return count;
 }
 
-bool GraspPlanner::best_rotation(std::span<const Plane> planes_N, lib::Deadline deadline, Rotation& best, float& best_angle,
-                                 bool& expired) noexcept {
+bool GraspPlanner::best_rotation(std::span<const Plane> planes_N, lib::Deadline deadline, Rotation& best,
+                                 float& best_angle, bool& expired) noexcept {
   const int rotations = std::max(1, static_cast<int>(std::ceil(std::numbers::pi / config_.delta_rad - 1e-9)));
   const bool prefer_largest = config_.sigma_preference == SigmaPreference::kLargest;
   std::array<float, kMaxPlanes> table_angles{};
@@ -594,7 +604,8 @@ bool GraspPlanner::best_rotation(std::span<const Plane> planes_N, lib::Deadline 
     const Rotation r = evaluate(std::cos(angle), std::sin(angle), planes_N);
     if (!r.valid) continue;
     ++last_.search.valid;
-    const bool better = !found || (prefer_largest ? r.sides.sigma > best.sides.sigma : r.sides.sigma < best.sides.sigma);
+    const bool better =
+        !found || (prefer_largest ? r.sides.sigma > best.sides.sigma : r.sides.sigma < best.sides.sigma);
     found = true;
     if (better) {
       best = r;
@@ -639,18 +650,20 @@ lib::Status GraspPlanner::no_grasp_error(bool expired) const noexcept {
   }
   // Why the rotations were rejected, for either error below.
   char rejects[192];
-  std::snprintf(rejects, sizeof rejects, "%zu collisions, %zu neighbour, %zu table, %zu too few points, %zu width, %zu variance",
-                last_.search.collisions, last_.search.neighbour_hits, last_.search.table_hits, last_.search.too_few_points,
-                last_.search.width_rejects, last_.search.variance_rejects);
+  std::snprintf(rejects, sizeof rejects,
+                "%zu collisions, %zu neighbour, %zu table, %zu too few points, %zu width, %zu variance",
+                last_.search.collisions, last_.search.neighbour_hits, last_.search.table_hits,
+                last_.search.too_few_points, last_.search.width_rejects, last_.search.variance_rejects);
   const Eigen::Vector3f e = principal_extents(object_.object());
   if (e(1) > static_cast<float>(config_.gripper.max_opening_m)) {
-    return lib::make_error(lib::ErrorCode::kOutOfRange,
-                           "object %.3f x %.3f m across its visible faces is wider than '%s' opens (%.3f m); no grasp on %zu normals (%s)",
-                           static_cast<double>(e(0)), static_cast<double>(e(1)), config_.gripper.name.c_str(),
-                           config_.gripper.max_opening_m, order_.size(), rejects);
+    return lib::make_error(
+        lib::ErrorCode::kOutOfRange,
+        "object %.3f x %.3f m across its visible faces is wider than '%s' opens (%.3f m); no grasp on %zu normals (%s)",
+        static_cast<double>(e(0)), static_cast<double>(e(1)), config_.gripper.name.c_str(),
+        config_.gripper.max_opening_m, order_.size(), rejects);
   }
-  return lib::make_error(lib::ErrorCode::kNoSolution, "no C-shape grasp on %zu normals (%s)", last_.search.normals_tried,
-                         rejects);
+  return lib::make_error(lib::ErrorCode::kNoSolution, "no C-shape grasp on %zu normals (%s)",
+                         last_.search.normals_tried, rejects);
 }
 
 void GraspPlanner::collect_enveloped_of_best() noexcept {
@@ -665,14 +678,16 @@ void GraspPlanner::collect_enveloped_of_best() noexcept {
   const Eigen::Vector3f p_FG = top.grasp.X_FG.translation().cast<float>();
   enveloped_F_.clear();
   for (std::size_t i = 0; i < local_observed_; ++i) {
-    const Eigen::Vector3f g = R_NG.transpose() * Eigen::Vector3f(local_x_[i], local_y_[i], local_z_[i]) - Eigen::Vector3f(0.f, 0.f, top.zc);
+    const Eigen::Vector3f g =
+        R_NG.transpose() * Eigen::Vector3f(local_x_[i], local_y_[i], local_z_[i]) - Eigen::Vector3f(0.f, 0.f, top.zc);
     if (shape_.envelops(g.x(), g.y(), g.z())) {
       CGRASP_INVARIANT(enveloped_F_.push_back(p_FG + R_FG * g).ok(), "buffers are sized for every point at create()");
     }
   }
 }
 
-lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> candidates, lib::Deadline deadline) noexcept {
+lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> candidates,
+                                              lib::Deadline deadline) noexcept {
   const std::span<const Eigen::Vector3f> object = object_.object();
   shuffle_candidates(candidates);
   std::array<Plane, kMaxPlanes> planes_N{};
@@ -723,10 +738,12 @@ lib::Result<GraspResult> GraspPlanner::search(std::span<const std::uint32_t> can
       }
     }
     if (expired) break;
-    if (normal_success && extra_normals < 0 && ++successful_normals >= config_.successful_normals_to_compare) extra_normals = 0;
+    if (normal_success && extra_normals < 0 && ++successful_normals >= config_.successful_normals_to_compare)
+      extra_normals = 0;
   }
   if (ranked_entries_.empty()) return no_grasp_error(expired);
-  for (const detail::RankedEntry& e : ranked_entries_) CGRASP_INVARIANT(ranked_.push_back(e.grasp).ok(), "buffers are sized for every point at create()");
+  for (const detail::RankedEntry& e : ranked_entries_)
+    CGRASP_INVARIANT(ranked_.push_back(e.grasp).ok(), "buffers are sized for every point at create()");
   collect_enveloped_of_best();
   GraspResult& r = last_;
   r.grasp = ranked_entries_[0].grasp;
@@ -767,14 +784,16 @@ lib::Result<GraspResult> GraspPlanner::plan(const GraspInput& in, lib::Deadline 
 
 lib::Status GraspPlanner::check_input(const GraspInput& in) const noexcept {
   if (in.points_F.empty()) return lib::make_error(lib::ErrorCode::kInvalidArgument, "empty cloud");
-  const std::size_t expected = in.width == 0 ? in.points_F.size()
-                                             : static_cast<std::size_t>(in.width) * static_cast<std::size_t>(in.height);
+  const std::size_t expected =
+      in.width == 0 ? in.points_F.size() : static_cast<std::size_t>(in.width) * static_cast<std::size_t>(in.height);
   if (in.width < 0 || in.height < 1 || expected != in.points_F.size()) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "cloud of %zu points is not %d x %d", in.points_F.size(),
                            in.width, in.height);
   }
-  if (!in.p_camera_F.allFinite()) return lib::make_error(lib::ErrorCode::kInvalidArgument, "camera position is not finite");
-  if (in.target_F && !in.target_F->allFinite()) return lib::make_error(lib::ErrorCode::kInvalidArgument, "target point is not finite");
+  if (!in.p_camera_F.allFinite())
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "camera position is not finite");
+  if (in.target_F && !in.target_F->allFinite())
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "target point is not finite");
   return lib::Status::ok_status();
 }
 
@@ -823,8 +842,9 @@ lib::Result<std::size_t> GraspPlanner::search_objects(const GraspInput& in, cons
   last_.objects = objects_.span();
   const std::size_t start = in.target_F ? 0 : in.first_object;
   if (start >= count) {
-    return lib::make_error(lib::ErrorCode::kNotFound, "no object left to search: the scene has %zu, the search starts at object %zu",
-                           count, start);
+    return lib::make_error(lib::ErrorCode::kNotFound,
+                           "no object left to search: the scene has %zu, the search starts at object %zu", count,
+                           start);
   }
   std::optional<std::size_t> chosen;
   lib::Status first_failure;
@@ -849,7 +869,8 @@ lib::Result<std::size_t> GraspPlanner::search_objects(const GraspInput& in, cons
   }
   // search_object() recorded its own stage times; the laps above hold them all once.
   last_.times.search_ms = std::max(0.0, last_.times.search_ms - last_.times.unseen_ms - last_.times.normals_ms);
-  last_.cpu_times.search_ms = std::max(0.0, last_.cpu_times.search_ms - last_.cpu_times.unseen_ms - last_.cpu_times.normals_ms);
+  last_.cpu_times.search_ms =
+      std::max(0.0, last_.cpu_times.search_ms - last_.cpu_times.unseen_ms - last_.cpu_times.normals_ms);
   if (!chosen) {
     if (count - start == 1) return first_failure;
     return lib::make_error(first_failure.code(), "no grasp on any of %zu objects; the first: %.*s", count - start,
@@ -861,8 +882,9 @@ lib::Result<std::size_t> GraspPlanner::search_objects(const GraspInput& in, cons
     // object again (the search is seeded, so the same grasp comes back).
     auto again = search_object(first + *chosen, view, deadline);
     if (!again.ok()) {
-      return lib::make_error(again.status().code(), "object %zu has a grasp, but searching it again for its views failed: %.*s",
-                             *chosen, static_cast<int>(again.status().message().size()), again.status().message().data());
+      return lib::make_error(again.status().code(),
+                             "object %zu has a grasp, but searching it again for its views failed: %.*s", *chosen,
+                             static_cast<int>(again.status().message().size()), again.status().message().data());
     }
   }
   return *chosen;
@@ -877,21 +899,23 @@ lib::Status GraspPlanner::resolve_viewpoint(const GraspInput& in, bool surrounde
   const double height = planes.empty() ? 0.0 : static_cast<double>(planes[0].signed_distance(p.cast<float>()));
   if (in.camera_is_measured) {
     if (!planes.empty() && height < config_.min_camera_height_m) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "camera position (%.3f, %.3f, %.3f) lies %.3f m from the support plane: no sensor sees the table from there",
-                             p.x(), p.y(), p.z(), height);
+      return lib::make_error(
+          lib::ErrorCode::kInvalidArgument,
+          "camera position (%.3f, %.3f, %.3f) lies %.3f m from the support plane: no sensor sees the table from there",
+          p.x(), p.y(), p.z(), height);
     }
     return lib::Status::ok_status();
   }
   if (!planes.empty() && height < config_.min_camera_height_m) {
     v.why_not_sensor = lib::make_error(lib::ErrorCode::kInvalidArgument,
-                                       "viewpoint (%.3f, %.3f, %.3f) lies %.3f m %s the support plane", p.x(), p.y(), p.z(),
-                                       std::fabs(height), height < 0.0 ? "below" : "from");
+                                       "viewpoint (%.3f, %.3f, %.3f) lies %.3f m %s the support plane", p.x(), p.y(),
+                                       p.z(), std::fabs(height), height < 0.0 ? "below" : "from");
   } else if (surrounded) {
-    v.why_not_sensor = lib::make_error(lib::ErrorCode::kInvalidArgument,
-                                       "viewpoint (%.3f, %.3f, %.3f) is surrounded by the points (view cone resultant %.2f < %.2f)",
-                                       p.x(), p.y(), p.z(), static_cast<double>(object_.view_cone_resultant(p.cast<float>())),
-                                       static_cast<double>(kMinViewConeResultant));
+    v.why_not_sensor =
+        lib::make_error(lib::ErrorCode::kInvalidArgument,
+                        "viewpoint (%.3f, %.3f, %.3f) is surrounded by the points (view cone resultant %.2f < %.2f)",
+                        p.x(), p.y(), p.z(), static_cast<double>(object_.view_cone_resultant(p.cast<float>())),
+                        static_cast<double>(kMinViewConeResultant));
   } else {
     return lib::Status::ok_status();
   }
@@ -901,11 +925,14 @@ lib::Status GraspPlanner::resolve_viewpoint(const GraspInput& in, bool surrounde
                            static_cast<int>(v.why_not_sensor.message().size()), v.why_not_sensor.message().data());
   }
   v.estimated = true;
-  v.p_camera_F = (object_.remaining_centroid() + planes[0].n_F * static_cast<float>(config_.estimated_camera_distance_m)).cast<double>();
+  v.p_camera_F =
+      (object_.remaining_centroid() + planes[0].n_F * static_cast<float>(config_.estimated_camera_distance_m))
+          .cast<double>();
   return lib::Status::ok_status();
 }
 
-lib::Result<GraspResult> GraspPlanner::search_object(std::size_t k, const Eigen::Vector3f& cam, lib::Deadline deadline) noexcept {
+lib::Result<GraspResult> GraspPlanner::search_object(std::size_t k, const Eigen::Vector3f& cam,
+                                                     lib::Deadline deadline) noexcept {
   last_.search = SearchCounts{};
   StageClock clock;
   double wall_ms = 0.0, cpu_ms = 0.0;
@@ -913,7 +940,8 @@ lib::Result<GraspResult> GraspPlanner::search_object(std::size_t k, const Eigen:
   last_.points.object = object.size();
   last_.object_F = object;
   object_count_ = object.size();
-  if (deadline.expired()) return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired after clustering");
+  if (deadline.expired())
+    return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired after clustering");
 
   auto neighbours = object_.gather_neighbours(k, hand_reach_m_);
   lib::Status unseen = neighbours.status();
@@ -934,7 +962,8 @@ lib::Result<GraspResult> GraspPlanner::search_object(std::size_t k, const Eigen:
   last_.cpu_times.unseen_ms += cpu_ms;
   if (!unseen.ok()) return unseen;
   if (filter_ != nullptr) CGRASP_RETURN_IF_ERROR(filter_->begin_object(object, last_.unseen_F));
-  if (deadline.expired()) return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired before the normals");
+  if (deadline.expired())
+    return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired before the normals");
 
   lib::Status grid = object_grid_.build(object, static_cast<float>(config_.normal_radius_m), deadline);
   lib::Result<std::span<const std::uint32_t>> candidates = grid;
@@ -944,7 +973,8 @@ lib::Result<GraspResult> GraspPlanner::search_object(std::size_t k, const Eigen:
   last_.cpu_times.normals_ms += cpu_ms;
   if (!candidates.ok()) return candidates.status();
   last_.points.candidates = candidates->size();
-  if (deadline.expired()) return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired after the normals");
+  if (deadline.expired())
+    return lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired after the normals");
   return search(*candidates, deadline);
 }
 

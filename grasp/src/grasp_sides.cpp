@@ -7,9 +7,7 @@
 
 namespace cgrasp::grasp {
 
-float force_balance_sigma(float k1, float k2) noexcept {
-  return std::fabs(std::atan(k1)) + std::fabs(std::atan(k2));
-}
+float force_balance_sigma(float k1, float k2) noexcept { return std::fabs(std::atan(k1)) + std::fabs(std::atan(k2)); }
 
 SideLine fit_side_line(std::span<const Eigen::Vector2f> xy) noexcept {
   SideLine line;

@@ -8,28 +8,43 @@ namespace cgrasp::grasp {
 
 lib::Status validate(const GripperDescription& g) noexcept {
   using lib::ErrorCode;
-  const double values[] = {g.r1_m, g.r2_m, g.width_m, g.max_opening_m, g.min_object_width_m,
-                           g.body_length_m, g.body_half_width_m, g.body_half_depth_m, g.body_front_m,
-                           g.wrist_radius_m, g.wrist_front_m, g.wrist_back_m};
+  const double values[] = {g.r1_m,
+                           g.r2_m,
+                           g.width_m,
+                           g.max_opening_m,
+                           g.min_object_width_m,
+                           g.body_length_m,
+                           g.body_half_width_m,
+                           g.body_half_depth_m,
+                           g.body_front_m,
+                           g.wrist_radius_m,
+                           g.wrist_front_m,
+                           g.wrist_back_m};
   for (double v : values) {
-    if (!std::isfinite(v)) return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': a size is not finite", g.name.c_str());
+    if (!std::isfinite(v))
+      return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': a size is not finite", g.name.c_str());
   }
-  if (!(g.r1_m > 0.0)) return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': r1_m must be > 0", g.name.c_str());
-  if (!(g.r2_m > g.r1_m)) return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': r2_m must be > r1_m", g.name.c_str());
-  if (!(g.width_m > 0.0)) return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': width_m must be > 0", g.name.c_str());
+  if (!(g.r1_m > 0.0))
+    return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': r1_m must be > 0", g.name.c_str());
+  if (!(g.r2_m > g.r1_m))
+    return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': r2_m must be > r1_m", g.name.c_str());
+  if (!(g.width_m > 0.0))
+    return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': width_m must be > 0", g.name.c_str());
   if (!(g.min_object_width_m > 0.0 && g.min_object_width_m < g.max_opening_m)) {
-    return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': need 0 < min_object_width_m < max_opening_m", g.name.c_str());
+    return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': need 0 < min_object_width_m < max_opening_m",
+                           g.name.c_str());
   }
   if (g.max_opening_m > 2.0 * g.r1_m + 1e-9) {
-    return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': max_opening_m %.3f exceeds the C's inner diameter 2 r1 = %.3f",
+    return lib::make_error(ErrorCode::kInvalidArgument,
+                           "gripper '%s': max_opening_m %.3f exceeds the C's inner diameter 2 r1 = %.3f",
                            g.name.c_str(), g.max_opening_m, 2.0 * g.r1_m);
   }
   if (g.body_length_m < 0.0 || g.body_half_width_m < 0.0 || g.body_half_depth_m < 0.0 || g.body_front_m < 0.0) {
     return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': body sizes must be >= 0", g.name.c_str());
   }
   if (g.body_length_m > 0.0 && !(g.body_front_m < g.r2_m + g.body_length_m)) {
-    return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': body front_m must lie before its back face r2 + length_m",
-                           g.name.c_str());
+    return lib::make_error(ErrorCode::kInvalidArgument,
+                           "gripper '%s': body front_m must lie before its back face r2 + length_m", g.name.c_str());
   }
   if (g.wrist_radius_m < 0.0 || g.wrist_front_m < 0.0 || g.wrist_back_m < 0.0) {
     return lib::make_error(ErrorCode::kInvalidArgument, "gripper '%s': wrist sizes must be >= 0", g.name.c_str());

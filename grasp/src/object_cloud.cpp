@@ -14,7 +14,7 @@ namespace {
 // Points between deadline checks: a few tens of microseconds of work, so a stage stops well
 // within 1 ms of CPU after the deadline.
 constexpr std::size_t kDeadlineStride = 2048;
-constexpr std::size_t kScoreSample = 2000;     // RANSAC scores hypotheses on this many points
+constexpr std::size_t kScoreSample = 2000;  // RANSAC scores hypotheses on this many points
 
 std::uint64_t next(std::uint64_t& s) noexcept {  // xorshift64*
   s ^= s >> 12;
@@ -160,8 +160,8 @@ ObjectCloud::ObjectCloud(const GraspConfig& config)
       voxels_(config.max_scene_voxels),
       grid_(config.max_scene_voxels) {}
 
-lib::Result<std::size_t> ObjectCloud::crop(std::span<const Eigen::Vector3f> points,
-                                           const Eigen::Vector3f& p_camera, lib::Deadline deadline) noexcept {
+lib::Result<std::size_t> ObjectCloud::crop(std::span<const Eigen::Vector3f> points, const Eigen::Vector3f& p_camera,
+                                           lib::Deadline deadline) noexcept {
   remaining_.clear();
   finite_ = 0;
   if (points.size() > config_.max_input_points) {
@@ -175,11 +175,14 @@ lib::Result<std::size_t> ObjectCloud::crop(std::span<const Eigen::Vector3f> poin
   box.p_F = p_camera;
   box.r_min2 = static_cast<float>(config_.min_range_m * config_.min_range_m);
   box.r_max2 = static_cast<float>(config_.max_range_m * config_.max_range_m);
-  CGRASP_ASSIGN_OR_RETURN(const VoxelSums sums, voxels_.sum(points, static_cast<float>(config_.voxel_m), &box, deadline));
+  CGRASP_ASSIGN_OR_RETURN(const VoxelSums sums,
+                          voxels_.sum(points, static_cast<float>(config_.voxel_m), &box, deadline));
   finite_ = sums.finite;
-  if (finite_ == 0) return lib::make_error(lib::ErrorCode::kInvalidArgument, "cloud has no finite point (%zu NaN)", points.size());
+  if (finite_ == 0)
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "cloud has no finite point (%zu NaN)", points.size());
   if (sums.kept == 0) {
-    return lib::make_error(lib::ErrorCode::kNotFound, "none of %zu finite points is inside the workspace box and range", finite_);
+    return lib::make_error(lib::ErrorCode::kNotFound, "none of %zu finite points is inside the workspace box and range",
+                           finite_);
   }
   return sums.kept;
 }
@@ -245,7 +248,8 @@ float ObjectCloud::largest_patch_extent_m(std::span<const Eigen::Vector2f> uv, c
                                           const Eigen::Vector2f& hi) noexcept {
   // Cells of the cluster tolerance (coarser when the plane is wider than kPatchGridSide of them).
   const float span = std::max(hi.x() - lo.x(), hi.y() - lo.y());
-  const float cell = std::max(static_cast<float>(config_.cluster_tolerance_m), span / static_cast<float>(kPatchGridSide - 1));
+  const float cell =
+      std::max(static_cast<float>(config_.cluster_tolerance_m), span / static_cast<float>(kPatchGridSide - 1));
   const auto cells_along = [&](float extent) {
     return std::min<std::size_t>(kPatchGridSide, static_cast<std::size_t>(extent / cell) + 1);
   };
@@ -331,7 +335,8 @@ float ObjectCloud::view_cone_resultant(const Eigen::Vector3f& p) const noexcept 
 Eigen::Vector3f ObjectCloud::remaining_centroid() const noexcept {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3f& p : remaining_) sum += p.cast<double>();
-  return remaining_.empty() ? Eigen::Vector3f::Zero() : Eigen::Vector3f((sum / static_cast<double>(remaining_.size())).cast<float>());
+  return remaining_.empty() ? Eigen::Vector3f::Zero()
+                            : Eigen::Vector3f((sum / static_cast<double>(remaining_.size())).cast<float>());
 }
 
 std::size_t ObjectCloud::grow(std::uint32_t seed, std::int32_t label, lib::Deadline deadline) noexcept {
@@ -384,7 +389,8 @@ bool ObjectCloud::summarize_clusters(lib::Deadline deadline) noexcept {
     m.hi = m.hi.cwiseMax(remaining_[i]);
   }
   if (deadline.expired()) return false;
-  for (std::size_t k = 0; k < clusters_.size(); ++k) moments_[k].mean = moments_[k].sum / static_cast<double>(clusters_[k].points);
+  for (std::size_t k = 0; k < clusters_.size(); ++k)
+    moments_[k].mean = moments_[k].sum / static_cast<double>(clusters_[k].points);
   for (std::size_t i = 0; i < n; ++i) {
     const std::int32_t k = label_cluster_[static_cast<std::size_t>(labels_[i])];
     if (k < 0) continue;
@@ -447,14 +453,16 @@ lib::Result<std::size_t> ObjectCloud::cluster(lib::Deadline deadline) noexcept {
       c.label = label;
       c.points = static_cast<std::uint32_t>(size);
       if (!clusters_.push_back(c).ok()) {
-        return lib::make_error(lib::ErrorCode::kCapacityExceeded, "more than max_clusters %zu clusters of %d or more points",
-                               clusters_.capacity(), config_.min_cluster_points);
+        return lib::make_error(lib::ErrorCode::kCapacityExceeded,
+                               "more than max_clusters %zu clusters of %d or more points", clusters_.capacity(),
+                               config_.min_cluster_points);
       }
     }
     ++label;
   }
   if (clusters_.empty()) {
-    return lib::make_error(lib::ErrorCode::kNotFound, "no object cluster of at least %d points (largest %zu of %zu left)",
+    return lib::make_error(lib::ErrorCode::kNotFound,
+                           "no object cluster of at least %d points (largest %zu of %zu left)",
                            config_.min_cluster_points, largest, n);
   }
   CGRASP_RETURN_IF_ERROR(label_cluster_.resize(static_cast<std::size_t>(label)));
@@ -499,8 +507,8 @@ lib::Result<std::span<const Eigen::Vector3f>> ObjectCloud::select(std::size_t k)
   }
   const Cluster& c = clusters_[k];
   if (c.points > object_.capacity()) {
-    return lib::make_error(lib::ErrorCode::kCapacityExceeded, "object cluster of %u points exceeds max_object_points %zu",
-                           c.points, object_.capacity());
+    return lib::make_error(lib::ErrorCode::kCapacityExceeded,
+                           "object cluster of %u points exceeds max_object_points %zu", c.points, object_.capacity());
   }
   CGRASP_RETURN_IF_ERROR(object_.resize(c.points));
   std::size_t kept = 0;

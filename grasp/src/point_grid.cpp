@@ -7,8 +7,7 @@
 
 namespace cgrasp::grasp {
 
-CellHash::CellHash(std::size_t max_cells)
-    : max_cells_(std::max<std::size_t>(max_cells, 1)) {
+CellHash::CellHash(std::size_t max_cells) : max_cells_(std::max<std::size_t>(max_cells, 1)) {
   table_size_ = std::bit_ceil(2 * max_cells_);
   slots_ = std::make_unique<Slot[]>(table_size_);
   mask_ = table_size_ - 1;
@@ -134,8 +133,8 @@ lib::Status PointGrid::build(std::span<const Eigen::Vector3f> points, float cell
   dense_written_count_ = 0;
   if (points.size() > max_points_) {
     hash_.reset(0);
-    return lib::make_error(lib::ErrorCode::kCapacityExceeded, "point grid: %zu points > capacity %zu",
-                           points.size(), max_points_);
+    return lib::make_error(lib::ErrorCode::kCapacityExceeded, "point grid: %zu points > capacity %zu", points.size(),
+                           max_points_);
   }
   hash_.reset(points.size());  // cells <= points
   inv_cell_ = 1.f / cell_m;
@@ -156,7 +155,8 @@ lib::Status PointGrid::build(std::span<const Eigen::Vector3f> points, float cell
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   if (deadline.expired()) return grid_timeout();
   // Counting sort: fill each cell's range, then shift the starts back.
-  for (std::size_t i = 0; i < points.size(); ++i) sorted_[cell_start_[point_cell_[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < points.size(); ++i)
+    sorted_[cell_start_[point_cell_[i]]++] = static_cast<std::uint32_t>(i);
   for (std::size_t c = cells; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
   cell_start_[0] = 0;
   for (std::size_t s = 0; s < points.size(); ++s) sorted_points_[s] = points[sorted_[s]];
@@ -169,8 +169,8 @@ lib::Status PointGrid::build(std::span<const Eigen::Vector3f> points, float cell
       hi = hi.cwiseMax(cell_ijk_[c]);
     }
     const Eigen::Vector3i size = hi - lo + Eigen::Vector3i::Ones();
-    const std::size_t box = static_cast<std::size_t>(size.x()) * static_cast<std::size_t>(size.y()) *
-                            static_cast<std::size_t>(size.z());
+    const std::size_t box =
+        static_cast<std::size_t>(size.x()) * static_cast<std::size_t>(size.y()) * static_cast<std::size_t>(size.z());
     if (box <= dense_capacity_) {
       for (std::size_t c = 0; c < cells; ++c) {
         const Eigen::Vector3i d = cell_ijk_[c] - lo;
@@ -245,7 +245,8 @@ lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, flo
   std::array<float, kBlock> xs, ys, zs;
   for (std::size_t begin = 0; begin < in.size(); begin += kBlock) {
     if (begin > 0 && deadline.expired()) {
-      return fail(lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired during voxel down-sampling"));
+      return fail(
+          lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired during voxel down-sampling"));
     }
     const std::size_t count = std::min(kBlock, in.size() - begin);
     // A coordinate out of range is reported after the block when its point is kept.
@@ -269,8 +270,8 @@ lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, flo
       for (std::size_t j = 0; j < count; ++j) {
         Eigen::Vector3i ijk;
         if (keep_flag[j] != 0 && !voxel_of(block[j], inv, ijk)) {
-          return fail(lib::make_error(lib::ErrorCode::kInvalidArgument, "voxel filter: point %zu is not finite or too far",
-                                      begin + j));
+          return fail(lib::make_error(lib::ErrorCode::kInvalidArgument,
+                                      "voxel filter: point %zu is not finite or too far", begin + j));
         }
       }
     }
@@ -291,8 +292,9 @@ lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, flo
           const std::size_t before = hash_.size();
           last_cell = hash_.find_or_insert(key);
           if (last_cell < 0) {
-            return fail(lib::make_error(lib::ErrorCode::kCapacityExceeded, "voxel filter: more than %zu occupied voxels of %.4f m",
-                                        hash_.max_cells(), static_cast<double>(voxel_m)));
+            return fail(lib::make_error(lib::ErrorCode::kCapacityExceeded,
+                                        "voxel filter: more than %zu occupied voxels of %.4f m", hash_.max_cells(),
+                                        static_cast<double>(voxel_m)));
           }
           if (hash_.size() != before) {
             sum_[last_cell] = Eigen::Vector3f::Zero();
@@ -316,7 +318,8 @@ lib::Result<VoxelSums> VoxelFilter::sum(std::span<const Eigen::Vector3f> in, flo
   }
   flush();
   if (deadline.expired()) {
-    return fail(lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired during voxel down-sampling"));
+    return fail(
+        lib::make_error(lib::ErrorCode::kTimeout, "no grasp within budget: expired during voxel down-sampling"));
   }
   return sums;
 }

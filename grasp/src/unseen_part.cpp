@@ -61,7 +61,8 @@ lib::Status UnseenPart::generate(std::span<const Eigen::Vector3f> object, const 
   }
   const int max_px = config_.max_boundary_image_px - 2;  // one empty pixel of margin each side
   float step = static_cast<float>(config_.boundary_pixel_scale * config_.voxel_m) / range;
-  step = std::max({step, (umax - umin) / static_cast<float>(max_px - 1), (vmax - vmin) / static_cast<float>(max_px - 1)});
+  step =
+      std::max({step, (umax - umin) / static_cast<float>(max_px - 1), (vmax - vmin) / static_cast<float>(max_px - 1)});
   const int w = static_cast<int>((umax - umin) / step) + 3, h = static_cast<int>((vmax - vmin) / step) + 3;
   std::fill(image_.get(), image_.get() + static_cast<std::size_t>(w) * h, -1);
   for (std::size_t i = 0; i < object.size(); ++i) {
@@ -91,7 +92,8 @@ lib::Status UnseenPart::generate(std::span<const Eigen::Vector3f> object, const 
                         image_[static_cast<std::size_t>(py - 1) * w + px] < 0 ||
                         image_[static_cast<std::size_t>(py + 1) * w + px] < 0;
       if (!edge) continue;
-      CGRASP_INVARIANT(boundary_.push_back(static_cast<std::uint32_t>(idx)).ok(), "buffers are sized for every point at construction");  // one per pixel <= object size
+      CGRASP_INVARIANT(boundary_.push_back(static_cast<std::uint32_t>(idx)).ok(),
+                       "buffers are sized for every point at construction");  // one per pixel <= object size
       if (count + static_cast<std::size_t>(samples) > points_.capacity()) {
         return lib::make_error(lib::ErrorCode::kCapacityExceeded,
                                "unseen part: rays need more than max_unseen_points = %zu points", points_.capacity());

@@ -32,9 +32,8 @@ void* FixedArena::do_allocate(std::size_t bytes, std::size_t alignment) {
 }
 
 Status FixedArena::exhausted_status(std::size_t requested_bytes) const noexcept {
-  return make_error(ErrorCode::kCapacityExceeded,
-                    "arena exhausted: %zu bytes requested, %zu of %zu used", requested_bytes,
-                    used_bytes_, capacity_bytes_);
+  return make_error(ErrorCode::kCapacityExceeded, "arena exhausted: %zu bytes requested, %zu of %zu used",
+                    requested_bytes, used_bytes_, capacity_bytes_);
 }
 
 }  // namespace cgrasp::lib

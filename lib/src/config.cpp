@@ -16,11 +16,12 @@ namespace cgrasp::lib {
 namespace config_detail {
 namespace {
 
-bool scalar_text(const YAML::Node& node, std::string& text, std::string& reason,
-                 const char* expected) {
+bool scalar_text(const YAML::Node& node, std::string& text, std::string& reason, const char* expected) {
   if (!node.IsScalar()) {
     reason = std::string("expected ") + expected + ", got a " +
-             (node.IsSequence() ? "list" : node.IsMap() ? "map" : "null");
+             (node.IsSequence() ? "list"
+              : node.IsMap()    ? "map"
+                                : "null");
     return false;
   }
   text = node.Scalar();
@@ -126,12 +127,12 @@ std::string outside(const YAML::Node& node, double lo, double hi) {
   return (node.IsScalar() ? node.Scalar() : std::string("the value")) + range;
 }
 std::string outside(const YAML::Node& node, std::int64_t lo, std::int64_t hi) {
-  return (node.IsScalar() ? node.Scalar() : std::string("the value")) + " is outside [" + std::to_string(lo) +
-         ", " + std::to_string(hi) + "]";
+  return (node.IsScalar() ? node.Scalar() : std::string("the value")) + " is outside [" + std::to_string(lo) + ", " +
+         std::to_string(hi) + "]";
 }
 std::string outside(const YAML::Node& node, std::uint64_t lo, std::uint64_t hi) {
-  return (node.IsScalar() ? node.Scalar() : std::string("the value")) + " is outside [" + std::to_string(lo) +
-         ", " + std::to_string(hi) + "]";
+  return (node.IsScalar() ? node.Scalar() : std::string("the value")) + " is outside [" + std::to_string(lo) + ", " +
+         std::to_string(hi) + "]";
 }
 
 }  // namespace config_detail
@@ -245,7 +246,8 @@ Status find_null_value(const YAML::Node& node, std::string_view source, std::vec
       path.push_back({&entry.first.Scalar(), 0});
       if (entry.second.IsNull()) {
         const std::string full = dotted(path);
-        return make_error(ErrorCode::kParseError, "%.*s:%d:%d: key '%s': no value (null): give one or leave the key out",
+        return make_error(ErrorCode::kParseError,
+                          "%.*s:%d:%d: key '%s': no value (null): give one or leave the key out",
                           static_cast<int>(source.size()), source.data(), entry.first.Mark().line + 1,
                           entry.first.Mark().column + 1, full.c_str());
       }
@@ -351,12 +353,12 @@ void ConfigReader::fail(const YAML::Node* node, std::string_view key, std::strin
   if (failed()) return;
   const std::string k = full_key(key);
   if (node != nullptr && node->Mark().line >= 0) {
-    first_error_ = make_error(ErrorCode::kParseError, "%s:%d:%d: key '%s': %.*s", source_.c_str(),
-                              node->Mark().line + 1, node->Mark().column + 1, k.c_str(),
-                              static_cast<int>(reason.size()), reason.data());
+    first_error_ =
+        make_error(ErrorCode::kParseError, "%s:%d:%d: key '%s': %.*s", source_.c_str(), node->Mark().line + 1,
+                   node->Mark().column + 1, k.c_str(), static_cast<int>(reason.size()), reason.data());
   } else {
-    first_error_ = make_error(ErrorCode::kParseError, "%s: key '%s': %.*s", source_.c_str(),
-                              k.c_str(), static_cast<int>(reason.size()), reason.data());
+    first_error_ = make_error(ErrorCode::kParseError, "%s: key '%s': %.*s", source_.c_str(), k.c_str(),
+                              static_cast<int>(reason.size()), reason.data());
   }
 }
 
@@ -377,8 +379,8 @@ bool ConfigReader::has(std::string_view key) const {
   return child.IsDefined() && !child.IsNull();
 }
 
-ConfigReader& ConfigReader::section(std::string_view key,
-                                    const std::function<void(ConfigReader&)>& fn, bool is_required) {
+ConfigReader& ConfigReader::section(std::string_view key, const std::function<void(ConfigReader&)>& fn,
+                                    bool is_required) {
   seen_keys_.emplace(key);
   if (failed()) return *this;
   const YAML::Node child = node_[std::string(key)];
@@ -396,8 +398,7 @@ ConfigReader& ConfigReader::section(std::string_view key,
   return *this;
 }
 
-ConfigReader& ConfigReader::list(std::string_view key,
-                                 const std::function<void(ConfigReader&, std::size_t)>& fn,
+ConfigReader& ConfigReader::list(std::string_view key, const std::function<void(ConfigReader&, std::size_t)>& fn,
                                  bool is_required) {
   seen_keys_.emplace(key);
   if (failed()) return *this;

@@ -26,8 +26,7 @@ Result<Counter*> CounterRegistry::counter(std::string_view name) noexcept {
                       static_cast<int>(name.size()), name.data(), Counter::kMaxNameBytes);
   }
   if (size_ == capacity_) {
-    return make_error(ErrorCode::kCapacityExceeded, "counter registry full (%zu counters)",
-                      capacity_);
+    return make_error(ErrorCode::kCapacityExceeded, "counter registry full (%zu counters)", capacity_);
   }
   Counter& c = counters_[size_++];
   std::copy(name.begin(), name.end(), c.name_.begin());

@@ -12,8 +12,8 @@ Result<Isometry3> rigid_transform_from_matrix(const Matrix4& m, double tolerance
   const Matrix3 r = m.topLeftCorner<3, 3>();
   const double orthonormality_error = (r.transpose() * r - Matrix3::Identity()).cwiseAbs().maxCoeff();
   if (orthonormality_error > tolerance) {
-    return make_error(ErrorCode::kInvalidArgument,
-                      "rotation block is not orthonormal (max |R^T R - I| = %.3g)", orthonormality_error);
+    return make_error(ErrorCode::kInvalidArgument, "rotation block is not orthonormal (max |R^T R - I| = %.3g)",
+                      orthonormality_error);
   }
   if (r.determinant() < 0.0) {
     return Status(ErrorCode::kInvalidArgument, "rotation block is a reflection (det < 0)");
@@ -24,8 +24,8 @@ Result<Isometry3> rigid_transform_from_matrix(const Matrix4& m, double tolerance
   return x;
 }
 
-Result<Isometry3> pose_from_position_quaternion(const Vector3& p, double qx, double qy, double qz,
-                                               double qw, double tolerance) noexcept {
+Result<Isometry3> pose_from_position_quaternion(const Vector3& p, double qx, double qy, double qz, double qw,
+                                                double tolerance) noexcept {
   const Quaternion q(qw, qx, qy, qz);
   if (!p.allFinite() || !q.coeffs().allFinite()) {
     return Status(ErrorCode::kInvalidArgument, "pose has NaN or infinite entries");

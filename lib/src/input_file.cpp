@@ -19,8 +19,8 @@ Status check_input_file(const std::filesystem::path& file, std::uintmax_t max_by
   const std::uintmax_t bytes = std::filesystem::file_size(file, ec);
   if (ec) return make_error(ErrorCode::kIoError, "%s: cannot read its size: %s", file.c_str(), ec.message().c_str());
   if (bytes > max_bytes) {
-    return make_error(ErrorCode::kCapacityExceeded, "%s: %ju bytes exceed the %ju-byte limit (%s)",
-                      file.c_str(), bytes, max_bytes, kind);
+    return make_error(ErrorCode::kCapacityExceeded, "%s: %ju bytes exceed the %ju-byte limit (%s)", file.c_str(), bytes,
+                      max_bytes, kind);
   }
   return Status::ok_status();
 }
@@ -35,8 +35,8 @@ Result<std::string> read_input_file(const std::filesystem::path& file, std::uint
     in.read(chunk, sizeof chunk);
     const auto n = static_cast<std::size_t>(in.gcount());
     if (text.size() + n > max_bytes) {
-      return make_error(ErrorCode::kCapacityExceeded, "%s: grew past the %ju-byte limit while read (%s)",
-                        file.c_str(), max_bytes, kind);
+      return make_error(ErrorCode::kCapacityExceeded, "%s: grew past the %ju-byte limit while read (%s)", file.c_str(),
+                        max_bytes, kind);
     }
     text.append(chunk, n);
   }

@@ -40,8 +40,9 @@ Status validate(const JointLimits& l) noexcept {
   for (int i = 0; i < kJoints; ++i) {
     if (!(l.position_min_rad[i] >= -kMaxJointPositionRad && l.position_max_rad[i] <= kMaxJointPositionRad) ||
         !(l.position_min_rad[i] < l.position_max_rad[i])) {
-      return make_error(ErrorCode::kInvalidArgument, "joint %d: position range [%g, %g] rad is empty or outside [%g, %g]",
-                        i, l.position_min_rad[i], l.position_max_rad[i], -kMaxJointPositionRad, kMaxJointPositionRad);
+      return make_error(ErrorCode::kInvalidArgument,
+                        "joint %d: position range [%g, %g] rad is empty or outside [%g, %g]", i, l.position_min_rad[i],
+                        l.position_max_rad[i], -kMaxJointPositionRad, kMaxJointPositionRad);
     }
     if (!(l.velocity_max_rad_s[i] > 0.0 && l.velocity_max_rad_s[i] <= kMaxJointVelocityRadS)) {
       return make_error(ErrorCode::kInvalidArgument, "joint %d: velocity limit %g rad/s must lie in (0, %g]", i,

@@ -375,14 +375,16 @@ std::vector<ComparisonResult> merge_benchmark_logs(std::vector<ComparisonResult>
     // The longest "<scene>_" prefix that is another log's experiment, if any.
     std::string scene = log.scene;
     std::string suffix;
-    for (std::size_t cut = log.scene.rfind('_'); cut != std::string::npos && cut > 0; cut = log.scene.rfind('_', cut - 1)) {
+    for (std::size_t cut = log.scene.rfind('_'); cut != std::string::npos && cut > 0;
+         cut = log.scene.rfind('_', cut - 1)) {
       if (is_experiment(std::string_view(log.scene).substr(0, cut))) {
         scene = log.scene.substr(0, cut);
         suffix = log.scene.substr(cut);
         break;
       }
     }
-    auto it = std::find_if(scenes.begin(), scenes.end(), [&scene](const ComparisonResult& s) { return s.scene == scene; });
+    auto it =
+        std::find_if(scenes.begin(), scenes.end(), [&scene](const ComparisonResult& s) { return s.scene == scene; });
     if (it == scenes.end()) {
       ComparisonResult fresh;
       fresh.scene = scene;

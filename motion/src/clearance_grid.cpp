@@ -10,8 +10,8 @@
 namespace cgrasp::motion::detail {
 namespace {
 
-constexpr int kTreeDepth = 16;   // octomap's key space
-constexpr double kFar = 1e18;    // "no occupied cell" in squared cell units
+constexpr int kTreeDepth = 16;  // octomap's key space
+constexpr double kFar = 1e18;   // "no occupied cell" in squared cell units
 
 // One line of the squared distance transform: d[q] = min_p (q - p)^2 + f[p] (the lower
 // envelope of the parabolas rooted at every p). v, z: scratch of n and n + 1 entries.

@@ -8,9 +8,9 @@
 // transform (Felzenszwalb and Huttenlocher, "Distance transforms of sampled functions", 2012)
 // of the occupied cells dilated by one cell (the minimum over B's 3x3x3 neighbours of the
 // centre distance is that cube-to-cube distance). Any point of A is at least that far from
-// every occupied leaf; stored rounded down to an eighth of a cell, capped at 255 eighths. Points outside the grid (which covers the occupied
-// bounds grown by the margin) get their distance to the occupied bounds.
-// Build: init time, allocates; queries are const, thread-safe and allocation-free.
+// every occupied leaf; stored rounded down to an eighth of a cell, capped at 255 eighths. Points outside the grid
+// (which covers the occupied bounds grown by the margin) get their distance to the occupied bounds. Build: init time,
+// allocates; queries are const, thread-safe and allocation-free.
 #pragma once
 
 #include <cstddef>
@@ -52,7 +52,8 @@ class ClearanceGrid {
     const auto x = static_cast<std::size_t>(fx);  // truncation = floor for x >= 0
     const auto y = static_cast<std::size_t>(fy);
     const auto z = static_cast<std::size_t>(fz);
-    return quantum_m_ * dist_q_[(z * static_cast<std::size_t>(size_.y()) + y) * static_cast<std::size_t>(size_.x()) + x];
+    return quantum_m_ *
+           dist_q_[(z * static_cast<std::size_t>(size_.y()) + y) * static_cast<std::size_t>(size_.x()) + x];
   }
   // A lower bound on the distance from the segment a-b to the nearest occupied leaf, by sphere
   // tracing: from a sample with bound v the next lies j = max(one cell, v - enough_m) further

@@ -7,8 +7,8 @@
 
 namespace cgrasp::motion {
 
-CollisionBody CollisionBody::capsule(std::string name, int link, const lib::Vector3& p_a_L,
-                                     const lib::Vector3& p_b_L, double radius_m) {
+CollisionBody CollisionBody::capsule(std::string name, int link, const lib::Vector3& p_a_L, const lib::Vector3& p_b_L,
+                                     double radius_m) {
   CollisionBody b;
   b.name = std::move(name);
   b.link = link;
@@ -24,8 +24,7 @@ CollisionBody CollisionBody::capsule(std::string name, int link, const lib::Vect
   return b;
 }
 
-CollisionBody CollisionBody::box(std::string name, int link, const lib::Isometry3& X_LS,
-                                 const lib::Vector3& size_m) {
+CollisionBody CollisionBody::box(std::string name, int link, const lib::Isometry3& X_LS, const lib::Vector3& size_m) {
   CollisionBody b;
   b.name = std::move(name);
   b.link = link;
@@ -46,17 +45,14 @@ lib::Result<CollisionModel> CollisionModel::create(
     std::vector<CollisionBody> bodies, int min_link_gap,
     const std::vector<std::pair<std::string, std::string>>& allowed_pairs, double padding_m) {
   if (!(padding_m >= 0.0) || !std::isfinite(padding_m)) {
-    return lib::make_error(lib::ErrorCode::kInvalidArgument, "padding %g m must be >= 0",
-                           padding_m);
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "padding %g m must be >= 0", padding_m);
   }
   for (const auto& b : bodies) {
-    const bool size_ok = b.shape == CollisionBody::Shape::kCapsule
-                             ? (b.radius_m > 0.0 && b.length_m >= 0.0)
-                             : b.size_m.minCoeff() > 0.0;
+    const bool size_ok =
+        b.shape == CollisionBody::Shape::kCapsule ? (b.radius_m > 0.0 && b.length_m >= 0.0) : b.size_m.minCoeff() > 0.0;
     if (b.link < 0 || b.link > 6 || !size_ok || !b.X_LS.matrix().allFinite()) {
       return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "collision body '%s': link must be 0..6, sizes > 0, pose finite",
-                             b.name.c_str());
+                             "collision body '%s': link must be 0..6, sizes > 0, pose finite", b.name.c_str());
     }
   }
   CollisionModel m;
@@ -67,8 +63,8 @@ lib::Result<CollisionModel> CollisionModel::create(
     const int ia = m.find(a);
     const int ib = m.find(b);
     if (ia < 0 || ib < 0) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "allowed pair (%s, %s) names an unknown body", a.c_str(), b.c_str());
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "allowed pair (%s, %s) names an unknown body", a.c_str(),
+                             b.c_str());
     }
     allowed.emplace_back(std::min(ia, ib), std::max(ia, ib));
   }
@@ -86,8 +82,7 @@ lib::Result<CollisionModel> CollisionModel::create(
 lib::Result<CollisionModel> CollisionModel::from_yaml(const std::filesystem::path& file) {
   CGRASP_ASSIGN_OR_RETURN(detail::RobotYaml y, detail::read_robot_yaml(file));
   if (!y.has_collision) {
-    return lib::make_error(lib::ErrorCode::kNotFound, "%s: no 'collision' section",
-                           file.c_str());
+    return lib::make_error(lib::ErrorCode::kNotFound, "%s: no 'collision' section", file.c_str());
   }
   return create(std::move(y.bodies), y.min_link_gap, y.allowed_pairs, y.padding_m);
 }

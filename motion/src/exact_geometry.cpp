@@ -61,8 +61,8 @@ double segment_aabb_distance_sq(const lib::Vector3& a, const lib::Vector3& b, co
   return best;
 }
 
-double segment_segment_distance_sq(const lib::Vector3& p1, const lib::Vector3& q1,
-                                   const lib::Vector3& p2, const lib::Vector3& q2) noexcept {
+double segment_segment_distance_sq(const lib::Vector3& p1, const lib::Vector3& q1, const lib::Vector3& p2,
+                                   const lib::Vector3& q2) noexcept {
   const lib::Vector3 d1 = q1 - p1;
   const lib::Vector3 d2 = q2 - p2;
   const lib::Vector3 r = p1 - p2;

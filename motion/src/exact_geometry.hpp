@@ -29,16 +29,13 @@ struct Cylinder {
 };
 
 // Squared distance between segment [a, b] and the axis-aligned box [lo, hi] (0 inside).
-[[nodiscard]] double segment_aabb_distance_sq(const lib::Vector3& a, const lib::Vector3& b,
-                                              const lib::Vector3& lo,
+[[nodiscard]] double segment_aabb_distance_sq(const lib::Vector3& a, const lib::Vector3& b, const lib::Vector3& lo,
                                               const lib::Vector3& hi) noexcept;
 // Squared distance between segments [p1, q1] and [p2, q2].
-[[nodiscard]] double segment_segment_distance_sq(const lib::Vector3& p1, const lib::Vector3& q1,
-                                                 const lib::Vector3& p2,
+[[nodiscard]] double segment_segment_distance_sq(const lib::Vector3& p1, const lib::Vector3& q1, const lib::Vector3& p2,
                                                  const lib::Vector3& q2) noexcept;
 
-[[nodiscard]] bool capsule_aabb_overlap(const Capsule& c, const lib::Vector3& lo,
-                                        const lib::Vector3& hi) noexcept;
+[[nodiscard]] bool capsule_aabb_overlap(const Capsule& c, const lib::Vector3& lo, const lib::Vector3& hi) noexcept;
 [[nodiscard]] bool capsule_capsule_overlap(const Capsule& c1, const Capsule& c2) noexcept;
 [[nodiscard]] bool capsule_obb_overlap(const Capsule& c, const Obb& box) noexcept;
 [[nodiscard]] bool obb_obb_overlap(const Obb& a, const Obb& b) noexcept;
@@ -46,8 +43,7 @@ struct Cylinder {
 [[nodiscard]] bool capsule_sphere_overlap(const Capsule& c, const lib::Vector3& p_center, double radius_m) noexcept;
 [[nodiscard]] bool obb_sphere_overlap(const Obb& box, const lib::Vector3& p_center, double radius_m) noexcept;
 // An oriented box against an axis-aligned box (a cube of the octree).
-[[nodiscard]] bool obb_aabb_overlap(const Obb& a, const lib::Vector3& lo,
-                                    const lib::Vector3& hi) noexcept;
+[[nodiscard]] bool obb_aabb_overlap(const Obb& a, const lib::Vector3& lo, const lib::Vector3& hi) noexcept;
 
 // Shapes against a cylinder: GJK (Gilbert, Johnson, Keerthi 1988) on the Minkowski difference
 // that answers "free" only with a certificate, a direction d whose support point lies strictly

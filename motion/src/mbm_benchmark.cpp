@@ -35,7 +35,8 @@ std::string describe(const CollisionModel& model, const CheckResult& start, cons
 
 }  // namespace
 
-lib::Result<CollisionChecker> exact_checker(const RobotModel& robot, const CollisionModel& model, const MbmScene& scene) {
+lib::Result<CollisionChecker> exact_checker(const RobotModel& robot, const CollisionModel& model,
+                                            const MbmScene& scene) {
   CGRASP_ASSIGN_OR_RETURN(CollisionChecker checker, CollisionChecker::create(robot, model, OctreeObstacles{}));
   for (const ScenePrimitive& p : scene.primitives) CGRASP_RETURN_IF_ERROR(checker.add_object(to_collision_object(p)));
   return checker;
@@ -107,12 +108,13 @@ lib::Result<std::unique_ptr<MbmRunner>> MbmRunner::create(const RobotModel& robo
       return !self->plain_fcl_ && self->current_->is_free_within(q, reach_rad);
     };
   }
-  CGRASP_ASSIGN_OR_RETURN(runner->planner_, Planner::create(robot.limits(),
-                                                            [self](const JointVector& q) {
-                                                              return self->plain_fcl_ ? self->current_->is_valid_plain_fcl(q)
-                                                                                      : self->current_->is_valid(q);
-                                                            },
-                                                            planner_config));
+  CGRASP_ASSIGN_OR_RETURN(runner->planner_, Planner::create(
+                                                robot.limits(),
+                                                [self](const JointVector& q) {
+                                                  return self->plain_fcl_ ? self->current_->is_valid_plain_fcl(q)
+                                                                          : self->current_->is_valid(q);
+                                                },
+                                                planner_config));
   return runner;
 }
 

@@ -18,8 +18,8 @@ lib::Result<std::unique_ptr<PlanningScene>> PlanningScene::create(const RobotMod
 
   // The workspace: the robot's reach around its base, grown to hold every surface point.
   const lib::Vector3 base_W = robot.X_WB().translation();
-  const double reach_m = std::abs(robot.dh().a2_m) + std::abs(robot.dh().a3_m) + robot.dh().d4_m +
-                         robot.dh().d5_m + robot.dh().d6_m + robot.X_ET().translation().norm();
+  const double reach_m = std::abs(robot.dh().a2_m) + std::abs(robot.dh().a3_m) + robot.dh().d4_m + robot.dh().d5_m +
+                         robot.dh().d6_m + robot.X_ET().translation().norm();
   Eigen::AlignedBox3d box_W(base_W - lib::Vector3::Constant(reach_m), base_W + lib::Vector3::Constant(reach_m));
   for (const auto& p : points_W) box_W.extend(p.cast<double>());
   world::WorldConfig wc;

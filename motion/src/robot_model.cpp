@@ -2,15 +2,14 @@
 
 #include <cmath>
 
-#include "robot_yaml.hpp"
 #include "cgrasp/motion/urdf_robot.hpp"
+#include "robot_yaml.hpp"
 
 namespace cgrasp::motion {
 namespace {
 
 bool is_rigid(const lib::Isometry3& X) noexcept {
-  return X.matrix().allFinite() &&
-         (X.linear() * X.linear().transpose() - lib::Matrix3::Identity()).norm() < 1e-6 &&
+  return X.matrix().allFinite() && (X.linear() * X.linear().transpose() - lib::Matrix3::Identity()).norm() < 1e-6 &&
          X.linear().determinant() > 0.0;
 }
 
@@ -25,26 +24,26 @@ lib::Result<RobotModel> RobotModel::create(const Description& d) {
   const double values[] = {p.d1_m, p.a2_m, p.a3_m, p.d4_m, p.d5_m, p.d6_m};
   for (double v : values) {
     if (!std::isfinite(v)) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: DH parameter not finite",
-                             d.name.c_str());
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: DH parameter not finite", d.name.c_str());
     }
   }
   // The closed-form IK divides by a2 a3 (elbow) and needs d5, d6 for the wrist.
   if (p.a2_m == 0.0 || p.a3_m == 0.0) {
-    return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                           "%s: a2 and a3 must be non-zero for the UR closed form", d.name.c_str());
-  }
-  if (!d.theta_offset_rad.allFinite()) {
-    return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: theta offsets not finite",
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: a2 and a3 must be non-zero for the UR closed form",
                            d.name.c_str());
   }
-  const struct { const lib::Isometry3* X; const char* what; } transforms[] = {
-      {&d.X_WB, "base mount X_WB"}, {&d.X_B0, "DH base X_B0"}, {&d.X_6E, "flange X_6E"},
-      {&d.X_ET, "tool X_ET"}};
+  if (!d.theta_offset_rad.allFinite()) {
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: theta offsets not finite", d.name.c_str());
+  }
+  const struct {
+    const lib::Isometry3* X;
+    const char* what;
+  } transforms[] = {
+      {&d.X_WB, "base mount X_WB"}, {&d.X_B0, "DH base X_B0"}, {&d.X_6E, "flange X_6E"}, {&d.X_ET, "tool X_ET"}};
   for (const auto& t : transforms) {
     if (!is_rigid(*t.X)) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: %s is not a rigid transform",
-                             d.name.c_str(), t.what);
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: %s is not a rigid transform", d.name.c_str(),
+                             t.what);
     }
   }
   return RobotModel(d);
@@ -55,8 +54,7 @@ lib::Result<RobotModel> RobotModel::from_yaml(const std::filesystem::path& file)
   return create(y.robot);
 }
 
-lib::Result<RobotModel> RobotModel::from_urdf(const std::filesystem::path& file,
-                                              std::string_view base_link,
+lib::Result<RobotModel> RobotModel::from_urdf(const std::filesystem::path& file, std::string_view base_link,
                                               std::string_view tip_link) {
   CGRASP_ASSIGN_OR_RETURN(UrdfChain chain, UrdfChain::load(file, base_link, tip_link));
   CGRASP_ASSIGN_OR_RETURN(RobotModel::Description d, chain.to_ur_description());
@@ -67,8 +65,7 @@ void RobotModel::link_poses(const JointVector& q, LinkPoses& X_BL) const noexcep
   ur_dh_frames(d_.dh, q + d_.theta_offset_rad, X_BL, d_.X_B0);
 }
 
-void RobotModel::link_poses(const JointVector& q, LinkPoses& X_AL,
-                            const lib::Isometry3& X_AB) const noexcept {
+void RobotModel::link_poses(const JointVector& q, LinkPoses& X_AL, const lib::Isometry3& X_AB) const noexcept {
   ur_dh_frames(d_.dh, q + d_.theta_offset_rad, X_AL, X_AB * d_.X_B0);
 }
 
@@ -77,12 +74,9 @@ lib::Isometry3 RobotModel::flange_pose(const JointVector& q) const noexcept {
   return d_.X_B0 * ur_dh_forward(d_.dh, theta) * d_.X_6E;
 }
 
-lib::Isometry3 RobotModel::forward_kinematics(const JointVector& q) const noexcept {
-  return flange_pose(q) * d_.X_ET;
-}
+lib::Isometry3 RobotModel::forward_kinematics(const JointVector& q) const noexcept { return flange_pose(q) * d_.X_ET; }
 
-int RobotModel::inverse_kinematics(const lib::Isometry3& X_BT,
-                                   IkSolutions& solutions) const noexcept {
+int RobotModel::inverse_kinematics(const lib::Isometry3& X_BT, IkSolutions& solutions) const noexcept {
   return inverse_kinematics(X_BT, solutions, JointVector::Zero());
 }
 

@@ -19,9 +19,9 @@ constexpr double kNegligibleStepRad = 1e-12;
 // A rest-to-rest profile of s from 0 to 1: accelerate at accel, cruise at peak, decelerate.
 struct SegmentProfile {
   JointVector start;
-  JointVector delta;  // end - start
-  double accel = 0.0;      // 1/s^2
-  double peak = 0.0;       // 1/s
+  JointVector delta;   // end - start
+  double accel = 0.0;  // 1/s^2
+  double peak = 0.0;   // 1/s
   double accel_time_s = 0.0;
   double cruise_time_s = 0.0;
   double duration_s = 0.0;
@@ -79,13 +79,11 @@ void evaluate(const SegmentProfile& p, double tau, double& s, double& sd, double
 lib::Status check_inputs(const JointPath& path, const JointLimits& limits, const TimeParameterizationOptions& options) {
   if (path.empty()) return make_error(ErrorCode::kInvalidArgument, "time parameterisation: empty path");
   if (!(options.period_s > 0.0) || !std::isfinite(options.period_s)) {
-    return make_error(ErrorCode::kInvalidArgument, "time parameterisation: period_s %g must be > 0",
-                      options.period_s);
+    return make_error(ErrorCode::kInvalidArgument, "time parameterisation: period_s %g must be > 0", options.period_s);
   }
   if (!(options.velocity_scaling > 0.0 && options.velocity_scaling <= 1.0) ||
       !(options.acceleration_scaling > 0.0 && options.acceleration_scaling <= 1.0)) {
-    return make_error(ErrorCode::kInvalidArgument,
-                      "time parameterisation: scalings (%g, %g) must lie in (0, 1]",
+    return make_error(ErrorCode::kInvalidArgument, "time parameterisation: scalings (%g, %g) must lie in (0, 1]",
                       options.velocity_scaling, options.acceleration_scaling);
   }
   CGRASP_RETURN_IF_ERROR(validate(limits));

@@ -30,9 +30,18 @@ lib::Isometry3 dh_transform_sc(int i, double st, double ct, double d, double a) 
   const double sa = kSinAlpha[i];
   lib::Isometry3 X = lib::Isometry3::Identity();
   auto& m = X.matrix();
-  m(0, 0) = ct; m(0, 1) = -st * ca; m(0, 2) = st * sa;  m(0, 3) = a * ct;
-  m(1, 0) = st; m(1, 1) = ct * ca;  m(1, 2) = -ct * sa; m(1, 3) = a * st;
-  m(2, 0) = 0;  m(2, 1) = sa;       m(2, 2) = ca;       m(2, 3) = d;
+  m(0, 0) = ct;
+  m(0, 1) = -st * ca;
+  m(0, 2) = st * sa;
+  m(0, 3) = a * ct;
+  m(1, 0) = st;
+  m(1, 1) = ct * ca;
+  m(1, 2) = -ct * sa;
+  m(1, 3) = a * st;
+  m(2, 0) = 0;
+  m(2, 1) = sa;
+  m(2, 2) = ca;
+  m(2, 3) = d;
   return X;
 }
 
@@ -40,12 +49,8 @@ lib::Isometry3 dh_transform(int i, double theta, double d, double a) noexcept {
   return dh_transform_sc(i, std::sin(theta), std::cos(theta), d, a);
 }
 
-std::array<double, 6> d_of(const UrDhParameters& dh) noexcept {
-  return {dh.d1_m, 0.0, 0.0, dh.d4_m, dh.d5_m, dh.d6_m};
-}
-std::array<double, 6> a_of(const UrDhParameters& dh) noexcept {
-  return {0.0, dh.a2_m, dh.a3_m, 0.0, 0.0, 0.0};
-}
+std::array<double, 6> d_of(const UrDhParameters& dh) noexcept { return {dh.d1_m, 0.0, 0.0, dh.d4_m, dh.d5_m, dh.d6_m}; }
+std::array<double, 6> a_of(const UrDhParameters& dh) noexcept { return {0.0, dh.a2_m, dh.a3_m, 0.0, 0.0, 0.0}; }
 
 // acos of x when |x| <= 1 up to round-off; false when the value is out of reach.
 bool safe_acos(double x, double& out) noexcept {
@@ -171,8 +176,7 @@ int ur_dh_inverse(const UrDhParameters& dh, const lib::Isometry3& X_06_target, s
       const double t234 = std::atan2(X_14.linear()(1, 0), X_14.linear()(0, 0));
       for (const double s3_sign : {1.0, -1.0}) {
         const double t3 = s3_sign * t3_abs;
-        const double t2 = std::atan2(y, x) - std::atan2(dh.a3_m * std::sin(t3),
-                                                        dh.a2_m + dh.a3_m * std::cos(t3));
+        const double t2 = std::atan2(y, x) - std::atan2(dh.a3_m * std::sin(t3), dh.a2_m + dh.a3_m * std::cos(t3));
         const double t4 = t234 - t2 - t3;
         JointVector t;
         t << wrap_pi(t1), wrap_pi(t2), wrap_pi(t3), wrap_pi(t4), wrap_pi(t5), wrap_pi(t6);

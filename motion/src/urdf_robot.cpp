@@ -17,8 +17,9 @@ constexpr double kPi = std::numbers::pi;
 
 lib::Isometry3 to_isometry(const urdf::Pose& pose) {
   lib::Isometry3 X = lib::Isometry3::Identity();
-  X.linear() = lib::Quaternion(pose.rotation.w, pose.rotation.x, pose.rotation.y,
-                               pose.rotation.z).normalized().toRotationMatrix();
+  X.linear() = lib::Quaternion(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
+                   .normalized()
+                   .toRotationMatrix();
   X.translation() = lib::Vector3(pose.position.x, pose.position.y, pose.position.z);
   return X;
 }
@@ -35,8 +36,8 @@ lib::Vector3 foot_on_line(const lib::Vector3& p, const lib::Vector3& u, const li
 }
 
 // Closest points of two non-parallel lines (p1, u1) and (p2, u2).
-void closest_points(const lib::Vector3& p1, const lib::Vector3& u1, const lib::Vector3& p2,
-                    const lib::Vector3& u2, lib::Vector3& c1, lib::Vector3& c2) {
+void closest_points(const lib::Vector3& p1, const lib::Vector3& u1, const lib::Vector3& p2, const lib::Vector3& u2,
+                    lib::Vector3& c1, lib::Vector3& c2) {
   const lib::Vector3 w = p1 - p2;
   const double b = u1.dot(u2);
   const double d = u1.dot(w);
@@ -256,14 +257,14 @@ lib::Status check_dh_reproduces_chain(const UrdfChain& chain, const RobotModel::
 
 }  // namespace
 
-lib::Result<UrdfChain> UrdfChain::load(const std::filesystem::path& file,
-                                       std::string_view base_link, std::string_view tip_link) {
+lib::Result<UrdfChain> UrdfChain::load(const std::filesystem::path& file, std::string_view base_link,
+                                       std::string_view tip_link) {
   CGRASP_ASSIGN_OR_RETURN(const std::string xml, lib::read_input_file(file, lib::kMaxUrdfBytes, "URDF"));
   return parse(xml, file.string(), base_link, tip_link);
 }
 
-lib::Result<UrdfChain> UrdfChain::parse(std::string_view xml, std::string_view source_name,
-                                        std::string_view base_link, std::string_view tip_link) {
+lib::Result<UrdfChain> UrdfChain::parse(std::string_view xml, std::string_view source_name, std::string_view base_link,
+                                        std::string_view tip_link) {
   const std::string source(source_name);
   if (element_depth(xml) > kMaxUrdfDepth) {
     return lib::make_error(lib::ErrorCode::kParseError, "URDF %s: XML nested deeper than %zu elements", source.c_str(),
@@ -277,8 +278,8 @@ lib::Result<UrdfChain> UrdfChain::parse(std::string_view xml, std::string_view s
   const std::string base(base_link);
   const std::string tip(tip_link);
   if (!model->getLink(base) || !model->getLink(tip)) {
-    return lib::make_error(lib::ErrorCode::kNotFound, "URDF %s: link '%s' or '%s' missing",
-                           source.c_str(), base.c_str(), tip.c_str());
+    return lib::make_error(lib::ErrorCode::kNotFound, "URDF %s: link '%s' or '%s' missing", source.c_str(),
+                           base.c_str(), tip.c_str());
   }
   CGRASP_ASSIGN_OR_RETURN(const std::vector<urdf::JointConstSharedPtr> chain,
                           joints_from_base_to_tip(*model, base, tip, source));
@@ -291,8 +292,8 @@ lib::Result<UrdfChain> UrdfChain::parse(std::string_view xml, std::string_view s
     if (joint->type == urdf::Joint::FIXED) continue;
     if (joint->type != urdf::Joint::REVOLUTE || n == kNumJoints || !joint->limits) {
       return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "URDF %s: joint '%s' must be one of 6 revolute joints with limits",
-                             source.c_str(), joint->name.c_str());
+                             "URDF %s: joint '%s' must be one of 6 revolute joints with limits", source.c_str(),
+                             joint->name.c_str());
     }
     if (joint->mimic) {
       return lib::make_error(lib::ErrorCode::kInvalidArgument,
@@ -305,15 +306,13 @@ lib::Result<UrdfChain> UrdfChain::parse(std::string_view xml, std::string_view s
     c.limits_.position_min_rad[n] = joint->limits->lower;
     c.limits_.position_max_rad[n] = joint->limits->upper;
     c.limits_.velocity_max_rad_s[n] = joint->limits->velocity;
-    c.limits_.acceleration_max_rad_s2[n] =
-        joint->limits->velocity * RobotModel::kUrdfAccelPerVel_per_s;
+    c.limits_.acceleration_max_rad_s2[n] = joint->limits->velocity * RobotModel::kUrdfAccelPerVel_per_s;
     pending.setIdentity();
     ++n;
   }
   if (n != kNumJoints) {
-    return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                           "URDF %s: %d movable joints from '%s' to '%s', need 6", source.c_str(), n,
-                           base.c_str(), tip.c_str());
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "URDF %s: %d movable joints from '%s' to '%s', need 6",
+                           source.c_str(), n, base.c_str(), tip.c_str());
   }
   c.X_J5E_ = pending;
   const lib::Status limits = validate(c.limits_);

@@ -114,10 +114,13 @@ lib::Result<CapturePlacement> place_capture(const hal::PcdCloud& cloud, const gr
   // Up onto +z, then about z so that the sensor looks from the azimuth.
   const lib::Vector3 n_F = table.n_F.cast<double>();
   const Eigen::Matrix3d R_up = Eigen::Quaterniond::FromTwoVectors(n_F, lib::Vector3::UnitZ()).toRotationMatrix();
-  const lib::Vector3 foot_F = out.object_centroid_F - n_F * static_cast<double>(table.signed_distance(object.centroid_F));
+  const lib::Vector3 foot_F =
+      out.object_centroid_F - n_F * static_cast<double>(table.signed_distance(object.centroid_F));
   const lib::Vector3 sensor_up = R_up * (out.p_sensor_F - foot_F);
-  const double yaw = std::hypot(sensor_up.x(), sensor_up.y()) > 1e-6 ? std::atan2(sensor_up.y(), sensor_up.x()) : view_azimuth_rad;
-  const Eigen::Matrix3d R_WF = Eigen::AngleAxisd(view_azimuth_rad - yaw, lib::Vector3::UnitZ()).toRotationMatrix() * R_up;
+  const double yaw =
+      std::hypot(sensor_up.x(), sensor_up.y()) > 1e-6 ? std::atan2(sensor_up.y(), sensor_up.x()) : view_azimuth_rad;
+  const Eigen::Matrix3d R_WF =
+      Eigen::AngleAxisd(view_azimuth_rad - yaw, lib::Vector3::UnitZ()).toRotationMatrix() * R_up;
   out.X_WF.linear() = R_WF;
   out.X_WF.translation() = lib::Vector3(target_W.x(), target_W.y(), 0.0) - R_WF * foot_F;
   out.objects_top_W_m = objects_top_W_m(*planner, out.X_WF);

@@ -9,13 +9,14 @@ namespace cgrasp::pipeline::detail {
 namespace {
 
 // Samples from -half to +half inclusive (the faces are sampled) at about step_m.
-int samples_over(double half_m, double step_m) { return std::max(1, static_cast<int>(std::ceil(2.0 * half_m / step_m))); }
+int samples_over(double half_m, double step_m) {
+  return std::max(1, static_cast<int>(std::ceil(2.0 * half_m / step_m)));
+}
 
 }  // namespace
 
-MapContact map_contact(const motion::RobotModel& robot, const motion::CollisionBody& body,
-                       const motion::JointVector& q, const world::WorldModel& world,
-                       const world::OctreeCollisionView& view) {
+MapContact map_contact(const motion::RobotModel& robot, const motion::CollisionBody& body, const motion::JointVector& q,
+                       const world::WorldModel& world, const world::OctreeCollisionView& view) {
   MapContact contact;
   if (!view.octree) return contact;
   motion::LinkPoses X_WL;

@@ -18,8 +18,8 @@
 namespace cgrasp::pipeline::detail {
 
 struct MapContact {
-  int occupied = 0;  // samples in colliding cells the map holds as occupied
-  int unknown = 0;   // samples in colliding cells the map never observed
+  int occupied = 0;                     // samples in colliding cells the map holds as occupied
+  int unknown = 0;                      // samples in colliding cells the map never observed
   double z_min_m = 0.0, z_max_m = 0.0;  // height range (W) of those samples
   [[nodiscard]] bool any() const noexcept { return occupied + unknown > 0; }
 };

@@ -61,7 +61,8 @@ FingerContact contact_between_fingers(std::span<const std::vector<Eigen::Vector3
     bool met = false;
     for (const Eigen::Vector3f& p : surfaces_W[i]) {
       const lib::Vector3 p_G = X_GW * p.cast<double>();
-      if (std::abs(p_G.x()) > 0.5 * hand_width_m || std::abs(p_G.z()) > depth_m || std::abs(p_G.y()) > depth_m) continue;
+      if (std::abs(p_G.x()) > 0.5 * hand_width_m || std::abs(p_G.z()) > depth_m || std::abs(p_G.y()) > depth_m)
+        continue;
       met = true;
       y_min = std::min(y_min, p_G.y());
       y_max = std::max(y_max, p_G.y());
@@ -128,7 +129,8 @@ struct SimCell::Impl {
     placement = *placed;
     if (placement->sensor_estimated) {
       const lib::Vector3& p = placement->p_sensor_F;
-      CGRASP_LOG_WARN("sim_cell", "%s: %s, not its sensor; using an estimated sensor at (%.3f, %.3f, %.3f) in the file's frame",
+      CGRASP_LOG_WARN("sim_cell",
+                      "%s: %s, not its sensor; using an estimated sensor at (%.3f, %.3f, %.3f) in the file's frame",
                       input.cloud_file->c_str(), placement->why_not_sensor.c_str(), p.x(), p.y(), p.z());
     }
     world::WorldConfig& w = config.world;
@@ -156,10 +158,11 @@ struct SimCell::Impl {
       return lib::make_error(ErrorCode::kInvalidArgument, "sim_cell: %s, placed, lies outside the cell's workspace box",
                              input.cloud_file->c_str());
     }
-    CGRASP_LOG_INFO("sim_cell",
-                    "%s: unknown space counts as occupied over x %.2f..%.2f, y %.2f..%.2f, z %.2f..%.2f m (what it saw)",
-                    input.cloud_file->c_str(), w.workspace_min_W.x(), w.workspace_max_W.x(), w.workspace_min_W.y(),
-                    w.workspace_max_W.y(), w.workspace_min_W.z(), w.workspace_max_W.z());
+    CGRASP_LOG_INFO(
+        "sim_cell",
+        "%s: unknown space counts as occupied over x %.2f..%.2f, y %.2f..%.2f, z %.2f..%.2f m (what it saw)",
+        input.cloud_file->c_str(), w.workspace_min_W.x(), w.workspace_max_W.x(), w.workspace_min_W.y(),
+        w.workspace_max_W.y(), w.workspace_min_W.z(), w.workspace_max_W.z());
     return Status::ok_status();
   }
 
@@ -222,9 +225,9 @@ struct SimCell::Impl {
     const motion::JointLimits& limits = robot->limits();
     for (int i = 0; i < motion::kNumJoints; ++i) {
       if (!(config.home_q_rad[i] >= limits.position_min_rad[i] && config.home_q_rad[i] <= limits.position_max_rad[i])) {
-        return lib::make_error(ErrorCode::kOutOfRange, "cell: home_q_rad[%d] %g rad lies outside %s's limits [%g, %g]", i,
-                               config.home_q_rad[i], config.robot_file.filename().c_str(), limits.position_min_rad[i],
-                               limits.position_max_rad[i]);
+        return lib::make_error(ErrorCode::kOutOfRange, "cell: home_q_rad[%d] %g rad lies outside %s's limits [%g, %g]",
+                               i, config.home_q_rad[i], config.robot_file.filename().c_str(),
+                               limits.position_min_rad[i], limits.position_max_rad[i]);
       }
     }
     auto cm = motion::CollisionModel::from_yaml(config.robot_file);

@@ -56,8 +56,9 @@ std::optional<std::size_t> TrueObstacleCheck::object_met(const motion::JointVect
       if (static_cast<int>(i) == ignored_object || !objects_[i].bounds_W.intersects(bounds_W)) continue;
       for (const Eigen::Vector3f& p : objects_[i].surface_W) {
         const lib::Vector3 p_S = X_SW * p.cast<double>();
-        const bool inside = capsule ? (p_S - lib::Vector3(0, 0, std::clamp(p_S.z(), -half_length, half_length))).norm() <= radius
-                                    : (p_S.cwiseAbs().array() <= half_box.array()).all();
+        const bool inside =
+            capsule ? (p_S - lib::Vector3(0, 0, std::clamp(p_S.z(), -half_length, half_length))).norm() <= radius
+                    : (p_S.cwiseAbs().array() <= half_box.array()).all();
         if (inside) {
           body = b;
           return i;

@@ -2,9 +2,9 @@
 // typed error kind and its exit code for bad input (apps/cgrasp/cli_output.cpp), one JSON
 // document on stdout with --json, the error on stderr, and no crash.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <filesystem>
@@ -34,9 +34,8 @@ std::string slurp(const fs::path& file) {
 class CgraspCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("cgrasp_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("cgrasp_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -44,8 +43,8 @@ class CgraspCli : public ::testing::Test {
   // The tool with `args` (already shell-quoted where needed); a signal counts as exit 128+n.
   ToolRun run(const std::string& args) const {
     const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string command =
-        std::string(CGRASP_TOOL_LAUNCHER) + "'" + CGRASP_TOOL + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+    const std::string command = std::string(CGRASP_TOOL_LAUNCHER) + "'" + CGRASP_TOOL + "' " + args + " >'" +
+                                out.string() + "' 2>'" + err.string() + "'";
     const int status = std::system(command.c_str());
     ToolRun r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -104,8 +103,9 @@ TEST_F(CgraspCli, MissingPcdIsNotFound) {
 }
 
 TEST_F(CgraspCli, TruncatedPcdIsAParseError) {
-  const fs::path file = write("truncated.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
-                                               "COUNT 1 1 1\nWIDTH 100\nHEIGHT 1\nPOINTS 100\nDATA binary\n\x01\x02\x03");
+  const fs::path file = write("truncated.pcd",
+                              "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                              "COUNT 1 1 1\nWIDTH 100\nHEIGHT 1\nPOINTS 100\nDATA binary\n\x01\x02\x03");
   for (const std::string command : {"grasp", "world integrate", "camera info"}) {
     const ToolRun r = run(command + " '" + file.string() + "' --json");
     EXPECT_EQ(r.exit_code, 9) << command << ": " << r.err;
@@ -175,7 +175,8 @@ TEST_F(CgraspCli, AClosedCloudWithoutTableOrSensorNamesTheCameraFlag) {
   CGRASP_REQUIRE_DATA(can, "clouds/gpd__krylon.pcd");  // a closed surface sample, VIEWPOINT inside it
   const ToolRun r = run("grasp '" + can.string() + "' --json");
   expect_json_error(r, "invalid_argument");
-  EXPECT_NE(nlohmann::json::parse(r.out, nullptr, false).value("error", "").find("--camera"), std::string::npos) << r.out;
+  EXPECT_NE(nlohmann::json::parse(r.out, nullptr, false).value("error", "").find("--camera"), std::string::npos)
+      << r.out;
   const ToolRun given = run("grasp '" + can.string() + "' --camera 0 0 -0.5 --budget-ms 20000 --json");
   EXPECT_EQ(given.exit_code, 0) << given.err;
 }
@@ -245,7 +246,8 @@ TEST_F(CgraspCli, GripperCloseObjectWidthAndTimeoutOutOfRangeAreRefused) {
     expect_usage_error(run(std::string("gripper close --bus virtual --object-width ") + width),
                        {"--object-width: '", "' is outside [0, 1]"});
   }
-  expect_usage_error(run("gripper close --bus virtual --object-width nan"), {"--object-width: 'nan' is not a finite number"});
+  expect_usage_error(run("gripper close --bus virtual --object-width nan"),
+                     {"--object-width: 'nan' is not a finite number"});
   for (const char* timeout : {"-1", "0"}) {
     expect_usage_error(run(std::string("gripper close --bus virtual --timeout-s ") + timeout),
                        {"--timeout-s: '", "' is outside [0.01, 3600]"});
@@ -260,7 +262,8 @@ TEST_F(CgraspCli, UrSimDurationMinusOneOrNanIsRefusedNotForever) {
 
 TEST_F(CgraspCli, GraspBudget1e13MsIsRefusedNotOverflowed) {
   const fs::path file = write_pcd("p.pcd", "0 0 1\n", 1);
-  expect_usage_error(run("grasp '" + file.string() + "' --budget-ms 1e13"), {"--budget-ms: '1e13' is outside [0.001, 3600000]"});
+  expect_usage_error(run("grasp '" + file.string() + "' --budget-ms 1e13"),
+                     {"--budget-ms: '1e13' is outside [0.001, 3600000]"});
 }
 
 TEST_F(CgraspCli, PlanFrom1e999IsOutOfRangeNotNotANumber) {
@@ -275,35 +278,43 @@ TEST_F(CgraspCli, MaxPointsPerFrameNear2To64IsAConfigErrorNotAnAbort) {
     const fs::path config = write("world.yaml", std::string(key) + ": 18446744073709551615\n");
     const ToolRun r = run("world integrate '" + file.string() + "' --config '" + config.string() + "'");
     expect_error(r, 9, "world.yaml:1:");
-    EXPECT_NE(r.err.find(std::string("key '") + key + "': 18446744073709551615 is outside ["), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(std::string("key '") + key + "': 18446744073709551615 is outside ["), std::string::npos)
+        << r.err;
   }
 }
 
 TEST_F(CgraspCli, PickCellWorldSectionMaxPointsNear2To64IsAConfigError) {
-  const fs::path cell = write("cell.yaml", "robot_file: r.yaml\ngrasp_config_file: g.yaml\ngripper_file: h.yaml\n"
-                                           "home_q_rad: [0, 0, 0, 0, 0, 0]\nworld:\n  max_points_per_frame: 18446744073709551615\npick: {}\n");
+  const fs::path cell =
+      write("cell.yaml",
+            "robot_file: r.yaml\ngrasp_config_file: g.yaml\ngripper_file: h.yaml\n"
+            "home_q_rad: [0, 0, 0, 0, 0, 0]\nworld:\n  max_points_per_frame: 18446744073709551615\npick: {}\n");
   expect_error(run("pick --config '" + cell.string() + "'"), 9,
                "cell.yaml:6:25: key 'world.max_points_per_frame': 18446744073709551615 is outside [1, 4194304]");
 }
 
 TEST_F(CgraspCli, PickCellHomeQ1e300IsRefusedWhereItIsRead) {
-  const fs::path cell = write("cell.yaml", "robot_file: r.yaml\ngrasp_config_file: g.yaml\ngripper_file: h.yaml\n"
-                                           "home_q_rad: [1e300, 0, 0, 0, 0, 0]\nworld: {}\npick: {}\n");
+  const fs::path cell = write("cell.yaml",
+                              "robot_file: r.yaml\ngrasp_config_file: g.yaml\ngripper_file: h.yaml\n"
+                              "home_q_rad: [1e300, 0, 0, 0, 0, 0]\nworld: {}\npick: {}\n");
   expect_error(run("pick --config '" + cell.string() + "'"), 9,
                "cell.yaml:4:13: key 'home_q_rad': element 0: 1e300 is outside [-6.28318531, 6.28318531]");
 }
 
 TEST_F(CgraspCli, PickCellRobotFileDevZeroIsNotARegularFile) {
   const std::string src = CGRASP_SOURCE_DIR;
-  const fs::path cell = write("cell.yaml", "robot_file: /dev/zero\ngrasp_config_file: " + src + "/grasp/config/grasp_default.yaml\n"
-                                           "gripper_file: " + src + "/grasp/grippers/robotiq_2f85.yaml\n"
-                                           "home_q_rad: [0, 0, 0, 0, 0, 0]\nworld: {}\npick: {}\n");
+  const fs::path cell = write("cell.yaml", "robot_file: /dev/zero\ngrasp_config_file: " + src +
+                                               "/grasp/config/grasp_default.yaml\n"
+                                               "gripper_file: " +
+                                               src +
+                                               "/grasp/grippers/robotiq_2f85.yaml\n"
+                                               "home_q_rad: [0, 0, 0, 0, 0, 0]\nworld: {}\npick: {}\n");
   expect_error(run("pick --config '" + cell.string() + "'"), 8, "/dev/zero: not a regular file (YAML config)");
 }
 
 TEST_F(CgraspCli, GraspGripperDevZeroIsNotARegularFile) {
   const fs::path file = write_pcd("p.pcd", "0 0 1\n", 1);
-  expect_error(run("grasp '" + file.string() + "' --gripper /dev/zero"), 8, "/dev/zero: not a regular file (YAML config)");
+  expect_error(run("grasp '" + file.string() + "' --gripper /dev/zero"), 8,
+               "/dev/zero: not a regular file (YAML config)");
 }
 
 TEST_F(CgraspCli, PlanPlotDevZeroIsNotARegularFile) {

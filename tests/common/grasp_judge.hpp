@@ -23,17 +23,19 @@ namespace cgrasp::test {
 
 struct GraspVerdict {
   bool holds = false;
-  std::size_t in_hand = 0;          // observed points in the hand's solid
-  std::size_t enveloped = 0;        // points between the fingers
+  std::size_t in_hand = 0;    // observed points in the hand's solid
+  std::size_t enveloped = 0;  // points between the fingers
   std::size_t side_neg = 0, side_pos = 0;
-  int object_id = -1;               // labelled: the object between the fingers
+  int object_id = -1;                 // labelled: the object between the fingers
   std::size_t foreign_enveloped = 0;  // labelled: enveloped points of the table or another object
-  std::string reason;               // why it does not hold
+  std::string reason;                 // why it does not hold
 };
 
 inline constexpr std::size_t kMinSidePoints = 5;
 
-inline int object_id_of_label(std::uint32_t label) { return label >= 20 ? static_cast<int>(label / 10) : (label == 0 ? -1 : 0); }
+inline int object_id_of_label(std::uint32_t label) {
+  return label >= 20 ? static_cast<int>(label / 10) : (label == 0 ? -1 : 0);
+}
 
 // labels: empty, or one per point (object_id_of_label).
 inline GraspVerdict judge_grasp(const grasp::Grasp& g, const grasp::GripperDescription& gripper,
@@ -70,14 +72,18 @@ inline GraspVerdict judge_grasp(const grasp::Grasp& g, const grasp::GripperDescr
   char why[200] = "";
   if (v.in_hand > 0) {
     std::string owners;
-    for (const auto& [id, n] : in_hand_by_object) owners += (owners.empty() ? "" : ", ") + std::to_string(n) + (id == 0 ? " table" : " of object " + std::to_string(id));
+    for (const auto& [id, n] : in_hand_by_object)
+      owners +=
+          (owners.empty() ? "" : ", ") + std::to_string(n) + (id == 0 ? " table" : " of object " + std::to_string(id));
     std::snprintf(why, sizeof why, "%zu observed points in the hand (%s)", v.in_hand, owners.c_str());
   } else if (v.side_neg < kMinSidePoints || v.side_pos < kMinSidePoints) {
-    std::snprintf(why, sizeof why, "not enclosed from both sides (%zu and %zu points between the fingers)", v.side_neg, v.side_pos);
+    std::snprintf(why, sizeof why, "not enclosed from both sides (%zu and %zu points between the fingers)", v.side_neg,
+                  v.side_pos);
   } else if (!labels.empty() && v.object_id < 2) {
     std::snprintf(why, sizeof why, "no labelled object between the fingers");
   } else if (v.foreign_enveloped > 0) {
-    std::snprintf(why, sizeof why, "%zu points of the table or another object between the fingers", v.foreign_enveloped);
+    std::snprintf(why, sizeof why, "%zu points of the table or another object between the fingers",
+                  v.foreign_enveloped);
   }
   v.reason = why;
   v.holds = v.reason.empty();

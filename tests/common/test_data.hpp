@@ -24,10 +24,10 @@ inline std::optional<std::filesystem::path> data_file(const std::string& relativ
 }  // namespace cgrasp::test
 
 // Skips the current test, saying which file was missing and where it was looked for.
-#define CGRASP_REQUIRE_DATA(var, relative)                                                    \
-  const auto var##_opt = ::cgrasp::test::data_file(relative);                                 \
-  if (!var##_opt) {                                                                           \
-    GTEST_SKIP() << "public data file " << (relative) << " not found under "                  \
-                 << ::cgrasp::test::data_dir() << " (set CGRASP_DATA_DIR)";                   \
-  }                                                                                           \
+#define CGRASP_REQUIRE_DATA(var, relative)                                                                 \
+  const auto var##_opt = ::cgrasp::test::data_file(relative);                                              \
+  if (!var##_opt) {                                                                                        \
+    GTEST_SKIP() << "public data file " << (relative) << " not found under " << ::cgrasp::test::data_dir() \
+                 << " (set CGRASP_DATA_DIR)";                                                              \
+  }                                                                                                        \
   const std::filesystem::path var = *var##_opt

@@ -38,7 +38,7 @@ TEST_F(FetchTest, FloatFirmwareFrames) {
   EXPECT_EQ(f.len, 4);
   float pwm = 0;
   std::memcpy(&pwm, f.data.data(), 4);  // little-endian host
-  EXPECT_FLOAT_EQ(pwm, 50.0F);  // 20 N of 40 N
+  EXPECT_FLOAT_EQ(pwm, 50.0F);          // 20 N of 40 N
   ASSERT_TRUE(g.open().ok());
   ASSERT_TRUE(listener_->receive(f).value());
   std::memcpy(&pwm, f.data.data(), 4);

@@ -27,7 +27,9 @@ class DriverTest : public ::testing::Test {
     ASSERT_TRUE(run_until([&] { return driver().phase() == DriverPhase::kReady; }, 2'000'000).ok());
   }
   template <typename P>
-  lib::Status run_until(P p, std::uint64_t timeout_us) { return sim_.run_until(p, timeout_us); }
+  lib::Status run_until(P p, std::uint64_t timeout_us) {
+    return sim_.run_until(p, timeout_us);
+  }
   GripperDriver& driver() { return sim_.driver(); }
 
   GripperCoSim sim_;
@@ -141,7 +143,7 @@ TEST_F(DriverTest, DroppedSetPointIsResent) {
 }
 
 TEST_F(DriverTest, LostHandshakeEndIsResent) {
-  ASSERT_TRUE(driver().move(0.04).ok());  // the set-point RPDO is on the wire now
+  ASSERT_TRUE(driver().move(0.04).ok());                   // the set-point RPDO is on the wire now
   sim_.bus().drop_next(1, canopen::rpdo_cob_id(1, 0x10));  // lose the "bit 4 back to 0" RPDO
   ASSERT_TRUE(run_until([&] { return driver().status().motion_done; }, 2'000'000).ok());
   EXPECT_EQ(driver().counters().set_point_retries, 1U);

@@ -19,8 +19,13 @@ constexpr std::uint8_t kId = 0x10;
 
 class NodeTest : public ::testing::Test {
  protected:
-  NodeTest() : bus_(options()), node_ep_(bus_.endpoint()), master_(bus_.endpoint()), port_(*node_ep_),
-               node_(GripperNodeConfig{kId, {}}, port_), host_(*node_ep_, node_) {
+  NodeTest()
+      : bus_(options()),
+        node_ep_(bus_.endpoint()),
+        master_(bus_.endpoint()),
+        port_(*node_ep_),
+        node_(GripperNodeConfig{kId, {}}, port_),
+        host_(*node_ep_, node_) {
     EXPECT_TRUE(node_ep_->configure(node_bus_options(kId)).ok());
     EXPECT_TRUE(node_ep_->activate().ok());
     EXPECT_TRUE(master_->configure({}).ok());

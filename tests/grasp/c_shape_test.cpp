@@ -11,7 +11,8 @@ namespace {
 
 // Andrew's monotone chain, for checking that eq. 6 over all points equals eq. 6 over the hull.
 std::vector<Eigen::Vector2f> convex_hull(std::vector<Eigen::Vector2f> p) {
-  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::sort(p.begin(), p.end(),
+            [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   const auto cross = [](const auto& o, const auto& a, const auto& b) {
     return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
   };
@@ -41,16 +42,16 @@ CShape shape() {
 
 TEST(CShape, Eq1MembershipHandComputed) {
   const CShape c = shape();
-  EXPECT_TRUE(c.in_c_c(0.f, 0.f, -0.06f));    // palm: annulus on the -z side
-  EXPECT_FALSE(c.in_c_c(0.f, 0.f, 0.06f));    // C_red: the opening toward +z
-  EXPECT_TRUE(c.in_c_c(0.f, 0.06f, 0.01f));   // finger: |y| > r1, inside the annulus
-  EXPECT_TRUE(c.in_c_c(0.f, -0.055f, 0.02f)); // other finger, near its tip
-  EXPECT_FALSE(c.in_c_c(0.f, 0.03f, 0.f));    // inside C_in
-  EXPECT_FALSE(c.in_c_c(0.03f, 0.f, -0.06f)); // outside the slab |x| <= w/2
-  EXPECT_TRUE(c.in_c_c(0.02f, 0.f, -0.06f));  // on the slab's edge
-  EXPECT_FALSE(c.in_c_c(0.f, 0.f, -0.09f));   // outside C_out
-  EXPECT_FALSE(c.in_c_c(0.f, 0.07f, 0.05f));  // rho = 0.086 > r2
-  EXPECT_FALSE(c.in_c_c(0.f, 0.f, -0.05f));   // on the inner surface: contact, not collision
+  EXPECT_TRUE(c.in_c_c(0.f, 0.f, -0.06f));     // palm: annulus on the -z side
+  EXPECT_FALSE(c.in_c_c(0.f, 0.f, 0.06f));     // C_red: the opening toward +z
+  EXPECT_TRUE(c.in_c_c(0.f, 0.06f, 0.01f));    // finger: |y| > r1, inside the annulus
+  EXPECT_TRUE(c.in_c_c(0.f, -0.055f, 0.02f));  // other finger, near its tip
+  EXPECT_FALSE(c.in_c_c(0.f, 0.03f, 0.f));     // inside C_in
+  EXPECT_FALSE(c.in_c_c(0.03f, 0.f, -0.06f));  // outside the slab |x| <= w/2
+  EXPECT_TRUE(c.in_c_c(0.02f, 0.f, -0.06f));   // on the slab's edge
+  EXPECT_FALSE(c.in_c_c(0.f, 0.f, -0.09f));    // outside C_out
+  EXPECT_FALSE(c.in_c_c(0.f, 0.07f, 0.05f));   // rho = 0.086 > r2
+  EXPECT_FALSE(c.in_c_c(0.f, 0.f, -0.05f));    // on the inner surface: contact, not collision
 }
 
 TEST(CShape, PaperFrameIsHalfTurnAboutX) {
@@ -66,9 +67,9 @@ TEST(CShape, BodyBehindThePalm) {
   const CShape c = shape();
   EXPECT_TRUE(c.in_body(0.f, 0.f, -0.12f));
   EXPECT_TRUE(c.in_body(0.f, 0.f, -0.17f));
-  EXPECT_FALSE(c.in_body(0.f, 0.f, -0.19f));  // past r2 + body length = 0.18
-  EXPECT_FALSE(c.in_body(0.f, 0.04f, -0.12f)); // beside it
-  EXPECT_FALSE(c.in_body(0.f, 0.f, -0.03f));   // inside C_in
+  EXPECT_FALSE(c.in_body(0.f, 0.f, -0.19f));    // past r2 + body length = 0.18
+  EXPECT_FALSE(c.in_body(0.f, 0.04f, -0.12f));  // beside it
+  EXPECT_FALSE(c.in_body(0.f, 0.f, -0.03f));    // inside C_in
   EXPECT_TRUE(c.collides(0.f, 0.f, -0.12f));
   EXPECT_TRUE(c.envelops(0.01f, 0.02f, 0.03f));
   EXPECT_FALSE(c.envelops(0.f, 0.04f, 0.04f));

@@ -46,8 +46,8 @@ void expect_valid(const Grasp& g, const test::Cylinder& cyl, const GraspConfig& 
   int enveloped = 0;
   for (const Eigen::Vector3f& p_F : cyl.surface(0.002f)) {
     const Eigen::Vector3f p = X_GF * p_F;
-    EXPECT_FALSE(shape.collides(p.x(), p.y(), p.z())) << "true surface point inside the hand: " << p_F.transpose()
-                                                      << " (in G: " << p.transpose() << ")";
+    EXPECT_FALSE(shape.collides(p.x(), p.y(), p.z()))
+        << "true surface point inside the hand: " << p_F.transpose() << " (in G: " << p.transpose() << ")";
     enveloped += shape.envelops(p.x(), p.y(), p.z());
   }
   EXPECT_GT(enveloped, 20) << "the object is not between the fingers";
@@ -66,7 +66,7 @@ TEST(GraspPlanner, GraspsACylinderOnATable) {
   ASSERT_TRUE(r.ok()) << r.status().to_string();
   EXPECT_EQ(r->points.planes, 1);
   EXPECT_GT(r->points.unseen, 0u);
-  EXPECT_GT(r->grasp.width_m, 0.04);   // the 60 mm cylinder, seen partly
+  EXPECT_GT(r->grasp.width_m, 0.04);  // the 60 mm cylinder, seen partly
   EXPECT_LT(r->grasp.width_m, p->config().gripper.max_opening_m);
   EXPECT_FALSE(r->enveloped_F.empty());
   expect_valid(r->grasp, cyl, p->config());
@@ -89,7 +89,8 @@ TEST(GraspPlanner, StageTimesInWallAndCpuAddUpToTheTotals) {
   auto r = p->plan(input_of(cloud), lib::Deadline::never());
   ASSERT_TRUE(r.ok()) << r.status().to_string();
   for (const StageTimes* t : {&r->times, &r->cpu_times}) {
-    const double stages[] = {t->crop_ms, t->voxel_ms, t->planes_ms, t->cluster_ms, t->unseen_ms, t->normals_ms, t->search_ms};
+    const double stages[] = {t->crop_ms,   t->voxel_ms,   t->planes_ms, t->cluster_ms,
+                             t->unseen_ms, t->normals_ms, t->search_ms};
     double sum = 0.0;
     for (double ms : stages) {
       EXPECT_GE(ms, 0.0);
@@ -152,7 +153,8 @@ TEST(GraspPlanner, RankedGraspsAreDistinctValidSortedAndCapped) {
       SCOPED_TRACE(testing::Message() << "cap " << cap << ", ranked[" << i << "]");
       expect_valid(ranked[i], cyl, config);
       if (i > 0) {
-        EXPECT_GE(ranking_score(ranked[i - 1], config.sigma_preference), ranking_score(ranked[i], config.sigma_preference));
+        EXPECT_GE(ranking_score(ranked[i - 1], config.sigma_preference),
+                  ranking_score(ranked[i], config.sigma_preference));
       }
       for (std::size_t j = 0; j < i; ++j) EXPECT_TRUE(distinct_grasps(ranked[i], ranked[j], config)) << "same as " << j;
     }
@@ -371,7 +373,8 @@ TEST(GraspPlanner, TheHandNeitherHitsNorClosesOnANeighbour) {
   const Eigen::Isometry3f X_GF = r->grasp.X_FG.inverse().cast<float>();
   for (const Eigen::Vector3f& p_F : neighbour.surface(0.002f)) {
     const Eigen::Vector3f q = X_GF * p_F;
-    EXPECT_FALSE(hand.occupies_closed(q.x(), q.y(), q.z())) << "neighbour point in the closed hand: " << p_F.transpose();
+    EXPECT_FALSE(hand.occupies_closed(q.x(), q.y(), q.z()))
+        << "neighbour point in the closed hand: " << p_F.transpose();
   }
   for (const Grasp& g : r->ranked) {
     const Eigen::Isometry3f X = g.X_FG.inverse().cast<float>();
@@ -566,7 +569,8 @@ TEST(GraspPlanner, TinyBudgetsGiveATypedTimeoutOrAValidBestSoFar) {
       EXPECT_EQ(allocations, 0u) << "budget " << budget_us << " us: plan() allocated " << probe.bytes() << " bytes";
       if (!r.ok()) {
         ++timeouts;
-        EXPECT_EQ(r.status().code(), lib::ErrorCode::kTimeout) << "budget " << budget_us << " us: " << r.status().to_string();
+        EXPECT_EQ(r.status().code(), lib::ErrorCode::kTimeout)
+            << "budget " << budget_us << " us: " << r.status().to_string();
         EXPECT_NE(r.status().to_string().find("within budget"), std::string::npos) << r.status().to_string();
         continue;
       }

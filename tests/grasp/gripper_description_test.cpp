@@ -65,18 +65,22 @@ TEST(GripperDescription, BodyAndWristKeys) {
   EXPECT_NE(inverted.status().message().find("wrist"), std::string_view::npos);
   auto partial = parse_gripper(std::string(base) + "wrist: {radius_m: 0.04}\n", "g.yaml");
   EXPECT_NE(partial.status().message().find("front_m"), std::string_view::npos);
-  auto negative = parse_gripper(std::string(base) + "body: {length_m: 0.1, half_width_m: 0.04, half_depth_m: -0.01}\n", "g.yaml");
+  auto negative =
+      parse_gripper(std::string(base) + "body: {length_m: 0.1, half_width_m: 0.04, half_depth_m: -0.01}\n", "g.yaml");
   EXPECT_EQ(negative.status().code(), lib::ErrorCode::kParseError);  // refused where it is read, with its range
-  EXPECT_NE(negative.status().message().find("key 'body.half_depth_m': -0.01 is outside [0, 1]"), std::string_view::npos)
+  EXPECT_NE(negative.status().message().find("key 'body.half_depth_m': -0.01 is outside [0, 1]"),
+            std::string_view::npos)
       << negative.status().message();
 }
 
 TEST(GripperDescription, ErrorsNameTheProblem) {
-  auto bad = parse_gripper("name: x\nc_shape: {r1_m: 0.05, r2_m: 0.04, width_m: 0.02}\nlimits: {max_opening_m: 0.08}\n", "g.yaml");
+  auto bad = parse_gripper("name: x\nc_shape: {r1_m: 0.05, r2_m: 0.04, width_m: 0.02}\nlimits: {max_opening_m: 0.08}\n",
+                           "g.yaml");
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.status().code(), lib::ErrorCode::kInvalidArgument);
   EXPECT_NE(bad.status().message().find("r2_m"), std::string_view::npos);
-  auto wide = parse_gripper("name: x\nc_shape: {r1_m: 0.05, r2_m: 0.07, width_m: 0.02}\nlimits: {max_opening_m: 0.2}\n", "g.yaml");
+  auto wide = parse_gripper("name: x\nc_shape: {r1_m: 0.05, r2_m: 0.07, width_m: 0.02}\nlimits: {max_opening_m: 0.2}\n",
+                            "g.yaml");
   EXPECT_EQ(wide.status().code(), lib::ErrorCode::kInvalidArgument);
   auto missing = parse_gripper("name: x\nc_shape: {r1_m: 0.05, r2_m: 0.07}\nlimits: {max_opening_m: 0.08}\n", "g.yaml");
   EXPECT_NE(missing.status().message().find("width_m"), std::string_view::npos);
@@ -92,13 +96,16 @@ TEST(GraspConfig, DefaultFileLoadsAndValidates) {
   GraspConfig bad;
   bad.normal_k = 1;
   EXPECT_EQ(validate(bad).code(), lib::ErrorCode::kInvalidArgument);
-  auto parsed = parse_grasp_config("gripper_file: lacquey_fetch.yaml\nsearch: {sigma_preference: biggest}\n", "c.yaml", kGrippers);
+  auto parsed = parse_grasp_config("gripper_file: lacquey_fetch.yaml\nsearch: {sigma_preference: biggest}\n", "c.yaml",
+                                   kGrippers);
   EXPECT_NE(parsed.status().message().find("sigma_preference"), std::string_view::npos);
   EXPECT_EQ(c->max_ranked_grasps, 8);
-  auto ranked = parse_grasp_config("gripper_file: lacquey_fetch.yaml\nsearch: {max_ranked_grasps: 3}\n", "c.yaml", kGrippers);
+  auto ranked =
+      parse_grasp_config("gripper_file: lacquey_fetch.yaml\nsearch: {max_ranked_grasps: 3}\n", "c.yaml", kGrippers);
   ASSERT_TRUE(ranked.ok()) << ranked.status().to_string();
   EXPECT_EQ(ranked->max_ranked_grasps, 3);
-  auto zero = parse_grasp_config("gripper_file: lacquey_fetch.yaml\nsearch: {max_ranked_grasps: 0}\n", "c.yaml", kGrippers);
+  auto zero =
+      parse_grasp_config("gripper_file: lacquey_fetch.yaml\nsearch: {max_ranked_grasps: 0}\n", "c.yaml", kGrippers);
   EXPECT_NE(zero.status().message().find("max_ranked_grasps"), std::string_view::npos);
 }
 

@@ -16,7 +16,8 @@ struct Cylinder {
 
   [[nodiscard]] bool contains(const Eigen::Vector3f& p, float margin = 0.f) const {
     const float dx = p.x() - cx, dy = p.y() - cy;
-    return p.z() >= -margin && p.z() <= height_m + margin && dx * dx + dy * dy <= (radius_m + margin) * (radius_m + margin);
+    return p.z() >= -margin && p.z() <= height_m + margin &&
+           dx * dx + dy * dy <= (radius_m + margin) * (radius_m + margin);
   }
   // True when the segment from a to b passes through the cylinder (sampled).
   [[nodiscard]] bool blocks(const Eigen::Vector3f& a, const Eigen::Vector3f& b) const {
@@ -45,8 +46,8 @@ struct Cylinder {
 };
 
 // Points of the cylinder's surface visible from the camera, and the table around it.
-inline std::vector<Eigen::Vector3f> cylinder_scene(const Cylinder& cyl, const Eigen::Vector3f& camera,
-                                                   bool with_table, float step_m = 0.003f) {
+inline std::vector<Eigen::Vector3f> cylinder_scene(const Cylinder& cyl, const Eigen::Vector3f& camera, bool with_table,
+                                                   float step_m = 0.003f) {
   std::vector<Eigen::Vector3f> out;
   for (const Eigen::Vector3f& p : cyl.surface(step_m)) {
     Eigen::Vector3f n(p.x() - cyl.cx, p.y() - cyl.cy, 0.f);

@@ -68,7 +68,9 @@ TEST(AllocationProbe, ThisThreadIgnoresOtherThreadsButAllThreadsSeesThem) {
 }
 
 TEST(AllocationProbe, CountsAlignedAndArrayForms) {
-  struct alignas(64) Wide { char bytes[64]; };
+  struct alignas(64) Wide {
+    char bytes[64];
+  };
   AllocationProbe probe;
   auto w = std::make_unique<Wide>();
   auto a = std::make_unique<int[]>(10);

@@ -91,8 +91,7 @@ TEST(Config, UnknownKeyInsideASection) {
   text += "";
   text.replace(text.find("  max_candidates"), 0, "  speed: 3\n");
   const Status s = parse_text(text, g);
-  EXPECT_NE(std::string(s.message()).find("key 'limits.speed': unknown key"), std::string::npos)
-      << s.to_string();
+  EXPECT_NE(std::string(s.message()).find("key 'limits.speed': unknown key"), std::string::npos) << s.to_string();
 }
 
 TEST(Config, ValidationFailureNamesTheKey) {
@@ -143,7 +142,8 @@ TEST(Config, MissingFileIsNotFoundAndRealFileIsNamed) {
 }
 
 TEST(Config, ListOfMaps) {
-  auto r = ConfigReader::from_string("links:\n  - {name: a, radius_m: 0.1}\n  - {name: b, radius: 0.2}\n", "robot.yaml");
+  auto r =
+      ConfigReader::from_string("links:\n  - {name: a, radius_m: 0.1}\n  - {name: b, radius: 0.2}\n", "robot.yaml");
   ASSERT_TRUE(r.ok());
   std::vector<double> radii;
   r->list("links", [&](ConfigReader& link, std::size_t) {
@@ -258,7 +258,8 @@ TEST(Config, AliasBombIsRefusedByItsNodeCount) {
   auto r = ConfigReader::from_string(text, "bomb.yaml");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), ErrorCode::kCapacityExceeded);
-  EXPECT_NE(std::string(r.status().message()).find("bomb.yaml: more than"), std::string::npos) << r.status().to_string();
+  EXPECT_NE(std::string(r.status().message()).find("bomb.yaml: more than"), std::string::npos)
+      << r.status().to_string();
 }
 
 TEST(Config, DevZeroIsNotARegularFile) {
@@ -280,8 +281,8 @@ TEST(Config, FileOverTheYamlCapIsRefusedBeforeItIsRead) {
   auto r = ConfigReader::from_file(path);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), ErrorCode::kCapacityExceeded);
-  EXPECT_NE(std::string(r.status().message()).find("exceed the 1048576-byte limit (YAML config)"),
-            std::string::npos) << r.status().to_string();
+  EXPECT_NE(std::string(r.status().message()).find("exceed the 1048576-byte limit (YAML config)"), std::string::npos)
+      << r.status().to_string();
   std::filesystem::remove(path);
 }
 

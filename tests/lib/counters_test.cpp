@@ -39,8 +39,12 @@ TEST(Counters, RejectsBadNamesAndOverflow) {
 TEST(Counters, ConcurrentIncrementsAllCount) {
   CounterRegistry registry(2);
   Counter* c = *registry.counter("test: hits");
-  std::thread a([c] { for (int i = 0; i < 10000; ++i) c->increment(); });
-  std::thread b([c] { for (int i = 0; i < 10000; ++i) c->increment(); });
+  std::thread a([c] {
+    for (int i = 0; i < 10000; ++i) c->increment();
+  });
+  std::thread b([c] {
+    for (int i = 0; i < 10000; ++i) c->increment();
+  });
   a.join();
   b.join();
   EXPECT_EQ(c->value(), 20000u);

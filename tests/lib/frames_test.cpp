@@ -39,8 +39,7 @@ TEST(PoseFromQuaternion, ChecksNormAndFiniteness) {
   auto ok = pose_from_position_quaternion(Vector3(1, 2, 3), 0, 0, std::sin(0.5), std::cos(0.5));
   ASSERT_TRUE(ok.ok());
   EXPECT_NEAR(Eigen::AngleAxisd(ok->linear()).angle(), 1.0, 1e-12);
-  EXPECT_EQ(pose_from_position_quaternion(Vector3(0, 0, 0), 0, 0, 0, 2).status().code(),
-            ErrorCode::kInvalidArgument);
+  EXPECT_EQ(pose_from_position_quaternion(Vector3(0, 0, 0), 0, 0, 0, 2).status().code(), ErrorCode::kInvalidArgument);
   EXPECT_EQ(pose_from_position_quaternion(Vector3(0, std::nan(""), 0), 0, 0, 0, 1).status().code(),
             ErrorCode::kInvalidArgument);
 }

@@ -13,8 +13,9 @@ int checked_index(int index, int size) {
 TEST(Invariant, HoldingConditionContinues) { EXPECT_EQ(checked_index(2, 4), 2); }
 
 TEST(InvariantDeathTest, BrokenConditionAbortsNamingFileLineAndCondition) {
-  EXPECT_DEATH(checked_index(4, 4),
-               "invariant_test\\.cpp:[0-9]+: invariant failed: index >= 0 && index < size \\(index inside the buffer\\)");
+  EXPECT_DEATH(
+      checked_index(4, 4),
+      "invariant_test\\.cpp:[0-9]+: invariant failed: index >= 0 && index < size \\(index inside the buffer\\)");
 }
 
 }  // namespace

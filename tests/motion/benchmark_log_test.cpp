@@ -264,10 +264,10 @@ std::vector<std::string> names(const ComparisonResult& r) {
 // The isolated comparison's logs: one per planner and scene, the baseline's experiment named
 // "<scene>_plainFCL"; an experiment that only looks like a suffix stays a scene of its own.
 TEST_F(BenchmarkLogTest, MergesLogsPerSceneWithBaselineSuffixes) {
-  const auto scenes = merge_benchmark_logs({experiment("narrow", {"BiTRRT"}), experiment("long", {"BiTRRT"}),
-                                            experiment("narrow_plainFCL", {"BiTRRT"}),
-                                            experiment("narrow", {"RRTConnect", "EST"}),
-                                            experiment("table_pick", {"RRT"}), experiment("long_plainFCL", {"BiTRRT"})});
+  const auto scenes =
+      merge_benchmark_logs({experiment("narrow", {"BiTRRT"}), experiment("long", {"BiTRRT"}),
+                            experiment("narrow_plainFCL", {"BiTRRT"}), experiment("narrow", {"RRTConnect", "EST"}),
+                            experiment("table_pick", {"RRT"}), experiment("long_plainFCL", {"BiTRRT"})});
   ASSERT_EQ(scenes.size(), 3u);
   EXPECT_EQ(scenes[0].scene, "narrow");
   EXPECT_EQ(names(scenes[0]), (std::vector<std::string>{"BiTRRT", "BiTRRT_plainFCL", "RRTConnect", "EST"}));

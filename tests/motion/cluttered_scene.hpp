@@ -14,14 +14,13 @@
 namespace cgrasp::motion::test {
 
 // Occupied points on the surface of the box [lo, hi], spaced step_m apart.
-inline void insert_box_surface(octomap::OcTree& tree, const Eigen::Vector3d& lo,
-                               const Eigen::Vector3d& hi, double step_m) {
+inline void insert_box_surface(octomap::OcTree& tree, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                               double step_m) {
   for (double x = lo.x(); x <= hi.x() + 1e-9; x += step_m) {
     for (double y = lo.y(); y <= hi.y() + 1e-9; y += step_m) {
       for (double z = lo.z(); z <= hi.z() + 1e-9; z += step_m) {
-        const bool on_surface = x - lo.x() < step_m || hi.x() - x < step_m ||
-                                y - lo.y() < step_m || hi.y() - y < step_m ||
-                                z - lo.z() < step_m || hi.z() - z < step_m;
+        const bool on_surface = x - lo.x() < step_m || hi.x() - x < step_m || y - lo.y() < step_m ||
+                                hi.y() - y < step_m || z - lo.z() < step_m || hi.z() - z < step_m;
         if (on_surface) tree.updateNode(octomap::point3d(float(x), float(y), float(z)), true);
       }
     }

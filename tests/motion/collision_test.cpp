@@ -46,8 +46,7 @@ TEST(Collision, ModelFromYaml) {
     EXPECT_GE(std::abs(ur5.model.bodies[i].link - ur5.model.bodies[j].link), 2);
   }
   EXPECT_FALSE(ur5.model.self_pairs.empty());
-  EXPECT_EQ(CollisionModel::from_yaml(kRobots / "missing.yaml").status().code(),
-            lib::ErrorCode::kNotFound);
+  EXPECT_EQ(CollisionModel::from_yaml(kRobots / "missing.yaml").status().code(), lib::ErrorCode::kNotFound);
 }
 
 // Every point of every body (capsule end caps and their rims, box corners) moves no further
@@ -176,10 +175,10 @@ TEST(Collision, NeverCallsFreeWhatPlainFclCallsColliding) {
     }
     if (!ours.free() && fcl_free) ++ours_only;
   }
-  std::printf("%d states: both free %d, both colliding %d, FCL-only colliding %d, ours-only "
-              "colliding %d; ours by reason: self %d, static %d, octree %d\n",
-              kExactnessStates, both_free, both_colliding, fcl_only, ours_only, by_reason[3],
-              by_reason[4], by_reason[5]);
+  std::printf(
+      "%d states: both free %d, both colliding %d, FCL-only colliding %d, ours-only "
+      "colliding %d; ours by reason: self %d, static %d, octree %d\n",
+      kExactnessStates, both_free, both_colliding, fcl_only, ours_only, by_reason[3], by_reason[4], by_reason[5]);
   EXPECT_EQ(fcl_only, 0);
   // The scene must exercise both answers and every kind of contact.
   EXPECT_GT(both_free, kExactnessStates / 20);
@@ -232,8 +231,8 @@ TEST(Collision, ClearanceGridNeverOverstatesTheDistance) {
     if (tree.isNodeOccupied(*it)) cubes.emplace_back(lib::Vector3(it.getX(), it.getY(), it.getZ()), 0.5 * it.getSize());
   }
   detail::ClearanceGrid grid;
-  ASSERT_TRUE(grid.build(tree, tree.getOccupancyThresLog(), world.occupied_bounds_W.min(), world.occupied_bounds_W.max(),
-                         0.03, 0.25, std::size_t{1} << 21));
+  ASSERT_TRUE(grid.build(tree, tree.getOccupancyThresLog(), world.occupied_bounds_W.min(),
+                         world.occupied_bounds_W.max(), 0.03, 0.25, std::size_t{1} << 21));
   EXPECT_DOUBLE_EQ(grid.cell_m(), 0.04);  // 2 cm leaves: the first power of two >= 3 cm
   const auto true_distance = [&](const lib::Vector3& p) {
     double best = std::numeric_limits<double>::infinity();
@@ -377,8 +376,12 @@ TEST(Collision, ConcurrentChecksAgreeWithSequential) {
   for (std::size_t i = 0; i < states.size(); ++i) expected[i] = checker->is_valid(states[i]);
   std::vector<char> a(states.size()), b(states.size());
   const CollisionChecker& shared = *checker;
-  std::thread t1([&] { for (std::size_t i = 0; i < states.size(); ++i) a[i] = shared.is_valid(states[i]); });
-  std::thread t2([&] { for (std::size_t i = states.size(); i-- > 0;) b[i] = shared.is_valid(states[i]); });
+  std::thread t1([&] {
+    for (std::size_t i = 0; i < states.size(); ++i) a[i] = shared.is_valid(states[i]);
+  });
+  std::thread t2([&] {
+    for (std::size_t i = states.size(); i-- > 0;) b[i] = shared.is_valid(states[i]);
+  });
   t1.join();
   t2.join();
   EXPECT_EQ(a, expected);
@@ -387,8 +390,7 @@ TEST(Collision, ConcurrentChecksAgreeWithSequential) {
 
 TEST(Collision, BadInputAndEmptyWorld) {
   const Ur5 ur5 = load_ur5();
-  auto empty = CollisionChecker::create(ur5.robot, ur5.model,
-                                        std::shared_ptr<const world::OctreeCollisionView>());
+  auto empty = CollisionChecker::create(ur5.robot, ur5.model, std::shared_ptr<const world::OctreeCollisionView>());
   ASSERT_TRUE(empty.ok());
   JointVector q;
   q << 0.0, -1.57, 1.2, -1.2, -1.57, 0.0;  // a home pose, clear of itself
@@ -409,8 +411,7 @@ TEST(Collision, BadInputAndEmptyWorld) {
   lib::Isometry3 X = lib::Isometry3::Identity();
   X.translation().x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(empty->add_static_box(X, lib::Vector3::Ones()).code(), lib::ErrorCode::kInvalidArgument);
-  EXPECT_EQ(empty->add_static_cylinder(lib::Isometry3::Identity(), -1.0, 1.0).code(),
-            lib::ErrorCode::kInvalidArgument);
+  EXPECT_EQ(empty->add_static_cylinder(lib::Isometry3::Identity(), -1.0, 1.0).code(), lib::ErrorCode::kInvalidArgument);
   // An empty octree view collides with nothing.
   auto view = std::make_shared<world::OctreeCollisionView>();
   auto tree = std::make_shared<octomap::OcTree>(0.02);
@@ -521,8 +522,7 @@ TEST(ExactGeometry, CylinderGjkAgreesWithFcl) {
       EXPECT_TRUE(detail::obb_cylinder_overlap(box, cyl)) << "FCL overlaps, ours free";
     }
   }
-  std::printf("capsule-cylinder: %d robust cases, %d overlapping, %d differ from FCL\n", total,
-              overlaps, mismatches);
+  std::printf("capsule-cylinder: %d robust cases, %d overlapping, %d differ from FCL\n", total, overlaps, mismatches);
   EXPECT_EQ(mismatches, 0);
   EXPECT_GT(overlaps, total / 20);
 }

@@ -108,10 +108,11 @@ TEST(Kinematics, Ur5FkIkRoundTripOn20kConfigurations) {
   auto robot = RobotModel::from_yaml(kRobots / "ur5.yaml");
   ASSERT_TRUE(robot.ok()) << robot.status().to_string();
   const Stats s = run_fk_ik(*robot, 20000, 1);
-  std::printf("ur5: %d configurations, %.2f solutions each, worst %.3g m %.3g rad, original found "
-              "%d (worst joint distance %.3g rad)\n",
-              s.configurations, double(s.solutions) / s.configurations, s.worst_position_m,
-              s.worst_rotation_rad, s.original_found, s.worst_original_rad);
+  std::printf(
+      "ur5: %d configurations, %.2f solutions each, worst %.3g m %.3g rad, original found "
+      "%d (worst joint distance %.3g rad)\n",
+      s.configurations, double(s.solutions) / s.configurations, s.worst_position_m, s.worst_rotation_rad,
+      s.original_found, s.worst_original_rad);
   EXPECT_LE(s.worst_position_m, 1e-9);
   EXPECT_LE(s.worst_rotation_rad, 1e-9);
   EXPECT_EQ(s.original_found, s.configurations);
@@ -233,11 +234,13 @@ TEST(Kinematics, BadYamlIsATypedError) {
   const auto tmp = std::filesystem::temp_directory_path() / "cgrasp_bad_robot.yaml";
   {
     std::FILE* f = std::fopen(tmp.c_str(), "w");
-    std::fputs("name: x\ndh: {d1_m: 0.1, a2_m: 0.0, a3_m: -0.3, d4_m: 0.1, d5_m: 0.1, d6_m: 0.1}\n"
-               "joints:\n  position_min_rad: [-1, -1, -1, -1, -1, -1]\n"
-               "  position_max_rad: [1, 1, 1, 1, 1, 1]\n"
-               "  velocity_max_rad_s: [1, 1, 1, 1, 1, 1]\n"
-               "  acceleration_max_rad_s2: [1, 1, 1, 1, 1, 1]\n", f);
+    std::fputs(
+        "name: x\ndh: {d1_m: 0.1, a2_m: 0.0, a3_m: -0.3, d4_m: 0.1, d5_m: 0.1, d6_m: 0.1}\n"
+        "joints:\n  position_min_rad: [-1, -1, -1, -1, -1, -1]\n"
+        "  position_max_rad: [1, 1, 1, 1, 1, 1]\n"
+        "  velocity_max_rad_s: [1, 1, 1, 1, 1, 1]\n"
+        "  acceleration_max_rad_s2: [1, 1, 1, 1, 1, 1]\n",
+        f);
     std::fclose(f);
   }
   auto bad = RobotModel::from_yaml(tmp);
@@ -283,8 +286,8 @@ TEST(Kinematics, UrdfChainMatchesAnalyticIk) {
     }
     found += closest < 1e-5 ? 1 : 0;
   }
-  std::printf("urdf: worst %.3g m %.3g rad against the URDF chain, original found %d/%d\n", worst_p,
-              worst_r, found, kSamples);
+  std::printf("urdf: worst %.3g m %.3g rad against the URDF chain, original found %d/%d\n", worst_p, worst_r, found,
+              kSamples);
   EXPECT_LE(worst_p, 1e-6);
   EXPECT_LE(worst_r, 1e-6);
   EXPECT_EQ(found, kSamples);
@@ -294,13 +297,16 @@ TEST(Kinematics, UrdfChainMatchesAnalyticIk) {
 // every revolute joint's limits given as lower/upper and the wrist_2 joint's parent link.
 std::string ur5_urdf(const std::string& lower, const std::string& upper,
                      const std::string& wrist_2_parent = "wrist_1_link") {
-  struct J { const char *name, *parent, *child, *xyz, *rpy, *axis; };
-  const J joints[] = {{"shoulder_pan_joint", "base_link", "shoulder_link", "0 0 0.089159", "0 0 0", "0 0 1"},
-                      {"shoulder_lift_joint", "shoulder_link", "upper_arm_link", "0 0.13585 0", "0 1.570796 0", "0 1 0"},
-                      {"elbow_joint", "upper_arm_link", "forearm_link", "0 -0.1197 0.425", "0 0 0", "0 1 0"},
-                      {"wrist_1_joint", "forearm_link", "wrist_1_link", "0 0 0.39225", "0 1.570796 0", "0 1 0"},
-                      {"wrist_2_joint", wrist_2_parent.c_str(), "wrist_2_link", "0 0.093 0", "0 0 0", "0 0 1"},
-                      {"wrist_3_joint", "wrist_2_link", "wrist_3_link", "0 0 0.09465", "0 0 0", "0 1 0"}};
+  struct J {
+    const char *name, *parent, *child, *xyz, *rpy, *axis;
+  };
+  const J joints[] = {
+      {"shoulder_pan_joint", "base_link", "shoulder_link", "0 0 0.089159", "0 0 0", "0 0 1"},
+      {"shoulder_lift_joint", "shoulder_link", "upper_arm_link", "0 0.13585 0", "0 1.570796 0", "0 1 0"},
+      {"elbow_joint", "upper_arm_link", "forearm_link", "0 -0.1197 0.425", "0 0 0", "0 1 0"},
+      {"wrist_1_joint", "forearm_link", "wrist_1_link", "0 0 0.39225", "0 1.570796 0", "0 1 0"},
+      {"wrist_2_joint", wrist_2_parent.c_str(), "wrist_2_link", "0 0.093 0", "0 0 0", "0 0 1"},
+      {"wrist_3_joint", "wrist_2_link", "wrist_3_link", "0 0 0.09465", "0 0 0", "0 1 0"}};
   std::string x = "<robot name=\"ur5\">\n";
   for (const char* link : {"base_link", "shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link",
                            "wrist_2_link", "wrist_3_link", "tool0"}) {
@@ -309,7 +315,8 @@ std::string ur5_urdf(const std::string& lower, const std::string& upper,
   for (const J& j : joints) {
     x += std::string("<joint name=\"") + j.name + "\" type=\"revolute\"><parent link=\"" + j.parent +
          "\"/><child link=\"" + j.child + "\"/><origin xyz=\"" + j.xyz + "\" rpy=\"" + j.rpy + "\"/><axis xyz=\"" +
-         j.axis + "\"/><limit lower=\"" + lower + "\" upper=\"" + upper + "\" effort=\"150\" velocity=\"3.15\"/></joint>\n";
+         j.axis + "\"/><limit lower=\"" + lower + "\" upper=\"" + upper +
+         "\" effort=\"150\" velocity=\"3.15\"/></joint>\n";
   }
   x += "<joint name=\"tool0_joint\" type=\"fixed\"><parent link=\"wrist_3_link\"/><child link=\"tool0\"/>"
        "<origin xyz=\"0 0.0823 0\" rpy=\"-1.570796 0 0\"/></joint>\n</robot>\n";
@@ -332,7 +339,8 @@ TEST(Kinematics, UrdfJointLimitsOf1e300AreNamedWithTheUrdf) {
   auto chain = UrdfChain::parse(ur5_urdf("-1e300", "1e300"), "ur5.urdf", "base_link", "tool0");
   ASSERT_EQ(chain.status().code(), lib::ErrorCode::kInvalidArgument);
   const std::string message(chain.status().message());
-  EXPECT_EQ(message.rfind("URDF ur5.urdf: joint 0: position range [-1e+300, 1e+300] rad is empty or outside [-12.56", 0), 0u)
+  EXPECT_EQ(
+      message.rfind("URDF ur5.urdf: joint 0: position range [-1e+300, 1e+300] rad is empty or outside [-12.56", 0), 0u)
       << message;
   EXPECT_EQ(message.find("segment_length_rad"), std::string::npos) << message;
 }
@@ -348,12 +356,9 @@ TEST(Kinematics, FuzzUrdfLoopAboveTheTipIsRefusedNotWalkedForever) {
 
 TEST(Kinematics, UrdfBadInputIsATypedError) {
   CGRASP_REQUIRE_DATA(urdf, "mbm_ur5/ur5_robotiq85.urdf");
-  EXPECT_EQ(RobotModel::from_urdf(urdf, "base_link", "no_link").status().code(),
-            lib::ErrorCode::kNotFound);
-  EXPECT_EQ(RobotModel::from_urdf(urdf, "base_link", "forearm_link").status().code(),
-            lib::ErrorCode::kInvalidArgument);
-  EXPECT_EQ(RobotModel::from_urdf("/nonexistent.urdf", "a", "b").status().code(),
-            lib::ErrorCode::kNotFound);
+  EXPECT_EQ(RobotModel::from_urdf(urdf, "base_link", "no_link").status().code(), lib::ErrorCode::kNotFound);
+  EXPECT_EQ(RobotModel::from_urdf(urdf, "base_link", "forearm_link").status().code(), lib::ErrorCode::kInvalidArgument);
+  EXPECT_EQ(RobotModel::from_urdf("/nonexistent.urdf", "a", "b").status().code(), lib::ErrorCode::kNotFound);
 }
 
 }  // namespace

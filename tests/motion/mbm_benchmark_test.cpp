@@ -89,7 +89,7 @@ TEST(MbmBenchmark, InvalidProblemsNameVoxelsOrModel) {
   const std::vector<MbmProblem>* problems = family(table);
   ASSERT_NE(problems, nullptr);
   MbmRunConfig config;
-  config.open_fingers = false;          // mbm->model has them already
+  config.open_fingers = false;  // mbm->model has them already
   config.voxel = true;
   config.scene.voxel_m = 0.01;
   config.scene.clearance_cell_m = 0.0;  // validity only: no clearance grid

@@ -288,7 +288,8 @@ struct SegmentAgreement {
 // 2000 random segments checked by a planner that proves stretches free and by the stepwise
 // one: every segment the first accepts must be free of the wall at 0.001 rad. With
 // free_starts_only, segments starting on the grown wall are skipped.
-SegmentAgreement compare_segments(const Planner& proving, const Planner& stepwise, std::uint64_t seed, bool free_starts_only) {
+SegmentAgreement compare_segments(const Planner& proving, const Planner& stepwise, std::uint64_t seed,
+                                  bool free_starts_only) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
   SegmentAgreement out;
@@ -473,7 +474,8 @@ TEST_F(PlannerTest, EveryRegisteredPlannerRunsAndMoveItsSolve) {
     }
     if (result.ok()) {
       EXPECT_EQ(result->path.back(), at(1.0)) << name;
-      expect_path_free(result->path, [](const JointVector& q) { return q.norm() > 0.3; }, 0.001);
+      expect_path_free(
+          result->path, [](const JointVector& q) { return q.norm() > 0.3; }, 0.001);
     } else if (in_moveit) {
       ADD_FAILURE() << name << ": " << result.status().to_string();
     } else {  // e.g. SST, made for kinodynamic planning, often ends approximate: a typed error

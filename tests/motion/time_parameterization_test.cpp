@@ -33,8 +33,8 @@ double distance_to_path(const JointPath& path, const JointVector& q) {
   return best;
 }
 
-void expect_within_limits(const Trajectory& traj, const JointPath& path, const JointLimits& limits,
-                          double v_scale, double a_scale) {
+void expect_within_limits(const Trajectory& traj, const JointPath& path, const JointLimits& limits, double v_scale,
+                          double a_scale) {
   constexpr double kTol = 1e-9;
   const JointVector v_max = limits.velocity_max_rad_s * v_scale;
   const JointVector a_max = limits.acceleration_max_rad_s2 * a_scale;
@@ -146,8 +146,7 @@ TEST(TimeParameterization, BadInputIsATypedError) {
   JointVector far = q;
   far[2] = 7.0;
   EXPECT_EQ(time_parameterize({q, far}, limits).status().code(), lib::ErrorCode::kOutOfRange);
-  EXPECT_EQ(time_parameterize({q, q}, limits, {.period_s = 0.0}).status().code(),
-            lib::ErrorCode::kInvalidArgument);
+  EXPECT_EQ(time_parameterize({q, q}, limits, {.period_s = 0.0}).status().code(), lib::ErrorCode::kInvalidArgument);
   EXPECT_EQ(time_parameterize({q, q}, limits, {.velocity_scaling = 1.5}).status().code(),
             lib::ErrorCode::kInvalidArgument);
   JointVector b = q;

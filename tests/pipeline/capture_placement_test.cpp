@@ -33,7 +33,8 @@ hal::PcdCloud capture(const lib::Isometry3& X_FS, const lib::Vector3& viewpoint_
 
 lib::Isometry3 tilted_capture_frame() {
   lib::Isometry3 X = lib::Isometry3::Identity();
-  X.linear() = (Eigen::AngleAxisd(0.6, lib::Vector3::UnitX()) * Eigen::AngleAxisd(-1.1, lib::Vector3::UnitZ())).toRotationMatrix();
+  X.linear() = (Eigen::AngleAxisd(0.6, lib::Vector3::UnitX()) * Eigen::AngleAxisd(-1.1, lib::Vector3::UnitZ()))
+                   .toRotationMatrix();
   X.translation() = lib::Vector3(0.3, -0.2, 1.1);
   return X;
 }

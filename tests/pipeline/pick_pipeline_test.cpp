@@ -7,9 +7,9 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <vector>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "cgrasp/motion/collision_checker.hpp"
 #include "cgrasp/pipeline/sim_cell.hpp"
@@ -19,9 +19,7 @@
 namespace cgrasp::pipeline {
 namespace {
 
-std::filesystem::path cell_file() {
-  return std::filesystem::path(CGRASP_SOURCE_DIR) / "pipeline/config/sim_cell.yaml";
-}
+std::filesystem::path cell_file() { return std::filesystem::path(CGRASP_SOURCE_DIR) / "pipeline/config/sim_cell.yaml"; }
 
 // The cell file with its compute budgets relaxed: these tests check behaviour, and the machines
 // running them are shared (the budgets' speed is measured by tests/bench/pipeline).
@@ -185,9 +183,11 @@ TEST(PickPipeline, TransitAvoidsTheObjectAndOnlyTheApproachEntersIt) {
   ASSERT_TRUE(model.ok());
   const world::WorldModel& world = (*cell)->world();
   auto transit = motion::CollisionChecker::create(
-      *robot, *model, std::make_shared<const world::OctreeCollisionView>(world.collision_view(world::TargetInView::kObstacle)));
+      *robot, *model,
+      std::make_shared<const world::OctreeCollisionView>(world.collision_view(world::TargetInView::kObstacle)));
   auto approach = motion::CollisionChecker::create(
-      *robot, *model, std::make_shared<const world::OctreeCollisionView>(world.collision_view(world::TargetInView::kLeftOut)));
+      *robot, *model,
+      std::make_shared<const world::OctreeCollisionView>(world.collision_view(world::TargetInView::kLeftOut)));
   ASSERT_TRUE(transit.ok() && approach.ok());
   // Densely, 200 states per segment: every transit state free of the object, the grasp state
   // (inside the object's box) free only without it.
@@ -208,9 +208,9 @@ TEST(PickPipeline, TransitAvoidsTheObjectAndOnlyTheApproachEntersIt) {
 }
 
 // A clutter scene end to end: seed 2004 holds a bottle, a wine glass, a box and a mug (the
-// bench's clutter seeds start at 2000; this one picks the wine glass). The fingers close on exactly one of them, the gripper holds it after the lift, and
-// judged against the scene's truth the transit met no object and the approach and lift only
-// the one held, while the grasp state does hold it (the check sees what the fingers enclose).
+// bench's clutter seeds start at 2000; this one picks the wine glass). The fingers close on exactly one of them, the
+// gripper holds it after the lift, and judged against the scene's truth the transit met no object and the approach and
+// lift only the one held, while the grasp state does hold it (the check sees what the fingers enclose).
 TEST(PickPipeline, ClutterScenePicksOneOfItsObjectsWithoutMeetingTheOthers) {
   auto config = test_config();
   ASSERT_TRUE(config.ok()) << config.status().to_string();
@@ -324,7 +324,8 @@ TEST(PickPipeline, BadCellFileNamesFileAndKey) {
   }
   auto config = load_sim_cell_config(path);
   ASSERT_FALSE(config.ok());
-  EXPECT_NE(std::string(config.status().message()).find("home_q_rad"), std::string::npos) << config.status().to_string();
+  EXPECT_NE(std::string(config.status().message()).find("home_q_rad"), std::string::npos)
+      << config.status().to_string();
   std::filesystem::remove(path);
 }
 

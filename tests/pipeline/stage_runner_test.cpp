@@ -29,9 +29,8 @@ TEST(StageRunner, RecordsEveryStageInOrder) {
 TEST(StageRunner, FailureStopsAndLaterStagesAreSkipped) {
   StageRunner runner(OverrunPolicy::kKeepBestSoFar);
   bool later_ran = false;
-  const lib::Status s = runner.run("plan", 50.0, [](const lib::Budget&) {
-    return lib::Status(lib::ErrorCode::kNoSolution, "no path");
-  });
+  const lib::Status s =
+      runner.run("plan", 50.0, [](const lib::Budget&) { return lib::Status(lib::ErrorCode::kNoSolution, "no path"); });
   EXPECT_EQ(s.code(), lib::ErrorCode::kNoSolution);
   EXPECT_TRUE(runner.stopped());
   const lib::Status skipped = runner.run("execute", 50.0, [&](const lib::Budget&) {
@@ -70,10 +69,13 @@ TEST(StageRunner, OverrunIsReportedButKeptUnderKeepBestSoFar) {
 TEST(StageRunner, StageSeesItsBudget) {
   StageRunner runner(OverrunPolicy::kAbort);
   lib::Nanoseconds seen{};
-  EXPECT_TRUE(runner.run("integrate", 33.0, [&](const lib::Budget& b) {
-    seen = b.allowed();
-    return lib::Status::ok_status();
-  }).ok());
+  EXPECT_TRUE(runner
+                  .run("integrate", 33.0,
+                       [&](const lib::Budget& b) {
+                         seen = b.allowed();
+                         return lib::Status::ok_status();
+                       })
+                  .ok());
   EXPECT_EQ(std::chrono::duration_cast<std::chrono::microseconds>(seen).count(), 33000);
 }
 
@@ -81,11 +83,14 @@ TEST(StageRunner, CountsAllocationsWithACounter) {
   lib::AllocationProbe probe(lib::AllocationProbe::Scope::kAllThreads);
   StageRunner runner(OverrunPolicy::kAbort, {}, [&probe] { return probe.allocations(); });
   EXPECT_TRUE(runner.allocations_counted());
-  EXPECT_TRUE(runner.run("allocates", 100.0, [](const lib::Budget&) {
-    auto p = std::make_unique<std::array<char, 256>>();
-    asm volatile("" : : "r"(p.get()) : "memory");
-    return lib::Status::ok_status();
-  }).ok());
+  EXPECT_TRUE(runner
+                  .run("allocates", 100.0,
+                       [](const lib::Budget&) {
+                         auto p = std::make_unique<std::array<char, 256>>();
+                         asm volatile("" : : "r"(p.get()) : "memory");
+                         return lib::Status::ok_status();
+                       })
+                  .ok());
   EXPECT_TRUE(runner.run("quiet", 100.0, ok_stage).ok());
   EXPECT_GE(runner.records()[0].allocations, 1u);
   EXPECT_EQ(runner.records()[1].allocations, 0u);

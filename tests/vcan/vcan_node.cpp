@@ -68,13 +68,19 @@ int main(int argc, char** argv) {
   cgrasp::firmware_bridge::firmware::GripperNodeConfig config;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
-    if (key == "--bus") bus_name = argv[i + 1];
-    else if (key == "--node-id") node_id = std::atoi(argv[i + 1]);
-    else if (key == "--object-width") object_width_m = std::atof(argv[i + 1]);
-    else if (key == "--drop-every") drop_every = static_cast<unsigned>(std::atoi(argv[i + 1]));
+    if (key == "--bus")
+      bus_name = argv[i + 1];
+    else if (key == "--node-id")
+      node_id = std::atoi(argv[i + 1]);
+    else if (key == "--object-width")
+      object_width_m = std::atof(argv[i + 1]);
+    else if (key == "--drop-every")
+      drop_every = static_cast<unsigned>(std::atoi(argv[i + 1]));
     // A node that reports someone else's identity (the vcan suite's foreign scenario).
-    else if (key == "--device-type") config.identity.device_type = static_cast<std::uint32_t>(std::strtoul(argv[i + 1], nullptr, 0));
-    else if (key == "--product-code") config.identity.product_code = static_cast<std::uint32_t>(std::strtoul(argv[i + 1], nullptr, 0));
+    else if (key == "--device-type")
+      config.identity.device_type = static_cast<std::uint32_t>(std::strtoul(argv[i + 1], nullptr, 0));
+    else if (key == "--product-code")
+      config.identity.product_code = static_cast<std::uint32_t>(std::strtoul(argv[i + 1], nullptr, 0));
   }
   ::signal(SIGTERM, on_signal);
   ::signal(SIGINT, on_signal);

@@ -35,8 +35,8 @@ std::string g_bus = "vcan0";
 std::string g_node = "/bin/vcan_node";
 
 pid_t start_node(const char* object_width, const char* drop_every = "0") {
-  const char* argv[] = {g_node.c_str(), "--bus", g_bus.c_str(), "--object-width", object_width,
-                        "--drop-every", drop_every, nullptr};
+  const char* argv[] = {g_node.c_str(), "--bus",        g_bus.c_str(), "--object-width",
+                        object_width,   "--drop-every", drop_every,    nullptr};
   return cgrasp::vcan::spawn(argv);
 }
 
@@ -58,7 +58,8 @@ void raw_send(int fd, std::uint32_t can_id, std::uint8_t len, std::initializer_l
   f.can_id = can_id;
   f.len = len;
   std::size_t i = 0;
-  for (std::uint8_t b : bytes) if (i < 8) f.data[i++] = b;
+  for (std::uint8_t b : bytes)
+    if (i < 8) f.data[i++] = b;
   if (::write(fd, &f, sizeof(f)) != sizeof(f)) std::perror("raw write");
 }
 
@@ -79,12 +80,17 @@ struct Rig {
   cgrasp::firmware_bridge::GripperDriverConfig config = suite_config();
   GripperDriver driver{bus, config};
   bool ready(int timeout_ms = 5000) {
-    return drive_until(driver, bus, [&] { return driver.phase() == DriverPhase::kReady; }, timeout_ms);
+    return drive_until(
+        driver, bus, [&] { return driver.phase() == DriverPhase::kReady; }, timeout_ms);
   }
   bool done(int timeout_ms = 5000) {
-    return drive_until(driver, bus, [&] { return driver.status().motion_done; }, timeout_ms);
+    return drive_until(
+        driver, bus, [&] { return driver.status().motion_done; }, timeout_ms);
   }
-  void idle(int ms) { (void)drive_until(driver, bus, [] { return false; }, ms); }
+  void idle(int ms) {
+    (void)drive_until(
+        driver, bus, [] { return false; }, ms);
+  }
 };
 
 bool bring_up(Rig& rig) {
@@ -110,8 +116,8 @@ void cycle(Rig& rig, double object_m, const char* label) {
   check(s.object_detected && std::abs(s.width_m - object_m) < 1e-4 && s.force_n > 13.5,
         "%s: stalled on the %.3f m object with force >= 90%% of 15 N", label, object_m);
   check(rig.driver.open().ok() && rig.done(), "%s: open again", label);
-  check(!rig.driver.status().object_detected && std::abs(rig.driver.status().width_m - 0.085) < 1e-4,
-        "%s: released", label);
+  check(!rig.driver.status().object_detected && std::abs(rig.driver.status().width_m - 0.085) < 1e-4, "%s: released",
+        label);
 }
 
 int scenario_cycle() {
@@ -152,7 +158,9 @@ int scenario_flood() {
     const auto t0 = cgrasp::lib::SteadyClock::now();
     std::uint64_t flood_frames = 0;
     can_frame fr{};
-    auto count = [&] { while (::recv(counter, &fr, sizeof(fr), MSG_DONTWAIT) == sizeof(fr)) ++flood_frames; };
+    auto count = [&] {
+      while (::recv(counter, &fr, sizeof(fr), MSG_DONTWAIT) == sizeof(fr)) ++flood_frames;
+    };
     rig.idle(300);
     count();
     cycle(rig, 0.04, "flood");
@@ -160,7 +168,8 @@ int scenario_flood() {
     const double seconds = cgrasp::lib::to_ms(cgrasp::lib::SteadyClock::now() - t0) / 1000.0;
     std::printf("COUNTERS flood cangen_frames=%llu over %.2f s = %.0f frames/s\n",
                 static_cast<unsigned long long>(flood_frames), seconds, flood_frames / seconds);
-    check(flood_frames > 1000, "flood: the bus carried the flood (%llu frames)", static_cast<unsigned long long>(flood_frames));
+    check(flood_frames > 1000, "flood: the bus carried the flood (%llu frames)",
+          static_cast<unsigned long long>(flood_frames));
     ::close(counter);
     check(rig.driver.counters().heartbeat_losses == 0, "flood: no heartbeat lost (%u)",
           rig.driver.counters().heartbeat_losses);
@@ -179,17 +188,19 @@ int scenario_restart() {
   Rig rig;
   if (bring_up(rig)) {
     check(rig.driver.close(20.0).ok(), "restart: close issued");
-    const bool moving = drive_until(rig.driver, rig.bus, [&] {
-      return rig.driver.status().command_acknowledged && rig.driver.status().width_m < 0.07;
-    }, 3000);
+    const bool moving = drive_until(
+        rig.driver, rig.bus,
+        [&] { return rig.driver.status().command_acknowledged && rig.driver.status().width_m < 0.07; }, 3000);
     check(moving, "restart: closing (width %.4f m)", rig.driver.status().width_m);
     cgrasp::vcan::stop(node, SIGKILL);  // mid-close
     const auto killed = cgrasp::lib::SteadyClock::now();
-    const bool fault = drive_until(rig.driver, rig.bus, [&] { return rig.driver.status().fault; }, 2000);
+    const bool fault = drive_until(
+        rig.driver, rig.bus, [&] { return rig.driver.status().fault; }, 2000);
     const double fault_ms = cgrasp::lib::to_ms(cgrasp::lib::SteadyClock::now() - killed);
     check(fault && rig.driver.status().fault_reason == GripperFault::kHeartbeatLost,
           "restart: heartbeat_lost reported %.1f ms after the kill", fault_ms);
-    check(fault_ms <= 3 * kHeartbeatMs + 50.0, "restart: within three heartbeat periods (+50 ms guest scheduling slack)");
+    check(fault_ms <= 3 * kHeartbeatMs + 50.0,
+          "restart: within three heartbeat periods (+50 ms guest scheduling slack)");
     check(!rig.driver.status().ready && rig.driver.close(20.0).code() == cgrasp::lib::ErrorCode::kFailedPrecondition,
           "restart: commands refused while faulted");
     node = start_node("0.03");
@@ -216,7 +227,10 @@ int scenario_bad_frames() {
         rig.idle(2);
         can_frame fr{};
         while (::recv(fd, &fr, sizeof(fr), MSG_DONTWAIT) == sizeof(fr)) {
-          if (fr.can_id == id) { *out = fr; return true; }
+          if (fr.can_id == id) {
+            *out = fr;
+            return true;
+          }
         }
       }
       return false;
@@ -224,11 +238,15 @@ int scenario_bad_frames() {
     can_frame reply{};
     // Unknown object: SDO abort 0x06020000 from the node (the user SDO channel of the driver).
     check(rig.driver.start_user_upload(0x2FFF, 0).ok(), "bad_frames: SDO upload of 0x2FFF sent");
-    drive_until(rig.driver, rig.bus, [&] { return rig.driver.user_sdo_state() != cgrasp::firmware_bridge::SdoClient::State::kBusy; }, 1000);
+    drive_until(
+        rig.driver, rig.bus,
+        [&] { return rig.driver.user_sdo_state() != cgrasp::firmware_bridge::SdoClient::State::kBusy; }, 1000);
     check(rig.driver.user_sdo_state() == cgrasp::firmware_bridge::SdoClient::State::kAborted &&
-          rig.driver.user_sdo_abort() == 0x06020000, "bad_frames: abort 0x%08X (want 0x06020000)", rig.driver.user_sdo_abort());
+              rig.driver.user_sdo_abort() == 0x06020000,
+          "bad_frames: abort 0x%08X (want 0x06020000)", rig.driver.user_sdo_abort());
     // An SDO request with DLC 4: ignored (no answer), the node lives on.
-    while (::recv(fd, &reply, sizeof(reply), MSG_DONTWAIT) == sizeof(reply)) {}  // the abort above
+    while (::recv(fd, &reply, sizeof(reply), MSG_DONTWAIT) == sizeof(reply)) {
+    }  // the abort above
     raw_send(fd, 0x610, 4, {0x40, 0x00, 0x10, 0x00});
     check(!read_reply(0x590, &reply, 300), "bad_frames: SDO with DLC 4 gets no answer");
     // An RPDO with DLC 2: EMCY 0x8210, not processed.
@@ -260,8 +278,10 @@ int scenario_bus_off() {
     // controller driver would deliver (CAN_ERR_BUSOFF, later CAN_ERR_RESTARTED).
     const int fd = raw_socket();
     raw_send(fd, CAN_ERR_FLAG | CAN_ERR_BUSOFF, 8, {});
-    const bool off = drive_until(rig.driver, rig.bus, [&] { return rig.driver.phase() == DriverPhase::kBusOff; }, 1000);
-    check(off && rig.driver.status().fault_reason == GripperFault::kBusOff, "bus_off: driver in bus_off, fault bus_off");
+    const bool off = drive_until(
+        rig.driver, rig.bus, [&] { return rig.driver.phase() == DriverPhase::kBusOff; }, 1000);
+    check(off && rig.driver.status().fault_reason == GripperFault::kBusOff,
+          "bus_off: driver in bus_off, fault bus_off");
     const auto tx = rig.bus.stats().tx_frames;
     rig.idle(300);
     check(rig.bus.stats().tx_frames == tx, "bus_off: nothing transmitted while bus-off");
@@ -270,7 +290,8 @@ int scenario_bus_off() {
     check(!rig.driver.status().fault && rig.driver.status().recoveries == 1, "bus_off: fault cleared, 1 recovery");
     raw_send(fd, CAN_ERR_FLAG | CAN_ERR_CRTL | CAN_ERR_CNT, 8, {0, CAN_ERR_CRTL_TX_PASSIVE, 0, 0, 0, 0, 130, 0});
     rig.idle(100);
-    check(rig.bus.bus_state() == cgrasp::hal::can::CanBusState::kErrorPassive && rig.driver.phase() == DriverPhase::kReady,
+    check(rig.bus.bus_state() == cgrasp::hal::can::CanBusState::kErrorPassive &&
+              rig.driver.phase() == DriverPhase::kReady,
           "bus_off: error passive decoded, driver keeps working");
     ::close(fd);
   }
@@ -290,7 +311,8 @@ int scenario_foreign() {
     const char* reason;
   };
   const Case cases[] = {
-      {"--device-type", "0x000F0191", "gripper node 16: 0x1000 device type 0x000F0191 is not CiA 402 (low word 0x0192)"},
+      {"--device-type", "0x000F0191",
+       "gripper node 16: 0x1000 device type 0x000F0191 is not CiA 402 (low word 0x0192)"},
       {"--product-code", "0x12345678", "gripper node 16: 0x1018:2 product code 0x12345678, expected 0x43475250"},
   };
   for (const Case& c : cases) {
@@ -300,12 +322,13 @@ int scenario_foreign() {
     cgrasp::lib::Status s = rig.driver.configure();
     if (s.ok()) s = rig.driver.activate();
     check(s.ok(), "foreign %s: driver activates", c.option);
-    const bool refused =
-        drive_until(rig.driver, rig.bus, [&] { return rig.driver.phase() == DriverPhase::kRefused; }, 5000);
+    const bool refused = drive_until(
+        rig.driver, rig.bus, [&] { return rig.driver.phase() == DriverPhase::kRefused; }, 5000);
     const std::string reason(rig.driver.boot_error().message());
     std::printf("REFUSED %s: %s\n", c.option, reason.c_str());
     check(refused && rig.driver.status().fault_reason == cgrasp::hal::GripperFault::kWrongDevice,
-          "foreign %s: refused as wrong_device (phase %s)", c.option, std::string(to_string(rig.driver.phase())).c_str());
+          "foreign %s: refused as wrong_device (phase %s)", c.option,
+          std::string(to_string(rig.driver.phase())).c_str());
     check(reason == c.reason, "foreign %s: the reason names the object, the value read and expected", c.option);
     rig.idle(1000);
     check(rig.driver.phase() == DriverPhase::kRefused && rig.driver.counters().identity_mismatches == 3,
@@ -317,7 +340,8 @@ int scenario_foreign() {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: vcan_suite <cycle|drops|flood|restart|bad_frames|bus_off|foreign> [--bus B] [--node PATH]\n");
+    std::fprintf(stderr,
+                 "usage: vcan_suite <cycle|drops|flood|restart|bad_frames|bus_off|foreign> [--bus B] [--node PATH]\n");
     return 2;
   }
   for (int i = 2; i + 1 < argc; i += 2) {
@@ -327,13 +351,20 @@ int main(int argc, char** argv) {
   ::signal(SIGPIPE, SIG_IGN);
   const std::string s = argv[1];
   int rc = 2;
-  if (s == "cycle") rc = scenario_cycle();
-  else if (s == "drops") rc = scenario_drops();
-  else if (s == "flood") rc = scenario_flood();
-  else if (s == "restart") rc = scenario_restart();
-  else if (s == "bad_frames") rc = scenario_bad_frames();
-  else if (s == "bus_off") rc = scenario_bus_off();
-  else if (s == "foreign") rc = scenario_foreign();
+  if (s == "cycle")
+    rc = scenario_cycle();
+  else if (s == "drops")
+    rc = scenario_drops();
+  else if (s == "flood")
+    rc = scenario_flood();
+  else if (s == "restart")
+    rc = scenario_restart();
+  else if (s == "bad_frames")
+    rc = scenario_bad_frames();
+  else if (s == "bus_off")
+    rc = scenario_bus_off();
+  else if (s == "foreign")
+    rc = scenario_foreign();
   std::printf("SCENARIO %s %s\n", s.c_str(), rc == 0 ? "PASS" : "FAIL");
   return rc;
 }

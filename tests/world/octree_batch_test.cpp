@@ -25,7 +25,8 @@ std::vector<Update> make_frame(std::mt19937& rng, unsigned base) {
   for (unsigned x = 0; x < 24; ++x) {
     for (unsigned y = 0; y < 16; ++y) {
       for (unsigned z = 0; z < 8; ++z) {
-        const octomap::OcTreeKey k(octomap::key_type(base + x), octomap::key_type(base + y), octomap::key_type(base + z));
+        const octomap::OcTreeKey k(octomap::key_type(base + x), octomap::key_type(base + y),
+                                   octomap::key_type(base + z));
         const int c = coin(rng);
         if (c == 0) continue;  // untouched this frame
         updates.push_back({morton_encode(k), k, c == 1});
@@ -40,7 +41,8 @@ void expect_same_values(const octomap::OcTree& a, const octomap::OcTree& b, unsi
   for (unsigned x = 0; x < 32; ++x) {
     for (unsigned y = 0; y < 32; ++y) {
       for (unsigned z = 0; z < 16; ++z) {
-        const octomap::OcTreeKey k(octomap::key_type(base + x), octomap::key_type(base + y), octomap::key_type(base + z));
+        const octomap::OcTreeKey k(octomap::key_type(base + x), octomap::key_type(base + y),
+                                   octomap::key_type(base + z));
         const octomap::OcTreeNode* na = a.search(k);
         const octomap::OcTreeNode* nb = b.search(k);
         ASSERT_EQ(na == nullptr, nb == nullptr) << x << " " << y << " " << z;
@@ -108,7 +110,8 @@ TEST(OctreeBatch, PredictsExpansionOfPrunedLeaves) {
   for (unsigned x = 0; x < 8; ++x)
     for (unsigned y = 0; y < 8; ++y)
       for (unsigned z = 0; z < 8; ++z) {
-        const octomap::OcTreeKey k(octomap::key_type(32768 + x), octomap::key_type(32768 + y), octomap::key_type(32768 + z));
+        const octomap::OcTreeKey k(octomap::key_type(32768 + x), octomap::key_type(32768 + y),
+                                   octomap::key_type(32768 + z));
         block.push_back({morton_encode(k), k, false});
       }
   std::sort(block.begin(), block.end(), [](const Update& a, const Update& b) { return a.morton < b.morton; });

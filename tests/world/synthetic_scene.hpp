@@ -44,7 +44,8 @@ struct SyntheticScene {
         const lib::Vector3 d_W = R * d_C;
         double t_hit = std::numeric_limits<double>::infinity();
         const lib::Vector3 oc = o - s.sphere_centre_W;
-        const double a = d_W.squaredNorm(), b = 2 * oc.dot(d_W), c = oc.squaredNorm() - s.sphere_radius_m * s.sphere_radius_m;
+        const double a = d_W.squaredNorm(), b = 2 * oc.dot(d_W),
+                     c = oc.squaredNorm() - s.sphere_radius_m * s.sphere_radius_m;
         const double disc = b * b - 4 * a * c;
         if (disc >= 0) t_hit = (-b - std::sqrt(disc)) / (2 * a);
         if (!std::isfinite(t_hit) && d_W.x() > 0) {

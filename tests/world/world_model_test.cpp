@@ -61,14 +61,14 @@ TEST(WorldModel, SyntheticSceneGroundTruth) {
   // Outside the camera's view (behind it) nothing is known.
   EXPECT_EQ(model->occupancy({-0.95, 0.0, 0.6}), Occupancy::kUnknown);
 
-  const BoxOccupancy shadow = model->occupancy_in_box(Eigen::AlignedBox3d(
-      Eigen::Vector3d(0.4, -0.04, 0.56), Eigen::Vector3d(0.8, 0.04, 0.64)));
+  const BoxOccupancy shadow =
+      model->occupancy_in_box(Eigen::AlignedBox3d(Eigen::Vector3d(0.4, -0.04, 0.56), Eigen::Vector3d(0.8, 0.04, 0.64)));
   EXPECT_GT(shadow.unknown, 0u);
   EXPECT_EQ(shadow.free + shadow.occupied, 0u);
-  EXPECT_TRUE(model->any_occupied_in_box(Eigen::AlignedBox3d(Eigen::Vector3d(0.0, -0.1, 0.5),
-                                                             Eigen::Vector3d(0.1, 0.1, 0.7))));
-  EXPECT_FALSE(model->any_occupied_in_box(Eigen::AlignedBox3d(Eigen::Vector3d(-0.6, -0.1, 0.5),
-                                                              Eigen::Vector3d(-0.2, 0.1, 0.7))));
+  EXPECT_TRUE(
+      model->any_occupied_in_box(Eigen::AlignedBox3d(Eigen::Vector3d(0.0, -0.1, 0.5), Eigen::Vector3d(0.1, 0.1, 0.7))));
+  EXPECT_FALSE(model->any_occupied_in_box(
+      Eigen::AlignedBox3d(Eigen::Vector3d(-0.6, -0.1, 0.5), Eigen::Vector3d(-0.2, 0.1, 0.7))));
 }
 
 TEST(WorldModel, MatchesStockInsertPointCloudOnOccupiedVoxels) {
@@ -168,8 +168,8 @@ TEST(WorldModel, BadPointsAreSkippedAndCounted) {
   auto model = make(scene_config());
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
-  const std::vector<Eigen::Vector3f> points = {
-      {nan, 0, 1}, {0, inf, 1}, {0, 0, -inf}, {0.1f, 0, -0.5f}, {0, 0, 0}, {0, 0.1f, 0.8f}, {0, 0, 50.0f}};
+  const std::vector<Eigen::Vector3f> points = {{nan, 0, 1}, {0, inf, 1},     {0, 0, -inf}, {0.1f, 0, -0.5f},
+                                               {0, 0, 0},   {0, 0.1f, 0.8f}, {0, 0, 50.0f}};
   ASSERT_TRUE(model->integrate(points, lib::Isometry3::Identity()).ok());
   const IntegrationStats& s = model->last_stats();
   EXPECT_EQ(s.nan, 1u);

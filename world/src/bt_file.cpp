@@ -74,8 +74,8 @@ lib::Result<BtSummary> check_bt_file(const std::filesystem::path& file) {
   };
   std::string line;
   if (!next_line(line) || line.rfind(kFirstLine, 0) != 0)
-    return lib::make_error(ErrorCode::kParseError, "%s: not an OctoMap .bt file (first line is not '%s')",
-                           file.c_str(), kFirstLine);
+    return lib::make_error(ErrorCode::kParseError, "%s: not an OctoMap .bt file (first line is not '%s')", file.c_str(),
+                           kFirstLine);
   std::string id;
   double resolution = -1.0;
   long long size = -1;
@@ -94,7 +94,8 @@ lib::Result<BtSummary> check_bt_file(const std::filesystem::path& file) {
       if (!(fields >> size)) size = -1;
     }
   }
-  if (!data) return lib::make_error(ErrorCode::kParseError, "%s: .bt header has no 'data' line (truncated?)", file.c_str());
+  if (!data)
+    return lib::make_error(ErrorCode::kParseError, "%s: .bt header has no 'data' line (truncated?)", file.c_str());
   if (id != "OcTree")
     return lib::make_error(ErrorCode::kParseError, "%s: .bt holds tree type '%s', expected OcTree", file.c_str(),
                            id.c_str());
@@ -110,7 +111,8 @@ lib::Result<BtSummary> check_bt_file(const std::filesystem::path& file) {
   if (walk.truncated)
     return lib::make_error(ErrorCode::kParseError, "%s: .bt data truncated after %zu of %lld nodes", file.c_str(),
                            walk.nodes, size);
-  if (walk.too_deep) return lib::make_error(ErrorCode::kParseError, "%s: .bt data nests deeper than 16 levels", file.c_str());
+  if (walk.too_deep)
+    return lib::make_error(ErrorCode::kParseError, "%s: .bt data nests deeper than 16 levels", file.c_str());
   if (walk.nodes != static_cast<std::size_t>(size))
     return lib::make_error(ErrorCode::kParseError, "%s: .bt data holds %zu nodes, header says %lld", file.c_str(),
                            walk.nodes, size);

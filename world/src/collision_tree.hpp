@@ -11,8 +11,8 @@
 #include <optional>
 #include <span>
 
-#include <Eigen/Geometry>
 #include <octomap/OcTree.h>
+#include <Eigen/Geometry>
 
 #include "frame_voxels.hpp"
 
@@ -25,7 +25,7 @@ struct KeyBox {
 struct CapsuleF {
   Eigen::Vector3f a, ab;  // segment start and direction (b - a)
   float ab_squared = 0.0f;
-  float radius = 0.0f;    // padding included
+  float radius = 0.0f;  // padding included
   Eigen::AlignedBox3f bounds;
   [[nodiscard]] float distance_squared(const Eigen::Vector3f& p) const noexcept {
     float t = ab_squared > 0.0f ? (p - a).dot(ab) / ab_squared : 0.0f;

@@ -40,8 +40,7 @@ void FrameVoxels::init(const octomap::OcTreeKey& min_key, const octomap::OcTreeK
     const unsigned bz = block0_[2] + static_cast<unsigned>(g / (std::size_t{blocks_[0]} * blocks_[1]));
     code[g] = spread3(bx) | (spread3(by) << 1) | (spread3(bz) << 2);
   }
-  std::sort(grid_index.begin(), grid_index.end(),
-            [&](std::uint32_t a, std::uint32_t b) { return code[a] < code[b]; });
+  std::sort(grid_index.begin(), grid_index.end(), [&](std::uint32_t a, std::uint32_t b) { return code[a] < code[b]; });
   rank_of_block_.assign(block_count_, 0);
   block_morton_.assign(block_count_, 0);
   for (int a = 0; a < 3; ++a) block_coord_[a].assign(block_count_, 0);
@@ -51,8 +50,7 @@ void FrameVoxels::init(const octomap::OcTreeKey& min_key, const octomap::OcTreeK
     block_morton_[rank] = code[g];
     block_coord_[0][rank] = static_cast<std::uint16_t>(block0_[0] + g % blocks_[0]);
     block_coord_[1][rank] = static_cast<std::uint16_t>(block0_[1] + (g / blocks_[0]) % blocks_[1]);
-    block_coord_[2][rank] =
-        static_cast<std::uint16_t>(block0_[2] + g / (std::size_t{blocks_[0]} * blocks_[1]));
+    block_coord_[2][rank] = static_cast<std::uint16_t>(block0_[2] + g / (std::size_t{blocks_[0]} * blocks_[1]));
   }
   const std::size_t words = block_count_ * kBlockWords;
   occupied_ = std::make_unique<std::atomic<std::uint64_t>[]>(words);

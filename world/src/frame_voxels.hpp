@@ -40,8 +40,8 @@ class FrameVoxels {
                                                 const octomap::OcTreeKey& max_key) noexcept;
 
   [[nodiscard]] bool contains(const octomap::OcTreeKey& k) const noexcept {
-    return k[0] >= min_key_[0] && k[0] <= max_key_[0] && k[1] >= min_key_[1] &&
-           k[1] <= max_key_[1] && k[2] >= min_key_[2] && k[2] <= max_key_[2];
+    return k[0] >= min_key_[0] && k[0] <= max_key_[0] && k[1] >= min_key_[1] && k[1] <= max_key_[1] &&
+           k[2] >= min_key_[2] && k[2] <= max_key_[2];
   }
   // Precondition: contains(k).
   [[nodiscard]] std::size_t bit_of(const octomap::OcTreeKey& k) const noexcept {
@@ -88,13 +88,13 @@ class FrameVoxels {
   unsigned block0_[3] = {0, 0, 0};
   unsigned blocks_[3] = {0, 0, 0};
   std::size_t block_count_ = 0;
-  std::vector<std::uint32_t> rank_of_block_;      // dense block grid -> Morton rank
-  std::vector<std::uint64_t> block_morton_;       // rank -> Morton code of block coordinates
-  std::vector<std::uint16_t> block_coord_[3];     // rank -> absolute block coordinate
+  std::vector<std::uint32_t> rank_of_block_;   // dense block grid -> Morton rank
+  std::vector<std::uint64_t> block_morton_;    // rank -> Morton code of block coordinates
+  std::vector<std::uint16_t> block_coord_[3];  // rank -> absolute block coordinate
   std::unique_ptr<std::atomic<std::uint64_t>[]> occupied_;
   std::unique_ptr<std::atomic<std::uint64_t>[]> free_;
   std::unique_ptr<std::atomic<std::uint64_t>[]> shadow_;  // nullptr without shadows
-  unsigned spread_[kBlockEdge] = {};               // 5 bits -> every third bit
+  unsigned spread_[kBlockEdge] = {};                      // 5 bits -> every third bit
 };
 
 // Extracts every third bit of v (bits 0, 3, 6, ...), the inverse of spreading.

@@ -262,9 +262,11 @@ lib::Result<std::vector<BenchRow>> run_integration_bench(const std::vector<Bench
 }
 
 void print_bench_table(const std::vector<BenchRow>& rows) {
-  std::printf("\nIntegration of one frame (ms wall clock; cpu med = median process CPU time of a run, all "
-              "threads; crit med = median CPU time of the calling thread, the critical path when both cores are free; first frame = into an empty map; p99 of n runs is the max for n < 100; speedup = stock "
-              "median / this median)\n");
+  std::printf(
+      "\nIntegration of one frame (ms wall clock; cpu med = median process CPU time of a run, all "
+      "threads; crit med = median CPU time of the calling thread, the critical path when both cores are free; first "
+      "frame = into an empty map; p99 of n runs is the max for n < 100; speedup = stock "
+      "median / this median)\n");
   std::printf("%-28s %5s  %-30s %5s %9s %9s %9s %9s %9s %8s\n", "input", "res", "method", "runs", "median", "p99",
               "min", "cpu med", "crit med", "speedup");
   for (const BenchRow& r : rows) {
@@ -284,8 +286,9 @@ void print_bench_table(const std::vector<BenchRow>& rows) {
                 r.phase_cast_ms, r.phase_predict_ms, r.phase_apply_ms, (unsigned long long)r.points,
                 (unsigned long long)r.endpoint_voxels, (unsigned long long)r.rays, (unsigned long long)r.free_voxels);
   }
-  std::printf("\nMemory (bytes): octree memoryUsage() after one frame, ours vs stock; our fixed buffers; our map "
-              "after all runs; collision view build\n");
+  std::printf(
+      "\nMemory (bytes): octree memoryUsage() after one frame, ours vs stock; our fixed buffers; our map "
+      "after all runs; collision view build\n");
   std::printf("%-28s %5s %12s %12s %12s %12s %10s\n", "input", "res", "ours tree", "stock tree", "our buffers",
               "steady tree", "view ms");
   for (const BenchRow& r : rows) {

@@ -30,8 +30,7 @@ std::size_t count_inner_nodes(const octomap::OcTree& tree) noexcept {
 GrowthPredictor::GrowthPredictor(const octomap::OcTree& tree) noexcept : tree_(tree) {}
 
 bool GrowthPredictor::saturated(float log_odds, bool occupied) const noexcept {
-  return occupied ? log_odds >= tree_.getClampingThresMaxLog()
-                  : log_odds <= tree_.getClampingThresMinLog();
+  return occupied ? log_odds >= tree_.getClampingThresMaxLog() : log_odds <= tree_.getClampingThresMinLog();
 }
 
 void GrowthPredictor::add(std::uint64_t morton, bool occupied) noexcept {
@@ -83,10 +82,7 @@ void GrowthPredictor::add(std::uint64_t morton, bool occupied) noexcept {
 }
 
 BatchUpdater::BatchUpdater(octomap::OcTree& tree, bool prune) noexcept
-    : tree_(tree),
-      prune_(prune),
-      hit_log_odds_(tree.getProbHitLog()),
-      miss_log_odds_(tree.getProbMissLog()) {}
+    : tree_(tree), prune_(prune), hit_log_odds_(tree.getProbHitLog()), miss_log_odds_(tree.getProbMissLog()) {}
 
 void BatchUpdater::finalize(Node* node) {
   if (!tree_.nodeHasChildren(node)) return;

@@ -53,7 +53,7 @@ class GrowthPredictor {
     const octomap::OcTreeNode* real = nullptr;  // kReal
     float log_odds = 0.0f;                      // kExpandedLeaf (and real leaves)
     Kind kind = Kind::kReal;
-    bool has_children = false;                  // children exist or were (virtually) made
+    bool has_children = false;  // children exist or were (virtually) made
   };
   bool saturated(float log_odds, bool occupied) const noexcept;
 

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Core>
 #include <octomap/OcTree.h>
+#include <Eigen/Core>
 
 namespace cgrasp::world::detail {
 

@@ -64,8 +64,8 @@ lib::Status validate(const WorldConfig& c) noexcept {
     return lib::make_error(ErrorCode::kInvalidArgument, "prob_miss %g: must be in (0, 0.5)", c.prob_miss);
   if (!is_probability(c.clamping_min) || !is_probability(c.clamping_max) || c.clamping_min >= 0.5 ||
       c.clamping_max <= 0.5)
-    return lib::make_error(ErrorCode::kInvalidArgument,
-                           "clamping_min/max %g/%g: need 0 < min < 0.5 < max < 1", c.clamping_min, c.clamping_max);
+    return lib::make_error(ErrorCode::kInvalidArgument, "clamping_min/max %g/%g: need 0 < min < 0.5 < max < 1",
+                           c.clamping_min, c.clamping_max);
   if (!is_probability(c.occupancy_threshold))
     return lib::make_error(ErrorCode::kInvalidArgument, "occupancy_threshold %g: must be in (0, 1)",
                            c.occupancy_threshold);
@@ -112,8 +112,8 @@ lib::Status read_world_config(lib::ConfigReader& reader, WorldConfig& c) {
   CGRASP_RETURN_IF_ERROR(reader.finish());
   const lib::Status valid = validate(c);
   if (!valid.ok())
-    return lib::make_error(valid.code(), "%s: %.*s", reader.source().c_str(),
-                           static_cast<int>(valid.message().size()), valid.message().data());
+    return lib::make_error(valid.code(), "%s: %.*s", reader.source().c_str(), static_cast<int>(valid.message().size()),
+                           valid.message().data());
   return lib::Status::ok_status();
 }
 

@@ -60,8 +60,7 @@ double elapsed_ms(lib::TimePoint since) { return lib::to_ms(lib::SteadyClock::no
 
 // The octree keys of a box in W; `what` names the box in the error (kInvalidArgument when the
 // box is empty, not finite or outside the tree's key range).
-lib::Status keys_of_box(const octomap::OcTree& tree, const Eigen::AlignedBox3d& box_W, const char* what,
-                        KeyBox& keys) {
+lib::Status keys_of_box(const octomap::OcTree& tree, const Eigen::AlignedBox3d& box_W, const char* what, KeyBox& keys) {
   if (box_W.isEmpty() || !box_W.min().allFinite() || !box_W.max().allFinite())
     return lib::make_error(ErrorCode::kInvalidArgument, "%s is empty or not finite", what);
   const octomap::point3d lo(float(box_W.min().x()), float(box_W.min().y()), float(box_W.min().z()));
@@ -80,10 +79,10 @@ struct WorldModel::Impl {
   detail::KeySet ends[2];
   detail::WorkerPair workers;
   KeyBox workspace_keys;
-  Eigen::AlignedBox3f workspace_f;   // the workspace box, for endpoint tests
-  Eigen::AlignedBox3f clip_f;        // slightly inside it, for clipping ray starts
+  Eigen::AlignedBox3f workspace_f;  // the workspace box, for endpoint tests
+  Eigen::AlignedBox3f clip_f;       // slightly inside it, for clipping ray starts
   std::size_t inner_nodes = 0;
-  std::vector<CapsuleF> capsules;    // capacity max_robot_shapes, reserved at create()
+  std::vector<CapsuleF> capsules;           // capacity max_robot_shapes, reserved at create()
   std::vector<detail::KnownObjectF> known;  // capacity max_known_objects, reserved at create()
   std::optional<KeyBox> target_keys;
   Eigen::AlignedBox3d target_box_W;
@@ -242,7 +241,9 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
   tree.setOccupancyThres(config.occupancy_threshold);
   model->impl_ = std::make_unique<Impl>(config.threads == 2);
   Impl& impl = *model->impl_;
-  const auto to_point = [](const lib::Vector3& v) { return octomap::point3d(float(v.x()), float(v.y()), float(v.z())); };
+  const auto to_point = [](const lib::Vector3& v) {
+    return octomap::point3d(float(v.x()), float(v.y()), float(v.z()));
+  };
   if (!tree.coordToKeyChecked(to_point(config.workspace_min_W), impl.workspace_keys.min) ||
       !tree.coordToKeyChecked(to_point(config.workspace_max_W), impl.workspace_keys.max))
     return lib::make_error(ErrorCode::kInvalidArgument, "workspace outside the octree's key range");
@@ -270,15 +271,16 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
                         config.max_robot_shapes * sizeof(CapsuleF) +
                         config.max_known_objects * sizeof(detail::KnownObjectF) + detail::octree_bytes(0, 0);
   if (planned > config.memory_cap_bytes)
-    return lib::make_error(ErrorCode::kCapacityExceeded,
-                           "memory_cap_bytes %zu is below the model's own buffers (%zu bytes for a %zu-voxel workspace)",
-                           config.memory_cap_bytes, planned, voxels);
+    return lib::make_error(
+        ErrorCode::kCapacityExceeded,
+        "memory_cap_bytes %zu is below the model's own buffers (%zu bytes for a %zu-voxel workspace)",
+        config.memory_cap_bytes, planned, voxels);
   impl.voxels.init(impl.workspace_keys.min, impl.workspace_keys.max, shadows);
   for (std::size_t t = 0; t < end_sets; ++t) impl.ends[t].init(config.max_points_per_frame);
   impl.capsules.reserve(config.max_robot_shapes);
   impl.known.reserve(config.max_known_objects);
-  impl.live_geometry = std::make_shared<const fcl::OcTree<double>>(
-      std::static_pointer_cast<const octomap::OcTree>(model->tree_));
+  impl.live_geometry =
+      std::make_shared<const fcl::OcTree<double>>(std::static_pointer_cast<const octomap::OcTree>(model->tree_));
   model->buffer_bytes_ = impl.voxels.bytes() + impl.ends[0].bytes() + impl.ends[1].bytes() +
                          impl.capsules.capacity() * sizeof(CapsuleF) +
                          impl.known.capacity() * sizeof(detail::KnownObjectF) + sizeof(Impl);
@@ -289,7 +291,6 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
   return model;
 }
 
-
 lib::Status WorldModel::integrate(std::span<const Eigen::Vector3f> points_C, const lib::Isometry3& X_WC) {
   const lib::TimePoint t_start = lib::SteadyClock::now();
   stats_ = IntegrationStats{};
@@ -298,8 +299,9 @@ lib::Status WorldModel::integrate(std::span<const Eigen::Vector3f> points_C, con
     return lib::make_error(ErrorCode::kCapacityExceeded, "frame of %zu points exceeds max_points_per_frame %zu",
                            points_C.size(), config_.max_points_per_frame);
   auto rigid = lib::rigid_transform_from_matrix(X_WC.matrix());
-  if (!rigid.ok()) return lib::make_error(ErrorCode::kInvalidArgument, "X_WC: %.*s",
-                                          int(rigid.status().message().size()), rigid.status().message().data());
+  if (!rigid.ok())
+    return lib::make_error(ErrorCode::kInvalidArgument, "X_WC: %.*s", int(rigid.status().message().size()),
+                           rigid.status().message().data());
   Impl& impl = *impl_;
   Impl::Job& job = impl.job;
   job.tree = tree_.get();
@@ -414,8 +416,8 @@ lib::Status WorldModel::set_self_filter(std::span<const Capsule> shapes_W) {
     c.ab = (s.b_W - s.a_W).cast<float>();
     c.ab_squared = c.ab.squaredNorm();
     c.radius = static_cast<float>(s.radius_m + config_.self_filter_padding_m);
-    c.bounds = Eigen::AlignedBox3f(c.a.cwiseMin(c.a + c.ab).array() - c.radius,
-                                   c.a.cwiseMax(c.a + c.ab).array() + c.radius);
+    c.bounds =
+        Eigen::AlignedBox3f(c.a.cwiseMin(c.a + c.ab).array() - c.radius, c.a.cwiseMax(c.a + c.ab).array() + c.radius);
     impl_->capsules.push_back(c);  // within the capacity reserved at create(): no allocation
   }
   ++generation_;
@@ -520,12 +522,12 @@ template <typename Fn>
 void for_each_key_in(const octomap::OcTree& tree, const KeyBox& ws, const Eigen::AlignedBox3d& box, Fn&& fn) {
   if (box.isEmpty() || !box.min().allFinite() || !box.max().allFinite()) return;
   KeyBox k;
-  const Eigen::Vector3d lo = box.min().cwiseMax(Eigen::Vector3d(tree.keyToCoord(ws.min[0]), tree.keyToCoord(ws.min[1]),
-                                                                tree.keyToCoord(ws.min[2])) -
-                                                Eigen::Vector3d::Constant(tree.getResolution()));
-  const Eigen::Vector3d hi = box.max().cwiseMin(Eigen::Vector3d(tree.keyToCoord(ws.max[0]), tree.keyToCoord(ws.max[1]),
-                                                                tree.keyToCoord(ws.max[2])) +
-                                                Eigen::Vector3d::Constant(tree.getResolution()));
+  const Eigen::Vector3d lo = box.min().cwiseMax(
+      Eigen::Vector3d(tree.keyToCoord(ws.min[0]), tree.keyToCoord(ws.min[1]), tree.keyToCoord(ws.min[2])) -
+      Eigen::Vector3d::Constant(tree.getResolution()));
+  const Eigen::Vector3d hi = box.max().cwiseMin(
+      Eigen::Vector3d(tree.keyToCoord(ws.max[0]), tree.keyToCoord(ws.max[1]), tree.keyToCoord(ws.max[2])) +
+      Eigen::Vector3d::Constant(tree.getResolution()));
   if ((lo.array() > hi.array()).any()) return;
   if (!tree.coordToKeyChecked(octomap::point3d(float(lo.x()), float(lo.y()), float(lo.z())), k.min) ||
       !tree.coordToKeyChecked(octomap::point3d(float(hi.x()), float(hi.y()), float(hi.z())), k.max))
@@ -601,7 +603,8 @@ OctreeCollisionView WorldModel::collision_view(TargetInView target) const {
     if (impl.voxels.has_shadows()) spec.shadows = &impl.voxels;
     view.occupied_bounds_W = detail::build_collision_tree(spec, *derived);
     view.octree = derived;
-    view.geometry = std::make_shared<const fcl::OcTree<double>>(std::static_pointer_cast<const octomap::OcTree>(derived));
+    view.geometry =
+        std::make_shared<const fcl::OcTree<double>>(std::static_pointer_cast<const octomap::OcTree>(derived));
   }
   impl.view[slot] = view;
   impl.view_generation[slot] = generation_;

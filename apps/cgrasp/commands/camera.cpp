@@ -27,7 +27,8 @@ json vector_json(const lib::Vector3& v) { return json::array({v.x(), v.y(), v.z(
 
 json pose_json(const lib::Isometry3& X) {
   const Eigen::Quaterniond q(X.linear());
-  return {{"position_m", vector_json(X.translation())}, {"orientation_xyzw", json::array({q.x(), q.y(), q.z(), q.w()})}};
+  return {{"position_m", vector_json(X.translation())},
+          {"orientation_xyzw", json::array({q.x(), q.y(), q.z(), q.w()})}};
 }
 
 struct RenderOptions {
@@ -74,8 +75,8 @@ lib::Status save_frame(const std::string& file, const hal::CameraFrame& frame, b
 int run_render(const RenderOptions& o) {
   constexpr std::string_view kCommand = "camera render";
   if (!o.scene.empty() && !o.kind.empty()) {
-    return app::report_error(kCommand, lib::Status(lib::ErrorCode::kInvalidArgument, "give --scene or --kind, not both"),
-                             o.json);
+    return app::report_error(kCommand,
+                             lib::Status(lib::ErrorCode::kInvalidArgument, "give --scene or --kind, not both"), o.json);
   }
   if (o.frame != "world" && o.frame != "camera") {
     return app::report_error(kCommand, lib::Status(lib::ErrorCode::kInvalidArgument, "--frame must be world or camera"),
@@ -86,7 +87,8 @@ int run_render(const RenderOptions& o) {
   const hal::sim::Scene& s = *scene;
 
   constexpr double kDeg = std::numbers::pi / 180.0;
-  auto X_WC = hal::orbit_camera(s.object_bounds_W().center(), o.distance_m, o.elevation_deg * kDeg, o.azimuth_deg * kDeg);
+  auto X_WC =
+      hal::orbit_camera(s.object_bounds_W().center(), o.distance_m, o.elevation_deg * kDeg, o.azimuth_deg * kDeg);
   if (!X_WC.ok()) return app::report_error(kCommand, X_WC.status(), o.json);
   hal::SimulatedXtionConfig config;
   config.X_WC = *X_WC;
@@ -179,7 +181,8 @@ int run_info(const std::string& file, bool as_json) {
   }
   const Eigen::Quaterniond q(vp.linear());
   std::printf("%s: %zu points (%zu finite), %dx%d %s, %s\n", file.c_str(), cloud->points.size(), finite, cloud->width,
-              cloud->height, cloud->organized() ? "organized" : "unorganized", cloud->rgb.empty() ? "no colour" : "rgb");
+              cloud->height, cloud->organized() ? "organized" : "unorganized",
+              cloud->rgb.empty() ? "no colour" : "rgb");
   std::printf("viewpoint: position (%.4f, %.4f, %.4f) m, orientation xyzw (%.4f, %.4f, %.4f, %.4f)\n",
               vp.translation().x(), vp.translation().y(), vp.translation().z(), q.x(), q.y(), q.z(), q.w());
   if (finite > 0) {
@@ -234,54 +237,57 @@ int run_grab(const GrabOptions& o) {
   return 0;
 }
 
-const cgrasp::app::CommandRegistration kCamera{"camera", [](CLI::App& root) {
-  auto* cmd = root.add_subcommand("camera", "Depth sources: render simulated Xtion frames, grab real ones, inspect PCD files");
-  cmd->require_subcommand(1);
+const cgrasp::app::CommandRegistration kCamera{
+    "camera", [](CLI::App& root) {
+      auto* cmd = root.add_subcommand(
+          "camera", "Depth sources: render simulated Xtion frames, grab real ones, inspect PCD files");
+      cmd->require_subcommand(1);
 
-  auto render = std::make_shared<RenderOptions>();
-  auto* r = cmd->add_subcommand("render", "Render a simulated Xtion frame (640x480, noise, ground truth) to a PCD");
-  r->add_option("--scene", render->scene, "Named scene: default, cylinder, box, sphere, bottle, mug, wine_glass, drill");
-  r->add_option(
-      "--kind", render->kind,
-      "Random scene of this kind (sizes and pose drawn from --seed), or clutter: 3 to 6 objects of random kinds");
-  r->add_option("--seed", render->seed, "Seed of the random scene and of the depth noise")
-      ->check(cgrasp::app::integer_in(0, cgrasp::app::kMaxSeed))
-      ->capture_default_str();
-  r->add_option("--out", render->out, "Write the frame as an organized binary PCD (VIEWPOINT = camera pose)");
-  r->add_option("--frame", render->frame, "Frame of the written points: world (VIEWPOINT = X_WC) or camera")
-      ->capture_default_str();
-  r->add_option("--distance", render->distance_m, "Camera distance to the object centre, m")
-      ->check(cgrasp::app::number_in(0.05, 100.0))
-      ->capture_default_str();
-  r->add_option("--elevation-deg", render->elevation_deg, "Camera elevation above the table, degrees")
-      ->check(cgrasp::app::number_in(-90.0, 90.0))
-      ->capture_default_str();
-  r->add_option("--azimuth-deg", render->azimuth_deg,
-                "Camera azimuth about the object from +x, degrees (180: robot side)")
-      ->check(cgrasp::app::number_in(-360.0, 360.0))
-      ->capture_default_str();
-  r->add_option("--noise", render->noise_per_m, "Depth noise coefficient k in sigma_z = k z^2, 1/m (0: exact)")
-      ->check(cgrasp::app::number_in(0.0, 1.0))
-      ->capture_default_str();
-  r->add_flag("--json", render->json, "Print the result (with the ground truth) as JSON on stdout");
-  r->callback([render] { cgrasp::app::set_exit_code(run_render(*render)); });
+      auto render = std::make_shared<RenderOptions>();
+      auto* r = cmd->add_subcommand("render", "Render a simulated Xtion frame (640x480, noise, ground truth) to a PCD");
+      r->add_option("--scene", render->scene,
+                    "Named scene: default, cylinder, box, sphere, bottle, mug, wine_glass, drill");
+      r->add_option(
+          "--kind", render->kind,
+          "Random scene of this kind (sizes and pose drawn from --seed), or clutter: 3 to 6 objects of random kinds");
+      r->add_option("--seed", render->seed, "Seed of the random scene and of the depth noise")
+          ->check(cgrasp::app::integer_in(0, cgrasp::app::kMaxSeed))
+          ->capture_default_str();
+      r->add_option("--out", render->out, "Write the frame as an organized binary PCD (VIEWPOINT = camera pose)");
+      r->add_option("--frame", render->frame, "Frame of the written points: world (VIEWPOINT = X_WC) or camera")
+          ->capture_default_str();
+      r->add_option("--distance", render->distance_m, "Camera distance to the object centre, m")
+          ->check(cgrasp::app::number_in(0.05, 100.0))
+          ->capture_default_str();
+      r->add_option("--elevation-deg", render->elevation_deg, "Camera elevation above the table, degrees")
+          ->check(cgrasp::app::number_in(-90.0, 90.0))
+          ->capture_default_str();
+      r->add_option("--azimuth-deg", render->azimuth_deg,
+                    "Camera azimuth about the object from +x, degrees (180: robot side)")
+          ->check(cgrasp::app::number_in(-360.0, 360.0))
+          ->capture_default_str();
+      r->add_option("--noise", render->noise_per_m, "Depth noise coefficient k in sigma_z = k z^2, 1/m (0: exact)")
+          ->check(cgrasp::app::number_in(0.0, 1.0))
+          ->capture_default_str();
+      r->add_flag("--json", render->json, "Print the result (with the ground truth) as JSON on stdout");
+      r->callback([render] { cgrasp::app::set_exit_code(run_render(*render)); });
 
-  auto file = std::make_shared<std::string>();
-  auto info_json = std::make_shared<bool>(false);
-  auto* i = cmd->add_subcommand("info", "Summarise a PCD file: points, finite points, organization, viewpoint");
-  i->add_option("file", *file, "PCD file")->required();
-  i->add_flag("--json", *info_json, "Print as JSON on stdout");
-  i->callback([file, info_json] { cgrasp::app::set_exit_code(run_info(*file, *info_json)); });
+      auto file = std::make_shared<std::string>();
+      auto info_json = std::make_shared<bool>(false);
+      auto* i = cmd->add_subcommand("info", "Summarise a PCD file: points, finite points, organization, viewpoint");
+      i->add_option("file", *file, "PCD file")->required();
+      i->add_flag("--json", *info_json, "Print as JSON on stdout");
+      i->callback([file, info_json] { cgrasp::app::set_exit_code(run_info(*file, *info_json)); });
 
-  auto grab = std::make_shared<GrabOptions>();
-  auto* g = cmd->add_subcommand("grab", "Read frames from a real Xtion (OpenNI2) and write the last as a PCD in C");
-  g->add_option("--uri", grab->uri, "OpenNI2 device URI (default: the first device found)");
-  g->add_option("--frames", grab->frames, "Frames to read; the last one is kept")
-      ->check(cgrasp::app::integer_in(1, 100000))
-      ->capture_default_str();
-  g->add_option("--out", grab->out, "Write the frame as an organized binary PCD (VIEWPOINT identity)");
-  g->add_flag("--json", grab->json, "Print the result as JSON on stdout");
-  g->callback([grab] { cgrasp::app::set_exit_code(run_grab(*grab)); });
-}};
+      auto grab = std::make_shared<GrabOptions>();
+      auto* g = cmd->add_subcommand("grab", "Read frames from a real Xtion (OpenNI2) and write the last as a PCD in C");
+      g->add_option("--uri", grab->uri, "OpenNI2 device URI (default: the first device found)");
+      g->add_option("--frames", grab->frames, "Frames to read; the last one is kept")
+          ->check(cgrasp::app::integer_in(1, 100000))
+          ->capture_default_str();
+      g->add_option("--out", grab->out, "Write the frame as an organized binary PCD (VIEWPOINT identity)");
+      g->add_flag("--json", grab->json, "Print the result as JSON on stdout");
+      g->callback([grab] { cgrasp::app::set_exit_code(run_grab(*grab)); });
+    }};
 
 }  // namespace

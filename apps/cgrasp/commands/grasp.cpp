@@ -28,10 +28,10 @@
 #include "cgrasp/grasp/grasp_planner.hpp"
 #include "cgrasp/hal/camera/pcd_file.hpp"
 #include "cgrasp/lib/cpu_time.hpp"
-#include "cli_output.hpp"
-#include "grasp_picture.hpp"
-#include "command_registry.hpp"
 #include "cli_numbers.hpp"
+#include "cli_output.hpp"
+#include "command_registry.hpp"
+#include "grasp_picture.hpp"
 
 namespace {
 
@@ -74,7 +74,8 @@ Status write_outputs(const std::filesystem::path& dir, const cgrasp::hal::PcdClo
                      const Eigen::Vector3d& camera) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) return cgrasp::lib::make_error(ErrorCode::kIoError, "cannot create %s: %s", dir.c_str(), ec.message().c_str());
+  if (ec)
+    return cgrasp::lib::make_error(ErrorCode::kIoError, "cannot create %s: %s", dir.c_str(), ec.message().c_str());
   const Eigen::Isometry3f X_CF = look_at(camera, r.grasp.X_FG.translation()).cast<float>();
   const auto to_C = [&](std::span<const Eigen::Vector3f> set_F) {
     std::vector<Eigen::Vector3f> out;
@@ -89,7 +90,8 @@ Status write_outputs(const std::filesystem::path& dir, const cgrasp::hal::PcdClo
     pts.push_back(cloud.points[i]);
     colours.push_back(cloud.rgb.empty() ? kGrey : cloud.rgb[i]);
   }
-  const std::vector<Eigen::Vector3f> scene_C = to_C(pts), object_C = to_C(r.object_F), enveloped_C = to_C(r.enveloped_F);
+  const std::vector<Eigen::Vector3f> scene_C = to_C(pts), object_C = to_C(r.object_F),
+                                     enveloped_C = to_C(r.enveloped_F);
   const auto add = [&](std::span<const Eigen::Vector3f> set, std::uint32_t c) {
     for (const auto& p : set) {
       pts.push_back(p);
@@ -132,7 +134,9 @@ nlohmann::json grasp_json(const cgrasp::grasp::Grasp& g) {
 nlohmann::json viewpoint_json(const cgrasp::grasp::ViewpointUsed& v, const cgrasp::grasp::GraspInput& in) {
   nlohmann::json j = {{"camera_m", vec(v.p_camera_F)},
                       {"given_m", vec(in.p_camera_F)},
-                      {"source", in.camera_is_measured ? "--camera" : v.estimated ? "estimated" : "pcd viewpoint"}};
+                      {"source", in.camera_is_measured ? "--camera"
+                                 : v.estimated         ? "estimated"
+                                                       : "pcd viewpoint"}};
   if (v.estimated) j["why_not_sensor"] = std::string(v.why_not_sensor.message());
   return j;
 }
@@ -215,34 +219,47 @@ nlohmann::json result_json(const cgrasp::grasp::GraspResult& r, const cgrasp::gr
   const Eigen::Quaterniond q(r.grasp.X_FG.linear());
   nlohmann::json ranked = nlohmann::json::array();  // alternatives for a motion planner, best first
   for (const cgrasp::grasp::Grasp& g : r.ranked) ranked.push_back(grasp_json(g));
-  nlohmann::json doc = {
-      {"status", "ok"},
-      {"gripper", config.gripper.name},
-      {"camera_m", vec(r.viewpoint.p_camera_F)},
-      {"viewpoint", scene["viewpoint"]},
-      {"objects", scene["objects"]},
-      {"object_index", r.object_index},
-      {"grasp",
-       {{"position_m", vec(r.grasp.X_FG.translation())},
-        {"orientation_xyzw", {q.x(), q.y(), q.z(), q.w()}},
-        {"approach", vec(r.grasp.approach_F)},
-        {"closing", vec(r.grasp.closing_F)},
-        {"width_m", r.grasp.width_m},
-        {"score", r.grasp.score_sigma},
-        {"variance_m", r.grasp.variance_m},
-        {"enveloped_points", r.grasp.enveloped_points},
-        {"budget_expired", r.budget_expired}}},
-      {"timing_ms",
-       {{"crop", r.times.crop_ms}, {"voxel", r.times.voxel_ms}, {"planes", r.times.planes_ms},
-        {"cluster", r.times.cluster_ms}, {"unseen", r.times.unseen_ms}, {"normals", r.times.normals_ms},
-        {"search", r.times.search_ms}, {"total", r.times.total_ms}, {"total_cpu", cpu_ms}}},
-      {"points",
-       {{"input", r.points.input}, {"finite", r.points.finite}, {"cropped", r.points.cropped},
-        {"voxels", r.points.voxels}, {"planes_removed", r.points.planes}, {"object", r.points.object},
-        {"unseen", r.points.unseen}, {"candidate_normals", r.points.candidates}}},
-      {"search",
-       {{"normals_tried", r.search.normals_tried}, {"rotations", r.search.rotations},
-        {"collisions", r.search.collisions}, {"neighbour_hits", r.search.neighbour_hits}, {"valid", r.search.valid}}}};
+  nlohmann::json doc = {{"status", "ok"},
+                        {"gripper", config.gripper.name},
+                        {"camera_m", vec(r.viewpoint.p_camera_F)},
+                        {"viewpoint", scene["viewpoint"]},
+                        {"objects", scene["objects"]},
+                        {"object_index", r.object_index},
+                        {"grasp",
+                         {{"position_m", vec(r.grasp.X_FG.translation())},
+                          {"orientation_xyzw", {q.x(), q.y(), q.z(), q.w()}},
+                          {"approach", vec(r.grasp.approach_F)},
+                          {"closing", vec(r.grasp.closing_F)},
+                          {"width_m", r.grasp.width_m},
+                          {"score", r.grasp.score_sigma},
+                          {"variance_m", r.grasp.variance_m},
+                          {"enveloped_points", r.grasp.enveloped_points},
+                          {"budget_expired", r.budget_expired}}},
+                        {"timing_ms",
+                         {{"crop", r.times.crop_ms},
+                          {"voxel", r.times.voxel_ms},
+                          {"planes", r.times.planes_ms},
+                          {"cluster", r.times.cluster_ms},
+                          {"unseen", r.times.unseen_ms},
+                          {"normals", r.times.normals_ms},
+                          {"search", r.times.search_ms},
+                          {"total", r.times.total_ms},
+                          {"total_cpu", cpu_ms}}},
+                        {"points",
+                         {{"input", r.points.input},
+                          {"finite", r.points.finite},
+                          {"cropped", r.points.cropped},
+                          {"voxels", r.points.voxels},
+                          {"planes_removed", r.points.planes},
+                          {"object", r.points.object},
+                          {"unseen", r.points.unseen},
+                          {"candidate_normals", r.points.candidates}}},
+                        {"search",
+                         {{"normals_tried", r.search.normals_tried},
+                          {"rotations", r.search.rotations},
+                          {"collisions", r.search.collisions},
+                          {"neighbour_hits", r.search.neighbour_hits},
+                          {"valid", r.search.valid}}}};
   doc["ranked"] = std::move(ranked);
   return doc;
 }
@@ -254,25 +271,32 @@ void print_result(const Options& o, const cgrasp::grasp::GraspResult& r, const c
   std::printf("grasp (%s) on %s\n", config.gripper.name.c_str(), o.file.c_str());
   std::printf("  position_m        %.4f %.4f %.4f\n", p.x(), p.y(), p.z());
   std::printf("  orientation_xyzw  %.4f %.4f %.4f %.4f\n", q.x(), q.y(), q.z(), q.w());
-  std::printf("  approach          %.4f %.4f %.4f\n", r.grasp.approach_F.x(), r.grasp.approach_F.y(), r.grasp.approach_F.z());
+  std::printf("  approach          %.4f %.4f %.4f\n", r.grasp.approach_F.x(), r.grasp.approach_F.y(),
+              r.grasp.approach_F.z());
   std::printf("  width_m           %.4f\n  score (sigma)     %.4f rad%s\n", r.grasp.width_m, r.grasp.score_sigma,
               r.budget_expired ? "  (budget expired: best so far)" : "");
   std::printf("  alternatives      %zu distinct grasps (--json lists them)\n", r.ranked.size());
-  std::printf("  objects           %zu above the table; the grasp is on object %zu (--json lists each one's grasp or why none)\n",
-              r.objects.size(), r.object_index);
+  std::printf(
+      "  objects           %zu above the table; the grasp is on object %zu (--json lists each one's grasp or why "
+      "none)\n",
+      r.objects.size(), r.object_index);
   for (std::size_t k = 0; k < r.objects.size(); ++k) {
     const cgrasp::grasp::ObjectOutcome& ob = r.objects[k];
     const Eigen::Vector3f& c = ob.cluster.centroid_F;
-    std::printf("    %2zu  centroid %7.3f %7.3f %7.3f  extent %.3f x %.3f x %.3f m  %5u points  %s\n", k, c.x(), c.y(), c.z(),
-                ob.cluster.extents_m(0), ob.cluster.extents_m(1), ob.cluster.extents_m(2), ob.cluster.points,
-                !ob.searched ? "not searched" : ob.status.ok() ? "grasp" : std::string(ob.status.message()).c_str());
+    std::printf("    %2zu  centroid %7.3f %7.3f %7.3f  extent %.3f x %.3f x %.3f m  %5u points  %s\n", k, c.x(), c.y(),
+                c.z(), ob.cluster.extents_m(0), ob.cluster.extents_m(1), ob.cluster.extents_m(2), ob.cluster.points,
+                !ob.searched     ? "not searched"
+                : ob.status.ok() ? "grasp"
+                                 : std::string(ob.status.message()).c_str());
   }
   std::printf("  points            input %zu, cropped %zu, voxels %zu, object %zu, unseen %zu, normals %zu\n",
               r.points.input, r.points.cropped, r.points.voxels, r.points.object, r.points.unseen, r.points.candidates);
-  std::printf("  timing_ms         crop %.2f voxel %.2f planes %.2f cluster %.2f unseen %.2f normals %.2f search %.2f total %.2f"
-              " (wall; CPU of all threads %.2f)\n",
-              r.times.crop_ms, r.times.voxel_ms, r.times.planes_ms, r.times.cluster_ms, r.times.unseen_ms,
-              r.times.normals_ms, r.times.search_ms, r.times.total_ms, cpu_ms);
+  std::printf(
+      "  timing_ms         crop %.2f voxel %.2f planes %.2f cluster %.2f unseen %.2f normals %.2f search %.2f total "
+      "%.2f"
+      " (wall; CPU of all threads %.2f)\n",
+      r.times.crop_ms, r.times.voxel_ms, r.times.planes_ms, r.times.cluster_ms, r.times.unseen_ms, r.times.normals_ms,
+      r.times.search_ms, r.times.total_ms, cpu_ms);
   if (!o.out.empty()) std::printf("  wrote             %s/grasp.png, %s/grasp.pcd\n", o.out.c_str(), o.out.c_str());
 }
 
@@ -318,26 +342,27 @@ int run(const Options& o) {
   return 0;
 }
 
-const cgrasp::app::CommandRegistration kGrasp{"grasp", [](CLI::App& root) {
-  auto* cmd = root.add_subcommand("grasp", "Find a C-shape grasp on a point cloud (PCD file)");
-  auto o = std::make_shared<Options>();
-  cmd->add_option("file", o->file, "PCD file (x y z, optional rgb)")->required();
-  cmd->add_option("--camera", o->camera, "Camera position X Y Z in the cloud frame (default: the PCD VIEWPOINT)")
-      ->expected(3)
-      ->check(cgrasp::app::number_in(-1000.0, 1000.0));
-  cmd->add_option("--target", o->target,
-                  "Grasp the object nearest to X Y Z (default: the first in the search order with a grasp)")
-      ->expected(3)
-      ->check(cgrasp::app::number_in(-1000.0, 1000.0));
-  cmd->add_flag("--first-object-only", o->first_object_only,
-                "Stop at the first object with a grasp (default: search every object, to list each one's grasp)");
-  cmd->add_option("--gripper", o->gripper, "Gripper description YAML (default: built-in Lacquey Fetch estimate)");
-  cmd->add_option("--config", o->config, "Grasp search config YAML (grasp/config/grasp_default.yaml)");
-  cmd->add_option("--budget-ms", o->budget_ms, "Time budget for the whole search, ms (default 200)")
-      ->check(cgrasp::app::number_in(0.001, 3.6e6));
-  cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
-  cmd->add_option("--out", o->out, "Write grasp.png and grasp.pcd into this folder");
-  cmd->callback([o] { cgrasp::app::set_exit_code(run(*o)); });
-}};
+const cgrasp::app::CommandRegistration kGrasp{
+    "grasp", [](CLI::App& root) {
+      auto* cmd = root.add_subcommand("grasp", "Find a C-shape grasp on a point cloud (PCD file)");
+      auto o = std::make_shared<Options>();
+      cmd->add_option("file", o->file, "PCD file (x y z, optional rgb)")->required();
+      cmd->add_option("--camera", o->camera, "Camera position X Y Z in the cloud frame (default: the PCD VIEWPOINT)")
+          ->expected(3)
+          ->check(cgrasp::app::number_in(-1000.0, 1000.0));
+      cmd->add_option("--target", o->target,
+                      "Grasp the object nearest to X Y Z (default: the first in the search order with a grasp)")
+          ->expected(3)
+          ->check(cgrasp::app::number_in(-1000.0, 1000.0));
+      cmd->add_flag("--first-object-only", o->first_object_only,
+                    "Stop at the first object with a grasp (default: search every object, to list each one's grasp)");
+      cmd->add_option("--gripper", o->gripper, "Gripper description YAML (default: built-in Lacquey Fetch estimate)");
+      cmd->add_option("--config", o->config, "Grasp search config YAML (grasp/config/grasp_default.yaml)");
+      cmd->add_option("--budget-ms", o->budget_ms, "Time budget for the whole search, ms (default 200)")
+          ->check(cgrasp::app::number_in(0.001, 3.6e6));
+      cmd->add_flag("--json", o->json, "Print one JSON object on stdout");
+      cmd->add_option("--out", o->out, "Write grasp.png and grasp.pcd into this folder");
+      cmd->callback([o] { cgrasp::app::set_exit_code(run(*o)); });
+    }};
 
 }  // namespace

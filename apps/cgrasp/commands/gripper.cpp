@@ -21,9 +21,9 @@
 #include "cgrasp/firmware_bridge/gripper_driver.hpp"
 #include "cgrasp/hal/can/socketcan_bus.hpp"
 #include "cgrasp/lib/time.hpp"
+#include "cli_numbers.hpp"
 #include "cli_output.hpp"
 #include "command_registry.hpp"
-#include "cli_numbers.hpp"
 
 namespace {
 
@@ -48,11 +48,17 @@ void on_signal(int) { g_stop.store(true); }
 
 nlohmann::json status_json(const hal::GripperStatus& s) {
   auto number = [](double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); };
-  return {{"ready", s.ready}, {"fault", s.fault}, {"fault_reason", std::string(hal::to_string(s.fault_reason))},
-          {"feedback_available", s.feedback_available}, {"width_m", number(s.width_m)},
-          {"force_n", number(s.force_n)}, {"object_detected", s.object_detected},
-          {"command_acknowledged", s.command_acknowledged}, {"motion_done", s.motion_done},
-          {"device_error_code", s.device_error_code}, {"recoveries", s.recoveries}};
+  return {{"ready", s.ready},
+          {"fault", s.fault},
+          {"fault_reason", std::string(hal::to_string(s.fault_reason))},
+          {"feedback_available", s.feedback_available},
+          {"width_m", number(s.width_m)},
+          {"force_n", number(s.force_n)},
+          {"object_detected", s.object_detected},
+          {"command_acknowledged", s.command_acknowledged},
+          {"motion_done", s.motion_done},
+          {"device_error_code", s.device_error_code},
+          {"recoveries", s.recoveries}};
 }
 
 void print_status(const char* what, const hal::GripperStatus& s, bool json) {
@@ -77,7 +83,8 @@ lib::Status drive_until(hal::Gripper& g, hal::can::CanBus& bus, Pred pred, doubl
     if (lib::SteadyClock::now() > end) return lib::Status(lib::ErrorCode::kTimeout, "gripper: timed out");
     CGRASP_RETURN_IF_ERROR(bus.wait(std::chrono::milliseconds(1)));
     const auto now = lib::SteadyClock::now();
-    CGRASP_RETURN_IF_ERROR(g.process(static_cast<std::uint32_t>(std::chrono::duration_cast<lib::Microseconds>(now - last).count())));
+    CGRASP_RETURN_IF_ERROR(
+        g.process(static_cast<std::uint32_t>(std::chrono::duration_cast<lib::Microseconds>(now - last).count())));
     last = now;
   }
   return lib::Status::ok_status();
@@ -126,7 +133,8 @@ int run_sim(const Options& o) {
   if (o.duration_s > 0) {
     timer = std::thread([d = o.duration_s] {
       const auto end = lib::SteadyClock::now() + std::chrono::duration<double>(d);
-      while (!g_stop.load() && lib::SteadyClock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      while (!g_stop.load() && lib::SteadyClock::now() < end)
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
       g_stop.store(true);
     });
   }
@@ -140,8 +148,9 @@ int run_command(const std::string& action, const Options& o) {
   const auto id = static_cast<std::uint8_t>(o.node_id);
   if (!o.fetch.empty()) {
     if (o.bus == "virtual") {
-      return app::report_error(name, lib::Status(lib::ErrorCode::kInvalidArgument,
-                                                 "--fetch drives real hardware: give a SocketCAN --bus"), o.json);
+      return app::report_error(
+          name, lib::Status(lib::ErrorCode::kInvalidArgument, "--fetch drives real hardware: give a SocketCAN --bus"),
+          o.json);
     }
     hal::can::SocketCanBus bus(o.bus);
     firmware_bridge::FetchGripperConfig c;
@@ -178,9 +187,13 @@ int run_command(const std::string& action, const Options& o) {
   firmware_bridge::GripperDriver d(bus, c);
   lib::Status s = d.configure();
   if (s.ok()) s = d.activate();
-  if (s.ok()) s = drive_until(d, bus, [&] { return d.phase() == DriverPhase::kReady; }, o.timeout_s);
+  if (s.ok())
+    s = drive_until(
+        d, bus, [&] { return d.phase() == DriverPhase::kReady; }, o.timeout_s);
   if (s.ok()) s = issue(d, action, o.force_n);
-  if (s.ok() && action != "status") s = drive_until(d, bus, [&] { return d.status().motion_done; }, o.timeout_s);
+  if (s.ok() && action != "status")
+    s = drive_until(
+        d, bus, [&] { return d.status().motion_done; }, o.timeout_s);
   if (!s.ok()) {
     const auto st = d.status();
     if (st.fault) {
@@ -202,29 +215,32 @@ void add_common(CLI::App* cmd, const std::shared_ptr<Options>& o) {
   cmd->add_flag("--json", o->json, "Print the result as JSON on stdout");
 }
 
-const app::CommandRegistration kGripper{"gripper", [](CLI::App& root) {
-  auto* cmd = root.add_subcommand("gripper", "The gripper over CAN: firmware simulator and driver commands");
-  cmd->require_subcommand(1);
-  auto sim_options = std::make_shared<Options>();
-  auto* sim = cmd->add_subcommand("sim", "Run the gripper firmware node (a process on SocketCAN, or a co-simulation)");
-  add_common(sim, sim_options);
-  sim->add_option("--duration-s", sim_options->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
-      ->check(app::number_in(0.0, 1e7));
-  sim->add_option("--candump", sim_options->candump, "With --bus virtual: write the bus traffic as candump -L");
-  sim->callback([sim_options] { app::set_exit_code(run_sim(*sim_options)); });
-  for (const char* action : {"open", "close", "status"}) {
-    auto o = std::make_shared<Options>();
-    auto* sub = cmd->add_subcommand(action, std::string("Gripper ") + action + " through the CANopen driver");
-    add_common(sub, o);
-    sub->add_option("--force-n", o->force_n, "Grip force limit for close, N")->check(app::number_in(0.1, 1000.0));
-    sub->add_option("--timeout-s", o->timeout_s, "Give up after this long, s")->check(app::number_in(0.01, 3600.0));
-    sub->add_option("--fetch", o->fetch, "Drive a Lacquey Fetch with raw PWM: 'float' (id 64/65) or 'legacy' (0x640)")
-        ->check(CLI::IsMember({"float", "legacy"}));
-    sub->add_option("--fetch-id", o->fetch_id, "CAN id of the float firmware (64 or 65)")
-        ->check(app::integer_in(64, 65));
-    const std::string a = action;
-    sub->callback([o, a] { app::set_exit_code(run_command(a, *o)); });
-  }
-}};
+const app::CommandRegistration kGripper{
+    "gripper", [](CLI::App& root) {
+      auto* cmd = root.add_subcommand("gripper", "The gripper over CAN: firmware simulator and driver commands");
+      cmd->require_subcommand(1);
+      auto sim_options = std::make_shared<Options>();
+      auto* sim =
+          cmd->add_subcommand("sim", "Run the gripper firmware node (a process on SocketCAN, or a co-simulation)");
+      add_common(sim, sim_options);
+      sim->add_option("--duration-s", sim_options->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
+          ->check(app::number_in(0.0, 1e7));
+      sim->add_option("--candump", sim_options->candump, "With --bus virtual: write the bus traffic as candump -L");
+      sim->callback([sim_options] { app::set_exit_code(run_sim(*sim_options)); });
+      for (const char* action : {"open", "close", "status"}) {
+        auto o = std::make_shared<Options>();
+        auto* sub = cmd->add_subcommand(action, std::string("Gripper ") + action + " through the CANopen driver");
+        add_common(sub, o);
+        sub->add_option("--force-n", o->force_n, "Grip force limit for close, N")->check(app::number_in(0.1, 1000.0));
+        sub->add_option("--timeout-s", o->timeout_s, "Give up after this long, s")->check(app::number_in(0.01, 3600.0));
+        sub->add_option("--fetch", o->fetch,
+                        "Drive a Lacquey Fetch with raw PWM: 'float' (id 64/65) or 'legacy' (0x640)")
+            ->check(CLI::IsMember({"float", "legacy"}));
+        sub->add_option("--fetch-id", o->fetch_id, "CAN id of the float firmware (64 or 65)")
+            ->check(app::integer_in(64, 65));
+        const std::string a = action;
+        sub->callback([o, a] { app::set_exit_code(run_command(a, *o)); });
+      }
+    }};
 
 }  // namespace

@@ -59,7 +59,8 @@ int run(const Options& o) {
     auto kind = cgrasp::hal::sim::parse_object_kind(o.kind);
     if (!kind.ok()) {
       return cgrasp::app::report_error(
-          "pick", Status(kind.status().code(), std::string("--kind: ") + std::string(kind.status().message()) + " or clutter"),
+          "pick",
+          Status(kind.status().code(), std::string("--kind: ") + std::string(kind.status().message()) + " or clutter"),
           o.json);
     }
     input.kind = *kind;
@@ -73,21 +74,23 @@ int run(const Options& o) {
     std::filesystem::create_directories(out_dir, ec);
     if (ec) {
       return cgrasp::app::report_error(
-          "pick", cgrasp::lib::make_error(ErrorCode::kIoError, "cannot create %s: %s", out_dir.c_str(), ec.message().c_str()),
+          "pick",
+          cgrasp::lib::make_error(ErrorCode::kIoError, "cannot create %s: %s", out_dir.c_str(), ec.message().c_str()),
           o.json);
     }
   }
-  const std::string what = input.cloud_file ? input.cloud_file->string()
+  const std::string what = input.cloud_file  ? input.cloud_file->string()
                            : !o.kind.empty() ? o.kind + " seed " + std::to_string(o.seed)
-                                            : "scene " + o.scene;
+                                             : "scene " + o.scene;
   std::fprintf(stderr, "cgrasp pick: %s, cell %s\n", what.c_str(), config_file.c_str());
-  auto cell = pipeline::SimCell::create(*config, input, out_dir.empty() ? std::filesystem::path() : out_dir / "can.log");
+  auto cell =
+      pipeline::SimCell::create(*config, input, out_dir.empty() ? std::filesystem::path() : out_dir / "can.log");
   if (!cell.ok()) return cgrasp::app::report_error("pick", cell.status(), o.json);
 
   cgrasp::lib::AllocationProbe allocations(cgrasp::lib::AllocationProbe::Scope::kAllThreads);
-  const pipeline::PickReport report = (*cell)->pipeline().run(
-      [](const pipeline::StageRecord& r) { cgrasp::app::print_stage_progress(r); },
-      [&allocations] { return allocations.allocations(); });
+  const pipeline::PickReport report =
+      (*cell)->pipeline().run([](const pipeline::StageRecord& r) { cgrasp::app::print_stage_progress(r); },
+                              [&allocations] { return allocations.allocations(); });
   cgrasp::app::print_budget_table(report);
 
   const nlohmann::json document = cgrasp::app::pick_report_json(report, **cell, config_file);
@@ -106,27 +109,32 @@ int run(const Options& o) {
                report.gripper.width_m * 1000.0);
   if (const cgrasp::hal::sim::Scene* scene = (*cell)->scene(); scene != nullptr && scene->objects().size() > 1) {
     const int held = (*cell)->held_object();
-    std::fprintf(stderr, "cgrasp pick: the fingers hold object %d of %zu (%s)%s\n", held, scene->objects().size(),
-                 held >= 0 ? std::string(cgrasp::hal::sim::to_string(scene->objects()[held].truth.kind)).c_str() : "none",
-                 (*cell)->objects_between_fingers() > 1 ? ", with another object between the fingers" : "");
+    std::fprintf(
+        stderr, "cgrasp pick: the fingers hold object %d of %zu (%s)%s\n", held, scene->objects().size(),
+        held >= 0 ? std::string(cgrasp::hal::sim::to_string(scene->objects()[held].truth.kind)).c_str() : "none",
+        (*cell)->objects_between_fingers() > 1 ? ", with another object between the fingers" : "");
   }
   return 0;
 }
 
-const cgrasp::app::CommandRegistration kPick{"pick", [](CLI::App& root) {
-  auto o = std::make_shared<Options>();
-  auto* cmd = root.add_subcommand("pick", "The main job: one pick on the simulated cell (no hardware)");
-  cmd->add_option("--config", o->config, "Cell file (default: pipeline/config/sim_cell.yaml)");
-  auto* scene = cmd->add_option("--scene", o->scene, "Named synthetic scene (cgrasp camera render --help lists them)");
-  auto* kind = cmd->add_option("--kind", o->kind, "Random scene of this object kind, or clutter: 3 to 6 objects of random kinds (with --seed)");
-  cmd->add_option("--seed", o->seed, "Seed of the random scene")
-      ->check(cgrasp::app::integer_in(0, cgrasp::app::kMaxSeed));
-  auto* cloud = cmd->add_option("--cloud", o->cloud, "Replay this PCD file instead of a synthetic scene");
-  scene->excludes(kind)->excludes(cloud);
-  kind->excludes(cloud);
-  cmd->add_option("--out", o->out, "Folder for report.json, grasp.png, trajectory.png, map.bt, can.log");
-  cmd->add_flag("--json", o->json, "Print the report as JSON on stdout");
-  cmd->callback([o] { cgrasp::app::set_exit_code(run(*o)); });
-}};
+const cgrasp::app::CommandRegistration kPick{
+    "pick", [](CLI::App& root) {
+      auto o = std::make_shared<Options>();
+      auto* cmd = root.add_subcommand("pick", "The main job: one pick on the simulated cell (no hardware)");
+      cmd->add_option("--config", o->config, "Cell file (default: pipeline/config/sim_cell.yaml)");
+      auto* scene =
+          cmd->add_option("--scene", o->scene, "Named synthetic scene (cgrasp camera render --help lists them)");
+      auto* kind =
+          cmd->add_option("--kind", o->kind,
+                          "Random scene of this object kind, or clutter: 3 to 6 objects of random kinds (with --seed)");
+      cmd->add_option("--seed", o->seed, "Seed of the random scene")
+          ->check(cgrasp::app::integer_in(0, cgrasp::app::kMaxSeed));
+      auto* cloud = cmd->add_option("--cloud", o->cloud, "Replay this PCD file instead of a synthetic scene");
+      scene->excludes(kind)->excludes(cloud);
+      kind->excludes(cloud);
+      cmd->add_option("--out", o->out, "Folder for report.json, grasp.png, trajectory.png, map.bt, can.log");
+      cmd->add_flag("--json", o->json, "Print the report as JSON on stdout");
+      cmd->callback([o] { cgrasp::app::set_exit_code(run(*o)); });
+    }};
 
 }  // namespace

@@ -17,9 +17,9 @@
 #include "cgrasp/motion/planner_benchmark.hpp"
 #include "cgrasp/motion/planner_registry.hpp"
 #include "cgrasp/motion/time_parameterization.hpp"
+#include "cli_numbers.hpp"
 #include "cli_output.hpp"
 #include "command_registry.hpp"
-#include "cli_numbers.hpp"
 
 namespace {
 
@@ -37,14 +37,15 @@ lib::Result<std::vector<double>> numbers(const std::string& text, std::size_t n,
     const std::size_t comma = text.find(',', start);
     const std::string_view item =
         std::string_view(text).substr(start, comma == std::string::npos ? comma : comma - start);
-    CGRASP_ASSIGN_OR_RETURN(const double value, app::parse_number(item, -kMaxJointPositionRad, kMaxJointPositionRad, option));
+    CGRASP_ASSIGN_OR_RETURN(const double value,
+                            app::parse_number(item, -kMaxJointPositionRad, kMaxJointPositionRad, option));
     out.push_back(value);
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
   if (out.size() != n) {
-    return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: expected %zu comma-separated numbers, got %zu", option,
-                           n, out.size());
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: expected %zu comma-separated numbers, got %zu",
+                           option, n, out.size());
   }
   return out;
 }
@@ -252,8 +253,11 @@ int plan_mbm(const MbmOptions& o) {
       row["error"] = std::string(r->status.message());
       if (!o.json) std::printf("%s: %s\n", r->name.c_str(), r->status.to_string().c_str());
     } else {
-      row.update({{"status", "ok"}, {"plan_ms", r->plan_time_s * 1e3}, {"simplify_ms", r->simplify_time_s * 1e3},
-                  {"length_rad", r->length_rad}, {"waypoints", r->waypoints}});
+      row.update({{"status", "ok"},
+                  {"plan_ms", r->plan_time_s * 1e3},
+                  {"simplify_ms", r->simplify_time_s * 1e3},
+                  {"length_rad", r->length_rad},
+                  {"waypoints", r->waypoints}});
       if (!o.json) {
         std::printf("%s: plan %.2f ms + simplify %.2f ms, %.3f rad, %zu waypoints\n", r->name.c_str(),
                     r->plan_time_s * 1e3, r->simplify_time_s * 1e3, r->length_rad, r->waypoints);
@@ -334,16 +338,20 @@ int plan_bench(const BenchOptions& o) {
       const double t = percentile(p.time_s, 0.5);
       const double l = percentile(p.length_rad, 0.5);
       const double sl = percentile(p.simplified_length_rad, 0.5);
-      rows.push_back({{"planner", p.planner}, {"solved_percent", p.solved_percent()}, {"time_median_s", t},
-                      {"length_median_rad", l}, {"simplified_length_median_rad", sl}});
+      rows.push_back({{"planner", p.planner},
+                      {"solved_percent", p.solved_percent()},
+                      {"time_median_s", t},
+                      {"length_median_rad", l},
+                      {"simplified_length_median_rad", sl}});
       if (!o.json) {
         std::printf("%-18s %6.0f%% %8.2fms %8.2frad %8.2frad\n", p.planner.c_str(), p.solved_percent(), t * 1e3, l, sl);
       }
     }
-    scenes.push_back({{"scene", result->scene}, {"log", result->log_file.string()}, {"plots", plots.ok()},
-                      {"planners", rows}});
+    scenes.push_back(
+        {{"scene", result->scene}, {"log", result->log_file.string()}, {"plots", plots.ok()}, {"planners", rows}});
   }
-  if (o.json) app::print_json({{"status", "ok"}, {"runs", o.runs}, {"time_limit_s", o.time_limit_s}, {"scenes", scenes}});
+  if (o.json)
+    app::print_json({{"status", "ok"}, {"runs", o.runs}, {"time_limit_s", o.time_limit_s}, {"scenes", scenes}});
   return 0;
 }
 
@@ -364,8 +372,9 @@ int plan_plot(const PlotOptions& o) {
   }
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
-  if (ec) return app::report_error(cmd, lib::make_error(lib::ErrorCode::kIoError, "%s: %s", o.out.c_str(),
-                                                        ec.message().c_str()), o.json);
+  if (ec)
+    return app::report_error(
+        cmd, lib::make_error(lib::ErrorCode::kIoError, "%s: %s", o.out.c_str(), ec.message().c_str()), o.json);
   json scenes = json::array();
   for (const ComparisonResult& scene : merge_benchmark_logs(std::move(logs))) {
     const lib::Status plots = write_comparison_plots(scene, o.out);
@@ -383,74 +392,79 @@ int plan_plot(const PlotOptions& o) {
   return 0;
 }
 
-const cgrasp::app::CommandRegistration kPlan{"plan", [](CLI::App& root) {
-  auto* cmd = root.add_subcommand("plan", "Plan arm motions with OMPL (BiTRRT by default) against the octree");
-  auto once = std::make_shared<OnceOptions>();
-  cmd->add_option("--from", once->from, "Start joint state: 6 comma-separated angles (rad)");
-  cmd->add_option("--to", once->to, "Goal joint state: 6 comma-separated angles (rad)");
-  cmd->add_option("--grasp", once->grasp, "Grasp tool pose in W: x,y,z,qx,qy,qz,qw (m; unit quaternion)");
-  cmd->add_option("--robot", once->robot, "Robot YAML (kinematics, limits, collision model)");
-  cmd->add_option("--scene", once->scene, "World: none, narrow, long, or an MBM sceneNNNN.yaml");
-  cmd->add_option("--planner", once->planner, "OMPL planner name");
-  cmd->add_option("--time-limit", once->time_limit_s, "Planning time limit (s)")->check(app::number_in(0.001, 3600.0));
-  cmd->add_option("--searches", once->searches, "Searches racing on their own threads (the first path wins)")
-      ->check(app::integer_in(1, kMaxParallelSearches));
-  cmd->add_option("--voxel", once->voxel_m, "Octree voxel size (m)")->check(app::number_in(0.001, 1.0));
-  cmd->add_option("--period", once->period_s, "Trajectory sample period (s): 0.008 = 125 Hz, 0.002 = 500 Hz")->check(app::number_in(1e-4, 1.0));
-  cmd->add_option("--pre-grasp", once->pre_grasp_m, "Pre-grasp distance along the approach (m)")->check(app::number_in(0.0, 1.0));
-  cmd->add_flag("--no-free-stretches", once->no_free_stretches,
-                "Check every resolution step exactly (no certified free stretches from the clearance grid)");
-  cmd->add_flag("--json", once->json, "Print as JSON on stdout");
+const cgrasp::app::CommandRegistration kPlan{
+    "plan", [](CLI::App& root) {
+      auto* cmd = root.add_subcommand("plan", "Plan arm motions with OMPL (BiTRRT by default) against the octree");
+      auto once = std::make_shared<OnceOptions>();
+      cmd->add_option("--from", once->from, "Start joint state: 6 comma-separated angles (rad)");
+      cmd->add_option("--to", once->to, "Goal joint state: 6 comma-separated angles (rad)");
+      cmd->add_option("--grasp", once->grasp, "Grasp tool pose in W: x,y,z,qx,qy,qz,qw (m; unit quaternion)");
+      cmd->add_option("--robot", once->robot, "Robot YAML (kinematics, limits, collision model)");
+      cmd->add_option("--scene", once->scene, "World: none, narrow, long, or an MBM sceneNNNN.yaml");
+      cmd->add_option("--planner", once->planner, "OMPL planner name");
+      cmd->add_option("--time-limit", once->time_limit_s, "Planning time limit (s)")
+          ->check(app::number_in(0.001, 3600.0));
+      cmd->add_option("--searches", once->searches, "Searches racing on their own threads (the first path wins)")
+          ->check(app::integer_in(1, kMaxParallelSearches));
+      cmd->add_option("--voxel", once->voxel_m, "Octree voxel size (m)")->check(app::number_in(0.001, 1.0));
+      cmd->add_option("--period", once->period_s, "Trajectory sample period (s): 0.008 = 125 Hz, 0.002 = 500 Hz")
+          ->check(app::number_in(1e-4, 1.0));
+      cmd->add_option("--pre-grasp", once->pre_grasp_m, "Pre-grasp distance along the approach (m)")
+          ->check(app::number_in(0.0, 1.0));
+      cmd->add_flag("--no-free-stretches", once->no_free_stretches,
+                    "Check every resolution step exactly (no certified free stretches from the clearance grid)");
+      cmd->add_flag("--json", once->json, "Print as JSON on stdout");
 
-  auto* mbm = cmd->add_subcommand("mbm", "Plan every MotionBenchMaker problem of a family folder");
-  auto mo = std::make_shared<MbmOptions>();
-  mbm->add_option("dir", mo->dir, "Family folder with sceneNNNN.yaml / requestNNNN.yaml")->required();
-  mbm->add_option("--urdf", mo->urdf, "Robot URDF (default: DIR/../ur5_robotiq85.urdf)");
-  mbm->add_option("--collision", mo->collision, "Robot YAML whose collision section models the arm");
-  mbm->add_option("--planner", mo->planner, "OMPL planner name");
-  auto* voxel = mbm->add_option("--voxel", mo->voxel_m,
-                                "Plan against an octree of the primitives at this voxel size (m) instead of the "
-                                "primitives themselves")
-                    ->check(app::number_in(0.001, 1.0));
-  mbm->add_option("--time-limit", mo->time_limit_s, "Planning time limit per problem (s)")->check(app::number_in(0.001, 3600.0));
-  mbm->add_option("--searches", mo->searches, "Searches racing on their own threads (the first path wins)")
-      ->check(app::integer_in(1, kMaxParallelSearches));
-  mbm->add_option("--restart-after", mo->restart_after_s,
-                  "Start a search that found nothing again after this long (s), doubling each time (0 = never)")
-      ->check(app::number_in(0.0, 3600.0));
-  mbm->add_flag("--json", mo->json, "Print as JSON on stdout");
-  mbm->callback([mo, voxel] {
-    mo->voxel = voxel->count() > 0;
-    cgrasp::app::set_exit_code(plan_mbm(*mo));
-  });
+      auto* mbm = cmd->add_subcommand("mbm", "Plan every MotionBenchMaker problem of a family folder");
+      auto mo = std::make_shared<MbmOptions>();
+      mbm->add_option("dir", mo->dir, "Family folder with sceneNNNN.yaml / requestNNNN.yaml")->required();
+      mbm->add_option("--urdf", mo->urdf, "Robot URDF (default: DIR/../ur5_robotiq85.urdf)");
+      mbm->add_option("--collision", mo->collision, "Robot YAML whose collision section models the arm");
+      mbm->add_option("--planner", mo->planner, "OMPL planner name");
+      auto* voxel = mbm->add_option("--voxel", mo->voxel_m,
+                                    "Plan against an octree of the primitives at this voxel size (m) instead of the "
+                                    "primitives themselves")
+                        ->check(app::number_in(0.001, 1.0));
+      mbm->add_option("--time-limit", mo->time_limit_s, "Planning time limit per problem (s)")
+          ->check(app::number_in(0.001, 3600.0));
+      mbm->add_option("--searches", mo->searches, "Searches racing on their own threads (the first path wins)")
+          ->check(app::integer_in(1, kMaxParallelSearches));
+      mbm->add_option("--restart-after", mo->restart_after_s,
+                      "Start a search that found nothing again after this long (s), doubling each time (0 = never)")
+          ->check(app::number_in(0.0, 3600.0));
+      mbm->add_flag("--json", mo->json, "Print as JSON on stdout");
+      mbm->callback([mo, voxel] {
+        mo->voxel = voxel->count() > 0;
+        cgrasp::app::set_exit_code(plan_mbm(*mo));
+      });
 
-  auto* bench = cmd->add_subcommand("bench", "The paper's planner comparison (OMPL benchmark log + PNG plots)");
-  auto bo = std::make_shared<BenchOptions>();
-  bench->add_option("--planners", bo->planners, "all, moveit (the paper's 23), or comma-separated names");
-  bench->add_option("--runs", bo->runs, "Runs per planner")->check(app::integer_in(1, 10000));
-  bench->add_option("--time-limit", bo->time_limit_s, "Time cap per run (s)")->check(app::number_in(0.001, 3600.0));
-  bench->add_option("--scene", bo->scene, "Comma-separated: narrow, long, or MBM sceneNNNN.yaml files");
-  bench->add_option("--out", bo->out, "Output folder for <scene>.log and PNG plots");
-  bench->add_option("--robot", bo->robot, "Robot YAML");
-  bench->add_option("--voxel", bo->voxel_m, "Octree voxel size (m)")->check(app::number_in(0.001, 1.0));
-  bench->add_flag("--json", bo->json, "Print as JSON on stdout");
-  bench->callback([bo] { cgrasp::app::set_exit_code(plan_bench(*bo)); });
+      auto* bench = cmd->add_subcommand("bench", "The paper's planner comparison (OMPL benchmark log + PNG plots)");
+      auto bo = std::make_shared<BenchOptions>();
+      bench->add_option("--planners", bo->planners, "all, moveit (the paper's 23), or comma-separated names");
+      bench->add_option("--runs", bo->runs, "Runs per planner")->check(app::integer_in(1, 10000));
+      bench->add_option("--time-limit", bo->time_limit_s, "Time cap per run (s)")->check(app::number_in(0.001, 3600.0));
+      bench->add_option("--scene", bo->scene, "Comma-separated: narrow, long, or MBM sceneNNNN.yaml files");
+      bench->add_option("--out", bo->out, "Output folder for <scene>.log and PNG plots");
+      bench->add_option("--robot", bo->robot, "Robot YAML");
+      bench->add_option("--voxel", bo->voxel_m, "Octree voxel size (m)")->check(app::number_in(0.001, 1.0));
+      bench->add_flag("--json", bo->json, "Print as JSON on stdout");
+      bench->callback([bo] { cgrasp::app::set_exit_code(plan_bench(*bo)); });
 
-  auto* plot = cmd->add_subcommand("plot", "PNG plots like Fig. 5 from OMPL benchmark logs (ours or MoveIt's)");
-  auto po = std::make_shared<PlotOptions>();
-  plot->add_option("logs", po->logs, "OMPL benchmark logs; a <scene>_<suffix> experiment joins <scene>'s plots")
-      ->required();
-  plot->add_option("--out", po->out, "Output folder for <scene>_solved.png, _time.png, _length.png");
-  plot->add_flag("--json", po->json, "Print as JSON on stdout");
-  plot->callback([po] { cgrasp::app::set_exit_code(plan_plot(*po)); });
+      auto* plot = cmd->add_subcommand("plot", "PNG plots like Fig. 5 from OMPL benchmark logs (ours or MoveIt's)");
+      auto po = std::make_shared<PlotOptions>();
+      plot->add_option("logs", po->logs, "OMPL benchmark logs; a <scene>_<suffix> experiment joins <scene>'s plots")
+          ->required();
+      plot->add_option("--out", po->out, "Output folder for <scene>_solved.png, _time.png, _length.png");
+      plot->add_flag("--json", po->json, "Print as JSON on stdout");
+      plot->callback([po] { cgrasp::app::set_exit_code(plan_plot(*po)); });
 
-  cmd->callback([cmd, mbm, bench, plot, once] {
-    if (mbm->parsed() || bench->parsed() || plot->parsed()) return;
-    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
-    cgrasp::app::set_exit_code(plan_once(*once));
-  });
-  mbm->preparse_callback([](std::size_t) { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
-  bench->preparse_callback([](std::size_t) { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
-}};
+      cmd->callback([cmd, mbm, bench, plot, once] {
+        if (mbm->parsed() || bench->parsed() || plot->parsed()) return;
+        ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+        cgrasp::app::set_exit_code(plan_once(*once));
+      });
+      mbm->preparse_callback([](std::size_t) { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
+      bench->preparse_callback([](std::size_t) { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
+    }};
 
 }  // namespace

@@ -10,9 +10,9 @@
 
 #include "cgrasp/hal/sim/ur_sim_controller.hpp"
 #include "cgrasp/hal/ur/ur_rtde_arm.hpp"
+#include "cli_numbers.hpp"
 #include "cli_output.hpp"
 #include "command_registry.hpp"
-#include "cli_numbers.hpp"
 
 namespace {
 
@@ -63,7 +63,8 @@ int run_sim(const SimOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   while (g_stop == 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (o.duration_s > 0.0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= o.duration_s) {
+    if (o.duration_s > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= o.duration_s) {
       break;
     }
   }
@@ -83,11 +84,12 @@ int run_sim(const SimOptions& o) {
                      {"realtime", s.realtime},
                      {"memory_locked", s.memory_locked}});
   } else {
-    std::printf("stopped after %.1f s of robot time: %llu data packages sent, %llu scripts run, %llu refused, "
-                "%llu connections refused, %llu late ticks\n",
-                s.robot_time_s, static_cast<unsigned long long>(s.data_packages_sent),
-                static_cast<unsigned long long>(s.scripts_accepted), static_cast<unsigned long long>(s.scripts_refused),
-                static_cast<unsigned long long>(s.refused_connections), static_cast<unsigned long long>(s.late_ticks));
+    std::printf(
+        "stopped after %.1f s of robot time: %llu data packages sent, %llu scripts run, %llu refused, "
+        "%llu connections refused, %llu late ticks\n",
+        s.robot_time_s, static_cast<unsigned long long>(s.data_packages_sent),
+        static_cast<unsigned long long>(s.scripts_accepted), static_cast<unsigned long long>(s.scripts_refused),
+        static_cast<unsigned long long>(s.refused_connections), static_cast<unsigned long long>(s.late_ticks));
   }
   return 0;
 }
@@ -111,8 +113,8 @@ int run_status(const StatusOptions& o) {
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const lib::Status r = arm.read(st);
   const auto& v = arm.controller_version();
-  const std::string version = std::to_string(v.major) + "." + std::to_string(v.minor) + "." +
-                              std::to_string(v.bugfix) + "." + std::to_string(v.build);
+  const std::string version = std::to_string(v.major) + "." + std::to_string(v.minor) + "." + std::to_string(v.bugfix) +
+                              "." + std::to_string(v.build);
   nlohmann::json q = nlohmann::json::array();
   nlohmann::json tcp = nlohmann::json::array();
   for (int j = 0; j < hal::kArmJoints; ++j) {
@@ -148,37 +150,39 @@ int run_status(const StatusOptions& o) {
   return r.ok() ? 0 : app::exit_code_for(r.code());
 }
 
-const app::CommandRegistration kUr{"ur", [](CLI::App& root) {
-  auto* ur = root.add_subcommand("ur", "Universal Robots interfaces: the simulated controller, RTDE status");
-  ur->require_subcommand(1);
+const app::CommandRegistration kUr{
+    "ur", [](CLI::App& root) {
+      auto* ur = root.add_subcommand("ur", "Universal Robots interfaces: the simulated controller, RTDE status");
+      ur->require_subcommand(1);
 
-  auto sim = std::make_shared<SimOptions>();
-  auto* s = ur->add_subcommand("sim", "Serve RTDE and the script port on loopback, backed by a kinematic UR5");
-  s->add_option("--port", sim->port, "RTDE port (UR: 30004; 0 = ephemeral)")->check(cgrasp::app::integer_in(0, 65535));
-  s->add_option("--script-port", sim->script_port, "Script port (UR secondary interface: 30002)")
-      ->check(cgrasp::app::integer_in(0, 65535));
-  s->add_option("--bind", sim->bind, "Address to listen on (loopback by default)");
-  s->add_option("--allow-peer", sim->allow_peer, "The only client address accepted (0.0.0.0 = any)");
-  s->add_option("--rate", sim->rate_hz, "Control and max output rate, Hz (500 e-Series, 125 CB3)")
-      ->check(cgrasp::app::number_in(1.0, 500.0));
-  s->add_option("--duration", sim->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
-      ->check(cgrasp::app::number_in(0.0, 1e7));
-  s->add_option("--realtime-priority", sim->realtime_priority,
-                "SCHED_FIFO priority of the control thread, as a real controller's, with the memory locked (0 = "
-                "normal scheduling)")
-      ->check(cgrasp::app::integer_in(0, 99));
-  s->add_flag("--cb3", sim->cb3, "A CB3 controller: 125 Hz, the CB3 field set, version 3.15");
-  s->add_flag("--json", sim->json, "Print the final counters as JSON");
-  s->callback([sim] { app::set_exit_code(run_sim(*sim)); });
+      auto sim = std::make_shared<SimOptions>();
+      auto* s = ur->add_subcommand("sim", "Serve RTDE and the script port on loopback, backed by a kinematic UR5");
+      s->add_option("--port", sim->port, "RTDE port (UR: 30004; 0 = ephemeral)")
+          ->check(cgrasp::app::integer_in(0, 65535));
+      s->add_option("--script-port", sim->script_port, "Script port (UR secondary interface: 30002)")
+          ->check(cgrasp::app::integer_in(0, 65535));
+      s->add_option("--bind", sim->bind, "Address to listen on (loopback by default)");
+      s->add_option("--allow-peer", sim->allow_peer, "The only client address accepted (0.0.0.0 = any)");
+      s->add_option("--rate", sim->rate_hz, "Control and max output rate, Hz (500 e-Series, 125 CB3)")
+          ->check(cgrasp::app::number_in(1.0, 500.0));
+      s->add_option("--duration", sim->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
+          ->check(cgrasp::app::number_in(0.0, 1e7));
+      s->add_option("--realtime-priority", sim->realtime_priority,
+                    "SCHED_FIFO priority of the control thread, as a real controller's, with the memory locked (0 = "
+                    "normal scheduling)")
+          ->check(cgrasp::app::integer_in(0, 99));
+      s->add_flag("--cb3", sim->cb3, "A CB3 controller: 125 Hz, the CB3 field set, version 3.15");
+      s->add_flag("--json", sim->json, "Print the final counters as JSON");
+      s->callback([sim] { app::set_exit_code(run_sim(*sim)); });
 
-  auto status = std::make_shared<StatusOptions>();
-  auto* st = ur->add_subcommand("status", "Connect over RTDE and print version, joints and safety");
-  st->add_option("--host", status->host, "Controller IPv4 address");
-  st->add_option("--port", status->port, "RTDE port")->check(cgrasp::app::integer_in(1, 65535));
-  st->add_option("--frequency", status->frequency_hz, "Output frequency to request, Hz")
-      ->check(cgrasp::app::number_in(1.0, 500.0));
-  st->add_flag("--json", status->json, "Print as JSON");
-  st->callback([status] { app::set_exit_code(run_status(*status)); });
-}};
+      auto status = std::make_shared<StatusOptions>();
+      auto* st = ur->add_subcommand("status", "Connect over RTDE and print version, joints and safety");
+      st->add_option("--host", status->host, "Controller IPv4 address");
+      st->add_option("--port", status->port, "RTDE port")->check(cgrasp::app::integer_in(1, 65535));
+      st->add_option("--frequency", status->frequency_hz, "Output frequency to request, Hz")
+          ->check(cgrasp::app::number_in(1.0, 500.0));
+      st->add_flag("--json", status->json, "Print as JSON");
+      st->callback([status] { app::set_exit_code(run_status(*status)); });
+    }};
 
 }  // namespace

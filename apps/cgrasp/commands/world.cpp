@@ -18,9 +18,9 @@
 #include "cgrasp/hal/camera/simulated_xtion.hpp"
 #include "cgrasp/world/integration_bench.hpp"
 #include "cgrasp/world/world_model.hpp"
+#include "cli_numbers.hpp"
 #include "cli_output.hpp"
 #include "command_registry.hpp"
-#include "cli_numbers.hpp"
 
 namespace {
 
@@ -152,21 +152,30 @@ int run_integrate(const IntegrateOptions& o) {
     app::print_json({{"status", "ok"},
                      {"resolution_m", config.resolution_m},
                      {"frames", frames},
-                     {"map", {{"nodes", tree.size()}, {"occupied_leaves", occupied}, {"free_leaves", free},
-                              {"tree_bytes", (*model)->tree_bytes()}, {"buffer_bytes", (*model)->buffer_bytes()},
-                              {"memory_cap_bytes", config.memory_cap_bytes}}},
+                     {"map",
+                      {{"nodes", tree.size()},
+                       {"occupied_leaves", occupied},
+                       {"free_leaves", free},
+                       {"tree_bytes", (*model)->tree_bytes()},
+                       {"buffer_bytes", (*model)->buffer_bytes()},
+                       {"memory_cap_bytes", config.memory_cap_bytes}}},
                      {"out", o.out}});
   } else {
     std::printf("map: %zu nodes, %zu occupied and %zu free leaves, %zu bytes of tree + %zu of buffers (cap %zu)%s%s\n",
-                tree.size(), occupied, free, (*model)->tree_bytes(), (*model)->buffer_bytes(),
-                config.memory_cap_bytes, o.out.empty() ? "" : ", written to ", o.out.c_str());
+                tree.size(), occupied, free, (*model)->tree_bytes(), (*model)->buffer_bytes(), config.memory_cap_bytes,
+                o.out.empty() ? "" : ", written to ", o.out.c_str());
   }
   return 0;
 }
 
 nlohmann::json timing_json(const world::Timing& t) {
-  return {{"method", t.method}, {"runs", t.runs}, {"median_ms", t.median_ms}, {"p99_ms", t.p99_ms},
-          {"min_ms", t.min_ms}, {"median_cpu_ms", t.median_cpu_ms}, {"median_caller_cpu_ms", t.median_caller_cpu_ms}};
+  return {{"method", t.method},
+          {"runs", t.runs},
+          {"median_ms", t.median_ms},
+          {"p99_ms", t.p99_ms},
+          {"min_ms", t.min_ms},
+          {"median_cpu_ms", t.median_cpu_ms},
+          {"median_caller_cpu_ms", t.median_caller_cpu_ms}};
 }
 
 int run_bench(const BenchCliOptions& o) {
@@ -230,57 +239,63 @@ int run_bench(const BenchCliOptions& o) {
                             {"occupied_agreement_of_stock", c.occupied_agreement_of_stock()},
                             {"occupied_agreement_of_ours", c.occupied_agreement_of_ours()}};
     };
-    out.push_back({{"input", r.input},
-                   {"resolution_m", r.resolution_m},
-                   {"points", r.points},
-                   {"endpoint_voxels", r.endpoint_voxels},
-                   {"free_voxels", r.free_voxels},
-                   {"timings", timings},
-                   {"speedup", r.speedup()},
-                   {"phase_ms", {{"cast", r.phase_cast_ms}, {"predict", r.phase_predict_ms}, {"apply", r.phase_apply_ms}}},
-                   {"view_build_ms", r.view_build_ms},
-                   {"bytes", {{"ours_tree", r.ours_tree_bytes}, {"stock_tree", r.stock_tree_bytes},
-                              {"ours_buffers", r.ours_buffer_bytes}, {"steady_tree", r.steady_tree_bytes}}},
-                   {"confusion_vs_stock", confusion(r.vs_stock)},
-                   {"confusion_vs_stock_discretized", confusion(r.vs_stock_discretized)}});
+    out.push_back(
+        {{"input", r.input},
+         {"resolution_m", r.resolution_m},
+         {"points", r.points},
+         {"endpoint_voxels", r.endpoint_voxels},
+         {"free_voxels", r.free_voxels},
+         {"timings", timings},
+         {"speedup", r.speedup()},
+         {"phase_ms", {{"cast", r.phase_cast_ms}, {"predict", r.phase_predict_ms}, {"apply", r.phase_apply_ms}}},
+         {"view_build_ms", r.view_build_ms},
+         {"bytes",
+          {{"ours_tree", r.ours_tree_bytes},
+           {"stock_tree", r.stock_tree_bytes},
+           {"ours_buffers", r.ours_buffer_bytes},
+           {"steady_tree", r.steady_tree_bytes}}},
+         {"confusion_vs_stock", confusion(r.vs_stock)},
+         {"confusion_vs_stock_discretized", confusion(r.vs_stock_discretized)}});
   }
   app::print_json({{"status", "ok"}, {"rows", out}});
   return 0;
 }
 
-const cgrasp::app::CommandRegistration kWorld{"world", [](CLI::App& root) {
-  auto* cmd = root.add_subcommand("world", "The octree world model: integrate PCD frames, benchmark integration");
-  cmd->require_subcommand(1);
+const cgrasp::app::CommandRegistration kWorld{
+    "world", [](CLI::App& root) {
+      auto* cmd = root.add_subcommand("world", "The octree world model: integrate PCD frames, benchmark integration");
+      cmd->require_subcommand(1);
 
-  auto in = std::make_shared<IntegrateOptions>();
-  auto* i = cmd->add_subcommand("integrate", "Integrate PCD frames (camera frame) into an OctoMap; optionally write .bt");
-  i->add_option("files", in->files, "PCD files, integrated in order")->required();
-  i->add_option("--camera-pose", in->camera_pose, "Camera pose X_WC: x y z qx qy qz qw (default identity)")
-      ->expected(7)
-      ->check(cgrasp::app::number_in(-1000.0, 1000.0));
-  i->add_option("--resolution", in->resolution_m, "Voxel edge, m (default 0.02 or the config's)")
-      ->check(cgrasp::app::number_in(0.001, 1.0));
-  i->add_option("--config", in->config_file, "WorldConfig YAML (keys as docs/world.md)");
-  i->add_option("--workspace", in->workspace, "Workspace box in W: xmin ymin zmin xmax ymax zmax, m")
-      ->expected(6)
-      ->check(cgrasp::app::number_in(-1000.0, 1000.0));
-  i->add_option("--out", in->out, "Write the map as OctoMap binary (.bt, opens in octovis)");
-  i->add_flag("--json", in->json, "Print per-frame statistics and the map summary as JSON");
-  i->callback([in] { cgrasp::app::set_exit_code(run_integrate(*in)); });
+      auto in = std::make_shared<IntegrateOptions>();
+      auto* i =
+          cmd->add_subcommand("integrate", "Integrate PCD frames (camera frame) into an OctoMap; optionally write .bt");
+      i->add_option("files", in->files, "PCD files, integrated in order")->required();
+      i->add_option("--camera-pose", in->camera_pose, "Camera pose X_WC: x y z qx qy qz qw (default identity)")
+          ->expected(7)
+          ->check(cgrasp::app::number_in(-1000.0, 1000.0));
+      i->add_option("--resolution", in->resolution_m, "Voxel edge, m (default 0.02 or the config's)")
+          ->check(cgrasp::app::number_in(0.001, 1.0));
+      i->add_option("--config", in->config_file, "WorldConfig YAML (keys as docs/world.md)");
+      i->add_option("--workspace", in->workspace, "Workspace box in W: xmin ymin zmin xmax ymax zmax, m")
+          ->expected(6)
+          ->check(cgrasp::app::number_in(-1000.0, 1000.0));
+      i->add_option("--out", in->out, "Write the map as OctoMap binary (.bt, opens in octovis)");
+      i->add_flag("--json", in->json, "Print per-frame statistics and the map summary as JSON");
+      i->callback([in] { cgrasp::app::set_exit_code(run_integrate(*in)); });
 
-  auto bench = std::make_shared<BenchCliOptions>();
-  auto* b = cmd->add_subcommand("bench", "Integration speed and map agreement vs stock OcTree::insertPointCloud");
-  b->add_option("--runs", bench->runs, "Runs of ours per input and resolution")
-      ->check(cgrasp::app::integer_in(1, 10000))
-      ->capture_default_str();
-  b->add_option("--stock-runs", bench->stock_runs, "Runs of each stock variant (slow)")
-      ->check(cgrasp::app::integer_in(0, 10000))
-      ->capture_default_str();
-  b->add_option("--resolution", bench->resolution_m, "One resolution, m (default: 0.02 and 0.01)")
-      ->check(cgrasp::app::number_in(0.001, 1.0));
-  b->add_option("--data", bench->data_dir, "Shared data folder with clouds/ (default $CGRASP_DATA_DIR)");
-  b->add_flag("--json", bench->json, "Print the results as JSON");
-  b->callback([bench] { cgrasp::app::set_exit_code(run_bench(*bench)); });
-}};
+      auto bench = std::make_shared<BenchCliOptions>();
+      auto* b = cmd->add_subcommand("bench", "Integration speed and map agreement vs stock OcTree::insertPointCloud");
+      b->add_option("--runs", bench->runs, "Runs of ours per input and resolution")
+          ->check(cgrasp::app::integer_in(1, 10000))
+          ->capture_default_str();
+      b->add_option("--stock-runs", bench->stock_runs, "Runs of each stock variant (slow)")
+          ->check(cgrasp::app::integer_in(0, 10000))
+          ->capture_default_str();
+      b->add_option("--resolution", bench->resolution_m, "One resolution, m (default: 0.02 and 0.01)")
+          ->check(cgrasp::app::number_in(0.001, 1.0));
+      b->add_option("--data", bench->data_dir, "Shared data folder with clouds/ (default $CGRASP_DATA_DIR)");
+      b->add_flag("--json", bench->json, "Print the results as JSON");
+      b->callback([bench] { cgrasp::app::set_exit_code(run_bench(*bench)); });
+    }};
 
 }  // namespace

@@ -6,7 +6,9 @@
 namespace cgrasp::firmware_bridge::firmware {
 
 FingerModel::FingerModel(const FingerModelParams& params) noexcept
-    : params_(params), width_m_(params.max_width_m), target_m_(params.max_width_m),
+    : params_(params),
+      width_m_(params.max_width_m),
+      target_m_(params.max_width_m),
       speed_mps_(params.default_speed_mps) {}
 
 void FingerModel::command(double target_m, double speed_mps, double force_limit_n) noexcept {

@@ -15,7 +15,8 @@ namespace sw = cia402::statusword;
 namespace cw = cia402::controlword;
 
 GripperNode::GripperNode(const GripperNodeConfig& config, FirmwarePort& port) noexcept
-    : node_id_(std::clamp(config.node_id, canopen::kMinNodeId, canopen::kMaxNodeId)), port_(port),
+    : node_id_(std::clamp(config.node_id, canopen::kMinNodeId, canopen::kMaxNodeId)),
+      port_(port),
       model_(config.model) {
   values_.device_type = config.identity.device_type;
   values_.vendor_id = config.identity.vendor_id;
@@ -91,9 +92,12 @@ void GripperNode::on_frame(const CanFrame& frame) noexcept {
   }
   Mailbox* box = nullptr;
   const std::uint32_t id = frame.id();
-  if (id == canopen::kNmtCobId) box = &nmt_box_;
-  else if (id == canopen::sdo_rx_cob_id(node_id_)) box = &sdo_box_;
-  else if (id == canopen::rpdo_cob_id(1, node_id_)) box = &rpdo_box_;
+  if (id == canopen::kNmtCobId)
+    box = &nmt_box_;
+  else if (id == canopen::sdo_rx_cob_id(node_id_))
+    box = &sdo_box_;
+  else if (id == canopen::rpdo_cob_id(1, node_id_))
+    box = &rpdo_box_;
   if (box == nullptr) {
     ++counters_.frames_ignored;
     return;
@@ -154,11 +158,8 @@ void GripperNode::handle_sdo(const CanFrame& frame) noexcept {
       if (abort_code == 0) send(canopen::encode_sdo_upload_response(node_id_, msg->index, msg->sub_index, value, size));
       break;
     }
-    case canopen::SdoMessage::Kind::kAbort:
-      return;  // expedited only: no transfer to cancel
-    default:
-      abort_code = canopen::sdo_abort::kCommandSpecifier;
-      break;
+    case canopen::SdoMessage::Kind::kAbort: return;  // expedited only: no transfer to cancel
+    default: abort_code = canopen::sdo_abort::kCommandSpecifier; break;
   }
   if (abort_code != 0) {
     send(canopen::encode_sdo_abort(tx, msg->index, msg->sub_index, abort_code));
@@ -171,12 +172,14 @@ void GripperNode::handle_rpdo(const CanFrame& frame) noexcept {
   const auto pdo = gripper::decode_rpdo1(frame);
   if (!pdo.ok()) {
     ++counters_.rpdo_length_errors;
-    send_emcy(canopen::emcy_code::kPdoLength, static_cast<std::uint8_t>(values_.error_register | canopen::error_register::kCommunication));
+    send_emcy(canopen::emcy_code::kPdoLength,
+              static_cast<std::uint8_t>(values_.error_register | canopen::error_register::kCommunication));
     return;
   }
   if (frame.len > gripper::kRpdo1Bytes) {
     ++counters_.rpdo_length_errors;
-    send_emcy(canopen::emcy_code::kPdoLengthExceeded, static_cast<std::uint8_t>(values_.error_register | canopen::error_register::kCommunication));
+    send_emcy(canopen::emcy_code::kPdoLengthExceeded,
+              static_cast<std::uint8_t>(values_.error_register | canopen::error_register::kCommunication));
   }
   ++counters_.rpdo_received;
   values_.controlword = pdo->controlword;
@@ -266,7 +269,8 @@ void GripperNode::produce(std::uint32_t elapsed_us) noexcept {
   }
   const bool timer2 = values_.tpdo2_event_ms > 0 && tpdo2_elapsed_us_ >= values_.tpdo2_event_ms * 1000U;
   if (values_.object_detected != last_tpdo2_detected_ || timer2) {
-    send(gripper::encode_tpdo2(node_id_, {values_.force_actual_cn, values_.current_actual_ma, values_.object_detected}));
+    send(
+        gripper::encode_tpdo2(node_id_, {values_.force_actual_cn, values_.current_actual_ma, values_.object_detected}));
     last_tpdo2_detected_ = values_.object_detected;
     tpdo2_elapsed_us_ = 0;
   }

@@ -12,7 +12,7 @@ namespace od = gripper::od;
 namespace abort = canopen::sdo_abort;
 
 #define CGRASP_OD_ENTRY(index, sub, field, sgn, acc, lo, hi) \
-  ObjectEntry{index, sub, sizeof(ObjectValues::field), sgn, Access::acc, offsetof(ObjectValues, field), lo, hi}
+  ObjectEntry { index, sub, sizeof(ObjectValues::field), sgn, Access::acc, offsetof(ObjectValues, field), lo, hi }
 #define CGRASP_OD_RO(index, sub, field) CGRASP_OD_ENTRY(index, sub, field, false, kRead, 0, 0)
 
 constexpr std::int64_t kU16Max = 0xFFFF;
@@ -98,9 +98,24 @@ std::uint32_t od_read(const ObjectValues& values, std::uint16_t index, std::uint
   const auto* base = reinterpret_cast<const unsigned char*>(&values) + e->offset;
   std::uint32_t v = 0;
   switch (e->size) {
-    case 1: { std::uint8_t x; std::memcpy(&x, base, 1); v = x; break; }
-    case 2: { std::uint16_t x; std::memcpy(&x, base, 2); v = x; break; }
-    default: { std::uint32_t x; std::memcpy(&x, base, 4); v = x; break; }
+    case 1: {
+      std::uint8_t x;
+      std::memcpy(&x, base, 1);
+      v = x;
+      break;
+    }
+    case 2: {
+      std::uint16_t x;
+      std::memcpy(&x, base, 2);
+      v = x;
+      break;
+    }
+    default: {
+      std::uint32_t x;
+      std::memcpy(&x, base, 4);
+      v = x;
+      break;
+    }
   }
   *value = v;
   *size = e->size;
@@ -121,8 +136,16 @@ std::uint32_t od_write(ObjectValues& values, std::uint16_t index, std::uint8_t s
   if (n < e->min) return e->min == e->max ? abort::kInvalidValue : abort::kValueTooLow;
   auto* base = reinterpret_cast<unsigned char*>(&values) + e->offset;
   switch (e->size) {
-    case 1: { const auto x = static_cast<std::uint8_t>(raw); std::memcpy(base, &x, 1); break; }
-    case 2: { const auto x = static_cast<std::uint16_t>(raw); std::memcpy(base, &x, 2); break; }
+    case 1: {
+      const auto x = static_cast<std::uint8_t>(raw);
+      std::memcpy(base, &x, 1);
+      break;
+    }
+    case 2: {
+      const auto x = static_cast<std::uint16_t>(raw);
+      std::memcpy(base, &x, 2);
+      break;
+    }
     default: std::memcpy(base, &raw, 4); break;
   }
   return 0;

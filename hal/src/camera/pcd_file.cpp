@@ -214,8 +214,8 @@ lib::Status finish_header(const std::filesystem::path& file, const FieldLines& l
   if (!h.has_height) h.height = 1;
   if (h.width * h.height > kMaxPoints) return parse_error(file, "WIDTH x HEIGHT too large");
   if (h.has_points && h.points != h.width * h.height) {
-    return parse_error(file, "POINTS " + std::to_string(h.points) + " != WIDTH x HEIGHT " +
-                                 std::to_string(h.width * h.height));
+    return parse_error(
+        file, "POINTS " + std::to_string(h.points) + " != WIDTH x HEIGHT " + std::to_string(h.width * h.height));
   }
   h.points = h.width * h.height;
   std::size_t offset = 0;
@@ -224,7 +224,8 @@ lib::Status finish_header(const std::filesystem::path& file, const FieldLines& l
     f.size = lines.sizes[i];
     f.type = lines.types[i];
     f.count = lines.counts.empty() ? 1 : lines.counts[i];
-    if (f.type == 'F' && f.size != 4 && f.size != 8) return parse_error(file, "float field " + f.name + " is not 4 or 8 bytes");
+    if (f.type == 'F' && f.size != 4 && f.size != 8)
+      return parse_error(file, "float field " + f.name + " is not 4 or 8 bytes");
     f.offset = offset;
     offset += static_cast<std::size_t>(f.size) * static_cast<std::size_t>(f.count);
   }
@@ -328,8 +329,7 @@ lib::Status find_layout(const std::filesystem::path& file, const Header& h, Layo
 // Point-interleaved data (binary, and binary_compressed once de-interleaved per field).
 // field_stride is the distance between the same field of consecutive points; block_start the
 // start of a field's values relative to base (point-major: offset; field-major: offset*points).
-void decode_fixed(const Header& h, const Layout& layout, const std::uint8_t* base, bool field_major,
-                  PcdCloud& cloud) {
+void decode_fixed(const Header& h, const Layout& layout, const std::uint8_t* base, bool field_major, PcdCloud& cloud) {
   const std::size_t n = h.points;
   const auto locate = [&](const Field& f, std::size_t i) {
     if (field_major) return base + f.offset * n + i * static_cast<std::size_t>(f.size * f.count);
@@ -472,8 +472,8 @@ lib::Result<PcdCloud> load_pcd(const std::filesystem::path& file) {
     std::memcpy(&packed_size, data, 4);
     std::memcpy(&unpacked_size, data + 4, 4);
     if (unpacked_size != data_bytes) {
-      return parse_error(file, "binary_compressed size word " + std::to_string(unpacked_size) + " != " +
-                                   std::to_string(data_bytes) + " bytes the header declares");
+      return parse_error(file, "binary_compressed size word " + std::to_string(unpacked_size) +
+                                   " != " + std::to_string(data_bytes) + " bytes the header declares");
     }
     if (packed_size > available - 8) {
       return parse_error(file, "truncated binary_compressed data: need " + std::to_string(packed_size) +
@@ -515,8 +515,7 @@ lib::Status save_pcd(const std::filesystem::path& file, std::span<const Eigen::V
     width = static_cast<int>(points.size());
     height = 1;
   }
-  if (width < 0 || height < 1 ||
-      static_cast<std::size_t>(width) * static_cast<std::size_t>(height) != points.size()) {
+  if (width < 0 || height < 1 || static_cast<std::size_t>(width) * static_cast<std::size_t>(height) != points.size()) {
     return lib::make_error(ErrorCode::kInvalidArgument, "%s: %d x %d does not match %zu points",
                            file_name(file).c_str(), width, height, points.size());
   }

@@ -39,7 +39,8 @@ lib::Status PcdReplay::read(CameraFrame& frame) {
   }
   if (next_ == clouds_.size()) {
     if (!config_.loop) {
-      return lib::make_error(lib::ErrorCode::kUnavailable, "pcd_replay: end of stream after %zu frames", clouds_.size());
+      return lib::make_error(lib::ErrorCode::kUnavailable, "pcd_replay: end of stream after %zu frames",
+                             clouds_.size());
     }
     next_ = 0;
   }

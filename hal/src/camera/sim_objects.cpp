@@ -69,10 +69,14 @@ std::vector<Part> wine_glass(double w, double h) {
   const double stem_top = 0.45 * h;
   const double glass_t = 0.002;
   constexpr int kBowlSegments = 6;
-  const auto bowl_radius = [&](double xi) { return stem_r + (bowl_r - stem_r) * std::sin(0.6 * std::numbers::pi * xi); };
+  const auto bowl_radius = [&](double xi) {
+    return stem_r + (bowl_r - stem_r) * std::sin(0.6 * std::numbers::pi * xi);
+  };
   const auto bowl_z = [&](double xi) { return stem_top + xi * (h - stem_top); };
-  std::vector<Eigen::Vector2d> profile = {{0, 0}, {foot_r, 0}, {foot_r, foot_t}, {stem_r, foot_t + 0.004}, {stem_r, stem_top}};
-  for (int k = 1; k <= kBowlSegments; ++k) profile.emplace_back(bowl_radius(1.0 * k / kBowlSegments), bowl_z(1.0 * k / kBowlSegments));
+  std::vector<Eigen::Vector2d> profile = {
+      {0, 0}, {foot_r, 0}, {foot_r, foot_t}, {stem_r, foot_t + 0.004}, {stem_r, stem_top}};
+  for (int k = 1; k <= kBowlSegments; ++k)
+    profile.emplace_back(bowl_radius(1.0 * k / kBowlSegments), bowl_z(1.0 * k / kBowlSegments));
   for (int k = kBowlSegments; k >= 1; --k) {
     const double xi = 1.0 * k / kBowlSegments;
     profile.emplace_back(bowl_radius(xi) - glass_t, k == 1 ? bowl_z(xi) + 0.003 : bowl_z(xi));
@@ -123,13 +127,16 @@ lib::Result<std::vector<PlacedShape>> build_object_parts(const ObjectTruth& t) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "object sizes w=%g d=%g h=%g m must be finite and > 0",
                            t.width_m, t.depth_m, t.height_m);
   }
-  if (!t.X_WO.matrix().allFinite()) return lib::Status(lib::ErrorCode::kInvalidArgument, "object pose X_WO is not finite");
+  if (!t.X_WO.matrix().allFinite())
+    return lib::Status(lib::ErrorCode::kInvalidArgument, "object pose X_WO is not finite");
   std::vector<Part> parts;
   const double w = t.width_m;
   const double h = t.height_m;
   switch (t.kind) {
     case ObjectKind::kCylinder: parts = {{make_cylinder(0.5 * w, h), Isometry3::Identity()}}; break;
-    case ObjectKind::kBox: parts = {{make_box(Vector3(0.5 * t.depth_m, 0.5 * w, 0.5 * h)), translation(0, 0, 0.5 * h)}}; break;
+    case ObjectKind::kBox:
+      parts = {{make_box(Vector3(0.5 * t.depth_m, 0.5 * w, 0.5 * h)), translation(0, 0, 0.5 * h)}};
+      break;
     case ObjectKind::kSphere: parts = {{make_sphere(0.5 * w), translation(0, 0, 0.5 * w)}}; break;
     case ObjectKind::kBottle: parts = bottle(w, h); break;
     case ObjectKind::kMug: parts = mug(w, h); break;

@@ -78,11 +78,13 @@ lib::Status validate(const SceneRandomization& r) noexcept {
 lib::Status validate(const ClutterRandomization& r) noexcept {
   CGRASP_RETURN_IF_ERROR(validate(r.objects));
   if (r.object_count_min < 1 || r.object_count_max > kMaxSceneObjects || r.object_count_min > r.object_count_max) {
-    return lib::make_error(lib::ErrorCode::kInvalidArgument, "clutter object count [%d, %d] must be ordered within 1..%d",
-                           r.object_count_min, r.object_count_max, kMaxSceneObjects);
+    return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                           "clutter object count [%d, %d] must be ordered within 1..%d", r.object_count_min,
+                           r.object_count_max, kMaxSceneObjects);
   }
   if (!std::isfinite(r.min_gap_m) || r.min_gap_m < 0.0) {
-    return lib::make_error(lib::ErrorCode::kInvalidArgument, "clutter min_gap_m %g must be finite and >= 0", r.min_gap_m);
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "clutter min_gap_m %g must be finite and >= 0",
+                           r.min_gap_m);
   }
   if (r.max_tries_per_object < 1 || r.max_tries_per_object > 1'000'000) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "clutter max_tries_per_object %d must be 1..1000000",
@@ -236,13 +238,20 @@ lib::Result<Scene> make_named_scene(std::string_view name) {
     double width_m, depth_m, height_m, yaw_rad;
   };
   Named n{};
-  if (name == "default" || name == "mug") n = {ObjectKind::kMug, 0.08, 0.08, 0.10, 2.2};
-  else if (name == "cylinder") n = {ObjectKind::kCylinder, 0.06, 0.06, 0.14, 0.0};
-  else if (name == "box") n = {ObjectKind::kBox, 0.06, 0.08, 0.12, 0.4};
-  else if (name == "sphere") n = {ObjectKind::kSphere, 0.07, 0.07, 0.07, 0.0};
-  else if (name == "bottle") n = {ObjectKind::kBottle, 0.065, 0.065, 0.22, 0.0};
-  else if (name == "wine_glass") n = {ObjectKind::kWineGlass, 0.075, 0.075, 0.18, 0.0};
-  else if (name == "drill") n = {ObjectKind::kDrill, 0.05, 0.05, 0.20, 1.2};
+  if (name == "default" || name == "mug")
+    n = {ObjectKind::kMug, 0.08, 0.08, 0.10, 2.2};
+  else if (name == "cylinder")
+    n = {ObjectKind::kCylinder, 0.06, 0.06, 0.14, 0.0};
+  else if (name == "box")
+    n = {ObjectKind::kBox, 0.06, 0.08, 0.12, 0.4};
+  else if (name == "sphere")
+    n = {ObjectKind::kSphere, 0.07, 0.07, 0.07, 0.0};
+  else if (name == "bottle")
+    n = {ObjectKind::kBottle, 0.065, 0.065, 0.22, 0.0};
+  else if (name == "wine_glass")
+    n = {ObjectKind::kWineGlass, 0.075, 0.075, 0.18, 0.0};
+  else if (name == "drill")
+    n = {ObjectKind::kDrill, 0.05, 0.05, 0.20, 1.2};
   else {
     return lib::make_error(lib::ErrorCode::kNotFound,
                            "unknown scene '%.*s' (default, cylinder, box, sphere, bottle, mug, wine_glass, drill)",

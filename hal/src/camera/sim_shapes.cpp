@@ -279,7 +279,10 @@ lib::Vector3 sample_surface(const Shape& s, std::mt19937_64& rng) {
       const double w = u(rng);
       const double dr = b.x() - a.x();
       // Clamped: fused multiply-add rounding can take the radicand a hair below zero.
-      const double f = std::abs(dr) < 1e-12 ? w : (-a.x() + std::sqrt(std::max(0.0, a.x() * a.x() + w * (b.x() * b.x() - a.x() * a.x())))) / dr;
+      const double f =
+          std::abs(dr) < 1e-12
+              ? w
+              : (-a.x() + std::sqrt(std::max(0.0, a.x() * a.x() + w * (b.x() * b.x() - a.x() * a.x())))) / dr;
       const Eigen::Vector2d rz = a + f * (b - a);
       const double phi = 2.0 * std::numbers::pi * u(rng);
       return {rz.x() * std::cos(phi), rz.x() * std::sin(phi), rz.y()};

@@ -180,8 +180,8 @@ void SimulatedXtion::render_rows(int row_begin, int row_end, std::uint64_t strea
       // Computed per pixel in double: cheaper than loading a table, exact to rounding.
       const lib::Vector3 d_C = lib::Vector3((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0).normalized();
       const lib::Vector3 d_W = R_WC * d_C;
-      const bool may_see_object = v >= footprint_.v_begin && v < footprint_.v_end && u >= footprint_.u_begin &&
-                                  u < footprint_.u_end;
+      const bool may_see_object =
+          v >= footprint_.v_begin && v < footprint_.v_end && u >= footprint_.u_begin && u < footprint_.u_end;
       const sim::RayHit hit = scene_.cast_ray(eye_W, d_W, d_W.cwiseInverse(), max_ray_m / d_C.z(), may_see_object);
       Eigen::Vector3f& p = out[i];
       if (!hit.hit()) {

@@ -65,8 +65,7 @@ CanFrame make_restarted_frame() noexcept {
   return f;
 }
 
-CanFrame make_controller_frame(std::uint8_t state_bits, std::uint8_t tx_errors,
-                               std::uint8_t rx_errors) noexcept {
+CanFrame make_controller_frame(std::uint8_t state_bits, std::uint8_t tx_errors, std::uint8_t rx_errors) noexcept {
   CanFrame f;
   f.can_id = kErrorFlag | error_class::kController | error_class::kCounters;
   f.len = 8;

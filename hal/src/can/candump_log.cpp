@@ -18,8 +18,7 @@ namespace {
 constexpr std::size_t kHexDigitsPerByte = 2;  // a payload byte is two hex digits in candump's log
 }  // namespace
 
-std::size_t format_candump_line(const CanFrame& frame, std::string_view interface_name,
-                                std::span<char> out) noexcept {
+std::size_t format_candump_line(const CanFrame& frame, std::string_view interface_name, std::span<char> out) noexcept {
   const std::int64_t ts = frame.timestamp_ns;
   const long long sec = ts / 1'000'000'000;
   const long long usec = (ts % 1'000'000'000) / 1000;
@@ -38,8 +37,8 @@ std::size_t format_candump_line(const CanFrame& frame, std::string_view interfac
     payload[kHexDigitsPerByte * len] = '\0';
   }
   const int n = std::snprintf(out.data(), out.size(), "(%lld.%06lld) %.*s %s#%s\n", sec, usec,
-                              static_cast<int>(std::min<std::size_t>(interface_name.size(), 15)),
-                              interface_name.data(), id, payload);
+                              static_cast<int>(std::min<std::size_t>(interface_name.size(), 15)), interface_name.data(),
+                              id, payload);
   if (n < 0 || static_cast<std::size_t>(n) >= out.size()) return 0;
   return static_cast<std::size_t>(n);
 }

@@ -24,8 +24,8 @@ static_assert(controller_state::kTxPassive == CAN_ERR_CRTL_TX_PASSIVE &&
               controller_state::kActive == CAN_ERR_CRTL_ACTIVE);
 
 using lib::ErrorCode;
-using lib::Status;
 using lib::make_error;
+using lib::Status;
 
 SocketCanBus::SocketCanBus(std::string_view interface_name) noexcept {
   name_too_long_ = interface_name.size() > kMaxInterfaceNameBytes;
@@ -82,7 +82,8 @@ Status SocketCanBus::activate() {
   if (::ioctl(fd, SIOCGIFINDEX, &ifr) < 0) return fail(ErrorCode::kNotFound, "no such interface");
 
   if (!options_.receive_data_frames) {
-    if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0) < 0) return fail(ErrorCode::kIoError, "CAN_RAW_FILTER");
+    if (::setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, nullptr, 0) < 0)
+      return fail(ErrorCode::kIoError, "CAN_RAW_FILTER");
   } else if (options_.filter_count > 0) {
     can_filter filters[CanBusOptions::kMaxFilters];
     for (std::size_t i = 0; i < options_.filter_count; ++i) {

@@ -17,8 +17,8 @@ Status validate(const JointTrajectoryView& t) noexcept {
                            t.velocities_rad_s.size(), t.positions_rad.size());
   }
   for (std::size_t i = 0; i < t.positions_rad.size(); ++i) {
-    const bool finite = t.positions_rad[i].allFinite() &&
-                        (t.velocities_rad_s.empty() || t.velocities_rad_s[i].allFinite());
+    const bool finite =
+        t.positions_rad[i].allFinite() && (t.velocities_rad_s.empty() || t.velocities_rad_s[i].allFinite());
     if (!finite) return lib::make_error(ErrorCode::kInvalidArgument, "trajectory point %zu is not finite", i);
   }
   return Status::ok_status();

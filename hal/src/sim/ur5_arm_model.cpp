@@ -39,9 +39,7 @@ lib::Vector6 ur5_holding_torque_nm(const lib::Vector6& q_rad) noexcept {
   return tau;
 }
 
-lib::Vector6 ur5_tcp_pose(const lib::Vector6& q_rad) noexcept {
-  return ur::to_pose_vector(dh_chain(q_rad, 6));
-}
+lib::Vector6 ur5_tcp_pose(const lib::Vector6& q_rad) noexcept { return ur::to_pose_vector(dh_chain(q_rad, 6)); }
 
 lib::Matrix3 ur5_tcp_rotation(const lib::Vector6& q_rad) noexcept { return dh_chain(q_rad, 6).linear(); }
 
@@ -58,8 +56,7 @@ lib::Vector6 ur5_tcp_speed(const lib::Vector6& q_rad, const lib::Vector6& qd_rad
 lib::Vector3 ur5_elbow_position(const lib::Vector6& q_rad) noexcept { return dh_chain(q_rad, 2).translation(); }
 
 lib::Vector3 ur5_elbow_velocity(const lib::Vector6& q_rad, const lib::Vector6& qd_rad_s) noexcept {
-  return (ur5_elbow_position(q_rad + qd_rad_s * kStepS) - ur5_elbow_position(q_rad - qd_rad_s * kStepS)) /
-         (2 * kStepS);
+  return (ur5_elbow_position(q_rad + qd_rad_s * kStepS) - ur5_elbow_position(q_rad - qd_rad_s * kStepS)) / (2 * kStepS);
 }
 
 }  // namespace cgrasp::hal::sim

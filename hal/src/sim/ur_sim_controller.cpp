@@ -40,7 +40,7 @@ using F = RtdeField;
 // its values are one group).
 constexpr int kOwnerInt = 0;
 constexpr int kOwnerDouble = kOwnerInt + kRtdeRegisters;
-constexpr int kOwnerBit = kOwnerDouble + kRtdeRegisters;                                    // bits 64..127
+constexpr int kOwnerBit = kOwnerDouble + kRtdeRegisters;                                 // bits 64..127
 constexpr int kOwnerBitWords = kOwnerBit + (kRtdeBitRegisters - kRtdeFirstBitRegister);  // two words
 constexpr int kOwnerSlider = kOwnerBitWords + 2;
 constexpr int kOwnerStandardDigital = kOwnerSlider + 1;
@@ -210,8 +210,7 @@ Result<std::unique_ptr<UrSimController>> UrSimController::start(const UrSimConfi
   return sim;
 }
 
-UrSimController::UrSimController(const UrSimConfig& config)
-    : config_(config), impl_(std::make_unique<Impl>(config)) {}
+UrSimController::UrSimController(const UrSimConfig& config) : config_(config), impl_(std::make_unique<Impl>(config)) {}
 
 UrSimController::~UrSimController() { stop(); }
 
@@ -429,9 +428,10 @@ static bool type_recipe_names(UrSimController::Impl& impl, const UrSimConfig& co
     valid = false;
   }
   if (in_use > 0) {
-    queue_message(impl, s, ur::MessageLevel::kError, "input recipe refused: %zu input(s) held by another client, the "
-                  "first '%.*s'", in_use, static_cast<int>(std::min<std::size_t>(first_in_use.size(), 64)),
-                  first_in_use.data());
+    queue_message(impl, s, ur::MessageLevel::kError,
+                  "input recipe refused: %zu input(s) held by another client, the "
+                  "first '%.*s'",
+                  in_use, static_cast<int>(std::min<std::size_t>(first_in_use.size(), 64)), first_in_use.data());
     valid = false;
   }
   if (recipe.setup.field_count > ur::kRtdeMaxRecipeFields) {
@@ -548,21 +548,16 @@ static bool handle_input_package(UrSimController::Impl& impl, RtdeSession& s, co
 }
 
 // The server side of one RTDE request. Returns false when the session must be closed.
-static bool handle_rtde(UrSimController::Impl& impl, const UrSimConfig& config, RtdeSession& s,
-                        const ur::Package& p) {
+static bool handle_rtde(UrSimController::Impl& impl, const UrSimConfig& config, RtdeSession& s, const ur::Package& p) {
   std::span<std::uint8_t> out = impl.reply;
   auto send = [&](const Result<std::size_t>& n) {
     if (n.ok()) queue(s, {out.data(), n.value()});
   };
   switch (p.type) {
     case PackageType::kRequestProtocolVersion: handle_version_request(impl, s, p); return true;
-    case PackageType::kGetUrControlVersion:
-      send(ur::encode_urcontrol_version_reply(out, config.version));
-      return true;
+    case PackageType::kGetUrControlVersion: send(ur::encode_urcontrol_version_reply(out, config.version)); return true;
     case PackageType::kSetupOutputs:
-    case PackageType::kSetupInputs:
-      handle_setup(impl, config, s, p);
-      return true;
+    case PackageType::kSetupInputs: handle_setup(impl, config, s, p); return true;
     case PackageType::kStart: handle_start(impl, s); return true;
     case PackageType::kPause:
       s.started = false;
@@ -571,7 +566,7 @@ static bool handle_rtde(UrSimController::Impl& impl, const UrSimConfig& config, 
     case PackageType::kDataPackage: return handle_input_package(impl, s, p);
     case PackageType::kTextMessage: {
       const auto m = s.protocol == ur::kRtdeProtocolVersion1 ? ur::parse_text_message_v1(p.payload)
-                                                              : ur::parse_text_message(p.payload);
+                                                             : ur::parse_text_message(p.payload);
       if (m.ok()) {
         CGRASP_LOG_INFO("sim", "client %d says: %.*s", s.id, static_cast<int>(m->message.size()), m->message.data());
       }
@@ -617,7 +612,10 @@ void apply_inputs(UrSimController::Impl& impl, const Recipe& recipe, ur::DataPac
       case F::kInputBitRegisters0To31: set_word(impl.input_bit, 0, r.get_uint32(i)); break;
       case F::kInputBitRegisters32To63: set_word(impl.input_bit, 32, r.get_uint32(i)); break;
       case F::kSpeedSliderMask: slider_mask = r.get_uint32(i); break;
-      case F::kSpeedSliderFraction: slider = r.get_double(i); slider_sent = true; break;
+      case F::kSpeedSliderFraction:
+        slider = r.get_double(i);
+        slider_sent = true;
+        break;
       case F::kStandardDigitalOutputMask: std_mask = r.get_uint8(i); break;
       case F::kStandardDigitalOutput: std_value = r.get_uint8(i); break;
       case F::kConfigurableDigitalOutputMask: conf_mask = r.get_uint8(i); break;
@@ -646,13 +644,15 @@ void apply_inputs(UrSimController::Impl& impl, const Recipe& recipe, ur::DataPac
       ++impl.counters.inputs_ignored;
     }
   }
-  impl.standard_digital_out = static_cast<std::uint8_t>((impl.standard_digital_out & ~std_mask) | (std_value & std_mask));
+  impl.standard_digital_out =
+      static_cast<std::uint8_t>((impl.standard_digital_out & ~std_mask) | (std_value & std_mask));
   impl.configurable_digital_out =
       static_cast<std::uint8_t>((impl.configurable_digital_out & ~conf_mask) | (conf_value & conf_mask));
   for (int k = 0; k < 2; ++k) {
     if ((analog_mask & (1u << k)) == 0) continue;
     const std::uint8_t bit = static_cast<std::uint8_t>(1u << k);
-    impl.analog_output_voltage_bits = static_cast<std::uint8_t>((impl.analog_output_voltage_bits & ~bit) | (analog_type & bit));
+    impl.analog_output_voltage_bits =
+        static_cast<std::uint8_t>((impl.analog_output_voltage_bits & ~bit) | (analog_type & bit));
     if (std::isfinite(ratio[k]) && ratio[k] >= 0.0 && ratio[k] <= 1.0) {
       impl.analog_output_ratio[k] = ratio[k];
     } else {
@@ -664,15 +664,15 @@ void apply_inputs(UrSimController::Impl& impl, const Recipe& recipe, ur::DataPac
 // Constants and the simple models behind the fields the kinematic model does not give
 // (docs/ur-rtde.md lists them).
 constexpr std::array<double, 6> kTorqueConstantNm_A{13.5, 13.5, 13.5, 9.3, 9.3, 9.3};  // joint torque per motor ampere
-constexpr std::array<double, 6> kJointInertiaKgm2{2.0, 2.0, 0.6, 0.05, 0.05, 0.02};  // about each axis, typical pose
+constexpr std::array<double, 6> kJointInertiaKgm2{2.0, 2.0, 0.6, 0.05, 0.05, 0.02};    // about each axis, typical pose
 constexpr double kJointTemperatureC = 35.0;
 constexpr double kToolTemperatureC = 32.0;
 constexpr double kMainVoltageV = 48.0;
 constexpr double kRobotVoltageV = 48.0;
 constexpr double kIdleRobotCurrentA = 0.7;  // electronics, brakes released
-constexpr double kArmMassKg = 18.4;          // UR5, for the momentum
+constexpr double kArmMassKg = 18.4;         // UR5, for the momentum
 constexpr double kGravityM_s2 = 9.81;
-constexpr double kDeviationLimitRad = 0.1;   // the reference for joint_position_deviation_ratio
+constexpr double kDeviationLimitRad = 0.1;  // the reference for joint_position_deviation_ratio
 constexpr std::int32_t kJointRunningMode = 253;
 constexpr std::int32_t kJointPowerOffMode = 239;
 
@@ -749,7 +749,9 @@ void put_field(ur::DataPackageWriter& w, const UrSimController::Impl& impl, cons
       break;
     case F::kSpeedScaling:
     case F::kTargetSpeedFraction: w.put_double(fraction); break;
-    case F::kActualMomentum: w.put_double(kArmMassKg * 0.5 * ur5_tcp_speed(m.q_rad(), m.qd_rad_s()).head<3>().norm()); break;
+    case F::kActualMomentum:
+      w.put_double(kArmMassKg * 0.5 * ur5_tcp_speed(m.q_rad(), m.qd_rad_s()).head<3>().norm());
+      break;
     case F::kActualMainVoltage: w.put_double(kMainVoltageV); break;
     case F::kActualRobotVoltage: w.put_double(powered ? kRobotVoltageV : 0.0); break;
     case F::kActualRobotCurrent: {
@@ -868,7 +870,8 @@ void step_robot(UrSimController::Impl& impl) {
         for (int j = 0; j < kArmJoints; ++j) q[j] = impl.input_double[ur::kTargetDoubleRegister0 + j];
         const JointLimits& limits = impl.model.limits();
         if (!q.allFinite()) return protective_stop(impl, "servo target is not finite");
-        if ((q.array() < limits.position_min_rad.array()).any() || (q.array() > limits.position_max_rad.array()).any()) {
+        if ((q.array() < limits.position_min_rad.array()).any() ||
+            (q.array() > limits.position_max_rad.array()).any()) {
           return protective_stop(impl, "servo target outside the joint position range");
         }
         impl.model.step_servo(q, impl.dt_s);
@@ -892,8 +895,8 @@ void run_script(UrSimController::Impl& impl, std::string_view text) {
   const bool safety_ok = impl.safety_mode == static_cast<std::int32_t>(ur::SafetyMode::kNormal);
   if (!params.ok() || !safety_ok) {
     ++impl.counters.scripts_refused;
-    CGRASP_LOG_WARN("sim", "script refused: %s", params.ok() ? "robot not in normal safety mode"
-                                                             : std::string(params.status().message()).c_str());
+    CGRASP_LOG_WARN("sim", "script refused: %s",
+                    params.ok() ? "robot not in normal safety mode" : std::string(params.status().message()).c_str());
     return;
   }
   // A new program replaces a running one, as on the robot.
@@ -937,7 +940,8 @@ void accept_all(UrSimController::Impl& impl) {
       CGRASP_LOG_WARN("sim", "rtde: %s", std::string(c.status().message()).c_str());
       continue;
     }
-    const auto slot = std::find_if(impl.sessions.begin(), impl.sessions.end(), [](const RtdeSession& s) { return s.id == 0; });
+    const auto slot =
+        std::find_if(impl.sessions.begin(), impl.sessions.end(), [](const RtdeSession& s) { return s.id == 0; });
     if (slot == impl.sessions.end()) {
       ++impl.counters.refused_connections;
       char text[96];
@@ -964,7 +968,8 @@ void accept_all(UrSimController::Impl& impl) {
       CGRASP_LOG_WARN("sim", "script: %s", std::string(c.status().message()).c_str());
       continue;
     }
-    const auto slot = std::find_if(impl.scripts.begin(), impl.scripts.end(), [](const ScriptSession& s) { return !s.fd.valid(); });
+    const auto slot =
+        std::find_if(impl.scripts.begin(), impl.scripts.end(), [](const ScriptSession& s) { return !s.fd.valid(); });
     if (slot == impl.scripts.end()) {
       ++impl.counters.refused_connections;
       continue;  // the secondary interface has no message for it: closing refuses it
@@ -1138,8 +1143,7 @@ void UrSimController::run() noexcept {
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
-    const std::int64_t late_ns =
-        (now.tv_sec - next.tv_sec) * 1'000'000'000LL + (now.tv_nsec - next.tv_nsec);
+    const std::int64_t late_ns = (now.tv_sec - next.tv_sec) * 1'000'000'000LL + (now.tv_nsec - next.tv_nsec);
     std::lock_guard lock(mutex_);
     if (late_ns > period_ns) {
       ++impl_->counters.late_ticks;
@@ -1153,7 +1157,8 @@ void UrSimController::run() noexcept {
     publish_rtde(*impl_, config_);
     timespec done{};
     clock_gettime(CLOCK_MONOTONIC, &done);
-    impl_->execution_time_s = static_cast<double>(done.tv_sec - now.tv_sec) + 1e-9 * static_cast<double>(done.tv_nsec - now.tv_nsec);
+    impl_->execution_time_s =
+        static_cast<double>(done.tv_sec - now.tv_sec) + 1e-9 * static_cast<double>(done.tv_nsec - now.tv_nsec);
   }
 }
 

@@ -43,9 +43,7 @@ void store_u64(std::uint8_t* p, std::uint64_t v) noexcept {
 }
 void store_f64(std::uint8_t* p, double v) noexcept { store_u64(p, std::bit_cast<std::uint64_t>(v)); }
 
-std::uint16_t load_u16(const std::uint8_t* p) noexcept {
-  return static_cast<std::uint16_t>((p[0] << 8) | p[1]);
-}
+std::uint16_t load_u16(const std::uint8_t* p) noexcept { return static_cast<std::uint16_t>((p[0] << 8) | p[1]); }
 std::uint32_t load_u32(const std::uint8_t* p) noexcept {
   std::uint32_t v = 0;
   for (int i = 0; i < 4; ++i) v = (v << 8) | p[i];
@@ -59,8 +57,7 @@ std::uint64_t load_u64(const std::uint8_t* p) noexcept {
 double load_f64(const std::uint8_t* p) noexcept { return std::bit_cast<double>(load_u64(p)); }
 
 // Writes the header for a payload of payload_bytes; the payload follows at out[3].
-Result<std::size_t> begin_package(std::span<std::uint8_t> out, PackageType type,
-                                  std::size_t payload_bytes) noexcept {
+Result<std::size_t> begin_package(std::span<std::uint8_t> out, PackageType type, std::size_t payload_bytes) noexcept {
   const std::size_t total = kRtdeHeaderBytes + payload_bytes;
   if (total > kRtdeMaxPackageBytes) {
     return lib::make_error(ErrorCode::kCapacityExceeded, "rtde: package of %zu bytes exceeds 65535", total);
@@ -169,8 +166,8 @@ Result<std::size_t> encode_pause(std::span<std::uint8_t> out) noexcept {
   return encode_empty(out, PackageType::kPause);
 }
 
-Result<std::size_t> encode_text_message(std::span<std::uint8_t> out, std::string_view message,
-                                        std::string_view source, MessageLevel level) noexcept {
+Result<std::size_t> encode_text_message(std::span<std::uint8_t> out, std::string_view message, std::string_view source,
+                                        MessageLevel level) noexcept {
   if (message.size() > 255 || source.size() > 255) {
     return Status(ErrorCode::kInvalidArgument, "rtde: text message and source must be <= 255 bytes");
   }
@@ -241,8 +238,7 @@ Result<bool> parse_accepted(std::span<const std::uint8_t> p) noexcept {
 
 Result<ControllerVersion> parse_urcontrol_version(std::span<const std::uint8_t> p) noexcept {
   if (p.size() != 16) return lib::make_error(ErrorCode::kParseError, "rtde: 'v' reply of %zu bytes, want 16", p.size());
-  return ControllerVersion{load_u32(p.data()), load_u32(p.data() + 4), load_u32(p.data() + 8),
-                           load_u32(p.data() + 12)};
+  return ControllerVersion{load_u32(p.data()), load_u32(p.data() + 4), load_u32(p.data() + 8), load_u32(p.data() + 12)};
 }
 
 Result<TextMessage> parse_text_message(std::span<const std::uint8_t> p) noexcept {
@@ -287,8 +283,8 @@ Result<RecipeSetup> parse_setup_reply(std::span<const std::uint8_t> p) noexcept 
   for_each_csv_item(csv, [&](std::string_view item) {
     if (!status.ok()) return;
     if (r.field_count == kRtdeMaxRecipeFields) {
-      status = lib::make_error(ErrorCode::kCapacityExceeded, "rtde: recipe has more than %zu fields",
-                               kRtdeMaxRecipeFields);
+      status =
+          lib::make_error(ErrorCode::kCapacityExceeded, "rtde: recipe has more than %zu fields", kRtdeMaxRecipeFields);
       return;
     }
     const DataType t = data_type_from_string(item);
@@ -321,8 +317,8 @@ DataPackageWriter::DataPackageWriter(std::span<std::uint8_t> out, const RecipeSe
   if (recipe.first_invalid() != recipe.field_count) {
     status_ = Status(ErrorCode::kInvalidArgument, "rtde: recipe holds NOT_FOUND or IN_USE fields");
   } else if (total > out.size() || total > kRtdeMaxPackageBytes) {
-    status_ = lib::make_error(ErrorCode::kCapacityExceeded, "rtde: data package of %zu bytes, buffer %zu", total,
-                              out.size());
+    status_ =
+        lib::make_error(ErrorCode::kCapacityExceeded, "rtde: data package of %zu bytes, buffer %zu", total, out.size());
   } else {
     out_[3] = recipe.recipe_id;
   }

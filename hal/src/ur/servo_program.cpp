@@ -70,8 +70,8 @@ lib::Result<std::size_t> write_servo_program(const ServoProgramParams& p, std::s
       "  write_output_integer_register(%d, %d)\n"
       "end\n",
       static_cast<int>(kServoProgramMarker.size()), kServoProgramMarker.data(), p.period_s, p.lookahead_s, p.gain,
-      p.keepalive_cycles, p.stop_deceleration_rad_s2, kSequenceIntRegister, kCommandIntRegister,
-      kSequenceIntRegister, kCommandStop, p.keepalive_cycles, kEchoIntRegister, kCommandServo, kTargetDoubleRegister0,
+      p.keepalive_cycles, p.stop_deceleration_rad_s2, kSequenceIntRegister, kCommandIntRegister, kSequenceIntRegister,
+      kCommandStop, p.keepalive_cycles, kEchoIntRegister, kCommandServo, kTargetDoubleRegister0,
       kTargetDoubleRegister0 + 1, kTargetDoubleRegister0 + 2, kTargetDoubleRegister0 + 3, kTargetDoubleRegister0 + 4,
       kTargetDoubleRegister0 + 5, p.period_s, p.lookahead_s, p.gain, p.stop_deceleration_rad_s2, kEchoIntRegister,
       kEchoProgramEnded);
@@ -86,18 +86,18 @@ lib::Result<ServoProgramParams> parse_servo_program(std::string_view script) noe
     return Status(ErrorCode::kNotFound, "script is not a cgrasp servo program (marker missing)");
   }
   const std::size_t eol = script.find('\n');
-  const std::string_view line = script.substr(kServoProgramMarker.size(), eol == std::string_view::npos
-                                                                             ? std::string_view::npos
-                                                                             : eol - kServoProgramMarker.size());
+  const std::string_view line =
+      script.substr(kServoProgramMarker.size(),
+                    eol == std::string_view::npos ? std::string_view::npos : eol - kServoProgramMarker.size());
   std::array<char, 256> text{};
   if (line.size() >= text.size()) return Status(ErrorCode::kParseError, "servo program marker line too long");
   std::memcpy(text.data(), line.data(), line.size());
   ServoProgramParams p;
-  const int fields = std::sscanf(text.data(),
-                                 " period_s=%lf lookahead_s=%lf gain=%lf keepalive_cycles=%d"
-                                 " stop_deceleration_rad_s2=%lf",
-                                 &p.period_s, &p.lookahead_s, &p.gain, &p.keepalive_cycles,
-                                 &p.stop_deceleration_rad_s2);
+  const int fields =
+      std::sscanf(text.data(),
+                  " period_s=%lf lookahead_s=%lf gain=%lf keepalive_cycles=%d"
+                  " stop_deceleration_rad_s2=%lf",
+                  &p.period_s, &p.lookahead_s, &p.gain, &p.keepalive_cycles, &p.stop_deceleration_rad_s2);
   if (fields != 5) return Status(ErrorCode::kParseError, "servo program marker line lacks its parameters");
   CGRASP_RETURN_IF_ERROR(validate(p));
   return p;

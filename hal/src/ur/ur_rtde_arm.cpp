@@ -66,7 +66,8 @@ Status validate(const UrRtdeConfig& c) noexcept {
   }
   if (c.connection_timeout_cycles < 1) return Status(ErrorCode::kInvalidArgument, "ur: connection_timeout_cycles < 1");
   if (!(c.tcp_check_tolerance_m >= 0.0 && c.tcp_check_tolerance_m <= 1.0)) {
-    return lib::make_error(ErrorCode::kInvalidArgument, "ur: tcp_check_tolerance_m %g outside [0, 1] m", c.tcp_check_tolerance_m);
+    return lib::make_error(ErrorCode::kInvalidArgument, "ur: tcp_check_tolerance_m %g outside [0, 1] m",
+                           c.tcp_check_tolerance_m);
   }
   if (!c.tcp_in_flange.allFinite() || c.tcp_in_flange.head<3>().norm() > 1.0) {
     return Status(ErrorCode::kInvalidArgument, "ur: tcp_in_flange must be finite and within 1 m of the flange");
@@ -138,8 +139,8 @@ Result<std::span<const std::uint8_t>> UrRtdeArm::request(std::size_t package_byt
       }
       if (p.type == PackageType::kTextMessage) {
         if (auto m = parse_text_message(p.payload); m.ok()) {
-          CGRASP_LOG_INFO("ur", "controller says: %.*s (%.*s)", static_cast<int>(m->message.size()),
-                          m->message.data(), static_cast<int>(m->source.size()), m->source.data());
+          CGRASP_LOG_INFO("ur", "controller says: %.*s (%.*s)", static_cast<int>(m->message.size()), m->message.data(),
+                          static_cast<int>(m->source.size()), m->source.data());
         }
       }
       (void)handle_package(p);
@@ -148,9 +149,9 @@ Result<std::span<const std::uint8_t>> UrRtdeArm::request(std::size_t package_byt
     rx_bytes_ -= at;
     const auto remaining_ms = std::chrono::duration_cast<std::chrono::milliseconds>(deadline.remaining()).count();
     if (remaining_ms <= 0) {
-      return lib::make_error(ErrorCode::kTimeout, "rtde: no '%c' reply within %lld ms", static_cast<char>(reply_type),
-                             static_cast<long long>(
-                                 std::chrono::duration_cast<std::chrono::milliseconds>(timeout).count()));
+      return lib::make_error(
+          ErrorCode::kTimeout, "rtde: no '%c' reply within %lld ms", static_cast<char>(reply_type),
+          static_cast<long long>(std::chrono::duration_cast<std::chrono::milliseconds>(timeout).count()));
     }
     pollfd pfd{socket_.get(), POLLIN, 0};
     if (::poll(&pfd, 1, static_cast<int>(remaining_ms)) <= 0) continue;
@@ -168,7 +169,8 @@ Result<std::span<const std::uint8_t>> UrRtdeArm::request(std::size_t package_byt
 
 Status UrRtdeArm::setup_recipe(PackageType type, std::size_t package_bytes, std::string_view names,
                                std::span<const DataType> expected, RecipeSetup& recipe) {
-  CGRASP_ASSIGN_OR_RETURN(const std::span<const std::uint8_t> payload, request(package_bytes, type, config_.reply_timeout));
+  CGRASP_ASSIGN_OR_RETURN(const std::span<const std::uint8_t> payload,
+                          request(package_bytes, type, config_.reply_timeout));
   CGRASP_ASSIGN_OR_RETURN(recipe, parse_setup_reply(payload));
   const char* what = type == PackageType::kSetupOutputs ? "output" : "input";
   if (recipe.field_count != expected.size()) {
@@ -274,8 +276,8 @@ Status UrRtdeArm::activate() {
 
   auto send_program = [&]() -> Status {
     CGRASP_ASSIGN_OR_RETURN(const std::size_t bytes, write_servo_program(config_.servo, script_));
-    CGRASP_ASSIGN_OR_RETURN(UniqueFd script, tcp_connect(config_.robot_address, config_.script_port,
-                                                         config_.connect_timeout));
+    CGRASP_ASSIGN_OR_RETURN(UniqueFd script,
+                            tcp_connect(config_.robot_address, config_.script_port, config_.connect_timeout));
     CGRASP_RETURN_IF_ERROR(send_all(script.get(), {reinterpret_cast<const std::uint8_t*>(script_.data()), bytes}));
     ::shutdown(script.get(), SHUT_WR);
     return Status::ok_status();
@@ -394,9 +396,7 @@ Status UrRtdeArm::handle_package(const Package& p) noexcept {
       }
       return Status::ok_status();
     }
-    default:
-      ++counters_.unexpected_packages;
-      return Status::ok_status();
+    default: ++counters_.unexpected_packages; return Status::ok_status();
   }
 }
 
@@ -445,11 +445,11 @@ Status UrRtdeArm::read(JointState& state) noexcept {
   if (!std::isfinite(tcp_disagreement_m_)) tcp_disagreement_m_ = std::numeric_limits<double>::infinity();
   counters_.max_tcp_disagreement_m = std::max(counters_.max_tcp_disagreement_m, tcp_disagreement_m_);
   if (config_.tcp_check_tolerance_m > 0.0 && tcp_disagreement_m_ > config_.tcp_check_tolerance_m) {
-    return fail(lib::make_error(ErrorCode::kDeviceFault,
-                                "ur: actual_TCP_pose (%.4f, %.4f, %.4f) m lies %.1f mm from the forward kinematics of "
-                                "actual_q (tolerance %.1f mm): the robot's kinematics or TCP are not the configured ones",
-                                tcp_pose_.x(), tcp_pose_.y(), tcp_pose_.z(), tcp_disagreement_m_ * 1e3,
-                                config_.tcp_check_tolerance_m * 1e3));
+    return fail(lib::make_error(
+        ErrorCode::kDeviceFault,
+        "ur: actual_TCP_pose (%.4f, %.4f, %.4f) m lies %.1f mm from the forward kinematics of "
+        "actual_q (tolerance %.1f mm): the robot's kinematics or TCP are not the configured ones",
+        tcp_pose_.x(), tcp_pose_.y(), tcp_pose_.z(), tcp_disagreement_m_ * 1e3, config_.tcp_check_tolerance_m * 1e3));
   }
   if (state_ != LifecycleState::kActive) return Status::ok_status();
   if (!sample_.program_running) {
@@ -457,8 +457,7 @@ Status UrRtdeArm::read(JointState& state) noexcept {
                                 runtime_state_));
   }
   switch (watchdog_.tick()) {
-    case TargetWatchdog::Verdict::kFresh:
-      return Status::ok_status();
+    case TargetWatchdog::Verdict::kFresh: return Status::ok_status();
     case TargetWatchdog::Verdict::kHold: {
       ++counters_.watchdog_holds;
       const lib::Vector6 q = guard_.braking_target();

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "cgrasp/lib/cpu_time.hpp"
 #include "cgrasp/hal/camera/simulated_xtion.hpp"
+#include "cgrasp/lib/cpu_time.hpp"
 
 namespace {
 
@@ -27,7 +27,9 @@ struct Stats {
 
 Stats summarise(std::vector<double> ms) {
   std::sort(ms.begin(), ms.end());
-  const auto at = [&](double q) { return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * (ms.size() - 1) + 0.5))]; };
+  const auto at = [&](double q) {
+    return ms[std::min(ms.size() - 1, static_cast<std::size_t>(q * (ms.size() - 1) + 0.5))];
+  };
   return {at(0.5), at(0.99)};
 }
 
@@ -50,9 +52,9 @@ void render_naive(const hal::sim::Scene& scene, const lib::Isometry3& X_WC, std:
         best = std::min(best, hal::sim::ray_distance(shapes[i]->shape(), X_SW[i] * eye, X_SW[i].linear() * d_W, best));
       }
       const double z = best * d_C.z();
-      out[static_cast<std::size_t>(v) * k.width + u] =
-          z >= k.min_range_m && z <= k.max_range_m ? Eigen::Vector3f((d_C * best).cast<float>())
-                                                   : Eigen::Vector3f::Constant(std::nanf(""));
+      out[static_cast<std::size_t>(v) * k.width + u] = z >= k.min_range_m && z <= k.max_range_m
+                                                           ? Eigen::Vector3f((d_C * best).cast<float>())
+                                                           : Eigen::Vector3f::Constant(std::nanf(""));
     }
   }
 }

@@ -116,12 +116,12 @@ void print(const Row& r) {
   const auto& j = r.report.period_jitter;
   const double per_cycle =
       r.report.cycles ? static_cast<double>(r.allocations) / static_cast<double>(r.report.cycles) : 0.0;
-  std::printf("%-9s %7llu %8.1f %8.1f %8.1f | %7.1f %7.1f %8.1f | %7.1f %8.1f | %6.1f %7.1f | %5llu | %6.3f | %-3s | %s\n",
-              r.name, static_cast<unsigned long long>(r.report.cycles), p.median_us, p.p99_us, p.max_us,
-              j.median_us, j.p99_us, j.max_us, r.report.wake_latency.median_us, r.report.wake_latency.p99_us,
-              r.report.cycle_work.median_us, r.report.cycle_work.p99_us,
-              static_cast<unsigned long long>(r.report.overruns), per_cycle, r.report.realtime ? "yes" : "no",
-              r.report.status.ok() ? "ok" : std::string(r.report.status.message()).c_str());
+  std::printf(
+      "%-9s %7llu %8.1f %8.1f %8.1f | %7.1f %7.1f %8.1f | %7.1f %8.1f | %6.1f %7.1f | %5llu | %6.3f | %-3s | %s\n",
+      r.name, static_cast<unsigned long long>(r.report.cycles), p.median_us, p.p99_us, p.max_us, j.median_us, j.p99_us,
+      j.max_us, r.report.wake_latency.median_us, r.report.wake_latency.p99_us, r.report.cycle_work.median_us,
+      r.report.cycle_work.p99_us, static_cast<unsigned long long>(r.report.overruns), per_cycle,
+      r.report.realtime ? "yes" : "no", r.report.status.ok() ? "ok" : std::string(r.report.status.message()).c_str());
 }
 
 int connect_to(std::uint16_t port) {
@@ -148,8 +148,22 @@ class HostileClients {
       return n;
     }();
     const std::size_t size = 3 + 8 + names.size();
-    oversized_ = {0x00, 0x05, 'V', 0x00, 0x02, static_cast<std::uint8_t>(size >> 8), static_cast<std::uint8_t>(size),
-                  'O', 0x40, 0x7F, 0x40, 0, 0, 0, 0, 0};
+    oversized_ = {0x00,
+                  0x05,
+                  'V',
+                  0x00,
+                  0x02,
+                  static_cast<std::uint8_t>(size >> 8),
+                  static_cast<std::uint8_t>(size),
+                  'O',
+                  0x40,
+                  0x7F,
+                  0x40,
+                  0,
+                  0,
+                  0,
+                  0,
+                  0};
     oversized_.insert(oversized_.end(), names.begin(), names.end());
     std::mt19937 rng(15);
     garbage_.resize(4096);
@@ -246,11 +260,12 @@ int main(int argc, char** argv) {
     hostile_bytes = clients.bytes();
   }
 
-  std::printf("control loop at %.0f Hz (nominal period %.1f us), %zu cycles per row, rtde connection timeout %d cycles, us\n",
-              rate_hz, nominal_us, cycles, timeout_cycles);
+  std::printf(
+      "control loop at %.0f Hz (nominal period %.1f us), %zu cycles per row, rtde connection timeout %d cycles, us\n",
+      rate_hz, nominal_us, cycles, timeout_cycles);
   std::printf("%-9s %7s %8s %8s %8s | %7s %7s %8s | %7s %8s | %6s %7s | %5s | %6s | %-3s | %s\n", "arm", "cycles",
-              "per_p50", "per_p99", "per_max", "jit_p50", "jit_p99", "jit_max", "wake50", "wake99", "work50",
-              "work99", "overr", "alloc/c", "rt", "status");
+              "per_p50", "per_p99", "per_max", "jit_p50", "jit_p99", "jit_max", "wake50", "wake99", "work50", "work99",
+              "overr", "alloc/c", "rt", "status");
   print(baseline);
   print(rtde);
   print(hostile);
@@ -260,19 +275,22 @@ int main(int argc, char** argv) {
               ratio(rtde.report.period_jitter.p99_us, baseline.report.period_jitter.p99_us),
               ratio(rtde.report.period_jitter.max_us, baseline.report.period_jitter.max_us),
               ratio(rtde.report.cycle_work.median_us, baseline.report.cycle_work.median_us));
-  std::printf("ratio hostile/rtde: jitter p50 %.2f, p99 %.2f, max %.2f; %.1f MB from the hostile clients, "
-              "controller late ticks %llu -> %llu, connections refused or idle-closed %llu\n",
-              ratio(hostile.report.period_jitter.median_us, rtde.report.period_jitter.median_us),
-              ratio(hostile.report.period_jitter.p99_us, rtde.report.period_jitter.p99_us),
-              ratio(hostile.report.period_jitter.max_us, rtde.report.period_jitter.max_us),
-              static_cast<double>(hostile_bytes) / 1e6, static_cast<unsigned long long>(sim_stats.late_ticks),
-              static_cast<unsigned long long>(hostile_stats.late_ticks),
-              static_cast<unsigned long long>(hostile_stats.refused_connections + hostile_stats.idle_closed));
-  std::printf("rtde backend: %llu samples, %llu missed reads, %llu watchdog holds; simulated controller: %llu late ticks, SCHED_FIFO %s\n",
-              static_cast<unsigned long long>(arm.counters().samples),
-              static_cast<unsigned long long>(arm.counters().missed_samples),
-              static_cast<unsigned long long>(arm.counters().watchdog_holds),
-              static_cast<unsigned long long>(sim_stats.late_ticks), sim_stats.realtime ? "yes" : "no");
+  std::printf(
+      "ratio hostile/rtde: jitter p50 %.2f, p99 %.2f, max %.2f; %.1f MB from the hostile clients, "
+      "controller late ticks %llu -> %llu, connections refused or idle-closed %llu\n",
+      ratio(hostile.report.period_jitter.median_us, rtde.report.period_jitter.median_us),
+      ratio(hostile.report.period_jitter.p99_us, rtde.report.period_jitter.p99_us),
+      ratio(hostile.report.period_jitter.max_us, rtde.report.period_jitter.max_us),
+      static_cast<double>(hostile_bytes) / 1e6, static_cast<unsigned long long>(sim_stats.late_ticks),
+      static_cast<unsigned long long>(hostile_stats.late_ticks),
+      static_cast<unsigned long long>(hostile_stats.refused_connections + hostile_stats.idle_closed));
+  std::printf(
+      "rtde backend: %llu samples, %llu missed reads, %llu watchdog holds; simulated controller: %llu late ticks, "
+      "SCHED_FIFO %s\n",
+      static_cast<unsigned long long>(arm.counters().samples),
+      static_cast<unsigned long long>(arm.counters().missed_samples),
+      static_cast<unsigned long long>(arm.counters().watchdog_holds),
+      static_cast<unsigned long long>(sim_stats.late_ticks), sim_stats.realtime ? "yes" : "no");
   if (!baseline.report.realtime) {
     std::printf("SCHED_FIFO was not granted (no CAP_SYS_NICE / RLIMIT_RTPRIO here): times are under SCHED_OTHER\n");
   }

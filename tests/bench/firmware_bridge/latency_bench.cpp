@@ -71,7 +71,8 @@ std::vector<double> ping_pong(hal::can::CanBus& bus, int trips) {
     bool got = false;
     while (!got && Clock::now() - t0 < std::chrono::seconds(1)) {
       (void)bus.wait(std::chrono::milliseconds(1));
-      while (bus.receive(f).value_or(false)) got = got || (f.id() == 0x7E1 && f.data[0] == static_cast<std::uint8_t>(i));
+      while (bus.receive(f).value_or(false))
+        got = got || (f.id() == 0x7E1 && f.data[0] == static_cast<std::uint8_t>(i));
     }
     if (!got) break;
     us.push_back(lib::to_us(Clock::now() - t0));
@@ -87,17 +88,20 @@ std::vector<double> command_round_trips(firmware_bridge::GripperDriver& d, hal::
   while (static_cast<int>(us.size()) < trips && g_unconfirmed < 20) {
     const double width = (us.size() % 2 == 0) ? 0.040 : 0.041;
     const auto t0 = Clock::now();
-    const bool acked = d.move(width).ok() && step_until(d, bus, [&] { return d.status().command_acknowledged; }, 1000);
+    const bool acked = d.move(width).ok() && step_until(
+                                                 d, bus, [&] { return d.status().command_acknowledged; }, 1000);
     const double ack_us = lib::to_us(Clock::now() - t0);
     // Let the handshake finish (bit 12 back to 0) before the next command.
-    if (acked && step_until(d, bus, [&] { return d.status().motion_done; }, 2000)) {
+    if (acked && step_until(
+                     d, bus, [&] { return d.status().motion_done; }, 2000)) {
       us.push_back(ack_us);
       continue;
     }
     // Not confirmed (a driver fault, e.g. heartbeat jitter in an emulated guest): counted and
     // repeated once the driver is ready again.
     ++g_unconfirmed;
-    (void)step_until(d, bus, [&] { return d.phase() == firmware_bridge::DriverPhase::kReady; }, 5000);
+    (void)step_until(
+        d, bus, [&] { return d.phase() == firmware_bridge::DriverPhase::kReady; }, 5000);
   }
   return us;
 }
@@ -162,7 +166,8 @@ int main(int argc, char** argv) {
     (void)node_bus->configure(firmware_bridge::firmware::node_bus_options(0x10));
     (void)node_bus->activate();
     port = std::make_unique<firmware_bridge::firmware::CanBusPort>(*node_bus);
-    node = std::make_unique<firmware_bridge::firmware::GripperNode>(firmware_bridge::firmware::GripperNodeConfig{}, *port);
+    node =
+        std::make_unique<firmware_bridge::firmware::GripperNode>(firmware_bridge::firmware::GripperNodeConfig{}, *port);
     host = std::make_unique<firmware_bridge::firmware::NodeHost>(*node_bus, *node);
     node->start();
     node_thread = std::thread([&] { (void)host->run(stop, 1000); });
@@ -183,7 +188,9 @@ int main(int argc, char** argv) {
   std::vector<double> commands;
   s = driver.configure();
   if (s.ok()) s = driver.activate();
-  if (s.ok() && step_until(driver, *driver_bus, [&] { return driver.phase() == firmware_bridge::DriverPhase::kReady; }, 5000)) {
+  if (s.ok() &&
+      step_until(
+          driver, *driver_bus, [&] { return driver.phase() == firmware_bridge::DriverPhase::kReady; }, 5000)) {
     commands = command_round_trips(driver, *driver_bus, trips);
   } else {
     std::fprintf(stderr, "bench: driver not ready: %s\n", s.to_string().c_str());

@@ -7,8 +7,8 @@
 //               away from the camera (reachable from the camera side);
 //   table ok  = additionally no sample of the hand lies below the table top (reported apart).
 // Three settings run on the same frames: the paper's largest sigma, the smallest sigma, and
-// the largest without the table-plane test (the paper leaves the table to the arm's planner). Every scene is sized within the hand's range (widths 40-80 mm < 110 mm opening),
-// so every scene is counted as admitting a grasp.
+// the largest without the table-plane test (the paper leaves the table to the arm's planner). Every scene is sized
+// within the hand's range (widths 40-80 mm < 110 mm opening), so every scene is counted as admitting a grasp.
 //
 //   bench_grasp_quality [scenes_per_kind=20]
 //   env: CGRASP_BENCH_KIND=kind, CGRASP_BENCH_VERBOSE=1 (each failure's reason),
@@ -63,9 +63,10 @@ void print(const char* title, const std::map<std::string, Tally>& by_kind) {
   for (const auto& [kind, t] : by_kind) {
     std::string reasons;
     for (const auto& [r, n] : t.failures) reasons += r + " " + std::to_string(n) + "  ";
-    std::printf("%-12s %6d %8.1f%% %6.1f%% %8.1f%% %8d %9d %9d  %s\n", kind.c_str(), t.scenes, 100.0 * t.returned / t.scenes,
-                t.returned ? 100.0 * t.valid / t.returned : 0.0, t.returned ? 100.0 * t.table_ok / t.returned : 0.0,
-                t.collide, t.not_between, t.unreachable, reasons.c_str());
+    std::printf("%-12s %6d %8.1f%% %6.1f%% %8.1f%% %8d %9d %9d  %s\n", kind.c_str(), t.scenes,
+                100.0 * t.returned / t.scenes, t.returned ? 100.0 * t.valid / t.returned : 0.0,
+                t.returned ? 100.0 * t.table_ok / t.returned : 0.0, t.collide, t.not_between, t.unreachable,
+                reasons.c_str());
     all.scenes += t.scenes, all.returned += t.returned, all.valid += t.valid, all.table_ok += t.table_ok;
     all.collide += t.collide, all.not_between += t.not_between, all.unreachable += t.unreachable;
     all.alternatives += t.alternatives, all.alternatives_valid += t.alternatives_valid;
@@ -73,13 +74,16 @@ void print(const char* title, const std::map<std::string, Tally>& by_kind) {
     all.total_ms.insert(all.total_ms.end(), t.total_ms.begin(), t.total_ms.end());
   }
   std::sort(all.total_ms.begin(), all.total_ms.end());
-  std::printf("%-12s %6d %8.1f%% %6.1f%% %8.1f%% %8d %9d %9d  (valid %% of returned grasps; returned %% of scenes)\n", "ALL",
-              all.scenes, 100.0 * all.returned / all.scenes, all.returned ? 100.0 * all.valid / all.returned : 0.0,
+  std::printf("%-12s %6d %8.1f%% %6.1f%% %8.1f%% %8d %9d %9d  (valid %% of returned grasps; returned %% of scenes)\n",
+              "ALL", all.scenes, 100.0 * all.returned / all.scenes,
+              all.returned ? 100.0 * all.valid / all.returned : 0.0,
               all.returned ? 100.0 * all.table_ok / all.returned : 0.0, all.collide, all.not_between, all.unreachable);
-  std::printf("ranked alternatives (ranked[1..]): %d, %.1f per returned grasp, %.1f%% valid, %.1f%% valid and clear of the table\n",
-              all.alternatives, all.returned ? static_cast<double>(all.alternatives) / all.returned : 0.0,
-              all.alternatives ? 100.0 * all.alternatives_valid / all.alternatives : 0.0,
-              all.alternatives ? 100.0 * all.alternatives_table_ok / all.alternatives : 0.0);
+  std::printf(
+      "ranked alternatives (ranked[1..]): %d, %.1f per returned grasp, %.1f%% valid, %.1f%% valid and clear of the "
+      "table\n",
+      all.alternatives, all.returned ? static_cast<double>(all.alternatives) / all.returned : 0.0,
+      all.alternatives ? 100.0 * all.alternatives_valid / all.alternatives : 0.0,
+      all.alternatives ? 100.0 * all.alternatives_table_ok / all.alternatives : 0.0);
   std::printf("valid grasps per scene: %.1f%%; plan() total median %.2f ms, p99 %.2f ms (first call per scene)\n",
               100.0 * all.valid / all.scenes, lib::quantile_of_sorted(all.total_ms.data(), all.total_ms.size(), 0.5),
               lib::quantile_of_sorted(all.total_ms.data(), all.total_ms.size(), 0.99));
@@ -120,7 +124,8 @@ int main(int argc, char** argv) {
       const std::uint64_t seed = 1000u * static_cast<std::uint64_t>(kind_index) + static_cast<std::uint64_t>(i) + 1;
       auto scene = hal::sim::make_scene(kind, seed);
       if (!scene.ok()) {
-        std::printf("scene %s %llu: %s\n", name.c_str(), static_cast<unsigned long long>(seed), scene.status().to_string().c_str());
+        std::printf("scene %s %llu: %s\n", name.c_str(), static_cast<unsigned long long>(seed),
+                    scene.status().to_string().c_str());
         continue;
       }
       std::mt19937_64 rng(seed);
@@ -148,9 +153,9 @@ int main(int argc, char** argv) {
           if (r.ok()) {
             const lib::Vector3 p = r->grasp.X_FG.translation();
             const Eigen::Quaterniond q(r->grasp.X_FG.linear());
-            std::printf("pose %s %s %llu grasp %.6f %.6f %.6f %.5f %.5f %.5f %.5f sigma %.5f ranked %zu\n", setting, name.c_str(),
-                        static_cast<unsigned long long>(seed), p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w(),
-                        r->grasp.score_sigma, r->ranked.size());
+            std::printf("pose %s %s %llu grasp %.6f %.6f %.6f %.5f %.5f %.5f %.5f sigma %.5f ranked %zu\n", setting,
+                        name.c_str(), static_cast<unsigned long long>(seed), p.x(), p.y(), p.z(), q.x(), q.y(), q.z(),
+                        q.w(), r->grasp.score_sigma, r->ranked.size());
           } else {
             std::printf("pose %s %s %llu %s\n", setting, name.c_str(), static_cast<unsigned long long>(seed),
                         std::string(lib::to_string(r.status().code())).c_str());
@@ -159,8 +164,9 @@ int main(int argc, char** argv) {
         if (!r.ok()) {
           ++t.failures[std::string(lib::to_string(r.status().code()))];
           if (std::getenv("CGRASP_BENCH_VERBOSE") != nullptr) {
-            std::printf("  %s seed %llu (%.0f x %.0f x %.0f mm): %s\n", name.c_str(), static_cast<unsigned long long>(seed),
-                        1e3 * b.sizes().x(), 1e3 * b.sizes().y(), 1e3 * b.sizes().z(), r.status().to_string().c_str());
+            std::printf("  %s seed %llu (%.0f x %.0f x %.0f mm): %s\n", name.c_str(),
+                        static_cast<unsigned long long>(seed), 1e3 * b.sizes().x(), 1e3 * b.sizes().y(),
+                        1e3 * b.sizes().z(), r.status().to_string().c_str());
           }
           continue;
         }
@@ -208,8 +214,11 @@ int main(int argc, char** argv) {
     }
     ++kind_index;
   }
-  std::printf("C-shape grasp quality on %d seeded simulated scenes per kind (gripper %s, Xtion noise, camera 0.7-0.9 m, 29-60 deg,"
-              " side variance threshold %.3f m)\n", per_kind, largest.gripper.name.c_str(), largest.max_side_variance_m);
+  std::printf(
+      "C-shape grasp quality on %d seeded simulated scenes per kind (gripper %s, Xtion noise, camera 0.7-0.9 m, 29-60 "
+      "deg,"
+      " side variance threshold %.3f m)\n",
+      per_kind, largest.gripper.name.c_str(), largest.max_side_variance_m);
   print("force balance: largest sigma wins (the paper, III.I)", t_largest);
   print("force balance: smallest sigma wins (sides parallel to the C-shape axis)", t_smallest);
   print("largest sigma, table planes not avoided (the paper's search; 'table ok' shows the cost)", t_no_table);

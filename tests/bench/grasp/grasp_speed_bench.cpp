@@ -10,23 +10,23 @@
 //   env: CGRASP_BENCH_ONLY=name-part, CGRASP_BENCH_MAX_RANKED=n, CGRASP_BENCH_BUDGETS=0.5,2,5 (ms),
 //        CGRASP_BENCH_OVERRUN_ONLY=1 (only the overrun table), CGRASP_BENCH_NO_OVERRUN=1 (none),
 //        CGRASP_BENCH_POSES=1 (each cloud's grasp, to diff two builds)
+#include <pthread.h>
+#include <sched.h>
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <string>
 #include <ctime>
-#include <pthread.h>
-#include <sched.h>
+#include <string>
 #include <thread>
 #include <utility>
 #include <vector>
 
-#include "cgrasp/lib/cpu_time.hpp"
 #include "cgrasp/grasp/grasp_planner.hpp"
 #include "cgrasp/hal/camera/pcd_file.hpp"
+#include "cgrasp/lib/cpu_time.hpp"
 #include "cgrasp/lib/stage_stats.hpp"
 #include "pcl_baseline.hpp"
 #include "sim_frame.hpp"
@@ -113,8 +113,10 @@ void run_case(const Case& c, int runs, int pcl_runs) {
     }
     const grasp::StageTimes& w = s.times;
     const grasp::StageTimes& u = s.cpu_times;
-    const std::array<double, kStageCount> wall_ms = {w.crop_ms, w.voxel_ms, w.planes_ms, w.cluster_ms, w.unseen_ms, w.normals_ms, w.search_ms};
-    const std::array<double, kStageCount> cpu_ms = {u.crop_ms, u.voxel_ms, u.planes_ms, u.cluster_ms, u.unseen_ms, u.normals_ms, u.search_ms};
+    const std::array<double, kStageCount> wall_ms = {w.crop_ms,   w.voxel_ms,   w.planes_ms, w.cluster_ms,
+                                                     w.unseen_ms, w.normals_ms, w.search_ms};
+    const std::array<double, kStageCount> cpu_ms = {u.crop_ms,   u.voxel_ms,   u.planes_ms, u.cluster_ms,
+                                                    u.unseen_ms, u.normals_ms, u.search_ms};
     for (int k = 0; k < kStageCount; ++k) stage_wall[k].push_back(wall_ms[k]), stage_cpu[k].push_back(cpu_ms[k]);
     total.push_back(w.total_ms);
     cpu.push_back(u.total_ms);
@@ -133,37 +135,40 @@ void run_case(const Case& c, int runs, int pcl_runs) {
   if (std::getenv("CGRASP_BENCH_POSES") != nullptr && outcome == "grasp") {
     const lib::Vector3 p = s.grasp.X_FG.translation();
     const Eigen::Quaterniond q(s.grasp.X_FG.linear());
-    std::printf("pose %s grasp %.6f %.6f %.6f %.5f %.5f %.5f %.5f sigma %.5f ranked %zu\n", c.name.c_str(), p.x(), p.y(), p.z(),
-                q.x(), q.y(), q.z(), q.w(), s.grasp.score_sigma, s.ranked.size());
+    std::printf("pose %s grasp %.6f %.6f %.6f %.5f %.5f %.5f %.5f sigma %.5f ranked %zu\n", c.name.c_str(), p.x(),
+                p.y(), p.z(), q.x(), q.y(), q.z(), q.w(), s.grasp.score_sigma, s.ranked.size());
   }
-  std::printf("%-34s %6zu %6zu %6zu %6zu %5zu %4zu %-9s", c.name.c_str(), s.points.input, s.points.finite, s.points.cropped,
-              s.points.voxels, s.points.object, s.points.candidates, outcome.c_str());
+  std::printf("%-34s %6zu %6zu %6zu %6zu %5zu %4zu %-9s", c.name.c_str(), s.points.input, s.points.finite,
+              s.points.cropped, s.points.voxels, s.points.object, s.points.candidates, outcome.c_str());
   for (const auto& v : stage_cpu) std::printf(" %5.2f/%5.2f", quantile(v, 0.5), quantile(v, 0.99));
   std::printf(" | %6.2f %6.2f | %6.2f %6.2f %6.2f\n", quantile(cpu, 0.5), quantile(cpu, 0.99), quantile(total, 0.5),
               quantile(total, 0.99), *std::min_element(total.begin(), total.end()));
   char line[512];
   int at = std::snprintf(line, sizeof line, "%-34s", c.name.c_str());
   for (const auto& v : stage_wall) {
-    at += std::snprintf(line + at, sizeof line - static_cast<std::size_t>(at), " %6.2f/%6.2f", quantile(v, 0.5), quantile(v, 0.99));
+    at += std::snprintf(line + at, sizeof line - static_cast<std::size_t>(at), " %6.2f/%6.2f", quantile(v, 0.5),
+                        quantile(v, 0.99));
   }
   std::snprintf(line + at, sizeof line - static_cast<std::size_t>(at), " | %5zu %5zu %5zu %6zu", s.search.normals_tried,
                 s.search.rotations, s.search.valid, s.points.unseen);
   wall_rows.emplace_back(line);
   if (pcl_runs > 0) {
-    pcl_rows.push_back({c.name, quantile(pre, 0.5), quantile(pcl_total, 0.5), quantile(cpu, 0.5), quantile(pcl_cpu, 0.5),
-                        s.points.voxels, s.points.object, s.points.planes, pt});
+    pcl_rows.push_back({c.name, quantile(pre, 0.5), quantile(pcl_total, 0.5), quantile(cpu, 0.5),
+                        quantile(pcl_cpu, 0.5), s.points.voxels, s.points.object, s.points.planes, pt});
   }
 }
 
 void print_pcl_rows() {
-  std::printf("\nPreprocessing (crop, voxel, planes, cluster, normals) against PCL in the same run: medians in ms;\n"
-              "ours = the same five stages of plan() (wall), PCL = NaN/range filter + VoxelGrid + SACSegmentation x planes\n"
-              "+ EuclideanClusterExtraction + NormalEstimation (wall); cpu: our whole plan() (search included) vs PCL's five stages\n");
-  std::printf("%-34s %9s %9s %7s | %9s %9s %7s | %15s %15s\n", "cloud", "ours", "PCL", "ratio", "cpu ours", "cpu PCL", "ratio",
-              "ours vox/obj/pl", "PCL vox/obj/pl");
+  std::printf(
+      "\nPreprocessing (crop, voxel, planes, cluster, normals) against PCL in the same run: medians in ms;\n"
+      "ours = the same five stages of plan() (wall), PCL = NaN/range filter + VoxelGrid + SACSegmentation x planes\n"
+      "+ EuclideanClusterExtraction + NormalEstimation (wall); cpu: our whole plan() (search included) vs PCL's five "
+      "stages\n");
+  std::printf("%-34s %9s %9s %7s | %9s %9s %7s | %15s %15s\n", "cloud", "ours", "PCL", "ratio", "cpu ours", "cpu PCL",
+              "ratio", "ours vox/obj/pl", "PCL vox/obj/pl");
   for (const PclRow& r : pcl_rows) {
-    std::printf("%-34s %9.2f %9.2f %6.1fx | %9.2f %9.2f %6.1fx | %6zu/%5zu/%d %6zu/%5zu/%d\n", r.name.c_str(), r.ours_ms,
-                r.pcl_ms, r.pcl_ms / std::max(r.ours_ms, 1e-6), r.ours_cpu_ms, r.pcl_cpu_ms,
+    std::printf("%-34s %9.2f %9.2f %6.1fx | %9.2f %9.2f %6.1fx | %6zu/%5zu/%d %6zu/%5zu/%d\n", r.name.c_str(),
+                r.ours_ms, r.pcl_ms, r.pcl_ms / std::max(r.ours_ms, 1e-6), r.ours_cpu_ms, r.pcl_cpu_ms,
                 r.pcl_cpu_ms / std::max(r.ours_cpu_ms, 1e-6), r.voxels, r.object, r.planes, r.pcl.voxels, r.pcl.object,
                 r.pcl.planes);
   }
@@ -180,7 +185,8 @@ class CpuWatch {
   struct Past {
     double lo_ms = 0.0, hi_ms = 0.0, late_ms = 0.0;
   };
-  CpuWatch(lib::Deadline deadline, clockid_t target) : deadline_(deadline), target_(target), thread_([this] { run(); }) {}
+  CpuWatch(lib::Deadline deadline, clockid_t target)
+      : deadline_(deadline), target_(target), thread_([this] { run(); }) {}
   // Call right after plan() returned, on the planner thread; joins the watcher.
   Past past_deadline(double wall_overrun_ms) {
     const double cpu_end = thread_cpu_ms();
@@ -199,7 +205,8 @@ class CpuWatch {
     sched_param param{};
     param.sched_priority = 10;
     realtime_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
-    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline_.time_point().time_since_epoch()).count();
+    const auto ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(deadline_.time_point().time_since_epoch()).count();
     timespec at{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) != 0) {
     }
@@ -244,8 +251,8 @@ void budget_overrun(const Case& c, int runs, const std::vector<double>& budgets_
     std::array<std::vector<double>, 8> late{};  // per stage: its time past the deadline
     int timeouts = 0, best_so_far = 0;
     for (int i = 0; i < runs; ++i) {
-      const auto deadline = lib::Deadline::after(std::chrono::duration_cast<lib::Nanoseconds>(
-          std::chrono::duration<double, std::milli>(budget_ms)));
+      const auto deadline = lib::Deadline::after(
+          std::chrono::duration_cast<lib::Nanoseconds>(std::chrono::duration<double, std::milli>(budget_ms)));
       CpuWatch watch(deadline, self_clock);
       const lib::TimePoint t_call = lib::SteadyClock::now();
       auto r = (*planner)->plan(in, deadline);
@@ -260,7 +267,8 @@ void budget_overrun(const Case& c, int runs, const std::vector<double>& budgets_
       watch_late.push_back(past.late_ms);
       const grasp::StageTimes& t = (*planner)->last().times;
       const double budget_in_plan_ms = lib::to_ms(deadline.time_point() - t_call);  // the watcher's start came first
-      const double stage_ms[] = {t.crop_ms, t.voxel_ms, t.planes_ms, t.cluster_ms, t.unseen_ms, t.normals_ms, t.search_ms};
+      const double stage_ms[] = {t.crop_ms,   t.voxel_ms,   t.planes_ms, t.cluster_ms,
+                                 t.unseen_ms, t.normals_ms, t.search_ms};
       double end = 0.0;
       std::size_t k = 0;
       for (; k < 7; ++k) {
@@ -277,10 +285,10 @@ void budget_overrun(const Case& c, int runs, const std::vector<double>& budgets_
     }
     std::printf("%-34s %6.1f | %7.3f %7.3f %7.3f | %7.3f %7.3f %7.3f %7.3f %7.3f | %-8s %3zu %7.3f | %3d %3d %3d\n",
                 c.name.c_str(), budget_ms, quantile(overrun, 0.5), quantile(overrun, 0.99),
-                *std::max_element(overrun.begin(), overrun.end()), quantile(cpu_overrun, 0.5), quantile(cpu_overrun, 0.99),
-                *std::max_element(cpu_overrun.begin(), cpu_overrun.end()), quantile(cpu_overrun_hi, 0.99),
-                quantile(watch_late, 0.99), late[worst].empty() ? "-" : kStages[worst], late[worst].size(),
-                quantile(late[worst], 0.5), timeouts, best_so_far, runs);
+                *std::max_element(overrun.begin(), overrun.end()), quantile(cpu_overrun, 0.5),
+                quantile(cpu_overrun, 0.99), *std::max_element(cpu_overrun.begin(), cpu_overrun.end()),
+                quantile(cpu_overrun_hi, 0.99), quantile(watch_late, 0.99), late[worst].empty() ? "-" : kStages[worst],
+                late[worst].size(), quantile(late[worst], 0.5), timeouts, best_so_far, runs);
   }
 }
 
@@ -293,7 +301,12 @@ int main(int argc, char** argv) {
   // Real clouds. Sensor origins: the PCD VIEWPOINT where the cloud is in the camera frame;
   // rosi__table is in the work-cell frame and gpd__krylon has none (MANIFEST.md), so an
   // origin is assumed for them (printed).
-  struct Real { const char* file; bool assume; lib::Vector3 camera; const char* note; };
+  struct Real {
+    const char* file;
+    bool assume;
+    lib::Vector3 camera;
+    const char* note;
+  };
   const Real reals[] = {
       {"pcl__table_scene_mug_stereo_textured.pcd", false, {}, "VIEWPOINT"},
       {"pcl__milk_cartoon_all_small_clorox.pcd", false, {}, "VIEWPOINT"},
@@ -313,8 +326,12 @@ int main(int argc, char** argv) {
       std::printf("skip %s: %s\n", r.file, cloud.status().to_string().c_str());
       continue;
     }
-    Case c{r.file, cloud->points, cloud->organized() ? cloud->width : 0, cloud->organized() ? cloud->height : 1,
-           r.assume ? r.camera : lib::Vector3(cloud->viewpoint.translation()), r.note};
+    Case c{r.file,
+           cloud->points,
+           cloud->organized() ? cloud->width : 0,
+           cloud->organized() ? cloud->height : 1,
+           r.assume ? r.camera : lib::Vector3(cloud->viewpoint.translation()),
+           r.note};
     if (std::string(r.file) == "rosi__table.pcd") {
       // Work-cell frame, z up: place the sensor 1 m above the cloud's centre, looking down.
       Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
@@ -322,8 +339,10 @@ int main(int argc, char** argv) {
         if (p.allFinite()) lo = lo.cwiseMin(p.cast<double>()), hi = hi.cwiseMax(p.cast<double>());
       }
       c.camera = 0.5 * (lo + hi) + lib::Vector3(0, 0, 1.0);
-      std::printf("rosi__table.pcd bounds [%.2f %.2f %.2f]..[%.2f %.2f %.2f]; assumed sensor %.2f %.2f %.2f (1 m above the centre)\n",
-                  lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z(), c.camera.x(), c.camera.y(), c.camera.z());
+      std::printf(
+          "rosi__table.pcd bounds [%.2f %.2f %.2f]..[%.2f %.2f %.2f]; assumed sensor %.2f %.2f %.2f (1 m above the "
+          "centre)\n",
+          lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z(), c.camera.x(), c.camera.y(), c.camera.z());
     }
     cases.push_back(std::move(c));
   }
@@ -334,11 +353,16 @@ int main(int argc, char** argv) {
     if (!scene.ok()) continue;
     auto frame = bench::render(*scene, hal::default_camera_pose(*scene), 11);
     if (!frame) continue;
-    cases.push_back({"sim " + std::string(hal::sim::to_string(kind)), frame->points_C, 640, 480, lib::Vector3::Zero(), "origin"});
+    cases.push_back(
+        {"sim " + std::string(hal::sim::to_string(kind)), frame->points_C, 640, 480, lib::Vector3::Zero(), "origin"});
     // The same frame cropped to a workspace box: the object's true bounds in the camera frame,
     // grown by kBoxPad_m (the cell's workspace around the part, as a pick cell would set it).
-    Case boxed{"sim " + std::string(hal::sim::to_string(kind)) + " boxed", frame->points_C, 640, 480,
-               lib::Vector3::Zero(), "origin"};
+    Case boxed{"sim " + std::string(hal::sim::to_string(kind)) + " boxed",
+               frame->points_C,
+               640,
+               480,
+               lib::Vector3::Zero(),
+               "origin"};
     boxed.boxed = true;
     const Eigen::Isometry3d X_CW = frame->X_WC.inverse();
     const hal::sim::Aabb& b = scene->object_bounds_W();
@@ -377,33 +401,38 @@ int main(int argc, char** argv) {
     boxed.box_max_F = hi.cast<double>().array() + kBoxPad_m;
     cases.push_back(std::move(boxed));
   }
-  std::printf("\nC-shape grasp search, %d runs per cloud after 2 warm-up runs, budget 2 s; times in ms as median/p99.\n"
-              "Points: input (incl. NaN), finite, after the crop, voxels, object cluster, candidate normals. Per stage: CPU\n"
-              "time of the planner thread; totals: CPU, then wall (plan()'s steady clock; best = fastest run)\n", runs);
-  std::printf("%-34s %6s %6s %6s %6s %5s %4s %-9s %11s %11s %11s %11s %11s %11s %11s | %6s %6s | %6s %6s %6s\n", "cloud", "input",
-              "finite", "crop", "voxels", "obj", "cand", "outcome", "crop", "voxel", "planes", "cluster", "unseen", "normals",
-              "search", "cpu", "p99", "wall", "p99", "best");
+  std::printf(
+      "\nC-shape grasp search, %d runs per cloud after 2 warm-up runs, budget 2 s; times in ms as median/p99.\n"
+      "Points: input (incl. NaN), finite, after the crop, voxels, object cluster, candidate normals. Per stage: CPU\n"
+      "time of the planner thread; totals: CPU, then wall (plan()'s steady clock; best = fastest run)\n",
+      runs);
+  std::printf("%-34s %6s %6s %6s %6s %5s %4s %-9s %11s %11s %11s %11s %11s %11s %11s | %6s %6s | %6s %6s %6s\n",
+              "cloud", "input", "finite", "crop", "voxels", "obj", "cand", "outcome", "crop", "voxel", "planes",
+              "cluster", "unseen", "normals", "search", "cpu", "p99", "wall", "p99", "best");
   // CGRASP_BENCH_ONLY=boxed runs the clouds whose name contains it.
   const char* only = std::getenv("CGRASP_BENCH_ONLY");
   if (only != nullptr) std::erase_if(cases, [&](const Case& c) { return c.name.find(only) == std::string::npos; });
   const bool overrun_only = std::getenv("CGRASP_BENCH_OVERRUN_ONLY") != nullptr;
   if (!overrun_only) {
     for (const Case& c : cases) run_case(c, runs, pcl_runs);
-    std::printf("\nThe same runs, per-stage wall time (median/p99, ms; wall - CPU = time the thread waited for a core);\n"
-                "search work of the last run: normals tried, C-shape rotations tested, valid ones; unseen points\n");
-    std::printf("%-34s %13s %13s %13s %13s %13s %13s %13s | %5s %5s %5s %6s\n", "cloud", "crop", "voxel", "planes", "cluster",
-                "unseen", "normals", "search", "tried", "rot", "valid", "unseen");
+    std::printf(
+        "\nThe same runs, per-stage wall time (median/p99, ms; wall - CPU = time the thread waited for a core);\n"
+        "search work of the last run: normals tried, C-shape rotations tested, valid ones; unseen points\n");
+    std::printf("%-34s %13s %13s %13s %13s %13s %13s %13s | %5s %5s %5s %6s\n", "cloud", "crop", "voxel", "planes",
+                "cluster", "unseen", "normals", "search", "tried", "rot", "valid", "unseen");
     for (const std::string& row : wall_rows) std::printf("%s\n", row.c_str());
     if (pcl_runs > 0) print_pcl_rows();
   }
   if (std::getenv("CGRASP_BENCH_NO_OVERRUN") != nullptr) return 0;
-  std::printf("\nAnytime budget overrun, %d runs each, ms: wall = time past the deadline when plan() returns,\n"
-              "cpu = plan()'s thread CPU time past the deadline (the code's share: median, p99 and max of a lower bound, p99\n"
-              "of an upper bound; a watcher thread reads the CPU clock at the deadline, 'w late' = its wake-up delay, which\n"
-              "separates the bounds), wall - cpu = time off a core (scheduling); late = the stage the deadline passed in most\n"
-              "often (n runs, median of its wall time past the deadline); tmo = typed timeouts, bsf = best-so-far grasps\n", runs);
-  std::printf("%-34s %6s | %7s %7s %7s | %7s %7s %7s %7s %7s | %-8s %3s %7s | %3s %3s %3s\n", "cloud", "budget", "wall", "p99", "max",
-              "cpu", "p99", "max", "p99 hi", "w late", "late", "n", "past", "tmo", "bsf", "of");
+  std::printf(
+      "\nAnytime budget overrun, %d runs each, ms: wall = time past the deadline when plan() returns,\n"
+      "cpu = plan()'s thread CPU time past the deadline (the code's share: median, p99 and max of a lower bound, p99\n"
+      "of an upper bound; a watcher thread reads the CPU clock at the deadline, 'w late' = its wake-up delay, which\n"
+      "separates the bounds), wall - cpu = time off a core (scheduling); late = the stage the deadline passed in most\n"
+      "often (n runs, median of its wall time past the deadline); tmo = typed timeouts, bsf = best-so-far grasps\n",
+      runs);
+  std::printf("%-34s %6s | %7s %7s %7s | %7s %7s %7s %7s %7s | %-8s %3s %7s | %3s %3s %3s\n", "cloud", "budget", "wall",
+              "p99", "max", "cpu", "p99", "max", "p99 hi", "w late", "late", "n", "past", "tmo", "bsf", "of");
   // CGRASP_BENCH_BUDGETS=0.5,2,5 (ms) sets the budget sweep.
   std::vector<double> budgets = {0.5, 2.0, 5.0};
   if (const char* v = std::getenv("CGRASP_BENCH_BUDGETS"); v != nullptr) {
@@ -418,7 +447,8 @@ int main(int argc, char** argv) {
   }
   for (const Case& c : cases) budget_overrun(c, runs, budgets);
   std::printf("\nwatcher thread: %s; planner thread: %s\n",
-              CpuWatch::realtime() ? "SCHED_FIFO 10 (wakes on time)" : "normal scheduling (SCHED_FIFO refused: bounds are looser)",
+              CpuWatch::realtime() ? "SCHED_FIFO 10 (wakes on time)"
+                                   : "normal scheduling (SCHED_FIFO refused: bounds are looser)",
               sched_getscheduler(0) == SCHED_FIFO ? "SCHED_FIFO (e.g. chrt -f 5)" : "normal scheduling (CFS)");
   std::printf("CPU past the deadline (lower bound, ms) by the stage the deadline fell in, all clouds and budgets:\n");
   std::printf("%-8s %5s %7s %7s %7s\n", "stage", "n", "median", "p99", "max");
@@ -428,7 +458,8 @@ int main(int argc, char** argv) {
     std::printf("%-8s %5zu %7.3f %7.3f %7.3f\n", kStages[k], v.size(), quantile(v, 0.5), quantile(v, 0.99),
                 *std::max_element(v.begin(), v.end()));
   }
-  std::printf("\nReference figures (not measured here): Lei et al. 2017 report under 2 s per grasp on 2 cores at 2.9 GHz;\n"
-              "GPD takes about 0.4-0.8 s per cloud on this machine (issue 3).\n");
+  std::printf(
+      "\nReference figures (not measured here): Lei et al. 2017 report under 2 s per grasp on 2 cores at 2.9 GHz;\n"
+      "GPD takes about 0.4-0.8 s per cloud on this machine (issue 3).\n");
   return 0;
 }

@@ -45,8 +45,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::printf("%d runs per scene after 1 warm-up; default config, Lacquey Fetch estimate, budget unlimited\n", runs);
-  std::printf("%-42s %7s %5s %4s %-9s %9s %9s %10s %6s  %s\n", "scene", "points", "objs", "obj", "view", "med ms", "p99 ms",
-              "every ms", "ratio", "verdict");
+  std::printf("%-42s %7s %5s %4s %-9s %9s %9s %10s %6s  %s\n", "scene", "points", "objs", "obj", "view", "med ms",
+              "p99 ms", "every ms", "ratio", "verdict");
   std::size_t held = 0, labelled = 0, labelled_held = 0;
   std::vector<double> medians;
   struct StageRow {
@@ -102,7 +102,8 @@ int main(int argc, char** argv) {
     } else {
       const test::GraspVerdict v = test::judge_grasp(r->grasp, config.gripper, cloud->points, cloud->labels);
       ok = v.holds;
-      verdict = v.holds ? (v.object_id >= 2 ? "holds object " + std::to_string(v.object_id) : "holds") : "fails: " + v.reason;
+      verdict =
+          v.holds ? (v.object_id >= 2 ? "holds object " + std::to_string(v.object_id) : "holds") : "fails: " + v.reason;
     }
     if (every_found != r.ok() || first_found != r.ok()) verdict += " (searching every object disagrees)";
     const grasp::GraspResult& last = (*planner)->last();
@@ -116,8 +117,8 @@ int main(int argc, char** argv) {
                           quantile(planes_ms, 0.5), quantile(cluster_ms, 0.5), quantile(unseen_ms, 0.5),
                           quantile(normals_ms, 0.5), quantile(search_ms, 0.5), quantile(cpu_ms, 0.5), med,
                           cloud->organized() && cloud->width == 640 && cloud->height == 480});
-    std::printf("%-42s %7zu %5zu %4s %-9s %9.2f %9.2f %10.2f %6.2f  %s%s\n", file.filename().c_str(), cloud->points.size(),
-                last.objects.size(), r.ok() ? std::to_string(last.object_index).c_str() : "-",
+    std::printf("%-42s %7zu %5zu %4s %-9s %9.2f %9.2f %10.2f %6.2f  %s%s\n", file.filename().c_str(),
+                cloud->points.size(), last.objects.size(), r.ok() ? std::to_string(last.object_index).c_str() : "-",
                 last.viewpoint.estimated ? "estimated" : "given", med, quantile(first_ms, 0.99), every,
                 med > 0 ? every / med : 0.0, has_labels ? "[labelled] " : "", verdict.c_str());
   }

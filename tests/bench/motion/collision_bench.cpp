@@ -43,8 +43,8 @@ Row measure(const std::vector<motion::JointVector>& states, F&& is_valid) {
 }
 
 void print_row(const char* set, const char* method, std::size_t n, const Row& r, double ratio) {
-  std::printf("| %-22s | %-10s | %7zu | %6d | %12.0f | %9.2f | %9.2f | %7.1fx |\n", set, method, n,
-              r.free_count, r.checks_per_s, r.median_us, r.p99_us, ratio);
+  std::printf("| %-22s | %-10s | %7zu | %6d | %12.0f | %9.2f | %9.2f | %7.1fx |\n", set, method, n, r.free_count,
+              r.checks_per_s, r.median_us, r.p99_us, ratio);
 }
 
 }  // namespace
@@ -89,10 +89,13 @@ int main(int argc, char** argv) {
               world.occupied_bounds_W.sizes().y(), world.occupied_bounds_W.sizes().z());
   std::printf("robot: UR5 + Robotiq 2F-85 as %zu bodies (capsules, boxes), %zu self pairs, 2 static obstacles\n\n",
               model->bodies.size(), model->self_pairs.size());
-  std::printf("checks/s: states over thread CPU time; median/p99: wall time per check (p99 "
-              "includes preemption on a loaded machine)\n\n");
-  std::printf("| state set              | method     | states  | free   | checks/s     | median us | p99 us    | speed-up |\n");
-  std::printf("|------------------------|------------|---------|--------|--------------|-----------|-----------|----------|\n");
+  std::printf(
+      "checks/s: states over thread CPU time; median/p99: wall time per check (p99 "
+      "includes preemption on a loaded machine)\n\n");
+  std::printf(
+      "| state set              | method     | states  | free   | checks/s     | median us | p99 us    | speed-up |\n");
+  std::printf(
+      "|------------------------|------------|---------|--------|--------------|-----------|-----------|----------|\n");
   struct Set {
     const char* name;
     const motion::CollisionChecker* c;
@@ -109,8 +112,10 @@ int main(int argc, char** argv) {
     print_row(s.name, "plain FCL", s.states->size(), plain, 1.0);
     print_row(s.name, "ours", s.states->size(), ours, ours.checks_per_s / plain.checks_per_s);
   }
-  std::printf("\nfree-count differences between the two methods: %d (exactness is tested state by "
-              "state in test_motion_collision)\n", disagreements);
+  std::printf(
+      "\nfree-count differences between the two methods: %d (exactness is tested state by "
+      "state in test_motion_collision)\n",
+      disagreements);
   std::printf("targets: >= 200000 checks/s and >= 10x plain FCL on one core\n");
   return 0;
 }

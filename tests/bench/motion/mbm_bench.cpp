@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
   const int repeats = argc > 4 ? std::max(1, std::atoi(argv[4])) : 1;
   const auto urdf = test::data_file("mbm_ur5/ur5_robotiq85.urdf");
   if (!urdf) {
-    std::printf("SKIP: mbm_ur5/ur5_robotiq85.urdf not found under %s (set CGRASP_DATA_DIR)\n", test::data_dir().c_str());
+    std::printf("SKIP: mbm_ur5/ur5_robotiq85.urdf not found under %s (set CGRASP_DATA_DIR)\n",
+                test::data_dir().c_str());
     return 0;
   }
   auto robot = RobotModel::from_urdf(*urdf, "base_link", "tool0");
@@ -53,9 +54,10 @@ int main(int argc, char** argv) {
     std::printf("error: %s %s\n", robot.status().to_string().c_str(), model.status().to_string().c_str());
     return 1;
   }
-  std::printf("MotionBenchMaker UR5, voxel %.3f m, time limit %.1f s per problem, simplification on (cap %.3f s), "
-              "%d run(s) per problem; load average at start: %s\n",
-              voxel_m, time_limit_s, simplify_limit_s, repeats, load_average().c_str());
+  std::printf(
+      "MotionBenchMaker UR5, voxel %.3f m, time limit %.1f s per problem, simplification on (cap %.3f s), "
+      "%d run(s) per problem; load average at start: %s\n",
+      voxel_m, time_limit_s, simplify_limit_s, repeats, load_average().c_str());
   std::printf(
       "joint: checks every 0.01 rad in joint space, search always (the baseline); stretch: steps scaled by\n"
       "the arm's motion (same bound on point motion), certified free stretches, straight segment first\n"
@@ -77,8 +79,8 @@ int main(int argc, char** argv) {
     }
     struct Variant {
       const char* planner;
-      bool faster;  // sweep steps + straight segment first; off = the joint-step baseline
-      int searches = 1;  // PlannerConfig::parallel_searches ("race2": two racing searches)
+      bool faster;             // sweep steps + straight segment first; off = the joint-step baseline
+      int searches = 1;        // PlannerConfig::parallel_searches ("race2": two racing searches)
       bool voxel = true;       // the octree of the primitives; false: the primitives as collision objects
       bool plain_fcl = false;  // checks by plain fcl::collide (MbmRunner::run_plain_fcl)
       bool batch = true;       // objects: motions by the batch check at every step; false: free stretches
@@ -138,7 +140,8 @@ int main(int argc, char** argv) {
               auto again = (*long_runner)->run(p);
               if (again.ok()) {
                 std::printf("    with %s s: %s (%.0f ms)\n", retry,
-                            again->status.ok() ? "solved" : again->status.to_string().c_str(), again->call_wall_s * 1e3);
+                            again->status.ok() ? "solved" : again->status.to_string().c_str(),
+                            again->call_wall_s * 1e3);
               }
             }
           }
@@ -152,9 +155,10 @@ int main(int argc, char** argv) {
         std::size_t exact = 0;
         for (const MbmOutcome& o : outcomes) exact += !o.valid && o.invalid_exact ? 1 : 0;
         const std::size_t r = std::size_t(repeats);  // validity does not depend on the run
-        std::printf("  %s: %zu of %zu invalid (start or goal collides, not counted): %zu only through the voxels' growth\n"
-                    "  (free against the exact primitives), %zu against the exact primitives too (named above)\n",
-                    family, (s.problems - s.valid) / r, s.problems / r, (s.problems - s.valid - exact) / r, exact / r);
+        std::printf(
+            "  %s: %zu of %zu invalid (start or goal collides, not counted): %zu only through the voxels' growth\n"
+            "  (free against the exact primitives), %zu against the exact primitives too (named above)\n",
+            family, (s.problems - s.valid) / r, s.problems / r, (s.problems - s.valid - exact) / r, exact / r);
       }
       if (&v == &variants[2]) {
         std::printf(

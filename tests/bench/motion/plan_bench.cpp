@@ -74,7 +74,8 @@ struct Row {
   std::vector<double> search_ms, wall_ms, cpu_ms, checks, raw_len, len;
 };
 
-Row run_variant(const ComparisonScene& scene, const RobotModel& robot, const Variant& v, int runs, double time_limit_s) {
+Row run_variant(const ComparisonScene& scene, const RobotModel& robot, const Variant& v, int runs,
+                double time_limit_s) {
   const CollisionChecker& checker = scene.scene->checker();
   PlannerConfig pc;
   pc.parallel_searches = v.searches;
@@ -84,8 +85,9 @@ Row run_variant(const ComparisonScene& scene, const RobotModel& robot, const Var
       return checker.free_stretch(q, d, cap, floor);
     };
   }
-  StateValidityFn fn = v.plain_fcl ? StateValidityFn([&checker](const JointVector& q) { return checker.is_valid_plain_fcl(q); })
-                                   : StateValidityFn([&checker](const JointVector& q) { return checker.is_valid(q); });
+  StateValidityFn fn = v.plain_fcl
+                           ? StateValidityFn([&checker](const JointVector& q) { return checker.is_valid_plain_fcl(q); })
+                           : StateValidityFn([&checker](const JointVector& q) { return checker.is_valid(q); });
   Row row;
   auto planner = Planner::create(robot.limits(), fn, pc);
   if (!planner.ok()) {
@@ -102,11 +104,12 @@ Row run_variant(const ComparisonScene& scene, const RobotModel& robot, const Var
     const double cpu_ms = cgrasp::lib::process_cpu_ms() - c0;
     if (std::getenv("CGRASP_BENCH_VERBOSE")) {
       const auto& mv = (*planner)->simple_setup().getSpaceInformation()->getMotionValidator();
-      std::printf("  run %d: %s, motions valid %u invalid %u, checks %zu, stretch checks %zu, search %.2f ms, "
-                  "simplify %.2f ms\n",
-                  r, res.ok() ? "ok" : "failed", mv->getValidMotionCount(), mv->getInvalidMotionCount(),
-                  res.ok() ? res->validity_checks : 0, res.ok() ? res->stretch_checks : 0,
-                  res.ok() ? res->plan_time_s * 1e3 : 0.0, res.ok() ? res->simplify_time_s * 1e3 : 0.0);
+      std::printf(
+          "  run %d: %s, motions valid %u invalid %u, checks %zu, stretch checks %zu, search %.2f ms, "
+          "simplify %.2f ms\n",
+          r, res.ok() ? "ok" : "failed", mv->getValidMotionCount(), mv->getInvalidMotionCount(),
+          res.ok() ? res->validity_checks : 0, res.ok() ? res->stretch_checks : 0,
+          res.ok() ? res->plan_time_s * 1e3 : 0.0, res.ok() ? res->simplify_time_s * 1e3 : 0.0);
       mv->resetMotionCounter();
     }
     if (!res.ok()) continue;
@@ -238,9 +241,9 @@ int run_comparison_isolated(const RobotModel& robot, const CollisionModel& model
               const bool plain = p.planner.size() > 9 && p.planner.compare(p.planner.size() - 9, 9, "_plainFCL") == 0;
               if (plain != baseline) continue;
               std::snprintf(line, sizeof line, "%-7s %-22s %6.0f%% %8.1fms %8.1fms %8.2frad %10.2frad\n",
-                            scene_name.c_str(), p.planner.c_str(),
-                            p.solved_percent(), percentile(p.time_s, 0.5) * 1e3, percentile(p.time_s, 0.95) * 1e3,
-                            percentile(p.length_rad, 0.5), percentile(p.simplified_length_rad, 0.5));
+                            scene_name.c_str(), p.planner.c_str(), p.solved_percent(), percentile(p.time_s, 0.5) * 1e3,
+                            percentile(p.time_s, 0.95) * 1e3, percentile(p.length_rad, 0.5),
+                            percentile(p.simplified_length_rad, 0.5));
               text += line;
             }
           }
@@ -294,9 +297,10 @@ int main(int argc, char** argv) {
     std::printf("error: %s %s\n", robot.status().to_string().c_str(), model.status().to_string().c_str());
     return 1;
   }
-  std::printf("UR5 (motion/robots/ur5.yaml), octree 1 cm, %d runs, %.1f s cap, motion resolution 0.01 rad "
-              "(2.1 cm of arm motion per step); load average at start: %s\n",
-              runs, time_limit_s, load_average().c_str());
+  std::printf(
+      "UR5 (motion/robots/ur5.yaml), octree 1 cm, %d runs, %.1f s cap, motion resolution 0.01 rad "
+      "(2.1 cm of arm motion per step); load average at start: %s\n",
+      runs, time_limit_s, load_average().c_str());
   int rc = 0;
   if (mode == "bitrrt") {
     rc = run_bitrrt(*robot, *model, runs, time_limit_s, scenes, split(argc > 6 ? argv[6] : ""));

@@ -68,8 +68,8 @@ int main(int argc, char** argv) {
     if (!scene.ok()) return 1;
     const CollisionChecker& checker = scene->scene->checker();
     const JointVector r = checker.sweep_radius_m();
-    std::printf("%s: sweep radii %.3f %.3f %.3f %.3f %.3f %.3f m, |r| x 0.01 rad = %.2f cm per step\n", name, r[0], r[1],
-                r[2], r[3], r[4], r[5], r.norm());
+    std::printf("%s: sweep radii %.3f %.3f %.3f %.3f %.3f %.3f m, |r| x 0.01 rad = %.2f cm per step\n", name, r[0],
+                r[1], r[2], r[3], r[4], r[5], r.norm());
     for (const Variant& v : variants) {
       PlannerConfig pc;
       if (v.sweep_steps) pc.sweep_radius_m = checker.sweep_radius_m();
@@ -80,7 +80,8 @@ int main(int argc, char** argv) {
           return checker.free_stretch(q, d, cap, floor);
         };
       }
-      auto planner = Planner::create(robot->limits(), [&](const JointVector& q) { return checker.is_valid(q); }, pc);
+      auto planner = Planner::create(
+          robot->limits(), [&](const JointVector& q) { return checker.is_valid(q); }, pc);
       if (!planner.ok()) {
         std::printf("error: %s\n", planner.status().to_string().c_str());
         return 1;
@@ -89,8 +90,9 @@ int main(int argc, char** argv) {
       int solved = 0;
       for (int run = 0; run < runs; ++run) {
         const double c0 = 1e-3 * cgrasp::lib::thread_cpu_ms();
-        auto res = (*planner)->plan(scene->start, scene->goal,
-                                    {.time_limit_s = time_limit_s, .simplify_time_limit_s = v.simplify_s, .simplify_passes = v.passes});
+        auto res = (*planner)->plan(
+            scene->start, scene->goal,
+            {.time_limit_s = time_limit_s, .simplify_time_limit_s = v.simplify_s, .simplify_passes = v.passes});
         const double c1 = 1e-3 * cgrasp::lib::thread_cpu_ms();
         if (!res.ok()) continue;
         ++solved;
@@ -106,7 +108,8 @@ int main(int argc, char** argv) {
         len.push_back(res->length_rad);
       }
       if (v.range_rad == 0.0 && v.stretches && std::getenv("CGRASP_BENCH_VERBOSE")) {
-        for (const auto& [key, value] : (*planner)->planner_params()) std::printf("  %s = %s\n", key.c_str(), value.c_str());
+        for (const auto& [key, value] : (*planner)->planner_params())
+          std::printf("  %s = %s\n", key.c_str(), value.c_str());
       }
       std::printf("%-7s %-29s %5.0f%% %8.2f/%7.2f %8.2f/%7.2f %10.0f %10.0f %8.2f\n", name, v.name.c_str(),
                   100.0 * solved / runs, percentile(wall, 0.5), percentile(cpu, 0.5), percentile(swall, 0.5),

@@ -90,8 +90,8 @@ pipeline::CellInput scene_for(int i, const std::vector<std::filesystem::path>& c
     input.cloud_file = clouds[static_cast<std::size_t>(i - n_named)];
     label = "cloud " + input.cloud_file->filename().string();
   } else {
-    const auto kind = cgrasp::hal::sim::kAllObjectKinds[static_cast<std::size_t>(i) %
-                                                        std::size(cgrasp::hal::sim::kAllObjectKinds)];
+    const auto kind =
+        cgrasp::hal::sim::kAllObjectKinds[static_cast<std::size_t>(i) % std::size(cgrasp::hal::sim::kAllObjectKinds)];
     input.kind = kind;
     input.seed = 1000 + static_cast<std::uint64_t>(i);
     label = std::string(cgrasp::hal::sim::to_string(kind)) + " seed " + std::to_string(input.seed);
@@ -118,7 +118,7 @@ struct Tally {
   std::vector<double> validity_checks, stretch_checks;
   int ran = 0;
   int succeeded = 0;
-  int judged = 0;               // synthetic picks that planned, judged against the truth
+  int judged = 0;  // synthetic picks that planned, judged against the truth
   int through_true_obstacle = 0;
   std::map<std::string, int> failures;  // stage: count
   std::map<int, int> ranks;             // rank planned to: count
@@ -196,8 +196,9 @@ void run_pick(const Bench& bench, const pipeline::CellInput& input, const std::s
     ++t.succeeded;
     return;
   }
-  std::string stage = !r.outcome.ok() ? "?" : !one_object ? "fingers on " + std::to_string(between) + " objects"
-                                                          : "no object detected";
+  std::string stage = !r.outcome.ok() ? "?"
+                      : !one_object   ? "fingers on " + std::to_string(between) + " objects"
+                                      : "no object detected";
   for (const auto& s : r.stages) {
     if (s.outcome == pipeline::StageOutcome::kFailed) stage = s.name;
   }
@@ -234,9 +235,10 @@ void print_tally(const Tally& t, bool plan_only, bool free_stretches) {
   print_row("clearance", t.clearance_ms, 0.0, {}, {});
   std::printf("free stretches %s; planner checks per planned pick: median %.0f (of which free stretches %.0f)\n",
               free_stretches ? "on" : "off", median(t.validity_checks), median(t.stretch_checks));
-  std::printf("(perceive..traj = integrate + grasp + plan + parameterise of the picks that planned; target median "
-              "<= 50 ms, p99 <= 150 ms; cpu = median process CPU time, every thread; thread = the pipeline "
-              "thread's own)\n");
+  std::printf(
+      "(perceive..traj = integrate + grasp + plan + parameterise of the picks that planned; target median "
+      "<= 50 ms, p99 <= 150 ms; cpu = median process CPU time, every thread; thread = the pipeline "
+      "thread's own)\n");
   std::printf("succeeded %d of %d (%s); failures by stage:", t.succeeded, t.ran,
               plan_only ? "dry run: planned, the arm did not move" : "object lifted, gripper reports it detected");
   for (const auto& [stage, n] : t.failures) std::printf(" %s %d", stage.c_str(), n);
@@ -290,9 +292,8 @@ int main(int argc, char** argv) {
     }
   }
   const int picks = !args.empty() ? std::atoi(args[0].c_str()) : 56;
-  const std::string cell_file = args.size() > 1 && !args[1].empty()
-                                    ? args[1]
-                                    : std::string(CGRASP_SOURCE_DIR) + "/pipeline/config/sim_cell.yaml";
+  const std::string cell_file =
+      args.size() > 1 && !args[1].empty() ? args[1] : std::string(CGRASP_SOURCE_DIR) + "/pipeline/config/sim_cell.yaml";
   auto config = pipeline::load_sim_cell_config(cell_file);
   if (!config.ok()) {
     std::fprintf(stderr, "bench_pipeline_pick: %s\n", config.status().to_string().c_str());
@@ -337,9 +338,10 @@ int main(int argc, char** argv) {
     if (only != nullptr && label.find(only) == std::string::npos) continue;
     run_pick(bench, input, label, clutter);
   }
-  std::printf("cgrasp pick benchmark: %d picks (%zu named scenes, %zu real clouds, then random kinds), %d clutter "
-              "scenes, cell %s\n",
-              singles.ran, cgrasp::hal::sim::named_scenes().size() - 1, clouds.size(), clutter.ran, cell_file.c_str());
+  std::printf(
+      "cgrasp pick benchmark: %d picks (%zu named scenes, %zu real clouds, then random kinds), %d clutter "
+      "scenes, cell %s\n",
+      singles.ran, cgrasp::hal::sim::named_scenes().size() - 1, clouds.size(), clutter.ran, cell_file.c_str());
   std::printf("load average before: %s, after: %s; RTDE link timeout %d cycles at %.0f Hz\n", load_before.c_str(),
               load_average().c_str(), config->rtde_timeout_cycles, config->control_rate_hz);
   std::printf("unknown space: %s", std::string(cgrasp::world::to_string(config->world.unknown_policy)).c_str());

@@ -79,8 +79,8 @@ int main(int argc, char** argv) {
       if (p.allFinite()) bounds.extend(p);
     }
     std::printf("%s: %dx%d, finite points span [%.2f %.2f %.2f] .. [%.2f %.2f %.2f] m\n", name, cloud->width,
-                cloud->height, bounds.min().x(), bounds.min().y(), bounds.min().z(), bounds.max().x(),
-                bounds.max().y(), bounds.max().z());
+                cloud->height, bounds.min().x(), bounds.min().y(), bounds.min().z(), bounds.max().x(), bounds.max().y(),
+                bounds.max().z());
     world::BenchInput input;
     input.name = std::string(name).substr(5, 23);
     input.config.workspace_min_W = lib::Vector3(-1.0, -1.0, 0.0);
@@ -90,13 +90,15 @@ int main(int argc, char** argv) {
   }
   double load[3] = {0, 0, 0};
   getloadavg(load, 3);
-  std::printf("machine load average at start: %.2f %.2f %.2f on %u hardware threads (other jobs inflate wall "
-              "times; see cpu med)\n",
-              load[0], load[1], load[2], std::thread::hardware_concurrency());
-  std::printf("runs: ours %d per input and resolution (first-frame runs into a cleared map), stock %d (each "
-              "variant; slow). Workspace boxes: sim [-0.3,-0.8,-0.3]..[1.2,0.8,1.0], real clouds "
-              "[-1,-1,0]..[1,1,2] m; max range 3 m; 2 threads unless said.\n",
-              options.runs, options.stock_runs);
+  std::printf(
+      "machine load average at start: %.2f %.2f %.2f on %u hardware threads (other jobs inflate wall "
+      "times; see cpu med)\n",
+      load[0], load[1], load[2], std::thread::hardware_concurrency());
+  std::printf(
+      "runs: ours %d per input and resolution (first-frame runs into a cleared map), stock %d (each "
+      "variant; slow). Workspace boxes: sim [-0.3,-0.8,-0.3]..[1.2,0.8,1.0], real clouds "
+      "[-1,-1,0]..[1,1,2] m; max range 3 m; 2 threads unless said.\n",
+      options.runs, options.stock_runs);
   auto rows = world::run_integration_bench(inputs, options);
   if (!rows.ok()) return fail(rows.status(), "bench");
   world::print_bench_table(*rows);
@@ -104,8 +106,9 @@ int main(int argc, char** argv) {
   std::printf("\nmachine load average at end: %.2f %.2f %.2f\n", load[0], load[1], load[2]);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  std::printf("\npeak RSS of this benchmark process: %.1f MiB (getrusage ru_maxrss; includes the stock trees and "
-              "all inputs)\n",
-              usage.ru_maxrss / 1024.0);
+  std::printf(
+      "\npeak RSS of this benchmark process: %.1f MiB (getrusage ru_maxrss; includes the stock trees and "
+      "all inputs)\n",
+      usage.ru_maxrss / 1024.0);
   return 0;
 }

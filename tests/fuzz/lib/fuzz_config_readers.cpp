@@ -49,9 +49,12 @@ void read_generic(ConfigReader& r) {
       .optional("names", names)
       .optional_in("xyz", xyz, -100.0, 100.0)
       .optional_in("q", q, -6.3, 6.3)
-      .section("section", [&](ConfigReader& s) { s.optional_in("real", real, 0.0, 1.0).optional("text", text); }, false)
-      .list("items", [&](ConfigReader& s, std::size_t) { s.required_in("count", count, std::uint64_t{1}, std::uint64_t{8}); },
-            false);
+      .section(
+          "section", [&](ConfigReader& s) { s.optional_in("real", real, 0.0, 1.0).optional("text", text); }, false)
+      .list(
+          "items",
+          [&](ConfigReader& s, std::size_t) { s.required_in("count", count, std::uint64_t{1}, std::uint64_t{8}); },
+          false);
   if (r.finish().ok()) {
     if (!(real >= -1.0 && real <= 1.0) || count < 1 || count > (std::uint64_t{1} << 22) || small < 1 || small > 2) {
       __builtin_trap();
@@ -74,7 +77,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (world::read_world_config(*r, c).ok() && !world::validate(c).ok()) __builtin_trap();
   }
   if (auto g = grasp::parse_gripper(yaml, "gripper.yaml"); g.ok() && !grasp::validate(*g).ok()) __builtin_trap();
-  if (auto c = grasp::parse_grasp_config(yaml, "grasp.yaml", CGRASP_GRASP_CONFIG_DIR); c.ok() && !grasp::validate(*c).ok()) {
+  if (auto c = grasp::parse_grasp_config(yaml, "grasp.yaml", CGRASP_GRASP_CONFIG_DIR);
+      c.ok() && !grasp::validate(*c).ok()) {
     __builtin_trap();
   }
   if (auto r = ConfigReader::from_string(yaml, "robot.yaml"); r.ok()) {

@@ -15,8 +15,8 @@ using namespace cgrasp::hal::ur;
 RecipeSetup backend_output_recipe() {
   RecipeSetup r;
   r.recipe_id = 1;
-  const DataType types[] = {DataType::kDouble,   DataType::kVector6d, DataType::kVector6d, DataType::kVector6d,
-                            DataType::kInt32,    DataType::kInt32,    DataType::kUint32,   DataType::kInt32};
+  const DataType types[] = {DataType::kDouble, DataType::kVector6d, DataType::kVector6d, DataType::kVector6d,
+                            DataType::kInt32,  DataType::kInt32,    DataType::kUint32,   DataType::kInt32};
   for (DataType t : types) r.types[r.field_count++] = t;
   return r;
 }

@@ -118,7 +118,8 @@ TEST_F(PcdFileTest, AsciiWithPaddingFieldsNanAndFloatPackedRgb) {
   const fs::path file = write("ascii.pcd",
                               "# comment\nVERSION 0.7\nFIELDS x y z _ rgb\nSIZE 4 4 4 1 4\nTYPE F F F U F\n"
                               "COUNT 1 1 1 4 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 1 2 3 1 0 0 0\nPOINTS 2\nDATA ascii\n"
-                              "0.5 -1 2 0 0 0 0 " + std::string(line) + "\nnan nan nan 0 0 0 0 0\n");
+                              "0.5 -1 2 0 0 0 0 " +
+                                  std::string(line) + "\nnan nan nan 0 0 0 0 0\n");
   auto loaded = load_pcd(file);
   ASSERT_TRUE(loaded.ok()) << loaded.status().to_string();
   EXPECT_EQ(loaded->points[0], Eigen::Vector3f(0.5f, -1.0f, 2.0f));
@@ -138,8 +139,9 @@ TEST_F(PcdFileTest, IntegerLabelsAreReadInAsciiAndBinaryAndAFloatLabelIsRefused)
   EXPECT_EQ(a->labels[1], 3u);
   EXPECT_EQ(a->points[1], Eigen::Vector3f(1.f, 0.f, 1.f));
   // binary, a 2-byte label after x y z
-  std::string bin = "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 2\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 1\nHEIGHT 1\n"
-                    "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA binary\n";
+  std::string bin =
+      "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 2\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA binary\n";
   const float xyz[3] = {0.25f, 0.5f, 0.75f};
   const std::uint16_t label = 34;
   bin.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
@@ -148,11 +150,13 @@ TEST_F(PcdFileTest, IntegerLabelsAreReadInAsciiAndBinaryAndAFloatLabelIsRefused)
   ASSERT_TRUE(b.ok()) << b.status().to_string();
   ASSERT_EQ(b->labels.size(), 1u);
   EXPECT_EQ(b->labels[0], 34u);
-  EXPECT_TRUE(load_pcd(write("plain.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
-                                          "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n0 0 1\n"))
+  EXPECT_TRUE(load_pcd(write("plain.pcd",
+                             "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\n"
+                             "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n0 0 1\n"))
                   ->labels.empty());
-  auto f = load_pcd(write("float_label.pcd", "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
-                                             "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n0 0 1 2\n"));
+  auto f = load_pcd(write("float_label.pcd",
+                          "VERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+                          "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n0 0 1 2\n"));
   ASSERT_FALSE(f.ok());
   EXPECT_EQ(f.status().code(), ErrorCode::kParseError);
   EXPECT_NE(f.status().message().find("label"), std::string_view::npos);
@@ -223,8 +227,8 @@ TEST_F(PcdFileTest, TruncatedAndCorruptCompressedFilesNeverCrash) {
   std::memcpy(&packed_size, bytes.data() + data_at, 4);
   const std::size_t data_end = data_at + 8 + packed_size;
   ASSERT_LE(data_end, bytes.size());
-  for (std::size_t cut : {std::size_t{10}, data_at - 3, data_at, data_at + 4, data_at + 8, data_at + 100,
-                          data_end / 2, data_end - 1}) {
+  for (std::size_t cut :
+       {std::size_t{10}, data_at - 3, data_at, data_at + 4, data_at + 8, data_at + 100, data_end / 2, data_end - 1}) {
     auto r = load_pcd(write("cut.pcd", bytes.substr(0, cut)));
     ASSERT_FALSE(r.ok()) << "cut at " << cut;
     EXPECT_EQ(r.status().code(), ErrorCode::kParseError) << r.status().to_string();

@@ -113,7 +113,7 @@ TEST_F(PcdReplayTest, ACaptureNotInItsSensorsFrameIsReExpressedInIt) {
   ASSERT_TRUE(replay.read(frame).ok());  // f1: points at (0.1, 0, 1), viewpoint (0, 0, 0.01)
   EXPECT_TRUE(frame.points_C[0].isApprox(Eigen::Vector3f(0.6f, -0.25f, 3.0f)));
   EXPECT_FALSE(frame.points_C[1].allFinite());  // the hole stays a hole
-  EXPECT_TRUE(frame.p_CV.isZero());              // the sensor is C's origin
+  EXPECT_TRUE(frame.p_CV.isZero());             // the sensor is C's origin
   lib::Isometry3 sheared = lib::Isometry3::Identity();
   sheared.linear()(0, 1) = 0.5;
   PcdReplay bad({files_, false, std::nullopt, {}, sheared});

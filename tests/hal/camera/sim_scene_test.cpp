@@ -30,7 +30,8 @@ TEST(SimScene, EveryKindBuildsRestsOnTheTableAndIsDeterministicPerSeed) {
     EXPECT_GE(a->object().width_m, ranges.width_min_m);
     EXPECT_LE(a->object().width_m, ranges.width_max_m);
     const Vector3 p = a->object().X_WO.translation();
-    EXPECT_TRUE(p.x() >= ranges.x_min_m && p.x() <= ranges.x_max_m && p.y() >= ranges.y_min_m && p.y() <= ranges.y_max_m);
+    EXPECT_TRUE(p.x() >= ranges.x_min_m && p.x() <= ranges.x_max_m && p.y() >= ranges.y_min_m &&
+                p.y() <= ranges.y_max_m);
     if (kind == ObjectKind::kSphere) {
       EXPECT_EQ(a->object().height_m, a->object().width_m);
     }
@@ -63,11 +64,11 @@ TEST(SimScene, SizesStayInNarrowRanges) {
 TEST(SimScene, ObjectContainsHandPickedPointsOfTheMug) {
   auto s = make_named_scene("mug");  // width 0.08, height 0.10
   ASSERT_TRUE(s.ok());
-  EXPECT_FALSE(s->object_contains(in_world(*s, {0, 0, 0.05})));    // inside the cup: empty
-  EXPECT_TRUE(s->object_contains(in_world(*s, {0, 0, 0.004})));    // the floor
-  EXPECT_TRUE(s->object_contains(in_world(*s, {0, -0.038, 0.05}))); // the wall (r 0.036..0.04)
+  EXPECT_FALSE(s->object_contains(in_world(*s, {0, 0, 0.05})));      // inside the cup: empty
+  EXPECT_TRUE(s->object_contains(in_world(*s, {0, 0, 0.004})));      // the floor
+  EXPECT_TRUE(s->object_contains(in_world(*s, {0, -0.038, 0.05})));  // the wall (r 0.036..0.04)
   EXPECT_FALSE(s->object_contains(in_world(*s, {0, -0.045, 0.05})));
-  EXPECT_FALSE(s->object_contains(in_world(*s, {0, 0, -0.01})));   // under it: the table, not the object
+  EXPECT_FALSE(s->object_contains(in_world(*s, {0, 0, -0.01})));  // under it: the table, not the object
   // The handle's apex lies on +x of O at mid height, about 0.06 m from the axis.
   bool handle = false;
   for (double x = 0.045; x < 0.075; x += 0.001) handle = handle || s->object_contains(in_world(*s, {x, 0, 0.05}));
@@ -78,11 +79,11 @@ TEST(SimScene, ObjectContainsHandPickedPointsOfTheMug) {
 TEST(SimScene, ObjectContainsHandPickedPointsOfTheWineGlassAndBottle) {
   auto g = make_named_scene("wine_glass");  // bowl radius 0.0375, stem radius 0.004, stem top 0.081
   ASSERT_TRUE(g.ok());
-  EXPECT_TRUE(g->object_contains(in_world(*g, {0, 0, 0.05})));     // stem
+  EXPECT_TRUE(g->object_contains(in_world(*g, {0, 0, 0.05})));      // stem
   EXPECT_FALSE(g->object_contains(in_world(*g, {0.01, 0, 0.05})));  // beside the stem
   EXPECT_TRUE(g->object_contains(in_world(*g, {0.02, 0, 0.003})));  // foot
   EXPECT_FALSE(g->object_contains(in_world(*g, {0, 0, 0.15})));     // inside the bowl
-  auto b = make_named_scene("bottle");  // radius 0.0325, height 0.22, neck radius 0.00975
+  auto b = make_named_scene("bottle");                              // radius 0.0325, height 0.22, neck radius 0.00975
   ASSERT_TRUE(b.ok());
   EXPECT_TRUE(b->object_contains(in_world(*b, {0, 0, 0.1})));
   EXPECT_TRUE(b->object_contains(in_world(*b, {0, 0.009, 0.21})));

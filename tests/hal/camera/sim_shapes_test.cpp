@@ -33,7 +33,7 @@ TEST(SimShapes, RayHitsSphereBoxAndCapsuleAtHandComputedDistances) {
 TEST(SimShapes, RayHitsRevolvedSolidsOnSidesCapsAndCones) {
   const Shape cyl = make_cylinder(0.05, 0.2);
   EXPECT_NEAR(ray_distance(cyl, {1, 0, 0.1}, {-1, 0, 0}, 10), 0.95, 1e-12);
-  EXPECT_NEAR(ray_distance(cyl, {0.02, 0, 1}, {0, 0, -1}, 10), 0.8, 1e-12);   // top disk
+  EXPECT_NEAR(ray_distance(cyl, {0.02, 0, 1}, {0, 0, -1}, 10), 0.8, 1e-12);    // top disk
   EXPECT_NEAR(ray_distance(cyl, {0.0, 0.03, -1}, {0, 0, 1}, 10), 1.0, 1e-12);  // bottom disk
   EXPECT_EQ(ray_distance(cyl, {1, 0, 0.25}, {-1, 0, 0}, 10), kInf);
   const Vector3 d = Vector3(-1, 0, -1).normalized();  // 45 deg down onto the top, 1 cm in from the rim
@@ -47,7 +47,7 @@ TEST(SimShapes, RayHitsRevolvedSolidsOnSidesCapsAndCones) {
   // A tube with a floor (the mug body): straight down the middle reaches the floor.
   const Shape tube = make_revolved({{0, 0}, {0.04, 0}, {0.04, 0.1}, {0.035, 0.1}, {0.035, 0.01}, {0, 0.01}});
   EXPECT_NEAR(ray_distance(tube, {0, 0, 1}, {0, 0, -1}, 10), 0.99, 1e-12);
-  EXPECT_NEAR(ray_distance(tube, {0.0375, 0, 1}, {0, 0, -1}, 10), 0.9, 1e-12);  // rim annulus
+  EXPECT_NEAR(ray_distance(tube, {0.0375, 0, 1}, {0, 0, -1}, 10), 0.9, 1e-12);    // rim annulus
   EXPECT_NEAR(ray_distance(tube, {0.02, 0, 0.05}, {1, 0, 0}, 10), 0.015, 1e-12);  // inner wall from inside
 }
 
@@ -105,7 +105,10 @@ TEST(SimShapes, SurfaceSamplesLieOnTheSurfaceAndAreUniformByArea) {
   int caps = 0;
   for (int i = 0; i < kN; ++i) {
     const Vector3 p = sample_surface(cyl, rng);
-    if (std::abs(p.z() - 0.2) < 1e-12) { mean_r += std::hypot(p.x(), p.y()); ++caps; }
+    if (std::abs(p.z() - 0.2) < 1e-12) {
+      mean_r += std::hypot(p.x(), p.y());
+      ++caps;
+    }
   }
   EXPECT_NEAR(mean_r / caps, 2.0 / 3.0 * 0.05, 0.001);
 }

@@ -179,9 +179,15 @@ TEST(SimulatedXtion, PointsMapBackOntoTheSceneInW) {
   ASSERT_TRUE(cam.read(f).ok());
   std::size_t table = 0, object = 0, holes = 0;
   for (const auto& p : f.points_C) {
-    if (!p.allFinite()) { ++holes; continue; }
+    if (!p.allFinite()) {
+      ++holes;
+      continue;
+    }
     const Vector3 p_W = *f.X_WC * p.cast<double>();
-    if (std::abs(p_W.z() - scene->table_top_z_m()) < 1e-5) { ++table; continue; }
+    if (std::abs(p_W.z() - scene->table_top_z_m()) < 1e-5) {
+      ++table;
+      continue;
+    }
     EXPECT_LT(scene->object_bounds_W().exteriorDistance(p_W), 1e-5);
     ++object;
   }

@@ -194,7 +194,8 @@ TEST_F(ExecutorOnRtde, StreamsToTheSimulatedRobotWithoutAllocating) {
 // Drops the RTDE link from inside the loop at a known cycle, to count the cycles to detection.
 class DroppingArm final : public Arm {
  public:
-  DroppingArm(Arm& inner, sim::UrSimController& sim, int drop_at_read) : inner_(inner), sim_(sim), drop_at_(drop_at_read) {}
+  DroppingArm(Arm& inner, sim::UrSimController& sim, int drop_at_read)
+      : inner_(inner), sim_(sim), drop_at_(drop_at_read) {}
   lib::Status configure() override { return inner_.configure(); }
   lib::Status activate() override { return inner_.activate(); }
   lib::Status deactivate() override { return inner_.deactivate(); }
@@ -247,7 +248,7 @@ TEST_F(ExecutorOnRtde, TargetBeyondLimitsEndsTheRunBeforeItIsSent) {
   EXPECT_EQ(r.status.code(), lib::ErrorCode::kOutOfRange) << r.status.to_string();
   EXPECT_EQ(r.points_streamed, 30u);
   EXPECT_EQ(arm_->counters().limit_refusals, 1u);
-  EXPECT_EQ(r.arm_state, LifecycleState::kInactive);  // deactivated: a controlled stop
+  EXPECT_EQ(r.arm_state, LifecycleState::kInactive);              // deactivated: a controlled stop
   EXPECT_LT(std::abs(sim_->snapshot().q_rad[2] - q0_[2]), 1e-9);  // joint 2 never moved
 }
 

@@ -13,15 +13,15 @@ using ur::DataType;
 
 TEST(RtdeFields, TheTwentyNamesARecordingClientMissedAreServedWithTheGuidesTypes) {
   const std::pair<const char*, DataType> names[] = {
-      {"target_current", DataType::kVector6d}, {"target_moment", DataType::kVector6d},
-      {"actual_current", DataType::kVector6d}, {"joint_control_output", DataType::kVector6d},
-      {"actual_TCP_pose", DataType::kVector6d}, {"actual_TCP_speed", DataType::kVector6d},
-      {"actual_TCP_force", DataType::kVector6d}, {"target_TCP_pose", DataType::kVector6d},
-      {"target_TCP_speed", DataType::kVector6d}, {"joint_temperatures", DataType::kVector6d},
-      {"actual_execution_time", DataType::kDouble}, {"joint_mode", DataType::kVector6Int32},
-      {"safety_status", DataType::kInt32}, {"actual_tool_accelerometer", DataType::kVector3d},
-      {"actual_momentum", DataType::kDouble}, {"actual_main_voltage", DataType::kDouble},
-      {"actual_robot_voltage", DataType::kDouble}, {"actual_robot_current", DataType::kDouble},
+      {"target_current", DataType::kVector6d},       {"target_moment", DataType::kVector6d},
+      {"actual_current", DataType::kVector6d},       {"joint_control_output", DataType::kVector6d},
+      {"actual_TCP_pose", DataType::kVector6d},      {"actual_TCP_speed", DataType::kVector6d},
+      {"actual_TCP_force", DataType::kVector6d},     {"target_TCP_pose", DataType::kVector6d},
+      {"target_TCP_speed", DataType::kVector6d},     {"joint_temperatures", DataType::kVector6d},
+      {"actual_execution_time", DataType::kDouble},  {"joint_mode", DataType::kVector6Int32},
+      {"safety_status", DataType::kInt32},           {"actual_tool_accelerometer", DataType::kVector3d},
+      {"actual_momentum", DataType::kDouble},        {"actual_main_voltage", DataType::kDouble},
+      {"actual_robot_voltage", DataType::kDouble},   {"actual_robot_current", DataType::kDouble},
       {"actual_joint_voltage", DataType::kVector6d}, {"joint_position_deviation_ratio", DataType::kDouble},
   };
   for (const auto& [name, type] : names) {
@@ -30,10 +30,10 @@ TEST(RtdeFields, TheTwentyNamesARecordingClientMissedAreServedWithTheGuidesTypes
 }
 
 TEST(RtdeFields, UnknownNamesAndOutOfRangeRegistersAreNotFound) {
-  for (const char* name : {"", "actual_tcp_pose", "ACTUAL_Q", "actual_q ", "output_int_register_48",
-                           "output_int_register_-1", "input_int_register_01", "input_bit_register_63",
-                           "input_bit_register_128", "output_double_register_", "speed_slider_mask",
-                           "standard_digital_output", "tool_digital_output"}) {
+  for (const char* name :
+       {"", "actual_tcp_pose", "ACTUAL_Q", "actual_q ", "output_int_register_48", "output_int_register_-1",
+        "input_int_register_01", "input_bit_register_63", "input_bit_register_128", "output_double_register_",
+        "speed_slider_mask", "standard_digital_output", "tool_digital_output"}) {
     EXPECT_FALSE(find_rtde_output(name, RtdeProfile::kESeries).found()) << "'" << name << "'";
   }
   for (const char* name : {"actual_q", "output_int_register_0", "timestamp", "target_speed_fraction",

@@ -62,7 +62,7 @@ TEST(Ur5ArmModel, HoldingTorqueIsLargestWithTheArmOutstretched) {
   const lib::Vector6 out = lib::Vector6::Zero();  // upper arm and forearm horizontal
   const lib::Vector6 tau_up = ur5_holding_torque_nm(up);
   const lib::Vector6 tau_out = ur5_holding_torque_nm(out);
-  EXPECT_NEAR(tau_up[0], 0.0, 1e-9);   // gravity never turns the base
+  EXPECT_NEAR(tau_up[0], 0.0, 1e-9);  // gravity never turns the base
   EXPECT_NEAR(tau_out[0], 0.0, 1e-9);
   EXPECT_LT(std::abs(tau_up[1]), 1.0);  // upright: almost nothing to hold
   // Outstretched: the shoulder holds every link beyond it at up to 0.8 m, tens of N m.

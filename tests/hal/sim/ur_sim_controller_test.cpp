@@ -48,7 +48,9 @@ class RawClient {
   ~RawClient() { ::close(fd_); }
   [[nodiscard]] bool connected() const { return connected_; }
   [[nodiscard]] bool bound() const { return bound_; }
-  void send(const Bytes& b) { ASSERT_EQ(::send(fd_, b.data(), b.size(), MSG_NOSIGNAL), static_cast<ssize_t>(b.size())); }
+  void send(const Bytes& b) {
+    ASSERT_EQ(::send(fd_, b.data(), b.size(), MSG_NOSIGNAL), static_cast<ssize_t>(b.size()));
+  }
   // One whole package (header included), or empty on timeout / EOF.
   Bytes receive(int timeout_ms = 2000) {
     Bytes head = read_n(3, timeout_ms);
@@ -171,8 +173,8 @@ TEST(UrSimRtde, StandardClientNegotiatesSetsUpOutputsAndReceivesData) {
     EXPECT_EQ(u[3], recipe);
     stamps.push_back(be_double(&u[4]));
     EXPECT_NEAR(be_double(&u[12 + 8]), config.q0_rad[1], 1e-12);  // actual_q[1]
-    EXPECT_EQ(be32(&u[60]), 1u);                                    // safety_mode NORMAL
-    EXPECT_EQ(be32(&u[64]), 1u);                                    // runtime_state STOPPED
+    EXPECT_EQ(be32(&u[60]), 1u);                                  // safety_mode NORMAL
+    EXPECT_EQ(be32(&u[64]), 1u);                                  // runtime_state STOPPED
   }
   for (std::size_t i = 1; i < stamps.size(); ++i) EXPECT_NEAR(stamps[i] - stamps[i - 1], 0.008, 1e-9);
 
@@ -292,7 +294,7 @@ TEST(UrSimSecurity, ConnectionsFromAnotherAddressAreRefused) {
   for (std::uint16_t port : {sim->rtde_port(), sim->script_port()}) {
     RawClient intruder(port, "127.0.0.2");
     ASSERT_TRUE(intruder.bound()) << "cannot bind 127.0.0.2 here";
-    ASSERT_TRUE(intruder.connected());  // TCP completes in the kernel's backlog ...
+    ASSERT_TRUE(intruder.connected());           // TCP completes in the kernel's backlog ...
     EXPECT_TRUE(intruder.closed_by_peer(2000));  // ... and the controller closes it at once.
   }
   // The refused intruder on the RTDE port gets no answer to a request either.
@@ -366,7 +368,8 @@ TEST(UrSimLimits, FourIdleClientsDoNotLockOutAFifth) {
   ASSERT_NE(sim, nullptr);
   std::vector<std::unique_ptr<RawClient>> idle;
   for (int i = 0; i < 4; ++i) idle.push_back(std::make_unique<RawClient>(sim->rtde_port()));
-  for (int i = 0; i < 200 && sim->snapshot().rtde_clients < 4; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  for (int i = 0; i < 200 && sim->snapshot().rtde_clients < 4; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_EQ(sim->snapshot().rtde_clients, 4);
   {
     RawClient refused(sim->rtde_port());
@@ -485,11 +488,12 @@ TEST(UrSimLimits, TwoHundredScriptSessionsStayUnderTheMemoryBound) {
   ASSERT_NE(sim, nullptr);
   const UrSimConfig& config = sim->config();
   // The documented bound: max_script_clients slots of max_script_bytes, allocated at start.
-  EXPECT_EQ(sim->snapshot().script_buffer_bytes, static_cast<std::size_t>(config.max_script_clients) * config.max_script_bytes);
+  EXPECT_EQ(sim->snapshot().script_buffer_bytes,
+            static_cast<std::size_t>(config.max_script_clients) * config.max_script_bytes);
   std::vector<std::unique_ptr<RawClient>> clients;
   const std::size_t before = resident_bytes();
   const std::string chunk = "def p():\n" + std::string(60 * 1024, '#');  // never ends
-  const Bytes script(chunk.begin(), chunk.end());  // one buffer: the test itself must not grow
+  const Bytes script(chunk.begin(), chunk.end());                        // one buffer: the test itself must not grow
   clients.reserve(200);
   for (int i = 0; i < 200; ++i) {
     clients.push_back(std::make_unique<RawClient>(sim->script_port()));
@@ -536,9 +540,10 @@ class ServoDriver {
  public:
   explicit ServoDriver(UrSimController& sim) : sim_(sim), c_(sim.rtde_port()) {
     negotiate(c_);
-    c_.send(package('I', with_text({}, "input_double_register_0,input_double_register_1,input_double_register_2,"
-                                       "input_double_register_3,input_double_register_4,input_double_register_5,"
-                                       "input_int_register_0,input_int_register_1")));
+    c_.send(package('I', with_text({},
+                                   "input_double_register_0,input_double_register_1,input_double_register_2,"
+                                   "input_double_register_3,input_double_register_4,input_double_register_5,"
+                                   "input_int_register_0,input_int_register_1")));
     const Bytes i = c_.receive_type('I');
     recipe_ = i.size() >= 4 ? i[3] : 0;
     c_.send(package('O', with_text(k125Hz, "actual_q,safety_mode,safety_status_bits,runtime_state")));
@@ -563,7 +568,8 @@ class ServoDriver {
       for (int b = 7; b >= 0; --b) payload.push_back(static_cast<std::uint8_t>(v >> (8 * b)));
     }
     for (std::int32_t x : {ur::kCommandServo, ++seq_}) {
-      for (int b = 3; b >= 0; --b) payload.push_back(static_cast<std::uint8_t>(static_cast<std::uint32_t>(x) >> (8 * b)));
+      for (int b = 3; b >= 0; --b)
+        payload.push_back(static_cast<std::uint8_t>(static_cast<std::uint32_t>(x) >> (8 * b)));
     }
     c_.send(package('U', payload));
   }
@@ -641,13 +647,30 @@ TEST(UrSimSafety, NanServoTargetsRaiseAProtectiveStopAndTheJointsStayFinite) {
 class FieldReader {
  public:
   FieldReader(const Bytes& u, std::size_t at) : u_(u), at_(at) {}
-  double d() { at_ += 8; return be_double(&u_[at_ - 8]); }
-  std::uint32_t u32() { at_ += 4; return be32(&u_[at_ - 4]); }
+  double d() {
+    at_ += 8;
+    return be_double(&u_[at_ - 8]);
+  }
+  std::uint32_t u32() {
+    at_ += 4;
+    return be32(&u_[at_ - 4]);
+  }
   std::int32_t i32() { return static_cast<std::int32_t>(u32()); }
-  std::uint64_t u64() { const std::uint64_t hi = u32(); return (hi << 32) | u32(); }
+  std::uint64_t u64() {
+    const std::uint64_t hi = u32();
+    return (hi << 32) | u32();
+  }
   std::uint8_t u8() { return u_[at_++]; }
-  lib::Vector6 v6() { lib::Vector6 v; for (int i = 0; i < 6; ++i) v[i] = d(); return v; }
-  lib::Vector3 v3() { lib::Vector3 v; for (int i = 0; i < 3; ++i) v[i] = d(); return v; }
+  lib::Vector6 v6() {
+    lib::Vector6 v;
+    for (int i = 0; i < 6; ++i) v[i] = d();
+    return v;
+  }
+  lib::Vector3 v3() {
+    lib::Vector3 v;
+    for (int i = 0; i < 3; ++i) v[i] = d();
+    return v;
+  }
   [[nodiscard]] std::size_t at() const { return at_; }
 
  private:
@@ -720,8 +743,9 @@ TEST(UrSimProtocol, InputsAnotherClientHoldsAreInUseWithAMessage) {
   RawClient b(sim->rtde_port());
   negotiate(a);
   negotiate(b);
-  a.send(package('I', with_text({}, "standard_digital_output_mask,standard_digital_output,speed_slider_mask,"
-                                    "speed_slider_fraction,input_bit_register_70")));
+  a.send(package('I', with_text({},
+                                "standard_digital_output_mask,standard_digital_output,speed_slider_mask,"
+                                "speed_slider_fraction,input_bit_register_70")));
   const Bytes ia = a.receive_type('I');
   ASSERT_GE(ia.size(), 4u);
   EXPECT_NE(ia[3], 0);
@@ -763,51 +787,51 @@ TEST(UrSimFields, TheThirtyTwoOutputsOfARecordingRecipeHaveTheGuidesTypesAndPlau
   ASSERT_EQ(u.size(), 4u + 8 + 15 * 48 + 8 + 4 + 24 + 4 + 4 + 24 + 5 * 8 + 48 + 4 + 8 + 4 + 8);
   FieldReader f(u, 4);
   const lib::Vector6 q0 = sim->config().q0_rad;
-  EXPECT_GT(f.d(), 0.0);                              // timestamp
-  EXPECT_LT((f.v6() - q0).norm(), 1e-12);             // target_q
-  EXPECT_EQ(f.v6().norm(), 0.0);                      // target_qd: standing
-  EXPECT_EQ(f.v6().norm(), 0.0);                      // target_qdd
-  const lib::Vector6 current = f.v6();                // target_current: holding against gravity
+  EXPECT_GT(f.d(), 0.0);                   // timestamp
+  EXPECT_LT((f.v6() - q0).norm(), 1e-12);  // target_q
+  EXPECT_EQ(f.v6().norm(), 0.0);           // target_qd: standing
+  EXPECT_EQ(f.v6().norm(), 0.0);           // target_qdd
+  const lib::Vector6 current = f.v6();     // target_current: holding against gravity
   EXPECT_TRUE(current.allFinite());
   EXPECT_LT(current.cwiseAbs().maxCoeff(), 15.0);
   EXPECT_GT(current.cwiseAbs().maxCoeff(), 0.01);
-  const lib::Vector6 moment = f.v6();                 // target_moment [N m]
+  const lib::Vector6 moment = f.v6();  // target_moment [N m]
   EXPECT_LT(moment.cwiseAbs().maxCoeff(), 150.0);
-  EXPECT_LT((f.v6() - q0).norm(), 1e-12);             // actual_q
-  EXPECT_EQ(f.v6().norm(), 0.0);                      // actual_qd
-  EXPECT_EQ(f.v6(), current);                         // actual_current
-  EXPECT_EQ(f.v6(), current);                         // joint_control_output
-  const lib::Vector6 pose = f.v6();                   // actual_TCP_pose: the UR5's FK at q0
+  EXPECT_LT((f.v6() - q0).norm(), 1e-12);  // actual_q
+  EXPECT_EQ(f.v6().norm(), 0.0);           // actual_qd
+  EXPECT_EQ(f.v6(), current);              // actual_current
+  EXPECT_EQ(f.v6(), current);              // joint_control_output
+  const lib::Vector6 pose = f.v6();        // actual_TCP_pose: the UR5's FK at q0
   EXPECT_LT((pose - ur5_tcp_pose(q0)).norm(), 1e-12);
-  EXPECT_LT(pose.head<3>().norm(), 0.95);             // within reach
+  EXPECT_LT(pose.head<3>().norm(), 0.95);  // within reach
   EXPECT_LE(pose.tail<3>().norm(), M_PI + 1e-12);
-  EXPECT_LT(f.v6().norm(), 1e-12);                    // actual_TCP_speed
-  EXPECT_EQ(f.v6().norm(), 0.0);                      // actual_TCP_force
-  EXPECT_LT((f.v6() - pose).norm(), 1e-12);           // target_TCP_pose
-  EXPECT_LT(f.v6().norm(), 1e-12);                    // target_TCP_speed
+  EXPECT_LT(f.v6().norm(), 1e-12);           // actual_TCP_speed
+  EXPECT_EQ(f.v6().norm(), 0.0);             // actual_TCP_force
+  EXPECT_LT((f.v6() - pose).norm(), 1e-12);  // target_TCP_pose
+  EXPECT_LT(f.v6().norm(), 1e-12);           // target_TCP_speed
   const lib::Vector6 temperatures = f.v6();
   EXPECT_GT(temperatures.minCoeff(), 20.0);
   EXPECT_LT(temperatures.maxCoeff(), 60.0);
   const double execution_ms = f.d();
   EXPECT_TRUE(std::isfinite(execution_ms));
   EXPECT_GE(execution_ms, 0.0);
-  EXPECT_EQ(f.i32(), 7);                              // robot_mode RUNNING
+  EXPECT_EQ(f.i32(), 7);                                // robot_mode RUNNING
   for (int j = 0; j < 6; ++j) EXPECT_EQ(f.i32(), 253);  // joint_mode RUNNING
-  EXPECT_EQ(f.i32(), 1);                              // safety_mode NORMAL
-  EXPECT_EQ(f.i32(), 1);                              // safety_status NORMAL
-  EXPECT_NEAR(f.v3().norm(), 9.81, 1e-9);             // actual_tool_accelerometer: gravity
-  EXPECT_EQ(f.d(), 1.0);                              // speed_scaling
-  EXPECT_EQ(f.d(), 0.0);                              // actual_momentum
-  EXPECT_NEAR(f.d(), 48.0, 1.0);                      // actual_main_voltage
-  EXPECT_NEAR(f.d(), 48.0, 1.0);                      // actual_robot_voltage
+  EXPECT_EQ(f.i32(), 1);                                // safety_mode NORMAL
+  EXPECT_EQ(f.i32(), 1);                                // safety_status NORMAL
+  EXPECT_NEAR(f.v3().norm(), 9.81, 1e-9);               // actual_tool_accelerometer: gravity
+  EXPECT_EQ(f.d(), 1.0);                                // speed_scaling
+  EXPECT_EQ(f.d(), 0.0);                                // actual_momentum
+  EXPECT_NEAR(f.d(), 48.0, 1.0);                        // actual_main_voltage
+  EXPECT_NEAR(f.d(), 48.0, 1.0);                        // actual_robot_voltage
   const double robot_current = f.d();
   EXPECT_GT(robot_current, 0.0);
   EXPECT_LT(robot_current, 10.0);
-  EXPECT_NEAR(f.v6().minCoeff(), 48.0, 1.0);          // actual_joint_voltage
-  EXPECT_EQ(f.u32(), 1u);                             // runtime_state STOPPED
-  EXPECT_EQ(f.d(), 0.0);                              // joint_position_deviation_ratio
-  EXPECT_EQ(f.i32(), 0);                              // output_int_register_0
-  EXPECT_EQ(f.u64(), 0u);                             // actual_digital_output_bits
+  EXPECT_NEAR(f.v6().minCoeff(), 48.0, 1.0);  // actual_joint_voltage
+  EXPECT_EQ(f.u32(), 1u);                     // runtime_state STOPPED
+  EXPECT_EQ(f.d(), 0.0);                      // joint_position_deviation_ratio
+  EXPECT_EQ(f.i32(), 0);                      // output_int_register_0
+  EXPECT_EQ(f.u64(), 0u);                     // actual_digital_output_bits
   EXPECT_EQ(f.at(), u.size());
 }
 
@@ -818,19 +842,21 @@ TEST(UrSimFields, InputsActOnTheControllerAndShowInTheOutputs) {
   RawClient reader(sim->rtde_port());
   negotiate(writer);
   negotiate(reader);
-  writer.send(package('I', with_text({}, "standard_digital_output_mask,standard_digital_output,"
-                                         "configurable_digital_output_mask,configurable_digital_output,"
-                                         "speed_slider_mask,speed_slider_fraction,input_bit_registers0_to_31,"
-                                         "input_bit_register_64,standard_analog_output_mask,"
-                                         "standard_analog_output_type,standard_analog_output_0")));
+  writer.send(package('I', with_text({},
+                                     "standard_digital_output_mask,standard_digital_output,"
+                                     "configurable_digital_output_mask,configurable_digital_output,"
+                                     "speed_slider_mask,speed_slider_fraction,input_bit_registers0_to_31,"
+                                     "input_bit_register_64,standard_analog_output_mask,"
+                                     "standard_analog_output_type,standard_analog_output_0")));
   const Bytes in = writer.receive_type('I');
   ASSERT_GE(in.size(), 4u);
   ASSERT_NE(in[3], 0) << std::string(in.begin() + 4, in.end());
   writer.send({0x00, 0x03, 'S'});
   ASSERT_EQ(writer.receive_type('S'), (Bytes{0x00, 0x04, 'S', 0x01}));
-  reader.send(package('O', with_text(k125Hz, "actual_digital_output_bits,target_speed_fraction,speed_scaling,"
-                                             "input_bit_registers0_to_31,input_bit_register_64,"
-                                             "standard_analog_output0,analog_io_types")));
+  reader.send(package('O', with_text(k125Hz,
+                                     "actual_digital_output_bits,target_speed_fraction,speed_scaling,"
+                                     "input_bit_registers0_to_31,input_bit_register_64,"
+                                     "standard_analog_output0,analog_io_types")));
   ASSERT_NE(reader.receive_type('O')[3], 0);
   reader.send({0x00, 0x03, 'S'});
   ASSERT_EQ(reader.receive_type('S'), (Bytes{0x00, 0x04, 'S', 0x01}));
@@ -849,7 +875,14 @@ TEST(UrSimFields, InputsActOnTheControllerAndShowInTheOutputs) {
     for (int b = 7; b >= 0; --b) p.push_back(static_cast<std::uint8_t>(v >> (8 * b)));
     writer.send(package('U', p));
   };
-  struct Seen { std::uint64_t digital; double fraction, scaling; std::uint32_t bits; bool bit64; double analog; std::uint32_t types; };
+  struct Seen {
+    std::uint64_t digital;
+    double fraction, scaling;
+    std::uint32_t bits;
+    bool bit64;
+    double analog;
+    std::uint32_t types;
+  };
   auto settle = [&](auto done) {
     Seen s{};
     for (int i = 0; i < 100; ++i) {
@@ -863,7 +896,7 @@ TEST(UrSimFields, InputsActOnTheControllerAndShowInTheOutputs) {
   };
   write(0x05, 0xFF, 0x01, 0x01, 1, 0.5, 0x80000001u, true, 0.25);
   Seen s = settle([](const Seen& x) { return x.digital != 0; });
-  EXPECT_EQ(s.digital, 0x0105u);   // standard bits 0 and 2 (the mask), configurable bit 0 -> bit 8
+  EXPECT_EQ(s.digital, 0x0105u);  // standard bits 0 and 2 (the mask), configurable bit 0 -> bit 8
   EXPECT_EQ(s.fraction, 0.5);
   EXPECT_EQ(s.scaling, 0.5);
   EXPECT_EQ(s.bits, 0x80000001u);
@@ -874,7 +907,7 @@ TEST(UrSimFields, InputsActOnTheControllerAndShowInTheOutputs) {
   write(0x02, 0x00, 0x00, 0x00, 0, 0.2, 0x80000001u, true, 0.25);
   write(0x01, 0x00, 0x00, 0x00, 0, 0.2, 0x80000001u, true, 0.25);
   s = settle([](const Seen& x) { return x.digital == 0x0104u; });
-  EXPECT_EQ(s.digital, 0x0104u);   // only bit 0 cleared, by the second package's mask
+  EXPECT_EQ(s.digital, 0x0104u);  // only bit 0 cleared, by the second package's mask
   EXPECT_EQ(s.fraction, 0.5);
   // A non-finite fraction is ignored and counted, never stored.
   const std::uint64_t ignored = sim->snapshot().inputs_ignored;

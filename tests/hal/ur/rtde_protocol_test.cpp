@@ -44,7 +44,8 @@ TEST(RtdeGolden, EmptyRequests) {
 TEST(RtdeGolden, SetupOutputsCarriesFrequencyThenNames) {
   std::array<std::uint8_t, 512> b{};
   // 3 + 8 + 9 = 20 bytes; 125.0 is 0x405F400000000000 in IEEE 754 binary64.
-  const Bytes want = concat({{0x00, 0x14, 0x4F, 0x40, 0x5F, 0x40, 0x00, 0x00, 0x00, 0x00, 0x00}, text_bytes("timestamp")});
+  const Bytes want =
+      concat({{0x00, 0x14, 0x4F, 0x40, 0x5F, 0x40, 0x00, 0x00, 0x00, 0x00, 0x00}, text_bytes("timestamp")});
   EXPECT_EQ(encoded(encode_setup_outputs(b, 125.0, "timestamp"), b), want);
   // 500.0 = 0x407F400000000000.
   const Bytes want500 =
@@ -69,14 +70,15 @@ TEST(RtdeGolden, TextMessageVersion2Layout) {
   EXPECT_EQ(m->message, "hi");
   EXPECT_EQ(m->source, "ab");
   EXPECT_EQ(m->level, MessageLevel::kError);
-  EXPECT_FALSE(parse_text_message(Bytes{0x05, 'h', 'i'}).ok());        // length beyond the payload
-  EXPECT_FALSE(parse_text_message(Bytes{0x00, 0x00, 0x03, 0x00}).ok()); // trailing byte
+  EXPECT_FALSE(parse_text_message(Bytes{0x05, 'h', 'i'}).ok());          // length beyond the payload
+  EXPECT_FALSE(parse_text_message(Bytes{0x00, 0x00, 0x03, 0x00}).ok());  // trailing byte
 }
 
 TEST(RtdeGolden, Version1TextMessageAndSetupOutputsReply) {
   std::array<std::uint8_t, 512> b{};
   // v1 'M': uint8 level (1 = error), then the message.
-  EXPECT_EQ(encoded(encode_text_message_v1(b, "hi", MessageLevel::kError), b), (Bytes{0x00, 0x06, 0x4D, 0x01, 'h', 'i'}));
+  EXPECT_EQ(encoded(encode_text_message_v1(b, "hi", MessageLevel::kError), b),
+            (Bytes{0x00, 0x06, 0x4D, 0x01, 'h', 'i'}));
   const Bytes in{0x02, 'o', 'k'};
   auto m = parse_text_message_v1(in);
   ASSERT_TRUE(m.ok()) << m.status().to_string();
@@ -138,9 +140,9 @@ TEST(RtdeGolden, ParseSetupOutputsRequest) {
 TEST(RtdeGolden, DataPackageEveryType) {
   RecipeSetup recipe;
   recipe.recipe_id = 1;
-  const std::array<DataType, 8> types{DataType::kDouble, DataType::kInt32, DataType::kUint32, DataType::kBool,
-                                      DataType::kUint8,  DataType::kUint64, DataType::kVector3d,
-                                      DataType::kVector6Int32};
+  const std::array<DataType, 8> types{DataType::kDouble,   DataType::kInt32,       DataType::kUint32,
+                                      DataType::kBool,     DataType::kUint8,       DataType::kUint64,
+                                      DataType::kVector3d, DataType::kVector6Int32};
   for (DataType t : types) recipe.types[recipe.field_count++] = t;
   std::array<std::uint8_t, 512> b{};
   DataPackageWriter w(b, recipe);
@@ -153,16 +155,16 @@ TEST(RtdeGolden, DataPackageEveryType) {
   w.put_vector3d(lib::Vector3(0.5, -0.5, 2.0));
   w.put_vector6_int32({1, -1, 0, 0, 0, 7});
   const Bytes want = concat({
-      {0x00, 0x4E, 0x55, 0x01},                                // size 78, 'U', recipe 1
-      {0x3F, 0xF0, 0, 0, 0, 0, 0, 0},                          // 1.0
-      {0xFF, 0xFF, 0xFF, 0xFE},                                // -2
-      {0x01, 0x02, 0x03, 0x04},                                // uint32
-      {0x01},                                                  // true
-      {0xAB},                                                  // uint8
-      {0x01, 0x02, 0x03, 0x04, 0x05, 0x06, 0x07, 0x08},        // uint64
-      {0x3F, 0xE0, 0, 0, 0, 0, 0, 0},                          // 0.5
-      {0xBF, 0xE0, 0, 0, 0, 0, 0, 0},                          // -0.5
-      {0x40, 0x00, 0, 0, 0, 0, 0, 0},                          // 2.0
+      {0x00, 0x4E, 0x55, 0x01},                          // size 78, 'U', recipe 1
+      {0x3F, 0xF0, 0, 0, 0, 0, 0, 0},                    // 1.0
+      {0xFF, 0xFF, 0xFF, 0xFE},                          // -2
+      {0x01, 0x02, 0x03, 0x04},                          // uint32
+      {0x01},                                            // true
+      {0xAB},                                            // uint8
+      {0x01, 0x02, 0x03, 0x04, 0x05, 0x06, 0x07, 0x08},  // uint64
+      {0x3F, 0xE0, 0, 0, 0, 0, 0, 0},                    // 0.5
+      {0xBF, 0xE0, 0, 0, 0, 0, 0, 0},                    // -0.5
+      {0x40, 0x00, 0, 0, 0, 0, 0, 0},                    // 2.0
       {0, 0, 0, 1, 0xFF, 0xFF, 0xFF, 0xFF, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 7},
   });
   EXPECT_EQ(encoded(w.finish(), b), want);

@@ -50,7 +50,9 @@ Bytes read_exactly(int fd, std::size_t n) {
   return out;
 }
 
-void send_bytes(int fd, const Bytes& b) { ASSERT_EQ(::send(fd, b.data(), b.size(), MSG_NOSIGNAL), static_cast<ssize_t>(b.size())); }
+void send_bytes(int fd, const Bytes& b) {
+  ASSERT_EQ(::send(fd, b.data(), b.size(), MSG_NOSIGNAL), static_cast<ssize_t>(b.size()));
+}
 
 const std::string kOutputs =
     "timestamp,actual_q,actual_qd,target_q,robot_mode,safety_mode,runtime_state,output_int_register_0,actual_TCP_pose";
@@ -106,15 +108,15 @@ TEST(UrRtdeArmGolden, ConfigureSendsTheSpecBytesAndDecodesTheFirstSample) {
     send_bytes(fd, m);
     Bytes u = header(1 + 8 + 3 * 48 + 4 + 4 + 4 + 4 + 48, 'U');
     u.push_back(1);
-    append_double(u, 12.5);                                    // timestamp
-    for (int j = 0; j < 6; ++j) append_double(u, 0.1 * j);     // actual_q
-    for (int j = 0; j < 6; ++j) append_double(u, -0.01 * j);   // actual_qd
-    for (int j = 0; j < 6; ++j) append_double(u, 0.1 * j);     // target_q
-    append_be(u, 7, 4);                                        // robot_mode RUNNING
-    append_be(u, 3, 4);                                        // safety_mode PROTECTIVE_STOP
-    append_be(u, 1, 4);                                        // runtime_state STOPPED
-    append_be(u, 0xFFFFFFFF, 4);                               // output_int_register_0 = -1
-    for (int j = 0; j < 6; ++j) append_double(u, 0.25 + j);    // actual_TCP_pose
+    append_double(u, 12.5);                                   // timestamp
+    for (int j = 0; j < 6; ++j) append_double(u, 0.1 * j);    // actual_q
+    for (int j = 0; j < 6; ++j) append_double(u, -0.01 * j);  // actual_qd
+    for (int j = 0; j < 6; ++j) append_double(u, 0.1 * j);    // target_q
+    append_be(u, 7, 4);                                       // robot_mode RUNNING
+    append_be(u, 3, 4);                                       // safety_mode PROTECTIVE_STOP
+    append_be(u, 1, 4);                                       // runtime_state STOPPED
+    append_be(u, 0xFFFFFFFF, 4);                              // output_int_register_0 = -1
+    for (int j = 0; j < 6; ++j) append_double(u, 0.25 + j);   // actual_TCP_pose
     send_bytes(fd, u);
     // The backend pauses on disconnect: 'P'.
     received.push_back(read_exactly(fd, 3));

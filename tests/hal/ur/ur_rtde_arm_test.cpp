@@ -253,7 +253,8 @@ TEST_F(UrRtdeArmTest, WatchdogHoldsThenStops) {
   }
   EXPECT_EQ(r.code(), lib::ErrorCode::kTimeout) << r.to_string();
   EXPECT_EQ(cycles, stop_after);
-  EXPECT_EQ(arm_->counters().watchdog_holds, static_cast<std::uint64_t>(stop_after - arm_->config().watchdog.hold_after_cycles));
+  EXPECT_EQ(arm_->counters().watchdog_holds,
+            static_cast<std::uint64_t>(stop_after - arm_->config().watchdog.hold_after_cycles));
   EXPECT_EQ(arm_->counters().watchdog_stops, 1u);
   EXPECT_EQ(arm_->state(), LifecycleState::kError);
   for (int k = 0; k < 100 && sim_->snapshot().program_running; ++k) tick.wait();
@@ -314,8 +315,8 @@ TEST_F(UrRtdeArmTest, ReadAndWriteMakeNoHeapAllocation) {
   }
   const std::uint64_t allocations = probe.allocations();
   EXPECT_EQ(allocations, 0u);
-  EXPECT_TRUE(first_error.ok()) << first_error.to_string() << " (missed samples "
-                                << arm_->counters().missed_samples << ")";
+  EXPECT_TRUE(first_error.ok()) << first_error.to_string() << " (missed samples " << arm_->counters().missed_samples
+                                << ")";
 }
 
 TEST(UrRtdeArmConfig, ValidateNamesTheBadSetting) {

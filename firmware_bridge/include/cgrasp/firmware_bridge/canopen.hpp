@@ -31,8 +31,12 @@ inline constexpr std::uint32_t kSyncCobId = 0x080;
 [[nodiscard]] constexpr std::uint32_t rpdo_cob_id(int pdo, std::uint8_t node) noexcept {
   return 0x200U + 0x100U * static_cast<std::uint32_t>(pdo - 1) + node;
 }
-[[nodiscard]] constexpr std::uint32_t sdo_tx_cob_id(std::uint8_t node) noexcept { return 0x580U + node; }  // server -> client
-[[nodiscard]] constexpr std::uint32_t sdo_rx_cob_id(std::uint8_t node) noexcept { return 0x600U + node; }  // client -> server
+[[nodiscard]] constexpr std::uint32_t sdo_tx_cob_id(std::uint8_t node) noexcept {
+  return 0x580U + node;
+}  // server -> client
+[[nodiscard]] constexpr std::uint32_t sdo_rx_cob_id(std::uint8_t node) noexcept {
+  return 0x600U + node;
+}  // client -> server
 [[nodiscard]] constexpr std::uint32_t heartbeat_cob_id(std::uint8_t node) noexcept { return 0x700U + node; }
 
 // ---- NMT (CiA 301 7.2.8.3.1): 2 bytes [command, node id or 0 = all] on COB-ID 0.
@@ -124,8 +128,7 @@ enum class SdoDirection : std::uint8_t { kToServer, kToClient };
 // Precondition: size in 1..4 (anything else is clamped into it).
 [[nodiscard]] CanFrame encode_sdo_download(std::uint8_t node_id, std::uint16_t index, std::uint8_t sub,
                                            std::uint32_t value, std::uint8_t size) noexcept;
-[[nodiscard]] CanFrame encode_sdo_upload_request(std::uint8_t node_id, std::uint16_t index,
-                                                 std::uint8_t sub) noexcept;
+[[nodiscard]] CanFrame encode_sdo_upload_request(std::uint8_t node_id, std::uint16_t index, std::uint8_t sub) noexcept;
 [[nodiscard]] CanFrame encode_sdo_download_response(std::uint8_t node_id, std::uint16_t index,
                                                     std::uint8_t sub) noexcept;
 [[nodiscard]] CanFrame encode_sdo_upload_response(std::uint8_t node_id, std::uint16_t index, std::uint8_t sub,
@@ -144,14 +147,14 @@ struct Emcy {
 namespace emcy_code {
 inline constexpr std::uint16_t kNoError = 0x0000;
 inline constexpr std::uint16_t kGeneric = 0x1000;
-inline constexpr std::uint16_t kOverCurrent = 0x2310;       // continuous over current
-inline constexpr std::uint16_t kMotorBlocked = 0x7121;      // CiA 402: motor blocked
-inline constexpr std::uint16_t kCanOverrun = 0x8110;        // CAN overrun (objects lost)
-inline constexpr std::uint16_t kCanPassive = 0x8120;        // CAN in error passive mode
-inline constexpr std::uint16_t kHeartbeat = 0x8130;         // life guard or heartbeat error
-inline constexpr std::uint16_t kBusOffRecovered = 0x8140;   // recovered from bus off
-inline constexpr std::uint16_t kPdoLength = 0x8210;         // PDO not processed: length error
-inline constexpr std::uint16_t kPdoLengthExceeded = 0x8220; // PDO length exceeded
+inline constexpr std::uint16_t kOverCurrent = 0x2310;        // continuous over current
+inline constexpr std::uint16_t kMotorBlocked = 0x7121;       // CiA 402: motor blocked
+inline constexpr std::uint16_t kCanOverrun = 0x8110;         // CAN overrun (objects lost)
+inline constexpr std::uint16_t kCanPassive = 0x8120;         // CAN in error passive mode
+inline constexpr std::uint16_t kHeartbeat = 0x8130;          // life guard or heartbeat error
+inline constexpr std::uint16_t kBusOffRecovered = 0x8140;    // recovered from bus off
+inline constexpr std::uint16_t kPdoLength = 0x8210;          // PDO not processed: length error
+inline constexpr std::uint16_t kPdoLengthExceeded = 0x8220;  // PDO length exceeded
 }  // namespace emcy_code
 // Error register bits (0x1001).
 namespace error_register {

@@ -90,7 +90,6 @@ enum class Command : std::uint8_t {
 // condition gone. kQuickStopActive ends in kSwitchOnDisabled (12, quick stop option code 2)
 // when stopped. kEnableOperation from kReadyToSwitchOn passes through kSwitchedOn (3 then 4
 // on the next evaluation).
-[[nodiscard]] DriveState next_state(DriveState state, Command command, bool fault_active,
-                                    bool reaction_done) noexcept;
+[[nodiscard]] DriveState next_state(DriveState state, Command command, bool fault_active, bool reaction_done) noexcept;
 
 }  // namespace cgrasp::firmware_bridge::cia402

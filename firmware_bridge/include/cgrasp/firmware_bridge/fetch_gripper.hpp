@@ -33,7 +33,8 @@ struct FetchGripperConfig {
 // The frame for a PWM command in percent (-100..100, clamped; sign = direction as sent).
 [[nodiscard]] hal::can::CanFrame encode_fetch_pwm(const FetchGripperConfig& config, double pwm_percent) noexcept;
 // Decodes a Fetch command frame back into signed PWM percent (for the fuzzer and tests).
-[[nodiscard]] lib::Result<double> decode_fetch_pwm(const FetchGripperConfig& config, const hal::can::CanFrame& frame) noexcept;
+[[nodiscard]] lib::Result<double> decode_fetch_pwm(const FetchGripperConfig& config,
+                                                   const hal::can::CanFrame& frame) noexcept;
 
 class FetchGripper final : public hal::Gripper {
  public:

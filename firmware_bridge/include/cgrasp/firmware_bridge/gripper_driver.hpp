@@ -50,12 +50,12 @@ namespace cgrasp::firmware_bridge {
 struct GripperDriverConfig {
   std::uint8_t node_id = gripper::kDefaultNodeId;
   std::uint16_t heartbeat_ms = gripper::kDefaultHeartbeatMs;  // written to the node's 0x1017
-  std::uint32_t heartbeat_timeout_us = 0;  // consumer time; 0 = 2.5 heartbeat periods
+  std::uint32_t heartbeat_timeout_us = 0;                     // consumer time; 0 = 2.5 heartbeat periods
   std::uint32_t boot_timeout_us = 500'000;
-  std::uint32_t state_timeout_us = 200'000;   // NMT start / each CiA 402 step, then resent
+  std::uint32_t state_timeout_us = 200'000;    // NMT start / each CiA 402 step, then resent
   std::uint32_t command_timeout_us = 100'000;  // set-point acknowledge, then resent
   std::uint8_t command_retries = 3;
-  std::uint32_t fault_retry_us = 500'000;     // pause before a recovery attempt
+  std::uint32_t fault_retry_us = 500'000;  // pause before a recovery attempt
   // Whom the driver expects on node_id (defaults: this repository's firmware node, its serial
   // not checked). The Lacquey Fetch adapter (fetch_gripper.hpp) speaks raw PWM frames, not
   // CANopen, and has no identity objects to check.
@@ -69,7 +69,16 @@ struct GripperDriverConfig {
   bool auto_recover = true;
 };
 
-enum class DriverPhase : std::uint8_t { kInactive, kResetting, kConfiguring, kStarting, kEnabling, kReady, kBusOff, kRefused };
+enum class DriverPhase : std::uint8_t {
+  kInactive,
+  kResetting,
+  kConfiguring,
+  kStarting,
+  kEnabling,
+  kReady,
+  kBusOff,
+  kRefused
+};
 [[nodiscard]] std::string_view to_string(DriverPhase phase) noexcept;
 
 struct GripperDriverCounters {
@@ -109,7 +118,8 @@ class GripperDriver final : public hal::Gripper {
   // A user SDO transfer (only in ready, while the driver's own SDO is idle); its outcome in
   // user_sdo_state() / user_sdo_value() / user_sdo_abort().
   lib::Status start_user_upload(std::uint16_t index, std::uint8_t sub) noexcept;
-  lib::Status start_user_download(std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint8_t size) noexcept;
+  lib::Status start_user_download(std::uint16_t index, std::uint8_t sub, std::uint32_t value,
+                                  std::uint8_t size) noexcept;
   [[nodiscard]] SdoClient::State user_sdo_state() const noexcept { return user_sdo_state_; }
   [[nodiscard]] std::uint32_t user_sdo_value() const noexcept { return user_sdo_value_; }
   [[nodiscard]] std::uint32_t user_sdo_abort() const noexcept { return user_sdo_abort_; }

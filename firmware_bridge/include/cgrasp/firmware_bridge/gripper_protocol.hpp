@@ -25,19 +25,19 @@ inline constexpr std::uint16_t kTpdo1Communication = 0x1800;  // sub 1, 2 RO; su
 inline constexpr std::uint16_t kTpdo2Communication = 0x1801;
 inline constexpr std::uint16_t kTpdo1Mapping = 0x1A00;
 inline constexpr std::uint16_t kTpdo2Mapping = 0x1A01;
-inline constexpr std::uint16_t kControlword = 0x6040;         // u16 RW
-inline constexpr std::uint16_t kStatusword = 0x6041;          // u16 RO
-inline constexpr std::uint16_t kModesOfOperation = 0x6060;    // i8 RW, 1 = profile position only
-inline constexpr std::uint16_t kModesDisplay = 0x6061;        // i8 RO
-inline constexpr std::uint16_t kPositionActual = 0x6064;      // i32 RO, um
-inline constexpr std::uint16_t kTargetPosition = 0x607A;      // i32 RW, um
-inline constexpr std::uint16_t kProfileVelocity = 0x6081;     // u32 RW, um/s
-inline constexpr std::uint16_t kOpeningWidth = 0x2000;        // u32 RO, um (same as 0x6064)
-inline constexpr std::uint16_t kForceLimit = 0x2001;          // u16 RW, 0.01 N
-inline constexpr std::uint16_t kCurrentActual = 0x2002;       // i16 RO, mA
-inline constexpr std::uint16_t kForceActual = 0x2003;         // u16 RO, 0.01 N
-inline constexpr std::uint16_t kObjectDetected = 0x2004;      // u8 RO, 0/1
-inline constexpr std::uint16_t kMaxWidth = 0x2005;            // u32 RO, um
+inline constexpr std::uint16_t kControlword = 0x6040;       // u16 RW
+inline constexpr std::uint16_t kStatusword = 0x6041;        // u16 RO
+inline constexpr std::uint16_t kModesOfOperation = 0x6060;  // i8 RW, 1 = profile position only
+inline constexpr std::uint16_t kModesDisplay = 0x6061;      // i8 RO
+inline constexpr std::uint16_t kPositionActual = 0x6064;    // i32 RO, um
+inline constexpr std::uint16_t kTargetPosition = 0x607A;    // i32 RW, um
+inline constexpr std::uint16_t kProfileVelocity = 0x6081;   // u32 RW, um/s
+inline constexpr std::uint16_t kOpeningWidth = 0x2000;      // u32 RO, um (same as 0x6064)
+inline constexpr std::uint16_t kForceLimit = 0x2001;        // u16 RW, 0.01 N
+inline constexpr std::uint16_t kCurrentActual = 0x2002;     // i16 RO, mA
+inline constexpr std::uint16_t kForceActual = 0x2003;       // u16 RO, 0.01 N
+inline constexpr std::uint16_t kObjectDetected = 0x2004;    // u8 RO, 0/1
+inline constexpr std::uint16_t kMaxWidth = 0x2005;          // u32 RO, um
 }  // namespace od
 
 // 0x1000: CiA 402 device profile (0x0192) in the low word.
@@ -46,8 +46,8 @@ inline constexpr std::uint16_t kCia402Profile = 0x0192;
 // CiA assigns vendor ids; 0 is none. The firmware node reports whatever its integrator
 // configures (GripperNodeConfig::identity), and 0 until then.
 inline constexpr std::uint32_t kVendorId = 0x00000000;
-inline constexpr std::uint32_t kProductCode = 0x43475250;    // "CGRP"
-inline constexpr std::uint32_t kRevision = 0x00010000;       // major 1, minor 0
+inline constexpr std::uint32_t kProductCode = 0x43475250;  // "CGRP"
+inline constexpr std::uint32_t kRevision = 0x00010000;     // major 1, minor 0
 
 // What a node reports in 0x1000 and 0x1018:1..4, and what a master expects of it (CiA 302-2's
 // 0x1F84..0x1F88 for one node: an expected 0 is not checked).

@@ -33,10 +33,13 @@ class SdoClient {
   void on_frame(const hal::can::CanFrame& frame) noexcept;
   void process(std::uint32_t elapsed_us) noexcept;
   // Back to kIdle after a result was read; also cancels a busy transfer (no abort sent).
-  void reset() noexcept { state_ = State::kIdle; response_pending_ = false; }
+  void reset() noexcept {
+    state_ = State::kIdle;
+    response_pending_ = false;
+  }
 
   [[nodiscard]] State state() const noexcept { return state_; }
-  [[nodiscard]] std::uint32_t value() const noexcept { return value_; }         // upload data when kDone
+  [[nodiscard]] std::uint32_t value() const noexcept { return value_; }            // upload data when kDone
   [[nodiscard]] std::uint32_t abort_code() const noexcept { return abort_code_; }  // when kAborted
   [[nodiscard]] std::uint16_t index() const noexcept { return index_; }
   [[nodiscard]] std::uint8_t sub_index() const noexcept { return sub_; }

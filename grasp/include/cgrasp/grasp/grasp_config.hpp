@@ -26,42 +26,42 @@ struct GraspConfig {
   // III.B object cloud.
   lib::Vector3 workspace_min_F{-5.0, -5.0, -5.0};
   lib::Vector3 workspace_max_F{5.0, 5.0, 5.0};
-  double min_range_m = 0.0;   // from the camera position
+  double min_range_m = 0.0;  // from the camera position
   double max_range_m = 5.0;
-  double voxel_m = 0.004;     // down-sampling voxel edge
-  int max_planes = 2;         // table (and wall) planes removed by RANSAC, 0 = none
+  double voxel_m = 0.004;  // down-sampling voxel edge
+  int max_planes = 2;      // table (and wall) planes removed by RANSAC, 0 = none
   int plane_iterations = 120;
-  double plane_distance_m = 0.008;         // inlier band around a plane
-  double plane_min_extent_m = 0.25;        // a plane narrower than this in its short direction
-                                           // is part of an object, not a table
-  double plane_min_inlier_fraction = 0.15; // of the points left when the plane is searched
-  double cluster_tolerance_m = 0.012;      // Euclidean clustering neighbour distance
-  int min_cluster_points = 30;             // smaller clusters are not objects, but obstacles
+  double plane_distance_m = 0.008;          // inlier band around a plane
+  double plane_min_extent_m = 0.25;         // a plane narrower than this in its short direction
+                                            // is part of an object, not a table
+  double plane_min_inlier_fraction = 0.15;  // of the points left when the plane is searched
+  double cluster_tolerance_m = 0.012;       // Euclidean clustering neighbour distance
+  int min_cluster_points = 30;              // smaller clusters are not objects, but obstacles
   // A viewpoint that cannot be the sensor (on or below the support plane, or surrounded by
   // the points; GraspInput::camera_is_measured false) is replaced by a point this far above
   // the centroid of the points left above the support plane, along its normal.
   double estimated_camera_distance_m = 0.8;
-  double min_camera_height_m = 0.05;       // a sensor closer to the support plane is not one
+  double min_camera_height_m = 0.05;  // a sensor closer to the support plane is not one
 
   // III.C.2 unseen part.
-  double unseen_depth_m = 0.12;     // length of each ray behind a boundary point
-  double unseen_step_m = 0.008;     // spacing along a ray (below the fingers' thickness)
-  double boundary_pixel_scale = 1.5; // boundary image pixel = scale * voxel at the object's range
+  double unseen_depth_m = 0.12;       // length of each ray behind a boundary point
+  double unseen_step_m = 0.008;       // spacing along a ray (below the fingers' thickness)
+  double boundary_pixel_scale = 1.5;  // boundary image pixel = scale * voxel at the object's range
 
   // III.D normals.
-  int normal_k = 12;                  // neighbours (at most kMaxNormalK)
-  double normal_radius_m = 0.015;     // neighbours are searched within this radius
-  double candidate_voxel_m = 0.010;   // III.D.2 down-sampling of the normals
-  std::uint64_t seed = 1;             // order of the "random normal" of III.I
+  int normal_k = 12;                 // neighbours (at most kMaxNormalK)
+  double normal_radius_m = 0.015;    // neighbours are searched within this radius
+  double candidate_voxel_m = 0.010;  // III.D.2 down-sampling of the normals
+  std::uint64_t seed = 1;            // order of the "random normal" of III.I
 
   // III.C.1, III.E-I search.
   double delta_rad = 0.5235987755982988;  // 30 deg between C-shape axes around a normal
   int min_enveloped_points = 12;
-  double side_bin_m = 0.004;              // grasp-side points: one per bin along x_G
+  double side_bin_m = 0.004;  // grasp-side points: one per bin along x_G
   int min_side_bins = 3;
-  double max_side_variance_m = 0.10;      // v = sum of side point distances to their line (the
-                                          // paper gives no value; bench_grasp_quality picked it:
-                                          // 0.05 rejected every ball, see docs/grasp.md)
+  double max_side_variance_m = 0.10;  // v = sum of side point distances to their line (the
+                                      // paper gives no value; bench_grasp_quality picked it:
+                                      // 0.05 rejected every ball, see docs/grasp.md)
   SigmaPreference sigma_preference = SigmaPreference::kLargest;
   int successful_normals_to_compare = 1;  // 1 = the paper: stop at the first normal with grasps
   bool avoid_planes = true;               // the hand must stay above every removed plane (not
@@ -81,13 +81,13 @@ struct GraspConfig {
 
   // Capacities.
   std::size_t max_input_points = std::size_t{640} * 480;
-  std::size_t max_scene_voxels = 200000;   // occupied voxels after cropping (table included)
-  std::size_t max_object_points = 30000;   // the object's cluster
-  std::size_t max_clusters = 64;           // object clusters above the support plane(s)
-  std::size_t max_neighbour_points = 60000; // other objects' points within the hand's reach
+  std::size_t max_scene_voxels = 200000;     // occupied voxels after cropping (table included)
+  std::size_t max_object_points = 30000;     // the object's cluster
+  std::size_t max_clusters = 64;             // object clusters above the support plane(s)
+  std::size_t max_neighbour_points = 60000;  // other objects' points within the hand's reach
   std::size_t max_unseen_points = 120000;
-  std::size_t max_candidates = 4096;       // down-sampled normals
-  int max_boundary_image_px = 512;         // side of the boundary image
+  std::size_t max_candidates = 4096;  // down-sampled normals
+  int max_boundary_image_px = 512;    // side of the boundary image
 };
 
 inline constexpr int kMaxNormalK = 32;
@@ -100,8 +100,7 @@ inline constexpr int kMaxRankedGrasps = 256;
 // object_cloud: {...}, unseen: {...}, normals: {...}, search: {...}, capacity: {...});
 // gripper_file is read relative to the config file. Missing keys keep the defaults above.
 [[nodiscard]] lib::Result<GraspConfig> load_grasp_config(const std::filesystem::path& file);
-[[nodiscard]] lib::Result<GraspConfig> parse_grasp_config(std::string_view yaml,
-                                                          std::string_view source_name,
+[[nodiscard]] lib::Result<GraspConfig> parse_grasp_config(std::string_view yaml, std::string_view source_name,
                                                           const std::filesystem::path& base_dir);
 
 }  // namespace cgrasp::grasp

@@ -101,7 +101,7 @@ inline constexpr std::size_t kMaxFilterRejects = 32;
 
 struct GraspInput {
   std::span<const Eigen::Vector3f> points_F;  // NaN allowed (holes of an organized cloud)
-  int width = 0;   // 0: unorganized (points_F.size() x 1)
+  int width = 0;                              // 0: unorganized (points_F.size() x 1)
   int height = 1;
   lib::Vector3 p_camera_F = lib::Vector3::Zero();  // sensor position in F
   // true: p_camera_F is the sensor (calibration, a user's value); false: it comes from a file
@@ -131,9 +131,9 @@ struct Grasp {
   lib::Isometry3 X_FG = lib::Isometry3::Identity();
   lib::Vector3 approach_F = lib::Vector3::UnitZ();  // z_G in F: direction of the hand's motion
   lib::Vector3 closing_F = lib::Vector3::UnitY();   // y_G in F: direction the fingers close along
-  double width_m = 0.0;      // extent of the enveloped points along y_G (opening needed)
-  double score_sigma = 0.0;  // III.I: |atan k1| + |atan k2|, radians
-  double variance_m = 0.0;   // III.H: sum of side point distances to their lines
+  double width_m = 0.0;                             // extent of the enveloped points along y_G (opening needed)
+  double score_sigma = 0.0;                         // III.I: |atan k1| + |atan k2|, radians
+  double variance_m = 0.0;                          // III.H: sum of side point distances to their lines
   int enveloped_points = 0;
 };
 
@@ -148,13 +148,12 @@ struct Grasp {
 // down-sampling (the grid and the candidate points); search = everything after it, the III.D.1
 // normal of each candidate the search tries included.
 struct StageTimes {
-  double crop_ms = 0, voxel_ms = 0, planes_ms = 0, cluster_ms = 0, unseen_ms = 0, normals_ms = 0,
-         search_ms = 0, total_ms = 0;
+  double crop_ms = 0, voxel_ms = 0, planes_ms = 0, cluster_ms = 0, unseen_ms = 0, normals_ms = 0, search_ms = 0,
+         total_ms = 0;
 };
 
 struct PointCounts {
-  std::size_t input = 0, finite = 0, cropped = 0, voxels = 0, object = 0, unseen = 0, boundary = 0,
-              candidates = 0;
+  std::size_t input = 0, finite = 0, cropped = 0, voxels = 0, object = 0, unseen = 0, boundary = 0, candidates = 0;
   int planes = 0;
 };
 
@@ -178,11 +177,11 @@ struct ObjectOutcome {
 struct GraspResult {
   Grasp grasp;
   bool budget_expired = false;  // the deadline cut the search; grasp is the best so far
-  StageTimes times;      // wall (steady clock)
-  StageTimes cpu_times;  // the calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID): what each
-                         // stage cost while it held a core, whatever the machine's load
-  PointCounts points;   // object, unseen, boundary, candidates: of the grasp's object
-  SearchCounts search;  // of the last object searched
+  StageTimes times;             // wall (steady clock)
+  StageTimes cpu_times;         // the calling thread's CPU time (CLOCK_THREAD_CPUTIME_ID): what each
+                                // stage cost while it held a core, whatever the machine's load
+  PointCounts points;           // object, unseen, boundary, candidates: of the grasp's object
+  SearchCounts search;          // of the last object searched
   ViewpointUsed viewpoint;
   // Every object above the support plane(s), in the order searched (the one nearest to
   // GraspInput::target_F alone when given); objects[object_index] is the grasp's. Valid until
@@ -207,7 +206,7 @@ struct RankedEntry {  // the planner's bookkeeping for one ranked grasp
   float angle = 0.f;      // rotation of x_G about the approach from the principal axis
   float zc = 0.f;         // centre along the approach from the approach point (eq. 6)
 };
-struct ObstacleCell {  // a cell of the planner's obstacles
+struct ObstacleCell {                // a cell of the planner's obstacles
   std::uint32_t begin = 0, end = 0;  // range in the obstacle arrays
   Eigen::Vector3f centre = Eigen::Vector3f::Zero();
   float radius = 0.f;  // every point of the range lies within radius of centre
@@ -255,7 +254,8 @@ class GraspPlanner {
   // last_.objects of the grasp's.
   [[nodiscard]] lib::Status check_input(const GraspInput& in) const noexcept;
   lib::Status segment(const GraspInput& in, lib::Deadline deadline) noexcept;
-  lib::Result<std::size_t> search_objects(const GraspInput& in, const Eigen::Vector3f& view, lib::Deadline deadline) noexcept;
+  lib::Result<std::size_t> search_objects(const GraspInput& in, const Eigen::Vector3f& view,
+                                          lib::Deadline deadline) noexcept;
   // The sensor position for the search (Viewpoint above) into last_.viewpoint.
   lib::Status resolve_viewpoint(const GraspInput& in, bool surrounded) noexcept;
   // Unseen parts, normals and search on object k of object_.clusters().
@@ -311,11 +311,11 @@ class GraspPlanner {
   std::size_t object_cells_ = 0;  // obstacle_cells_[0, object_cells_) hold object points,
   std::size_t target_cells_ = 0;  // [object_cells_, target_cells_) its unseen points, the rest neighbours
   lib::FixedVector<float> local_x_, local_y_, local_z_;
-  std::size_t local_observed_ = 0;               // local points [0, local_observed_) are observed,
-  std::size_t local_target_ = 0;                 // [0, local_target_) the object's, the rest neighbours
+  std::size_t local_observed_ = 0;                          // local points [0, local_observed_) are observed,
+  std::size_t local_target_ = 0;                            // [0, local_target_) the object's, the rest neighbours
   lib::FixedVector<float> centre_x_, centre_y_, centre_z_;  // the local points eq. 6 can use
-  std::size_t last_hit_block_ = 0;               // evaluate(): where the last collision was found
-  lib::FixedVector<Eigen::Vector3f> near_;       // object points within r1 of the approach point
+  std::size_t last_hit_block_ = 0;                          // evaluate(): where the last collision was found
+  lib::FixedVector<Eigen::Vector3f> near_;                  // object points within r1 of the approach point
   lib::FixedVector<Eigen::Vector2f> enveloped_xy_;
   lib::FixedVector<Eigen::Vector3f> enveloped_F_;
   lib::FixedVector<std::uint32_t> order_;

@@ -35,8 +35,8 @@ struct GraspSides {
   SideLine minus_y;
   float variance_m = 0.f;  // plus_y.variance_m + minus_y.variance_m
   float sigma = 0.f;
-  float width_m = 0.f;     // largest y minus smallest y over the enveloped points
-  bool valid = false;      // both sides hold at least min_bins points
+  float width_m = 0.f;  // largest y minus smallest y over the enveloped points
+  bool valid = false;   // both sides hold at least min_bins points
 };
 
 // xy: enveloped points in G's XOY plane. half_width_m = w/2.
@@ -44,4 +44,3 @@ struct GraspSides {
                                        int min_bins) noexcept;
 
 }  // namespace cgrasp::grasp
-

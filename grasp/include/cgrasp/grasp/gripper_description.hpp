@@ -28,10 +28,10 @@ namespace cgrasp::grasp {
 struct GripperDescription {
   std::string name = "lacquey_fetch";
   std::string source = "estimate (built-in default, as grasp/grippers/lacquey_fetch.yaml)";
-  double r1_m = 0.055;          // inner radius of the C: half the widest opening
-  double r2_m = 0.080;          // outer radius of the C: inner radius plus finger thickness
-  double width_m = 0.035;       // w: extent of the fingers along the C-shape axis x_G
-  double max_opening_m = 0.110; // widest object the hand closes on (<= 2 r1)
+  double r1_m = 0.055;                // inner radius of the C: half the widest opening
+  double r2_m = 0.080;                // outer radius of the C: inner radius plus finger thickness
+  double width_m = 0.035;             // w: extent of the fingers along the C-shape axis x_G
+  double max_opening_m = 0.110;       // widest object the hand closes on (<= 2 r1)
   double min_object_width_m = 0.010;  // narrower than this, the fingers do not hold it
   double body_length_m = 0.10;        // hand body behind the palm: back face at -(r2 + length)
   double body_half_width_m = 0.045;   // half-width of that body along y_G
@@ -55,7 +55,6 @@ struct GripperDescription {
 
 // A gripper description from a YAML file (grasp/grippers/*.yaml); errors name file and key.
 [[nodiscard]] lib::Result<GripperDescription> load_gripper(const std::filesystem::path& file);
-[[nodiscard]] lib::Result<GripperDescription> parse_gripper(std::string_view yaml,
-                                                            std::string_view source_name);
+[[nodiscard]] lib::Result<GripperDescription> parse_gripper(std::string_view yaml, std::string_view source_name);
 
 }  // namespace cgrasp::grasp

@@ -25,8 +25,7 @@ namespace cgrasp::grasp {
 
 // The unit normal of the plane fitted to neighbours (least squares), oriented toward
 // viewpoint_F as seen from p_F; NaN when fewer than 3 points or the points are collinear.
-[[nodiscard]] Eigen::Vector3f estimate_normal(std::span<const Eigen::Vector3f> neighbours_F,
-                                              const Eigen::Vector3f& p_F,
+[[nodiscard]] Eigen::Vector3f estimate_normal(std::span<const Eigen::Vector3f> neighbours_F, const Eigen::Vector3f& p_F,
                                               const Eigen::Vector3f& viewpoint_F) noexcept;
 
 // The direction of largest spread of points projected on the plane normal to n (unit, at

@@ -57,7 +57,7 @@ struct Cluster {
   Eigen::Vector3f min_F = Eigen::Vector3f::Zero();  // axis-aligned bounds in F
   Eigen::Vector3f max_F = Eigen::Vector3f::Zero();
   Eigen::Vector3f extents_m = Eigen::Vector3f::Zero();  // along its principal axes, largest first
-  bool fits_hand = false;  // extents_m(1) <= the gripper's max opening
+  bool fits_hand = false;                               // extents_m(1) <= the gripper's max opening
 };
 
 class ObjectCloud {
@@ -104,7 +104,8 @@ class ObjectCloud {
 
  private:
   // One RANSAC plane over remaining_; false when none qualifies as a table.
-  bool find_plane(const Eigen::Vector3f& p_camera_F, bool orient_by_camera, lib::Deadline deadline, Plane& out) noexcept;
+  bool find_plane(const Eigen::Vector3f& p_camera_F, bool orient_by_camera, lib::Deadline deadline,
+                  Plane& out) noexcept;
   // The extent, in its narrower direction, of the widest connected patch of a plane's inliers
   // (uv: their coordinates along its long and short axes, within lo, hi), on a grid of
   // cluster_tolerance_m cells, coarser for a plane wider than kPatchGridSide cells.
@@ -130,8 +131,8 @@ class ObjectCloud {
   lib::FixedVector<ClusterMoments> moments_;
   lib::FixedVector<std::int32_t> label_cluster_;  // a label's index in clusters_, -1 for none
   lib::FixedVector<std::int32_t> labels_;
-  lib::FixedVector<std::uint32_t> queue_;  // clustering's queue; find_plane()'s inlier indices
-  lib::FixedVector<Eigen::Vector2f> plane_uv_;  // find_plane(): the refit inliers in plane coordinates
+  lib::FixedVector<std::uint32_t> queue_;         // clustering's queue; find_plane()'s inlier indices
+  lib::FixedVector<Eigen::Vector2f> plane_uv_;    // find_plane(): the refit inliers in plane coordinates
   lib::FixedVector<std::uint32_t> free_in_cell_;  // clustering: points of a grid cell not yet labelled
   lib::FixedVector<Plane> planes_;
   static constexpr std::size_t kPatchGridSide = 256;

@@ -115,7 +115,8 @@ class PointGrid {
         for (int j = lo.y(); j <= hi.y(); ++j) {
           const std::int32_t* row =
               dense_.get() + (static_cast<std::size_t>(i - dense_lo_.x()) * static_cast<std::size_t>(dense_size_.y()) +
-                              static_cast<std::size_t>(j - dense_lo_.y())) * static_cast<std::size_t>(dense_size_.z());
+                              static_cast<std::size_t>(j - dense_lo_.y())) *
+                                 static_cast<std::size_t>(dense_size_.z());
           for (int k = lo.z() - dense_lo_.z(); k <= hi.z() - dense_lo_.z(); ++k) {
             if (row[k] >= 0) f(static_cast<std::uint32_t>(row[k]));
           }

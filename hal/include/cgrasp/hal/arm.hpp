@@ -32,11 +32,11 @@ inline constexpr int kArmJoints = 6;
 enum class ArmSafety : std::uint8_t {
   kNormal,
   kReduced,
-  kProtectiveStop,   // a collision or limit violation stopped the arm; clear it at the robot
-  kSafeguardStop,    // a safeguard input stopped the arm
-  kEmergencyStop,    // e-stop pressed (robot or system)
-  kFault,            // violation or fault: the robot needs a restart
-  kUnknown,          // no data (not connected)
+  kProtectiveStop,  // a collision or limit violation stopped the arm; clear it at the robot
+  kSafeguardStop,   // a safeguard input stopped the arm
+  kEmergencyStop,   // e-stop pressed (robot or system)
+  kFault,           // violation or fault: the robot needs a restart
+  kUnknown,         // no data (not connected)
 };
 [[nodiscard]] std::string_view to_string(ArmSafety s) noexcept;
 
@@ -46,14 +46,14 @@ using lib::JointLimits;
 
 // One cycle's joint state as read from the arm (all in the robot's joint space).
 struct JointState {
-  lib::Vector6 q_rad = lib::Vector6::Zero();           // measured positions
-  lib::Vector6 qd_rad_s = lib::Vector6::Zero();        // measured velocities
-  lib::Vector6 q_target_rad = lib::Vector6::Zero();    // what the robot's controller tracks
-  double robot_time_s = 0.0;      // the controller's clock at this sample
-  std::int64_t received_ns = 0;   // steady clock when this sample arrived here
-  std::uint64_t sample = 0;       // counts samples since configure(); unchanged = no news
+  lib::Vector6 q_rad = lib::Vector6::Zero();         // measured positions
+  lib::Vector6 qd_rad_s = lib::Vector6::Zero();      // measured velocities
+  lib::Vector6 q_target_rad = lib::Vector6::Zero();  // what the robot's controller tracks
+  double robot_time_s = 0.0;                         // the controller's clock at this sample
+  std::int64_t received_ns = 0;                      // steady clock when this sample arrived here
+  std::uint64_t sample = 0;                          // counts samples since configure(); unchanged = no news
   ArmSafety safety = ArmSafety::kUnknown;
-  bool program_running = false;   // the motion program on the robot is consuming targets
+  bool program_running = false;  // the motion program on the robot is consuming targets
 };
 
 // One cycle's command: joint positions to reach one control period from now.

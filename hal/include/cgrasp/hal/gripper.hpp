@@ -22,14 +22,14 @@ namespace cgrasp::hal {
 // Why a gripper is in fault, when it is.
 enum class GripperFault : std::uint8_t {
   kNone,
-  kNotResponding,   // no boot-up or heartbeat from the node within the configured time
-  kHeartbeatLost,   // heartbeats stopped after the node was running
-  kNodeRestarted,   // the node sent a boot-up message while it was in use
-  kDeviceFault,     // the node reported a fault (EMCY, CiA 402 fault state)
-  kBusOff,          // the CAN controller went bus-off
-  kProtocolError,   // SDO abort or timeout while configuring the node
-  kCommandRejected, // the node refused or never acknowledged a command
-  kWrongDevice,     // the node's device type or identity is not the configured one (CiA 302-2)
+  kNotResponding,    // no boot-up or heartbeat from the node within the configured time
+  kHeartbeatLost,    // heartbeats stopped after the node was running
+  kNodeRestarted,    // the node sent a boot-up message while it was in use
+  kDeviceFault,      // the node reported a fault (EMCY, CiA 402 fault state)
+  kBusOff,           // the CAN controller went bus-off
+  kProtocolError,    // SDO abort or timeout while configuring the node
+  kCommandRejected,  // the node refused or never acknowledged a command
+  kWrongDevice,      // the node's device type or identity is not the configured one (CiA 302-2)
 };
 [[nodiscard]] std::string_view to_string(GripperFault fault) noexcept;
 
@@ -39,13 +39,13 @@ struct GripperStatus {
   bool fault = false;
   GripperFault fault_reason = GripperFault::kNone;
   std::uint16_t device_error_code = 0;  // last device error (CANopen EMCY code), 0 if none
-  double width_m = 0.0;             // measured opening (NaN without feedback)
-  double force_n = 0.0;             // measured grip force (NaN without feedback)
-  bool object_detected = false;     // the fingers stalled on an object at the force limit
-  bool command_acknowledged = false;  // the last command was accepted by the device
-  bool motion_done = false;           // target reached, or stopped on an object
-  std::uint32_t commands_sent = 0;    // commands issued since activate()
-  std::uint32_t recoveries = 0;       // times the gripper came back from a fault by itself
+  double width_m = 0.0;                 // measured opening (NaN without feedback)
+  double force_n = 0.0;                 // measured grip force (NaN without feedback)
+  bool object_detected = false;         // the fingers stalled on an object at the force limit
+  bool command_acknowledged = false;    // the last command was accepted by the device
+  bool motion_done = false;             // target reached, or stopped on an object
+  std::uint32_t commands_sent = 0;      // commands issued since activate()
+  std::uint32_t recoveries = 0;         // times the gripper came back from a fault by itself
 };
 
 class Gripper {

@@ -68,7 +68,8 @@ lib::Status OpenNi2Xtion::configure() {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "openni2_xtion: no %dx%d@%d depth mode in 1 mm format",
                            config_.width, config_.height, config_.fps);
   }
-  if (dev->depth.setVideoMode(modes[chosen]) != openni::STATUS_OK) return oni_error(lib::ErrorCode::kUnavailable, "set mode");
+  if (dev->depth.setVideoMode(modes[chosen]) != openni::STATUS_OK)
+    return oni_error(lib::ErrorCode::kUnavailable, "set mode");
   dev->depth.setMirroringEnabled(false);
   if (dev->depth.start() != openni::STATUS_OK) return oni_error(lib::ErrorCode::kUnavailable, "start depth stream");
   dev->started = true;
@@ -98,7 +99,8 @@ lib::Status OpenNi2Xtion::read(CameraFrame& frame) {
   openni::VideoStream* streams[] = {&device_->depth};
   int ready = -1;
   if (openni::OpenNI::waitForAnyStream(streams, 1, &ready, config_.read_timeout_ms) != openni::STATUS_OK) {
-    return lib::make_error(lib::ErrorCode::kTimeout, "openni2_xtion: no depth frame within %d ms", config_.read_timeout_ms);
+    return lib::make_error(lib::ErrorCode::kTimeout, "openni2_xtion: no depth frame within %d ms",
+                           config_.read_timeout_ms);
   }
   openni::VideoFrameRef depth;
   if (device_->depth.readFrame(&depth) != openni::STATUS_OK || !depth.isValid()) {
@@ -114,7 +116,8 @@ lib::Status OpenNi2Xtion::read(CameraFrame& frame) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const CameraIntrinsics& k = intrinsics_;
   for (int v = 0; v < k.height; ++v) {
-    const auto* row = reinterpret_cast<const openni::DepthPixel*>(row_bytes + static_cast<std::size_t>(v) * depth.getStrideInBytes());
+    const auto* row =
+        reinterpret_cast<const openni::DepthPixel*>(row_bytes + static_cast<std::size_t>(v) * depth.getStrideInBytes());
     for (int u = 0; u < k.width; ++u) {
       Eigen::Vector3f& p = frame.points_C[static_cast<std::size_t>(v) * k.width + u];
       const double z = 1e-3 * row[u];

@@ -53,9 +53,7 @@ class FixedArena final : public std::pmr::memory_resource {
  private:
   void* do_allocate(std::size_t bytes, std::size_t alignment) override;
   void do_deallocate(void*, std::size_t, std::size_t) noexcept override {}
-  bool do_is_equal(const std::pmr::memory_resource& other) const noexcept override {
-    return this == &other;
-  }
+  bool do_is_equal(const std::pmr::memory_resource& other) const noexcept override { return this == &other; }
   Status exhausted_status(std::size_t requested_bytes) const noexcept;
 
   std::unique_ptr<std::byte[]> storage_;

@@ -33,8 +33,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 
 #include "cgrasp/lib/input_file.hpp"
 #include "cgrasp/lib/result.hpp"
@@ -45,8 +45,7 @@ class ConfigReader {
  public:
   // Parses a file; a missing file is kNotFound, bad YAML kParseError with line and column,
   // a file that is not regular or larger than max_bytes an error naming it.
-  static Result<ConfigReader> from_file(const std::filesystem::path& file,
-                                        std::uintmax_t max_bytes = kMaxYamlBytes);
+  static Result<ConfigReader> from_file(const std::filesystem::path& file, std::uintmax_t max_bytes = kMaxYamlBytes);
   // Parses text; source_name stands in for the file name in messages. A key given twice in
   // one map is kParseError naming both lines.
   static Result<ConfigReader> from_string(std::string_view yaml, std::string_view source_name);
@@ -54,10 +53,14 @@ class ConfigReader {
   // Reads key into out (double, float, int, int64, uint32, uint64, bool, string,
   // vector<double>, vector<string>, Eigen::Vector3d, std::array<double, N>).
   template <typename T>
-  ConfigReader& required(std::string_view key, T& out) { return read(key, out, true); }
+  ConfigReader& required(std::string_view key, T& out) {
+    return read(key, out, true);
+  }
   // As required(), but a missing key keeps out's current value (the default).
   template <typename T>
-  ConfigReader& optional(std::string_view key, T& out) { return read(key, out, false); }
+  ConfigReader& optional(std::string_view key, T& out) {
+    return read(key, out, false);
+  }
 
   // As required()/optional(), and the number (or every element of a list) must lie in
   // [lo, hi]; the error names the value as written and the range.
@@ -74,11 +77,9 @@ class ConfigReader {
   ConfigReader& check(bool condition, std::string_view key, std::string_view reason);
 
   // A nested map; fn reads its keys; unknown keys inside it are errors too.
-  ConfigReader& section(std::string_view key, const std::function<void(ConfigReader&)>& fn,
-                        bool is_required = true);
+  ConfigReader& section(std::string_view key, const std::function<void(ConfigReader&)>& fn, bool is_required = true);
   // A sequence of maps; fn is called for each element with its index.
-  ConfigReader& list(std::string_view key,
-                     const std::function<void(ConfigReader&, std::size_t)>& fn,
+  ConfigReader& list(std::string_view key, const std::function<void(ConfigReader&, std::size_t)>& fn,
                      bool is_required = true);
 
   [[nodiscard]] bool has(std::string_view key) const;
@@ -177,7 +178,11 @@ bool ConfigReader::within(const YAML::Node& node, const T& value, const R& range
       }
     }
     return true;
-  } else if constexpr (requires { value.size(); value[0]; } && !std::is_same_v<T, std::string>) {
+  } else if constexpr (requires {
+                         value.size();
+                         value[0];
+                       } &&
+                       !std::is_same_v<T, std::string>) {
     for (std::size_t i = 0; i < value.size(); ++i) {
       if (!config_detail::in_bounds(value[i], range.lo, range.hi)) {
         reason = "element " + std::to_string(i) + ": " +
@@ -200,7 +205,10 @@ bool ConfigReader::convert(const YAML::Node& node, T& out, std::string& reason) 
     if (!convert(node, a, reason)) return false;
     out = Eigen::Vector3d(a[0], a[1], a[2]);
     return true;
-  } else if constexpr (requires { std::tuple_size<T>::value; typename T::value_type; }) {
+  } else if constexpr (requires {
+                         std::tuple_size<T>::value;
+                         typename T::value_type;
+                       }) {
     constexpr std::size_t n = std::tuple_size<T>::value;
     if (!node.IsSequence() || node.size() != n) {
       reason = "expected a list of " + std::to_string(n) + " numbers";
@@ -210,8 +218,7 @@ bool ConfigReader::convert(const YAML::Node& node, T& out, std::string& reason) 
       if (!config_detail::convert_scalar(node[i], out[i], reason)) return false;
     }
     return true;
-  } else if constexpr (requires(T v) { v.push_back(typename T::value_type{}); } &&
-                       !std::is_same_v<T, std::string>) {
+  } else if constexpr (requires(T v) { v.push_back(typename T::value_type{}); } && !std::is_same_v<T, std::string>) {
     if (!node.IsSequence()) {
       reason = "expected a list";
       return false;

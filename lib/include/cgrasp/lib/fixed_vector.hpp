@@ -26,8 +26,7 @@ class FixedVector {
 
   [[nodiscard]] Status push_back(T value) noexcept(std::is_nothrow_move_assignable_v<T>) {
     if (size_ == capacity_) {
-      return make_error(ErrorCode::kCapacityExceeded, "FixedVector full at capacity %zu",
-                        capacity_);
+      return make_error(ErrorCode::kCapacityExceeded, "FixedVector full at capacity %zu", capacity_);
     }
     storage_[size_++] = std::move(value);
     return Status::ok_status();
@@ -35,14 +34,15 @@ class FixedVector {
   // Sets the size to n (elements keep their old values), or kCapacityExceeded.
   [[nodiscard]] Status resize(std::size_t n) noexcept {
     if (n > capacity_) {
-      return make_error(ErrorCode::kCapacityExceeded, "FixedVector resize to %zu > capacity %zu",
-                        n, capacity_);
+      return make_error(ErrorCode::kCapacityExceeded, "FixedVector resize to %zu > capacity %zu", n, capacity_);
     }
     size_ = n;
     return Status::ok_status();
   }
   void clear() noexcept { size_ = 0; }
-  void pop_back() noexcept { if (size_ > 0) --size_; }
+  void pop_back() noexcept {
+    if (size_ > 0) --size_;
+  }
 
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] std::size_t capacity() const noexcept { return capacity_; }

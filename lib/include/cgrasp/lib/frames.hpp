@@ -32,13 +32,11 @@ template <typename Derived>
 
 // A 4x4 matrix as a rigid transform: finite, rotation block orthonormal with det +1 within
 // tolerance, last row (0 0 0 1). kInvalidArgument names what failed.
-[[nodiscard]] Result<Isometry3> rigid_transform_from_matrix(const Matrix4& m,
-                                                           double tolerance = 1e-6) noexcept;
+[[nodiscard]] Result<Isometry3> rigid_transform_from_matrix(const Matrix4& m, double tolerance = 1e-6) noexcept;
 
 // A pose from a position and a unit quaternion (x, y, z, w); the quaternion is checked to be
 // finite and of norm 1 within tolerance (then renormalised).
-[[nodiscard]] Result<Isometry3> pose_from_position_quaternion(const Vector3& p, double qx, double qy,
-                                                             double qz, double qw,
-                                                             double tolerance = 1e-6) noexcept;
+[[nodiscard]] Result<Isometry3> pose_from_position_quaternion(const Vector3& p, double qx, double qy, double qz,
+                                                              double qw, double tolerance = 1e-6) noexcept;
 
 }  // namespace cgrasp::lib

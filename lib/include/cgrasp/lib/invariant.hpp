@@ -10,9 +10,9 @@ namespace cgrasp::lib::detail {
 
 }  // namespace cgrasp::lib::detail
 
-#define CGRASP_INVARIANT(condition, message)                                                 \
-  do {                                                                                       \
-    if (!(condition)) {                                                                      \
-      ::cgrasp::lib::detail::invariant_failed(#condition, message, __FILE__, __LINE__);      \
-    }                                                                                        \
+#define CGRASP_INVARIANT(condition, message)                                            \
+  do {                                                                                  \
+    if (!(condition)) {                                                                 \
+      ::cgrasp::lib::detail::invariant_failed(#condition, message, __FILE__, __LINE__); \
+    }                                                                                   \
   } while (false)

@@ -12,8 +12,7 @@ enum class LogLevel : std::uint8_t { kDebug, kInfo, kWarn, kError, kOff };
 
 void set_log_level(LogLevel level) noexcept;
 [[nodiscard]] LogLevel current_log_level() noexcept;
-void log(LogLevel level, const char* module, const char* format, ...) noexcept
-    __attribute__((format(printf, 3, 4)));
+void log(LogLevel level, const char* module, const char* format, ...) noexcept __attribute__((format(printf, 3, 4)));
 
 }  // namespace cgrasp::lib
 

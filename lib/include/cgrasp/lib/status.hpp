@@ -43,9 +43,7 @@ class [[nodiscard]] Status {
 
   [[nodiscard]] constexpr bool ok() const noexcept { return code_ == ErrorCode::kOk; }
   [[nodiscard]] constexpr ErrorCode code() const noexcept { return code_; }
-  [[nodiscard]] std::string_view message() const noexcept {
-    return std::string_view(message_.data(), length_);
-  }
+  [[nodiscard]] std::string_view message() const noexcept { return std::string_view(message_.data(), length_); }
   // "code: message"; allocates, so not for per-cycle paths.
   [[nodiscard]] std::string to_string() const;
 
@@ -56,14 +54,13 @@ class [[nodiscard]] Status {
 };
 
 // Formats a message printf-style into the Status buffer without allocating.
-[[nodiscard]] Status make_error(ErrorCode code, const char* format, ...) noexcept
-    __attribute__((format(printf, 2, 3)));
+[[nodiscard]] Status make_error(ErrorCode code, const char* format, ...) noexcept __attribute__((format(printf, 2, 3)));
 
 }  // namespace cgrasp::lib
 
 // Returns the Status of `expr` from the enclosing function when it is an error.
-#define CGRASP_RETURN_IF_ERROR(expr)                        \
-  do {                                                      \
-    ::cgrasp::lib::Status cgrasp_status_ = (expr);          \
-    if (!cgrasp_status_.ok()) return cgrasp_status_;        \
+#define CGRASP_RETURN_IF_ERROR(expr)                 \
+  do {                                               \
+    ::cgrasp::lib::Status cgrasp_status_ = (expr);   \
+    if (!cgrasp_status_.ok()) return cgrasp_status_; \
   } while (false)

@@ -21,19 +21,18 @@ namespace cgrasp::motion {
 struct CollisionBody {
   enum class Shape { kCapsule, kBox };
   std::string name;
-  int link = 0;                                       // 0..6
+  int link = 0;  // 0..6
   Shape shape = Shape::kCapsule;
-  lib::Isometry3 X_LS = lib::Isometry3::Identity();   // shape frame in the link frame
-  double radius_m = 0.0;                              // capsule
-  double length_m = 0.0;                              // capsule: segment length (without caps)
-  lib::Vector3 size_m = lib::Vector3::Zero();         // box: full edge lengths
-  bool check_world = true;  // false: self-collision only (e.g. the base bolted to the table)
+  lib::Isometry3 X_LS = lib::Isometry3::Identity();  // shape frame in the link frame
+  double radius_m = 0.0;                             // capsule
+  double length_m = 0.0;                             // capsule: segment length (without caps)
+  lib::Vector3 size_m = lib::Vector3::Zero();        // box: full edge lengths
+  bool check_world = true;                           // false: self-collision only (e.g. the base bolted to the table)
 
   // A capsule around the segment p_a..p_b (in the link frame).
-  static CollisionBody capsule(std::string name, int link, const lib::Vector3& p_a_L,
-                               const lib::Vector3& p_b_L, double radius_m);
-  static CollisionBody box(std::string name, int link, const lib::Isometry3& X_LS,
-                           const lib::Vector3& size_m);
+  static CollisionBody capsule(std::string name, int link, const lib::Vector3& p_a_L, const lib::Vector3& p_b_L,
+                               double radius_m);
+  static CollisionBody box(std::string name, int link, const lib::Isometry3& X_LS, const lib::Vector3& size_m);
 };
 
 struct CollisionModel {
@@ -44,9 +43,9 @@ struct CollisionModel {
 
   // Builds self_pairs from bodies, min_link_gap and the allowed pairs (body names).
   // kInvalidArgument for an unknown name, a link outside 0..6 or a non-positive size.
-  static lib::Result<CollisionModel> create(
-      std::vector<CollisionBody> bodies, int min_link_gap,
-      const std::vector<std::pair<std::string, std::string>>& allowed_pairs, double padding_m);
+  static lib::Result<CollisionModel> create(std::vector<CollisionBody> bodies, int min_link_gap,
+                                            const std::vector<std::pair<std::string, std::string>>& allowed_pairs,
+                                            double padding_m);
 
   // The `collision:` section of a robot YAML (motion/robots/ur5.yaml):
   //   collision: { padding_m, min_link_gap, bodies: [ {name, link, check_world?,

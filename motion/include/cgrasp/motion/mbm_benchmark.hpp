@@ -35,15 +35,15 @@ namespace cgrasp::motion {
                                                           const MbmScene& scene);
 
 struct MbmRunConfig {
-  bool open_fingers = true;         // use with_open_fingers(model)
-  PlannerConfig planner;            // planner name, resolution, state cap
+  bool open_fingers = true;  // use with_open_fingers(model)
+  PlannerConfig planner;     // planner name, resolution, state cap
   // RRTConnect's "range" (rad), unless planner.params sets one. OMPL's own choice, 0.2 of the
   // space's extent (3.08 rad for the URDF's +-pi joints), makes most extensions long motions
   // that fail in these scenes; 0.5 rad halves the checks and leaves none unsolved on
   // table_pick (docs/motion-planning.md, "RRTConnect's range"). BiTRRT's automatic range here
   // is 0.539 rad.
   double rrtconnect_range_rad = 0.5;
-  PlanOptions plan;                 // time limit, simplification
+  PlanOptions plan;  // time limit, simplification
   // The scene's primitives as collision objects, checked exactly (the default); true: as an
   // octree of scene.voxel_m voxels (PlanningScene), which grows every obstacle by up to a voxel.
   bool voxel = false;
@@ -66,15 +66,15 @@ struct MbmRunConfig {
 
 struct MbmOutcome {
   std::string name;
-  bool valid = false;               // start and goal free under our geometry
+  bool valid = false;  // start and goal free under our geometry
   // Exact mode: "start: in self-collision (forearm_tube - wrist_3)", "goal: against a collision
   // object (finger_left - Cube_3)". Voxel mode:
   //   "goal: against the map (finger_left); free against the exact primitives (voxel growth)",
   //   "goal: in self-collision (forearm_tube - wrist_3); exact primitives: ..." (same states
   //   checked against the scene's primitives themselves, exact_checker()).
   std::string invalid_reason;
-  bool invalid_exact = false;       // start or goal collides with the exact primitives too
-  lib::Status status;               // of plan() when valid
+  bool invalid_exact = false;  // start or goal collides with the exact primitives too
+  lib::Status status;          // of plan() when valid
   double plan_time_s = 0.0;
   double simplify_time_s = 0.0;
   double call_wall_s = 0.0;         // the whole plan() call (straight segment, search, simplify)
@@ -83,9 +83,9 @@ struct MbmOutcome {
   std::size_t simplify_checks = 0;  // of which the simplification's
   double length_rad = 0.0;
   std::size_t waypoints = 0;
-  JointPath path;                   // the simplified plan when solved
-  bool direct = false;              // the straight start-goal segment was free (no search)
-  double scene_build_s = 0.0;       // octree + checker (not part of planning time)
+  JointPath path;              // the simplified plan when solved
+  bool direct = false;         // the straight start-goal segment was free (no search)
+  double scene_build_s = 0.0;  // octree + checker (not part of planning time)
 };
 
 // Runs problems one after another with one Planner (its OMPL setup reused; the validity
@@ -121,10 +121,10 @@ struct MbmSummary {
   std::size_t solved = 0;
   double plan_median_ms = 0.0;
   double plan_p95_ms = 0.0;
-  double total_median_ms = 0.0;     // plan + simplify
+  double total_median_ms = 0.0;  // plan + simplify
   double total_p95_ms = 0.0;
-  double call_wall_median_ms = 0.0; // the whole plan() call, wall
-  double call_cpu_median_ms = 0.0;  // the whole plan() call, thread CPU
+  double call_wall_median_ms = 0.0;  // the whole plan() call, wall
+  double call_cpu_median_ms = 0.0;   // the whole plan() call, thread CPU
   double call_cpu_p95_ms = 0.0;
   double checks_median = 0.0;
   double simplify_checks_median = 0.0;

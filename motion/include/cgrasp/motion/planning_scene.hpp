@@ -24,7 +24,7 @@ namespace cgrasp::motion {
 
 struct PlanningSceneConfig {
   double voxel_m = 0.02;
-  double workspace_margin_m = 0.1;     // around the primitives' bounds and the robot's reach
+  double workspace_margin_m = 0.1;  // around the primitives' bounds and the robot's reach
   std::size_t memory_cap_bytes = 256u << 20;
   // The checker's clearance grid (CollisionChecker::build_clearance): cells of at least this
   // size (0: none), over the obstacles grown by clearance_margin_m.

@@ -57,8 +57,8 @@ class RobotModel {
   // URDF has none), X_WB = the fixed chain from the URDF root to base_link, E = tip_link. The UR
   // DH parameters are extracted from the joint axes and checked against the chain's FK at
   // random configurations (kInvalidArgument when the arm is not UR-type).
-  static lib::Result<RobotModel> from_urdf(const std::filesystem::path& file,
-                                           std::string_view base_link, std::string_view tip_link);
+  static lib::Result<RobotModel> from_urdf(const std::filesystem::path& file, std::string_view base_link,
+                                           std::string_view tip_link);
   static constexpr double kUrdfAccelPerVel_per_s = 2.0;
 
   [[nodiscard]] const std::string& name() const noexcept { return d_.name; }
@@ -84,8 +84,7 @@ class RobotModel {
   // joints whose range spans more than 2 pi the representative closest to `near` is chosen
   // (default: closest to 0). Returns the number found; 0 when X_BT is out of reach, outside
   // the limits or not finite (the caller maps 0 to kNoSolution).
-  [[nodiscard]] int inverse_kinematics(const lib::Isometry3& X_BT,
-                                       IkSolutions& solutions) const noexcept;
+  [[nodiscard]] int inverse_kinematics(const lib::Isometry3& X_BT, IkSolutions& solutions) const noexcept;
   [[nodiscard]] int inverse_kinematics(const lib::Isometry3& X_BT, IkSolutions& solutions,
                                        const JointVector& near) const noexcept;
 

@@ -23,10 +23,10 @@
 namespace cgrasp::motion {
 
 struct TimeParameterizationOptions {
-  double period_s = 0.008;            // 125 Hz (UR CB3 RTDE); 0.002 for 500 Hz (e-Series)
-  double velocity_scaling = 1.0;      // in (0, 1], as MoveIt's max_velocity_scaling_factor
-  double acceleration_scaling = 1.0;  // in (0, 1]
-  std::size_t max_samples = 1u << 20; // cap on the trajectory's size (about 2.3 h at 125 Hz)
+  double period_s = 0.008;             // 125 Hz (UR CB3 RTDE); 0.002 for 500 Hz (e-Series)
+  double velocity_scaling = 1.0;       // in (0, 1], as MoveIt's max_velocity_scaling_factor
+  double acceleration_scaling = 1.0;   // in (0, 1]
+  std::size_t max_samples = 1u << 20;  // cap on the trajectory's size (about 2.3 h at 125 Hz)
 };
 
 // The trajectory through every waypoint of path, at rest at each waypoint.

@@ -31,19 +31,16 @@ struct UrDhParameters {
 inline constexpr double kWristSingularSin = 1e-10;
 
 // X_Ai = X_A0 X_0i for i = 0..6 (frames[0] = X_A0) at DH angles theta.
-void ur_dh_frames(const UrDhParameters& dh, const JointVector& theta_rad,
-                  std::array<lib::Isometry3, 7>& X_Ai,
+void ur_dh_frames(const UrDhParameters& dh, const JointVector& theta_rad, std::array<lib::Isometry3, 7>& X_Ai,
                   const lib::Isometry3& X_A0 = lib::Isometry3::Identity()) noexcept;
 
 // X_06 at DH angles theta.
-[[nodiscard]] lib::Isometry3 ur_dh_forward(const UrDhParameters& dh,
-                                           const JointVector& theta_rad) noexcept;
+[[nodiscard]] lib::Isometry3 ur_dh_forward(const UrDhParameters& dh, const JointVector& theta_rad) noexcept;
 
 // Every DH solution theta in (-pi, pi] with X_06(theta) = X_06_target, up to 8; solutions that
 // coincide (shoulder or elbow boundary, wrist singularity) are returned once. Returns the count
 // (0 when the pose is out of reach or not finite).
 [[nodiscard]] int ur_dh_inverse(const UrDhParameters& dh, const lib::Isometry3& X_06_target,
-                                std::array<JointVector, 8>& theta_rad,
-                                double theta6_hint_rad = 0.0) noexcept;
+                                std::array<JointVector, 8>& theta_rad, double theta6_hint_rad = 0.0) noexcept;
 
 }  // namespace cgrasp::motion

@@ -23,21 +23,19 @@ class UrdfChain {
   // kNotFound when the file or a link is missing, kParseError for bad XML, kInvalidArgument
   // when the chain from base_link to tip_link does not hold exactly 6 revolute joints (fixed
   // joints are folded in; prismatic/continuous/floating joints are rejected).
-  static lib::Result<UrdfChain> load(const std::filesystem::path& file,
-                                     std::string_view base_link, std::string_view tip_link);
+  static lib::Result<UrdfChain> load(const std::filesystem::path& file, std::string_view base_link,
+                                     std::string_view tip_link);
   // The same from the URDF's text (at most kMaxUrdfBytes when read from a file); source_name
   // stands in for the file in messages.
-  static lib::Result<UrdfChain> parse(std::string_view xml, std::string_view source_name,
-                                      std::string_view base_link, std::string_view tip_link);
+  static lib::Result<UrdfChain> parse(std::string_view xml, std::string_view source_name, std::string_view base_link,
+                                      std::string_view tip_link);
 
   // X_BE at joint positions q (URDF joint order from base to tip).
   [[nodiscard]] lib::Isometry3 forward_kinematics(const JointVector& q) const noexcept;
   // The fixed chain from the URDF root to base_link (identity when base_link is the root).
   [[nodiscard]] const lib::Isometry3& X_RB() const noexcept { return X_RB_; }
   [[nodiscard]] const JointLimits& limits() const noexcept { return limits_; }
-  [[nodiscard]] const std::array<std::string, kNumJoints>& joint_names() const noexcept {
-    return joint_names_;
-  }
+  [[nodiscard]] const std::array<std::string, kNumJoints>& joint_names() const noexcept { return joint_names_; }
   // Joint i's axis line at q = 0 in B: a point on it and its unit direction.
   void axis_at_zero(int joint, lib::Vector3& p_B, lib::Vector3& u_B) const noexcept;
 
@@ -46,8 +44,8 @@ class UrdfChain {
   // a2, a3 <= 0). kInvalidArgument when the axes do not have the UR structure or the DH model
   // differs from this chain's FK by more than tolerance_m / tolerance_rad at sample
   // configurations.
-  [[nodiscard]] lib::Result<RobotModel::Description> to_ur_description(
-      double tolerance_m = 1e-6, double tolerance_rad = 1e-6) const;
+  [[nodiscard]] lib::Result<RobotModel::Description> to_ur_description(double tolerance_m = 1e-6,
+                                                                       double tolerance_rad = 1e-6) const;
 
  private:
   UrdfChain() = default;

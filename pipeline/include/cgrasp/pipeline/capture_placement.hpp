@@ -38,8 +38,8 @@ struct CapturePlacement {
   // Height in W of the objects' highest point (a voxel centroid of the search's grid): a
   // sensor above them left nothing unseen higher than that.
   double objects_top_W_m = 0.0;
-  [[nodiscard]] lib::Isometry3 X_WC() const;              // X_WF * Translation(p_sensor_F)
-  [[nodiscard]] lib::Isometry3 X_CF() const;              // Translation(-p_sensor_F)
+  [[nodiscard]] lib::Isometry3 X_WC() const;  // X_WF * Translation(p_sensor_F)
+  [[nodiscard]] lib::Isometry3 X_CF() const;  // Translation(-p_sensor_F)
 };
 
 // kInvalidArgument when the capture has no finite point, no object above its planes, or no

@@ -35,15 +35,15 @@ struct BenchInput {
 
 struct BenchOptions {
   std::vector<double> resolutions_m = {0.02, 0.01};
-  int runs = 30;         // ours, per input and resolution
-  int stock_runs = 10;   // stock insertPointCloud (slow), each variant
+  int runs = 30;        // ours, per input and resolution
+  int stock_runs = 10;  // stock insertPointCloud (slow), each variant
 };
 
 struct Timing {
   std::string method;
   int runs = 0;
   double median_ms = 0.0, p99_ms = 0.0, min_ms = 0.0;  // wall clock
-  double median_cpu_ms = 0.0;     // process CPU time (all threads): the work, whatever the contention
+  double median_cpu_ms = 0.0;         // process CPU time (all threads): the work, whatever the contention
   double median_caller_cpu_ms = 0.0;  // CPU time of the calling thread: the critical path on idle cores
 };
 
@@ -61,7 +61,7 @@ struct BenchRow {
   std::uint64_t points = 0, endpoint_voxels = 0, free_voxels = 0, rays = 0;
   std::vector<Timing> timings;  // stock, stock discretize, ours first frame (2 threads, 1 thread), ours steady
   double phase_cast_ms = 0.0, phase_predict_ms = 0.0, phase_apply_ms = 0.0;  // medians, ours first frame
-  double view_build_ms = 0.0;        // collision_view() with kOccupiedInWorkspace after one frame
+  double view_build_ms = 0.0;         // collision_view() with kOccupiedInWorkspace after one frame
   std::uint64_t ours_tree_bytes = 0;  // after one frame
   std::uint64_t stock_tree_bytes = 0;
   std::uint64_t ours_buffer_bytes = 0;
@@ -71,7 +71,7 @@ struct BenchRow {
 };
 
 [[nodiscard]] lib::Result<std::vector<BenchRow>> run_integration_bench(const std::vector<BenchInput>& inputs,
-                                                                      const BenchOptions& options);
+                                                                       const BenchOptions& options);
 // Prints the timing table, the confusion tables and memory to stdout.
 void print_bench_table(const std::vector<BenchRow>& rows);
 

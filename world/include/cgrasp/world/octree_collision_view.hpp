@@ -20,19 +20,19 @@
 #include <cstdint>
 #include <memory>
 
-#include <Eigen/Geometry>
 #include <fcl/geometry/octree/octree.h>
 #include <octomap/OcTree.h>
+#include <Eigen/Geometry>
 
 namespace cgrasp::world {
 
 struct OctreeCollisionView {
   std::shared_ptr<const fcl::OcTree<double>> geometry;  // cells that collide (see above)
-  Eigen::AlignedBox3d occupied_bounds_W;                 // tight box of geometry's colliding cells
-  double resolution_m = 0.0;                             // leaf edge (fcl::OcTree has no getter)
-  std::shared_ptr<const octomap::OcTree> octree;         // the octree geometry wraps
-  std::uint64_t map_generation = 0;                      // WorldModel::generation() it reflects
-  bool unknown_is_occupied = false;                      // true under kOccupiedInWorkspace
+  Eigen::AlignedBox3d occupied_bounds_W;                // tight box of geometry's colliding cells
+  double resolution_m = 0.0;                            // leaf edge (fcl::OcTree has no getter)
+  std::shared_ptr<const octomap::OcTree> octree;        // the octree geometry wraps
+  std::uint64_t map_generation = 0;                     // WorldModel::generation() it reflects
+  bool unknown_is_occupied = false;                     // true under kOccupiedInWorkspace
 
   [[nodiscard]] bool empty() const noexcept { return !geometry || occupied_bounds_W.isEmpty(); }
 };

@@ -39,21 +39,21 @@ enum class UnknownPolicy : std::uint8_t {
 inline constexpr std::size_t kMaxPointsPerFrame = std::size_t{1} << 22;  // 13 full 640x480 frames
 inline constexpr std::size_t kMaxRobotShapes = 1024;
 inline constexpr std::size_t kMaxKnownObjects = 1024;
-inline constexpr std::uint64_t kMinMemoryCapBytes = std::uint64_t{1} << 20;  // 1 MiB
+inline constexpr std::uint64_t kMinMemoryCapBytes = std::uint64_t{1} << 20;   // 1 MiB
 inline constexpr std::uint64_t kMaxMemoryCapBytes = std::uint64_t{64} << 30;  // 64 GiB
 
 struct WorldConfig {
-  double resolution_m = 0.02;                          // leaf voxel edge
-  lib::Vector3 workspace_min_W{-1.0, -1.0, -0.1};      // axis-aligned box in W
+  double resolution_m = 0.02;                      // leaf voxel edge
+  lib::Vector3 workspace_min_W{-1.0, -1.0, -0.1};  // axis-aligned box in W
   lib::Vector3 workspace_max_W{1.0, 1.0, 1.5};
-  double max_range_m = 3.0;                            // sensor range; longer rays are truncated
-  std::size_t memory_cap_bytes = 512u << 20;           // octree memoryUsage() + the model's buffers
+  double max_range_m = 3.0;                                   // sensor range; longer rays are truncated
+  std::size_t memory_cap_bytes = 512u << 20;                  // octree memoryUsage() + the model's buffers
   std::size_t max_points_per_frame = std::size_t{640} * 480;  // integrate() refuses larger frames
   // Points outside the workspace (or beyond max_range_m, truncated) still clear the free space
   // their rays cross inside the box. false = stock OctoMap's bounding-box behaviour (such rays
   // are dropped), kept for comparison with insertPointCloud.
   bool outside_points_clear = true;
-  int threads = 2;                                     // 1 or 2; the ray casting is split across them
+  int threads = 2;  // 1 or 2; the ray casting is split across them
   // OctoMap's sensor model (probabilities, as octomap::OcTree's setters take them).
   double prob_hit = 0.7;
   double prob_miss = 0.4;
@@ -61,10 +61,10 @@ struct WorldConfig {
   double clamping_max = 0.971;
   double occupancy_threshold = 0.5;
   UnknownPolicy unknown_policy = UnknownPolicy::kOccupiedInShadows;
-  double shadow_depth_m = 0.3;                         // kOccupiedInShadows: how far a shadow reaches
-  std::size_t max_robot_shapes = 64;                   // self-filter capacity (capsules)
-  double self_filter_padding_m = 0.02;                 // added to every capsule radius
-  std::size_t max_known_objects = 64;                  // known-object filter capacity
+  double shadow_depth_m = 0.3;          // kOccupiedInShadows: how far a shadow reaches
+  std::size_t max_robot_shapes = 64;    // self-filter capacity (capsules)
+  double self_filter_padding_m = 0.02;  // added to every capsule radius
+  std::size_t max_known_objects = 64;   // known-object filter capacity
   // Points this close to a known object's surface (or inside it) are the object's: 1 cm is over
   // 4 sigma of the Xtion's depth noise at 1.3 m (1.425e-3 z^2 m, docs/camera.md).
   double known_object_margin_m = 0.01;

@@ -36,9 +36,9 @@
 #include <memory>
 #include <span>
 
+#include <octomap/OcTree.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <octomap/OcTree.h>
 
 #include "cgrasp/lib/frames.hpp"
 #include "cgrasp/lib/result.hpp"
@@ -86,10 +86,10 @@ struct BoxOccupancy {
 // What the last integrate() did. Point counts partition the input frame.
 struct IntegrationStats {
   std::uint64_t points_in = 0;
-  std::uint64_t nan = 0;                 // a NaN coordinate (an organized cloud's holes): skipped
-  std::uint64_t infinite = 0;            // an infinite coordinate, none NaN (no camera's output): skipped
-  std::uint64_t behind_camera = 0;       // z <= 0 in C: skipped
-  std::uint64_t self_filtered = 0;       // inside a robot capsule: ray cast, endpoint not occupied
+  std::uint64_t nan = 0;            // a NaN coordinate (an organized cloud's holes): skipped
+  std::uint64_t infinite = 0;       // an infinite coordinate, none NaN (no camera's output): skipped
+  std::uint64_t behind_camera = 0;  // z <= 0 in C: skipped
+  std::uint64_t self_filtered = 0;  // inside a robot capsule: ray cast, endpoint not occupied
   // Inside the workspace and range, not the robot's, on a known object (within
   // known_object_margin_m of it): ray cast, endpoint neither occupied nor shadowing.
   std::uint64_t known_object_filtered = 0;

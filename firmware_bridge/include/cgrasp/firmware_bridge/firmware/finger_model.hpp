@@ -12,13 +12,13 @@
 namespace cgrasp::firmware_bridge::firmware {
 
 struct FingerModelParams {
-  double max_width_m = 0.085;          // fully open
-  double default_speed_mps = 0.05;     // finger opening rate
-  double no_load_current_a = 0.25;     // current while moving freely
-  double force_per_amp_n = 25.0;       // grip force per ampere above no-load
-  double stall_tau_s = 0.03;           // current rise time constant at stall
+  double max_width_m = 0.085;       // fully open
+  double default_speed_mps = 0.05;  // finger opening rate
+  double no_load_current_a = 0.25;  // current while moving freely
+  double force_per_amp_n = 25.0;    // grip force per ampere above no-load
+  double stall_tau_s = 0.03;        // current rise time constant at stall
   double position_tolerance_m = 0.0002;
-  double detect_ratio = 0.9;           // object detected when force >= ratio * limit at stall
+  double detect_ratio = 0.9;  // object detected when force >= ratio * limit at stall
 };
 
 class FingerModel {

@@ -37,11 +37,11 @@ struct GripperNodeConfig {
 
 struct GripperNodeCounters {
   std::uint32_t frames_received = 0;
-  std::uint32_t frames_ignored = 0;       // not addressed to this node
+  std::uint32_t frames_ignored = 0;  // not addressed to this node
   std::uint32_t mailbox_overruns = 0;
   std::uint32_t sdo_requests = 0;
   std::uint32_t sdo_aborts_sent = 0;
-  std::uint32_t sdo_malformed = 0;        // DLC != 8: ignored
+  std::uint32_t sdo_malformed = 0;  // DLC != 8: ignored
   std::uint32_t rpdo_received = 0;
   std::uint32_t rpdo_length_errors = 0;
   std::uint32_t emcy_sent = 0;

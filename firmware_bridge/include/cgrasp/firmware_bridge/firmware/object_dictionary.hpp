@@ -80,7 +80,7 @@ struct ObjectEntry {
                                     std::uint32_t* value, std::uint8_t* size) noexcept;
 // Writes an object over SDO: checks access, length (size 0 = not indicated) and range;
 // 0 or a CiA 301 abort code. Does not run side effects (the node does).
-[[nodiscard]] std::uint32_t od_write(ObjectValues& values, std::uint16_t index, std::uint8_t sub,
-                                     std::uint32_t value, std::uint8_t size) noexcept;
+[[nodiscard]] std::uint32_t od_write(ObjectValues& values, std::uint16_t index, std::uint8_t sub, std::uint32_t value,
+                                     std::uint8_t size) noexcept;
 
 }  // namespace cgrasp::firmware_bridge::firmware

@@ -49,7 +49,7 @@ struct CameraFrame {
   int width = 0;
   int height = 0;
   std::uint64_t sequence = 0;
-  std::int64_t timestamp_ns = 0;  // steady clock at capture
+  std::int64_t timestamp_ns = 0;             // steady clock at capture
   lib::Vector3 p_CV = lib::Vector3::Zero();  // sensor viewpoint in C (origin for a real camera)
   std::optional<lib::Isometry3> X_WC;
 

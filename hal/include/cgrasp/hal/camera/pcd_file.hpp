@@ -36,7 +36,7 @@ struct PcdCloud {
   std::vector<std::uint32_t> rgb;       // 0xRRGGBB per point; empty if the file has no colour
   std::vector<std::uint32_t> labels;    // per point; empty if the file has no label field
   int width = 0;
-  int height = 0;  // 1 = unorganized
+  int height = 0;                                         // 1 = unorganized
   lib::Isometry3 viewpoint = lib::Isometry3::Identity();  // sensor pose in the cloud frame
 
   [[nodiscard]] bool organized() const noexcept { return height > 1; }
@@ -52,8 +52,7 @@ struct PcdCloud {
 // kInvalidArgument when width * height != points.size(), rgb is neither empty nor one per
 // point, or the viewpoint is not finite or lies beyond 1000 m; kIoError when the file cannot
 // be written.
-[[nodiscard]] lib::Status save_pcd(const std::filesystem::path& file,
-                                   std::span<const Eigen::Vector3f> points,
+[[nodiscard]] lib::Status save_pcd(const std::filesystem::path& file, std::span<const Eigen::Vector3f> points,
                                    std::span<const std::uint32_t> rgb, int width = 0, int height = 1,
                                    const lib::Isometry3& viewpoint = lib::Isometry3::Identity());
 

@@ -20,8 +20,8 @@ namespace cgrasp::hal::sim {
 
 enum class ObjectKind { kCylinder, kBox, kSphere, kBottle, kMug, kWineGlass, kDrill };
 
-inline constexpr ObjectKind kAllObjectKinds[] = {ObjectKind::kCylinder, ObjectKind::kBox,   ObjectKind::kSphere,
-                                                 ObjectKind::kBottle,   ObjectKind::kMug,   ObjectKind::kWineGlass,
+inline constexpr ObjectKind kAllObjectKinds[] = {ObjectKind::kCylinder, ObjectKind::kBox, ObjectKind::kSphere,
+                                                 ObjectKind::kBottle,   ObjectKind::kMug, ObjectKind::kWineGlass,
                                                  ObjectKind::kDrill};
 
 // "cylinder", "box", "sphere", "bottle", "mug", "wine_glass", "drill".

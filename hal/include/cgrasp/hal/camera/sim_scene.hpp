@@ -138,8 +138,7 @@ class Scene {
 
 // A random scene of the given kind: yaw, position and sizes drawn from ranges with
 // std::mt19937_64(seed); the same seed always gives the same scene on a given platform.
-[[nodiscard]] lib::Result<Scene> make_scene(ObjectKind kind, std::uint64_t seed,
-                                            const SceneRandomization& ranges = {});
+[[nodiscard]] lib::Result<Scene> make_scene(ObjectKind kind, std::uint64_t seed, const SceneRandomization& ranges = {});
 
 // A random clutter scene (ClutterRandomization): the count, then per object its kind, sizes
 // and pose, drawn with std::mt19937_64(seed) in a fixed order; the same seed always gives the

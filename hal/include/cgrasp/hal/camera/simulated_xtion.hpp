@@ -42,13 +42,13 @@ struct SimulatedXtionConfig {
 // image "up" (-y of C) as close to up_W as possible. kInvalidArgument when eye and target
 // coincide, up_W is parallel to the view direction, or any input is not finite.
 [[nodiscard]] lib::Result<lib::Isometry3> look_at(const lib::Vector3& eye_W, const lib::Vector3& target_W,
-                                                 const lib::Vector3& up_W = lib::Vector3::UnitZ());
+                                                  const lib::Vector3& up_W = lib::Vector3::UnitZ());
 
 // A camera distance_m from target_W, elevation_rad above the horizontal plane, at azimuth_rad
 // measured in W's xy plane from +x to the direction from target to camera (pi = the camera
 // sits on the -x side of the target, i.e. between a robot at the origin and its table).
 [[nodiscard]] lib::Result<lib::Isometry3> orbit_camera(const lib::Vector3& target_W, double distance_m,
-                                                      double elevation_rad, double azimuth_rad);
+                                                       double elevation_rad, double azimuth_rad);
 
 // The camera pose the CLI and the pipeline use for a scene: 0.8 m from the object's centre,
 // 45 degrees above the table, from the robot's side (azimuth pi).
@@ -102,7 +102,7 @@ class SimulatedXtion final : public DepthCamera {
   Eigen::Vector3f* job_out_ = nullptr;
   std::uint64_t job_frame_ = 0;
   std::atomic<int> next_block_{0};  // next row block to render in the current frame
-  PixelRect footprint_;              // of the current frame, set before workers wake
+  PixelRect footprint_;             // of the current frame, set before workers wake
 };
 
 }  // namespace cgrasp::hal

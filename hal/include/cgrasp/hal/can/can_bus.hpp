@@ -33,7 +33,7 @@ namespace cgrasp::hal::can {
 struct CanBusOptions {
   static constexpr std::size_t kMaxFilters = 16;
   std::array<CanFilter, kMaxFilters> filters{};
-  std::size_t filter_count = 0;  // 0 = receive every data frame
+  std::size_t filter_count = 0;     // 0 = receive every data frame
   bool receive_data_frames = true;  // false: no data frames at all (CAN_RAW with zero filters)
   std::uint32_t error_mask = error_class::kAll;
   bool loopback = true;
@@ -48,13 +48,13 @@ struct CanBusOptions {
 };
 
 struct CanBusStats {
-  std::uint64_t tx_frames = 0;          // handed to the kernel / the virtual wire
-  std::uint64_t tx_deferred = 0;        // sends that hit a full kernel queue and were queued
-  std::uint64_t tx_dropped = 0;         // rejected because the TX queue was full
-  std::uint64_t rx_frames = 0;          // data frames received
-  std::uint64_t rx_error_frames = 0;    // error frames received
-  std::uint64_t rx_dropped = 0;         // frames the receive queue lost (SO_RXQ_OVFL)
-  std::size_t tx_queue_depth = 0;       // frames waiting in the TX queue now
+  std::uint64_t tx_frames = 0;        // handed to the kernel / the virtual wire
+  std::uint64_t tx_deferred = 0;      // sends that hit a full kernel queue and were queued
+  std::uint64_t tx_dropped = 0;       // rejected because the TX queue was full
+  std::uint64_t rx_frames = 0;        // data frames received
+  std::uint64_t rx_error_frames = 0;  // error frames received
+  std::uint64_t rx_dropped = 0;       // frames the receive queue lost (SO_RXQ_OVFL)
+  std::size_t tx_queue_depth = 0;     // frames waiting in the TX queue now
   std::size_t tx_queue_high_water = 0;
 };
 

@@ -46,11 +46,11 @@ enum class CanBusState : std::uint8_t { kErrorActive, kErrorWarning, kErrorPassi
 struct CanErrorInfo {
   std::uint32_t classes = 0;  // error_class bits
   bool bus_off = false;
-  bool restarted = false;         // controller left bus-off (restart-ms or manual restart)
-  bool error_passive = false;     // RX or TX error counter >= 128
-  bool error_warning = false;     // RX or TX error counter >= 96
-  bool back_to_active = false;    // controller reports error-active again
-  bool rx_overflow = false;       // controller RX buffer overflow: frames were lost
+  bool restarted = false;       // controller left bus-off (restart-ms or manual restart)
+  bool error_passive = false;   // RX or TX error counter >= 128
+  bool error_warning = false;   // RX or TX error counter >= 96
+  bool back_to_active = false;  // controller reports error-active again
+  bool rx_overflow = false;     // controller RX buffer overflow: frames were lost
   bool tx_overflow = false;
   bool protocol_violation = false;
   bool no_ack = false;

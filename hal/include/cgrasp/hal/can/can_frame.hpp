@@ -54,7 +54,8 @@ struct CanFilter {
   std::uint32_t can_mask = 0;
 
   // Standard data frames whose 11-bit id matches id11 under mask11 (no RTR, no 29-bit).
-  [[nodiscard]] static constexpr CanFilter standard(std::uint32_t id11, std::uint32_t mask11 = kStandardIdMask) noexcept {
+  [[nodiscard]] static constexpr CanFilter standard(std::uint32_t id11,
+                                                    std::uint32_t mask11 = kStandardIdMask) noexcept {
     return {id11 & kStandardIdMask, (mask11 & kStandardIdMask) | kExtendedFlag | kRemoteFlag};
   }
   [[nodiscard]] static constexpr CanFilter all() noexcept { return {0, 0}; }

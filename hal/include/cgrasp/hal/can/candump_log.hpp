@@ -22,8 +22,7 @@ namespace cgrasp::hal::can {
 inline constexpr std::size_t kCandumpLineBytes = 64;
 
 // Writes one line (with '\n') into out; returns its length, 0 if out is too small.
-std::size_t format_candump_line(const CanFrame& frame, std::string_view interface_name,
-                                std::span<char> out) noexcept;
+std::size_t format_candump_line(const CanFrame& frame, std::string_view interface_name, std::span<char> out) noexcept;
 
 // Parses a line written by candump -L (or by format_candump_line): kParseError on anything
 // else. The interface name is not returned.

@@ -20,7 +20,10 @@ class FrameRing {
     capacity_ = capacity;
     clear();
   }
-  void clear() noexcept { head_ = 0; size_ = 0; }
+  void clear() noexcept {
+    head_ = 0;
+    size_ = 0;
+  }
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] std::size_t capacity() const noexcept { return capacity_; }
   [[nodiscard]] bool empty() const noexcept { return size_ == 0; }

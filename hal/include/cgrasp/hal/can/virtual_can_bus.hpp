@@ -36,14 +36,14 @@ struct VirtualCanBusOptions {
   std::string name = "virtual";
   Clock clock = Clock::kSteady;
   std::size_t max_endpoints = 8;
-  std::size_t rx_queue_capacity = 256;  // per endpoint, like a socket receive buffer
+  std::size_t rx_queue_capacity = 256;    // per endpoint, like a socket receive buffer
   std::size_t in_flight_capacity = 1024;  // delayed frames on the wire
 };
 
 struct VirtualCanBusStats {
-  std::uint64_t wire_frames = 0;    // frames that went onto the wire (after drops)
-  std::uint64_t dropped_frames = 0; // frames the injected drop rule removed
-  std::uint64_t refused_transmits = 0;  // transmit attempts refused as ENOBUFS
+  std::uint64_t wire_frames = 0;          // frames that went onto the wire (after drops)
+  std::uint64_t dropped_frames = 0;       // frames the injected drop rule removed
+  std::uint64_t refused_transmits = 0;    // transmit attempts refused as ENOBUFS
   std::uint64_t in_flight_overflows = 0;  // delayed frames lost because the wire was full
 };
 

@@ -7,11 +7,10 @@
 // robot's servoj takes positions. After the last point it holds the final target for
 // settle_cycles, then returns. A wake-up a whole period late or more counts as an overrun
 // and restarts the schedule from that moment (no catch-up burst): the trajectory advances one
-// point per cycle, so a stall delays it and never skips points. Any arm error, a refused target, a stop request or a start
-// position farther than max_start_error_rad from the measured one ends the run with that
-// status; an arm still active is then deactivated (a controlled stop).
-// Timing: period, wake-up latency and per-cycle work are recorded per cycle into stats sized at
-// construction; SCHED_FIFO is requested for the run when config.realtime_priority > 0 and the
+// point per cycle, so a stall delays it and never skips points. Any arm error, a refused target, a stop request or a
+// start position farther than max_start_error_rad from the measured one ends the run with that status; an arm still
+// active is then deactivated (a controlled stop). Timing: period, wake-up latency and per-cycle work are recorded per
+// cycle into stats sized at construction; SCHED_FIFO is requested for the run when config.realtime_priority > 0 and the
 // process may have it (report says whether it was granted).
 // Real-time safety: run()'s cycle makes no heap allocation and no syscall besides the sleep,
 // clock reads and the arm's own I/O (tests/hal/control proves zero allocations with the
@@ -29,13 +28,13 @@
 namespace cgrasp::hal::control {
 
 struct ExecutorConfig {
-  double rate_hz = 500.0;            // 500 (e-Series) or 125 (CB3): must match the arm's period
-  int settle_cycles = 10;            // cycles holding the final point before returning
+  double rate_hz = 500.0;  // 500 (e-Series) or 125 (CB3): must match the arm's period
+  int settle_cycles = 10;  // cycles holding the final point before returning
   // First point vs measured position, per joint. The arm's limit guard refuses a first step
   // above a_max * period^2 anyway (at 500 Hz: 6e-5 rad with JointLimits::ur5()'s 15 rad/s^2,
   // 1.3e-5 rad with the UR5 description's 3.14 that the pick sets): plan from the measured q.
   double max_start_error_rad = 5e-5;
-  int realtime_priority = 80;        // SCHED_FIFO priority to ask for; 0 = do not ask
+  int realtime_priority = 80;          // SCHED_FIFO priority to ask for; 0 = do not ask
   std::size_t stats_window = 1 << 16;  // samples kept for the percentiles
 };
 

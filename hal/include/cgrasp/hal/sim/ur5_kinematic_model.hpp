@@ -22,8 +22,15 @@ class Ur5KinematicModel {
   // One period of stopping at deceleration_rad_s2 (itself capped by the limit).
   void step_stop(double deceleration_rad_s2, double dt_s) noexcept;
   // Stops dead (a protective or emergency stop brakes the joints).
-  void brake() noexcept { qd_.setZero(); qdd_.setZero(); }
-  void set_position(const lib::Vector6& q_rad) noexcept { q_ = q_rad; qd_.setZero(); qdd_.setZero(); }
+  void brake() noexcept {
+    qd_.setZero();
+    qdd_.setZero();
+  }
+  void set_position(const lib::Vector6& q_rad) noexcept {
+    q_ = q_rad;
+    qd_.setZero();
+    qdd_.setZero();
+  }
 
   [[nodiscard]] const lib::Vector6& q_rad() const noexcept { return q_; }
   [[nodiscard]] const lib::Vector6& qd_rad_s() const noexcept { return qd_; }

@@ -55,8 +55,8 @@ namespace cgrasp::hal::sim {
 
 struct UrSimConfig {
   std::string bind_address = "127.0.0.1";
-  std::uint16_t rtde_port = 0;    // 0: an ephemeral port (tests, the pipeline); UR uses 30004
-  std::uint16_t script_port = 0;  // 0: ephemeral; UR's secondary interface is 30002
+  std::uint16_t rtde_port = 0;             // 0: an ephemeral port (tests, the pipeline); UR uses 30004
+  std::uint16_t script_port = 0;           // 0: ephemeral; UR's secondary interface is 30002
   std::string allowed_peer = "127.0.0.1";  // the controller PC's address; "0.0.0.0" = anyone
   double control_rate_hz = 500.0;          // 500 e-Series, 125 CB3
   ur::ControllerVersion version{5, 11, 0, 0};
@@ -69,7 +69,7 @@ struct UrSimConfig {
   double script_idle_timeout_s = 5.0;  // robot time without a byte on a script connection
   std::size_t max_script_bytes = std::size_t{64} * 1024;
   std::size_t rtde_read_budget_bytes = std::size_t{16} * 1024;  // per client per tick
-  int rtde_packages_per_tick = 32;                 // per client per tick
+  int rtde_packages_per_tick = 32;                              // per client per tick
   // SCHED_FIFO priority for the server thread (a real controller is hard real-time); 0 = do not
   // ask. Benchmarks set it so a loaded machine does not starve the "robot".
   int realtime_priority = 0;
@@ -91,11 +91,11 @@ struct UrSimSnapshot {
   std::uint64_t refused_connections = 0;  // other peers and connections past a cap
   std::uint64_t idle_closed = 0;          // RTDE and script connections closed for silence
   int script_clients = 0;
-  std::size_t script_buffer_bytes = 0;    // memory held for scripts: max_script_clients x max_script_bytes
-  std::uint64_t protective_stops = 0;     // raised by the controller (non-finite or out-of-range targets)
+  std::size_t script_buffer_bytes = 0;  // memory held for scripts: max_script_clients x max_script_bytes
+  std::uint64_t protective_stops = 0;   // raised by the controller (non-finite or out-of-range targets)
   std::uint64_t data_packages_sent = 0;
   std::uint64_t input_packages_applied = 0;
-  std::uint64_t inputs_ignored = 0;  // a non-finite or out-of-range slider fraction, ratio or wrench
+  std::uint64_t inputs_ignored = 0;           // a non-finite or out-of-range slider fraction, ratio or wrench
   std::uint64_t output_packages_dropped = 0;  // a client not reading: its queue was full
   std::uint64_t scripts_accepted = 0;
   std::uint64_t scripts_refused = 0;
@@ -125,9 +125,9 @@ class UrSimController {
   // Faults, as an integrator meets them on a real cell.
   void inject_protective_stop();
   void inject_emergency_stop();
-  void clear_safety_stop();                    // back to normal, program stopped
-  void set_output_silence(bool silent);        // stop publishing, keep sockets (a cable pulled)
-  void drop_rtde_connections();                // close every RTDE client socket now
+  void clear_safety_stop();              // back to normal, program stopped
+  void set_output_silence(bool silent);  // stop publishing, keep sockets (a cable pulled)
+  void drop_rtde_connections();          // close every RTDE client socket now
 
   struct Impl;  // the server state, defined in the .cpp
 

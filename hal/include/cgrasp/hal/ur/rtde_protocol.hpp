@@ -48,8 +48,18 @@ enum class PackageType : std::uint8_t {
 // Field types as named on the wire. kNotFound / kInUse are the controller's answers for an
 // unknown variable name and an input register another client already owns.
 enum class DataType : std::uint8_t {
-  kBool, kUint8, kUint32, kUint64, kInt32, kDouble, kVector3d, kVector6d, kVector6Int32,
-  kVector6Uint32, kNotFound, kInUse,
+  kBool,
+  kUint8,
+  kUint32,
+  kUint64,
+  kInt32,
+  kDouble,
+  kVector3d,
+  kVector6d,
+  kVector6Int32,
+  kVector6Uint32,
+  kNotFound,
+  kInUse,
 };
 
 [[nodiscard]] std::string_view to_string(DataType t) noexcept;

@@ -34,10 +34,10 @@ inline constexpr std::int32_t kEchoProgramEnded = -1;
 inline constexpr std::string_view kServoProgramMarker = "# cgrasp-servo-program v1";
 
 struct ServoProgramParams {
-  double period_s = 0.002;        // servoj t: the control period (0.008 on CB3)
-  double lookahead_s = 0.1;       // servoj lookahead_time, [0.03, 0.2]
-  double gain = 300.0;            // servoj gain, [100, 2000]
-  int keepalive_cycles = 50;      // periods without a new sequence before the robot stops
+  double period_s = 0.002;                // servoj t: the control period (0.008 on CB3)
+  double lookahead_s = 0.1;               // servoj lookahead_time, [0.03, 0.2]
+  double gain = 300.0;                    // servoj gain, [100, 2000]
+  int keepalive_cycles = 50;              // periods without a new sequence before the robot stops
   double stop_deceleration_rad_s2 = 4.0;  // stopj deceleration
 };
 
@@ -45,8 +45,7 @@ struct ServoProgramParams {
 [[nodiscard]] lib::Status validate(const ServoProgramParams& p) noexcept;
 
 // Writes the program text into out: its length, or kCapacityExceeded (4 KiB is plenty).
-[[nodiscard]] lib::Result<std::size_t> write_servo_program(const ServoProgramParams& p,
-                                                           std::span<char> out) noexcept;
+[[nodiscard]] lib::Result<std::size_t> write_servo_program(const ServoProgramParams& p, std::span<char> out) noexcept;
 
 // The parameters from a program's marker line, or kNotFound when the text does not start with
 // the marker, kParseError when a parameter is missing or malformed.

@@ -46,8 +46,7 @@ class UniqueFd {
 // Connects to address:port within timeout; optional source_address binds the local end first
 // (tests use it to connect from 127.0.0.2). The socket is returned blocking with TCP_NODELAY.
 // kUnavailable when refused or timed out.
-[[nodiscard]] lib::Result<UniqueFd> tcp_connect(std::string_view address, std::uint16_t port,
-                                                lib::Nanoseconds timeout,
+[[nodiscard]] lib::Result<UniqueFd> tcp_connect(std::string_view address, std::uint16_t port, lib::Nanoseconds timeout,
                                                 std::string_view source_address = {}) noexcept;
 
 // A listening socket bound to bind_address:port (port 0 = an ephemeral port), non-blocking.

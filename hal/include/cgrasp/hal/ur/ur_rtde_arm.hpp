@@ -45,14 +45,14 @@ namespace cgrasp::hal::ur {
 struct UrRtdeConfig {
   std::string robot_address = "127.0.0.1";  // dotted IPv4 of the UR controller
   std::uint16_t rtde_port = kRtdeDefaultPort;
-  std::uint16_t script_port = 30002;        // secondary interface: accepts URScript text
-  double frequency_hz = 500.0;              // control and RTDE output rate: 500 e-Series, 125 CB3
+  std::uint16_t script_port = 30002;  // secondary interface: accepts URScript text
+  double frequency_hz = 500.0;        // control and RTDE output rate: 500 e-Series, 125 CB3
   JointLimits limits = JointLimits::ur5();
   WatchdogConfig watchdog;
-  int connection_timeout_cycles = 2;        // control periods without a new sample -> kError
-  ServoProgramParams servo;                 // period_s is set from frequency_hz
+  int connection_timeout_cycles = 2;  // control periods without a new sample -> kError
+  ServoProgramParams servo;           // period_s is set from frequency_hz
   lib::Nanoseconds connect_timeout = std::chrono::seconds(1);
-  lib::Nanoseconds reply_timeout = std::chrono::seconds(1);   // each setup request
+  lib::Nanoseconds reply_timeout = std::chrono::seconds(1);  // each setup request
   lib::Nanoseconds program_start_timeout = std::chrono::seconds(2);
   UrDhTable dh = UrDhTable::ur5();
   lib::Vector6 tcp_in_flange = lib::Vector6::Zero();  // the TCP set on the robot, as a pose vector in E
@@ -64,13 +64,13 @@ struct UrRtdeConfig {
 [[nodiscard]] lib::Status validate(const UrRtdeConfig& config) noexcept;
 
 struct UrRtdeCounters {
-  std::uint64_t samples = 0;            // data packages decoded
-  std::uint64_t targets_sent = 0;       // input packages from write()
-  std::uint64_t limit_refusals = 0;     // targets refused by the limit guard
-  std::uint64_t watchdog_holds = 0;     // cycles the watchdog repeated the last target
+  std::uint64_t samples = 0;         // data packages decoded
+  std::uint64_t targets_sent = 0;    // input packages from write()
+  std::uint64_t limit_refusals = 0;  // targets refused by the limit guard
+  std::uint64_t watchdog_holds = 0;  // cycles the watchdog repeated the last target
   std::uint64_t watchdog_stops = 0;
-  std::uint64_t missed_samples = 0;     // read()s that found no new data package
-  std::uint64_t text_messages = 0;      // 'M' packages from the controller
+  std::uint64_t missed_samples = 0;  // read()s that found no new data package
+  std::uint64_t text_messages = 0;   // 'M' packages from the controller
   std::uint64_t unexpected_packages = 0;
   std::uint64_t connection_losses = 0;
   double max_tcp_disagreement_m = 0.0;  // over the samples since configure()
@@ -117,7 +117,8 @@ class UrRtdeArm final : public Arm {
 
   // The exact output and input variable lists this backend requests (for docs and tests).
   static constexpr std::string_view kOutputNames =
-      "timestamp,actual_q,actual_qd,target_q,robot_mode,safety_mode,runtime_state,output_int_register_0,actual_TCP_pose";
+      "timestamp,actual_q,actual_qd,target_q,robot_mode,safety_mode,runtime_state,output_int_register_0,actual_TCP_"
+      "pose";
   static constexpr std::string_view kInputNames =
       "input_double_register_0,input_double_register_1,input_double_register_2,input_double_register_3,"
       "input_double_register_4,input_double_register_5,input_int_register_0,input_int_register_1";
