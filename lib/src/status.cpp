@@ -29,14 +29,14 @@ std::string_view to_string(ErrorCode code) noexcept {
 Status::Status(ErrorCode code, std::string_view message) noexcept : code_(code) {
   static constexpr std::string_view kEllipsis = "...";
   if (message.size() <= kMaxMessageBytes) {
-    length_ = static_cast<std::uint8_t>(message.size());
+    length_ = static_cast<std::uint16_t>(message.size());
     std::copy(message.begin(), message.end(), message_.begin());
     return;
   }
   const std::size_t keep = kMaxMessageBytes - kEllipsis.size();
   std::copy_n(message.begin(), keep, message_.begin());
   std::copy(kEllipsis.begin(), kEllipsis.end(), message_.begin() + keep);
-  length_ = static_cast<std::uint8_t>(kMaxMessageBytes);
+  length_ = static_cast<std::uint16_t>(kMaxMessageBytes);
 }
 
 std::string Status::to_string() const {

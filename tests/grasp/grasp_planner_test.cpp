@@ -195,6 +195,10 @@ TEST(GraspPlanner, ObjectWiderThanTheHandIsOutOfRange) {
   auto r = p->plan(input_of(cloud), lib::Deadline::never());
   ASSERT_FALSE(r.ok()) << "grasp at " << r->grasp.X_FG.translation().transpose() << " width " << r->grasp.width_m;
   EXPECT_EQ(r.status().code(), lib::ErrorCode::kOutOfRange) << r.status().to_string();
+  // The reason whole, to its last count (about 200 bytes with the gripper's name).
+  const std::string_view why = r.status().message();
+  EXPECT_NE(why.find("wider than 'lacquey_fetch' opens"), std::string_view::npos) << why;
+  EXPECT_TRUE(why.ends_with(" variance)")) << why;
 }
 
 TEST(GraspPlanner, AnObjectTheHandFitsIsTriedBeforeALargerOneItDoesNot) {

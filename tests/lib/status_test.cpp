@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <string_view>
 
 #include "cgrasp/lib/alloc_probe.hpp"
 #include "cgrasp/lib/result.hpp"
@@ -27,10 +28,21 @@ TEST(Status, CarriesCodeAndMessage) {
 }
 
 TEST(Status, LongMessageIsTruncatedVisibly) {
-  const std::string long_message(500, 'x');
+  const std::string long_message(2 * Status::kMaxMessageBytes, 'x');
   const Status s(ErrorCode::kInternal, long_message);
   EXPECT_EQ(s.message().size(), Status::kMaxMessageBytes);
   EXPECT_EQ(s.message().substr(s.message().size() - 3), "...");
+}
+
+TEST(Status, MakeErrorPastTheCapacityIsCutVisibly) {
+  const std::string long_name(2 * Status::kMaxMessageBytes, 'n');
+  const Status s = make_error(ErrorCode::kNotFound, "%s: not found", long_name.c_str());
+  ASSERT_EQ(s.message().size(), Status::kMaxMessageBytes);
+  EXPECT_EQ(s.message().substr(0, 3), "nnn");
+  EXPECT_EQ(s.message().substr(s.message().size() - 3), "...");
+  // Exactly the capacity: kept whole.
+  const std::string fits(Status::kMaxMessageBytes - std::string_view(": not found").size(), 'f');
+  EXPECT_EQ(make_error(ErrorCode::kNotFound, "%s: not found", fits.c_str()).message(), fits + ": not found");
 }
 
 TEST(Status, MakeErrorFormatsWithoutAllocating) {

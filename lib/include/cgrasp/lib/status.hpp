@@ -1,7 +1,10 @@
 // Typed errors for real-time paths: an error code plus a short message, no exceptions, no heap.
 //
 // Real-time safety: constructing, copying and inspecting a Status never allocates; the message
-// is copied into a fixed inline buffer and truncated (with "...") past kMaxMessageBytes.
+// is copied into a fixed inline buffer and truncated (ending in "...") past kMaxMessageBytes.
+// The capacity holds the library's nested messages whole: a stage's message quotes the
+// message of the call that failed, which may quote its own (the pick's plan stage, three
+// deep), and names of files, grippers and bodies come from configuration.
 #pragma once
 
 #include <array>
@@ -33,7 +36,7 @@ std::string_view to_string(ErrorCode code) noexcept;
 
 class [[nodiscard]] Status {
  public:
-  static constexpr std::size_t kMaxMessageBytes = 191;
+  static constexpr std::size_t kMaxMessageBytes = 511;
 
   constexpr Status() noexcept = default;
   Status(ErrorCode code, std::string_view message) noexcept;
@@ -49,7 +52,8 @@ class [[nodiscard]] Status {
 
  private:
   ErrorCode code_ = ErrorCode::kOk;
-  std::uint8_t length_ = 0;
+  std::uint16_t length_ = 0;
+  static_assert(kMaxMessageBytes <= UINT16_MAX, "length_ counts the message's bytes");
   std::array<char, kMaxMessageBytes> message_{};
 };
 
