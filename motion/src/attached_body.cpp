@@ -39,6 +39,11 @@ CollisionObject AttachedBody::in_world(const RobotModel& robot, const JointVecto
 
 lib::Status AttachedBody::validate(const CollisionModel& model) const {
   CGRASP_RETURN_IF_ERROR(object.validate());
+  if (object.shape == CollisionObject::Shape::kMesh) {
+    return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                           "attached body '%s': a mesh cannot be attached (a box, cylinder or sphere can)",
+                           object.name.c_str());
+  }
   if (link < 0 || link >= kNumLinkFrames) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "attached body '%s': link %d does not exist (0..%d)",
                            object.name.c_str(), link, kNumLinkFrames - 1);

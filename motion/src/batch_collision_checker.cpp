@@ -10,6 +10,7 @@
 
 #include "exact_geometry.hpp"
 #include "lanes.hpp"
+#include "mesh_tree.hpp"
 #include "sincos.hpp"
 
 namespace cgrasp::motion {
@@ -310,6 +311,16 @@ template <typename Lane>
         if (!(gap[k] <= kSlack_m)) continue;
         bool collides = false;
         switch (o.object.shape) {
+          case CollisionObject::Shape::kMesh: {  // the segment or the box taken into O
+            if (b.capsule) {
+              const detail::Capsule capsule = capsule_of(i, k);
+              collides = o.mesh->capsule_overlap({o.X_OW * capsule.a, o.X_OW * capsule.b, capsule.radius_m});
+            } else {
+              const detail::Obb box = box_of(i, k);
+              collides = o.mesh->obb_overlap({o.X_OW * box.center, o.X_OW.linear() * box.R, box.half_m});
+            }
+            break;
+          }
           case CollisionObject::Shape::kBox: {
             const detail::Obb box{o.center_W, o.R_WO, o.half_m};
             collides = b.capsule ? detail::capsule_obb_overlap(capsule_of(i, k), box)
@@ -454,6 +465,14 @@ lib::Result<BatchCollisionChecker> BatchCollisionChecker::create(const RobotMode
       case CollisionObject::Shape::kBox: ob.half_m = 0.5 * o.size_m; break;
       case CollisionObject::Shape::kCylinder: ob.half_m = {o.radius_m, o.radius_m, 0.5 * o.length_m}; break;
       case CollisionObject::Shape::kSphere: ob.half_m = lib::Vector3::Constant(o.radius_m); break;
+      case CollisionObject::Shape::kMesh: {  // the culls see the box of its vertices
+        const Eigen::AlignedBox3d local = o.local_bounds_O();
+        ob.center_W = o.X_WO * local.center();
+        ob.half_m = 0.5 * local.sizes();
+        ob.mesh = std::make_shared<const detail::MeshTree>(detail::MeshTree::build(*o.mesh));
+        ob.X_OW = o.X_WO.inverse();
+        break;
+      }
     }
     const lib::Vector3 extent = ob.R_WO.cwiseAbs() * ob.half_m;
     ob.lo_W = ob.center_W - extent;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
@@ -18,6 +19,7 @@
 #include "cgrasp/world/octree_collision_view.hpp"
 #include "clearance_grid.hpp"
 #include "exact_geometry.hpp"
+#include "mesh_tree.hpp"
 
 namespace cgrasp::motion {
 
@@ -45,10 +47,20 @@ constexpr int kTreeDepth = 16;
 
 struct StaticObstacle {
   CollisionObject object;
-  detail::Obb obb;  // the box, or the cylinder's or sphere's bounding box
+  detail::Obb obb;  // the box, or the cylinder's, sphere's or mesh's bounding box
   Eigen::AlignedBox3d aabb_W;
   std::shared_ptr<fcl::CollisionGeometry<double>> geometry;
+  std::shared_ptr<const detail::MeshTree> mesh;  // kMesh: its triangles in O
+  lib::Isometry3 X_OW = lib::Isometry3::Identity();
 };
+
+// A mesh obstacle against a capsule, a box in W (the shape taken into the mesh's frame).
+bool mesh_capsule_overlap(const StaticObstacle& o, const detail::Capsule& c) noexcept {
+  return o.mesh->capsule_overlap({o.X_OW * c.a, o.X_OW * c.b, c.radius_m});
+}
+bool mesh_obb_overlap(const StaticObstacle& o, const detail::Obb& box) noexcept {
+  return o.mesh->obb_overlap({o.X_OW * box.center, o.X_OW.linear() * box.R, box.half_m});
+}
 
 // A body posed in W for one check.
 struct PosedBody {
@@ -99,15 +111,22 @@ PosedShape pose_shape(const CollisionObject& o, const lib::Isometry3& X_WO, doub
       s.radius_m = o.radius_m + grow_m;
       s.obb = {c, lib::Matrix3::Identity(), lib::Vector3::Constant(s.radius_m)};
       break;
+    case CollisionObject::Shape::kMesh: {  // AttachedBody::validate refuses meshes: their box
+      const Eigen::AlignedBox3d local = o.local_bounds_O();
+      s.shape = CollisionObject::Shape::kBox;
+      s.obb = {X_WO * local.center(), X_WO.linear(), 0.5 * local.sizes().array() + grow_m};
+      break;
+    }
   }
   const lib::Vector3 extent = s.obb.R.cwiseAbs() * s.obb.half_m;
-  s.lo = c - extent;
-  s.hi = c + extent;
+  s.lo = s.obb.center - extent;
+  s.hi = s.obb.center + extent;
   return s;
 }
 
 bool shape_obb_overlap(const PosedShape& s, const detail::Obb& box) noexcept {
   switch (s.shape) {
+    case CollisionObject::Shape::kMesh:  // posed as its box (pose_shape)
     case CollisionObject::Shape::kBox: return detail::obb_obb_overlap(s.obb, box);
     case CollisionObject::Shape::kSphere: return detail::obb_sphere_overlap(box, s.obb.center, s.radius_m);
     case CollisionObject::Shape::kCylinder: return detail::obb_cylinder_overlap(box, s.cylinder);
@@ -117,6 +136,7 @@ bool shape_obb_overlap(const PosedShape& s, const detail::Obb& box) noexcept {
 
 bool shape_capsule_overlap(const PosedShape& s, const detail::Capsule& capsule) noexcept {
   switch (s.shape) {
+    case CollisionObject::Shape::kMesh:  // posed as its box (pose_shape)
     case CollisionObject::Shape::kBox: return detail::capsule_obb_overlap(capsule, s.obb);
     case CollisionObject::Shape::kSphere: return detail::capsule_sphere_overlap(capsule, s.obb.center, s.radius_m);
     case CollisionObject::Shape::kCylinder: return detail::capsule_cylinder_overlap(capsule, s.cylinder);
@@ -124,10 +144,17 @@ bool shape_capsule_overlap(const PosedShape& s, const detail::Capsule& capsule) 
   return true;
 }
 
-// Against a collision object of the scene. A cylinder against a cylinder is tested by the
-// attached one's bounding box (conservative: no cylinder-cylinder test here).
-bool shape_object_overlap(const PosedShape& s, const CollisionObject& o, const detail::Obb& o_obb) noexcept {
+// Against a collision object of the scene. A cylinder against a cylinder or a mesh is tested
+// by the attached one's bounding box (conservative: no cylinder-cylinder or cylinder-triangle
+// test here).
+bool shape_object_overlap(const PosedShape& s, const StaticObstacle& obstacle) noexcept {
+  const CollisionObject& o = obstacle.object;
+  const detail::Obb& o_obb = obstacle.obb;
   switch (o.shape) {
+    case CollisionObject::Shape::kMesh:
+      return s.shape == CollisionObject::Shape::kSphere
+                 ? mesh_capsule_overlap(obstacle, detail::Capsule{s.obb.center, s.obb.center, s.radius_m})
+                 : mesh_obb_overlap(obstacle, s.obb);
     case CollisionObject::Shape::kBox: return shape_obb_overlap(s, o_obb);
     case CollisionObject::Shape::kSphere:  // a ball is a capsule of no length
       return shape_capsule_overlap(s, detail::Capsule{o_obb.center, o_obb.center, o.radius_m});
@@ -426,7 +453,7 @@ struct CollisionChecker::Impl {
       for (std::size_t o = 0; o < obstacles.size(); ++o) {
         const StaticObstacle& obstacle = obstacles[o];
         if (aabb_overlap(s.lo, s.hi, obstacle.aabb_W.min(), obstacle.aabb_W.max()) &&
-            shape_object_overlap(s, obstacle.object, obstacle.obb)) {
+            shape_object_overlap(s, obstacle)) {
           return {StateVerdict::kStaticObstacle, -1, static_cast<int>(o), index};
         }
       }
@@ -493,6 +520,9 @@ struct CollisionChecker::Impl {
   bool static_collides(int i, const PosedBody& p, const StaticObstacle& o) const noexcept {
     if (!aabb_overlap(p.lo, p.hi, o.aabb_W.min(), o.aabb_W.max())) return false;
     const bool capsule = model.bodies[i].shape == CollisionBody::Shape::kCapsule;
+    if (o.object.shape == CollisionObject::Shape::kMesh) {
+      return capsule ? mesh_capsule_overlap(o, p.capsule) : mesh_obb_overlap(o, p.box);
+    }
     if (o.object.shape == CollisionObject::Shape::kBox) {
       return capsule ? detail::capsule_obb_overlap(p.capsule, o.obb)
                      : detail::obb_obb_overlap(p.box, o.obb);
@@ -640,6 +670,24 @@ lib::Status CollisionChecker::add_object(const CollisionObject& object) {
       o.obb = {X_WO.translation(), lib::Matrix3::Identity(), lib::Vector3::Constant(object.radius_m)};
       o.geometry = std::make_shared<fcl::Sphere<double>>(object.radius_m);
       break;
+    case CollisionObject::Shape::kMesh: {
+      const Eigen::AlignedBox3d local = object.local_bounds_O();
+      o.obb = {X_WO * local.center(), X_WO.linear(), 0.5 * local.sizes()};
+      o.mesh = std::make_shared<const detail::MeshTree>(detail::MeshTree::build(*object.mesh));
+      o.X_OW = X_WO.inverse();
+      // The plain FCL baseline: the triangles in a tree of OBB-RSS volumes.
+      auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSS<double>>>();
+      std::vector<fcl::Triangle> triangles;
+      triangles.reserve(object.mesh->triangles.size());
+      for (const auto& t : object.mesh->triangles) triangles.emplace_back(t[0], t[1], t[2]);
+      if (bvh->beginModel() != fcl::BVH_OK || bvh->addSubModel(object.mesh->vertices_O, triangles) != fcl::BVH_OK ||
+          bvh->endModel() != fcl::BVH_OK) {
+        return lib::make_error(lib::ErrorCode::kInternal, "collision object '%s': FCL refused its mesh",
+                               object.name.c_str());
+      }
+      o.geometry = std::move(bvh);
+      break;
+    }
   }
   const lib::Vector3 extent = o.obb.R.cwiseAbs() * o.obb.half_m;
   o.aabb_W = Eigen::AlignedBox3d(o.obb.center - extent, o.obb.center + extent);

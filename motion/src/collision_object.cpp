@@ -37,6 +37,85 @@ CollisionObject CollisionObject::sphere(std::string name, const lib::Vector3& p_
   return o;
 }
 
+CollisionObject CollisionObject::triangle_mesh(std::string name, const lib::Isometry3& X_WO,
+                                               std::shared_ptr<const TriangleMesh> mesh) {
+  CollisionObject o;
+  o.name = std::move(name);
+  o.shape = Shape::kMesh;
+  o.X_WO = X_WO;
+  o.mesh = std::move(mesh);
+  return o;
+}
+
+Eigen::AlignedBox3d TriangleMesh::bounds_O() const noexcept {
+  Eigen::AlignedBox3d box;
+  for (const lib::Vector3& v : vertices_O) box.extend(v);
+  return box;
+}
+
+namespace {
+
+lib::Status mesh_error(const std::string& name, const char* cause) {
+  return lib::make_error(lib::ErrorCode::kInvalidArgument, "collision object '%s': mesh %s", name.c_str(), cause);
+}
+
+// The limits of collision_object.hpp, the first offender named.
+lib::Status validate_mesh(const std::string& name, const TriangleMesh* mesh) {
+  if (mesh == nullptr) return mesh_error(name, "is missing");
+  const std::size_t nv = mesh->vertices_O.size();
+  const std::size_t nt = mesh->triangles.size();
+  if (nv == 0 || nv > kMaxMeshVertices || nt == 0 || nt > kMaxMeshTriangles) {
+    return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                           "collision object '%s': mesh has %zu vertices and %zu triangles, need 1..%zu and 1..%zu",
+                           name.c_str(), nv, nt, kMaxMeshVertices, kMaxMeshTriangles);
+  }
+  for (std::size_t i = 0; i < nv; ++i) {
+    const lib::Vector3& v = mesh->vertices_O[i];
+    if (!v.allFinite() || !(v.cwiseAbs().maxCoeff() <= kMaxObjectPositionM)) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                             "collision object '%s': mesh vertex %zu (%g, %g, %g) is not finite or beyond %g m of O",
+                             name.c_str(), i, v.x(), v.y(), v.z(), kMaxObjectPositionM);
+    }
+  }
+  bool has_area = false;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto& tri = mesh->triangles[t];
+    for (std::uint32_t index : tri) {
+      if (index >= nv) {
+        return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                               "collision object '%s': mesh triangle %zu names vertex %u of %zu", name.c_str(), t,
+                               index, nv);
+      }
+    }
+    const lib::Vector3& a = mesh->vertices_O[tri[0]];
+    has_area = has_area ||
+               0.5 * (mesh->vertices_O[tri[1]] - a).cross(mesh->vertices_O[tri[2]] - a).norm() > kMinTriangleAreaM2;
+  }
+  if (!has_area) return mesh_error(name, "has only degenerate triangles (no area above 1e-12 m^2)");
+  return lib::Status::ok_status();
+}
+
+}  // namespace
+
+Eigen::AlignedBox3d CollisionObject::local_bounds_O() const noexcept {
+  lib::Vector3 half = lib::Vector3::Zero();
+  switch (shape) {
+    case Shape::kBox: half = 0.5 * size_m; break;
+    case Shape::kCylinder: half = lib::Vector3(radius_m, radius_m, 0.5 * length_m); break;
+    case Shape::kSphere: half = lib::Vector3::Constant(radius_m); break;
+    case Shape::kMesh: return mesh ? mesh->bounds_O() : Eigen::AlignedBox3d();
+  }
+  return Eigen::AlignedBox3d(-half, half);
+}
+
+Eigen::AlignedBox3d CollisionObject::world_bounds_W() const noexcept {
+  const Eigen::AlignedBox3d local = local_bounds_O();
+  if (local.isEmpty()) return local;
+  const lib::Vector3 center = X_WO * local.center();
+  const lib::Vector3 extent = X_WO.linear().cwiseAbs() * (0.5 * local.sizes());
+  return Eigen::AlignedBox3d(center - extent, center + extent);
+}
+
 lib::Status CollisionObject::validate() const {
   const auto size_ok = [](double s) { return s > 0.0 && s <= kMaxObjectSizeM; };
   bool sizes = false;
@@ -44,6 +123,7 @@ lib::Status CollisionObject::validate() const {
     case Shape::kBox: sizes = size_ok(size_m.x()) && size_ok(size_m.y()) && size_ok(size_m.z()); break;
     case Shape::kCylinder: sizes = size_ok(radius_m) && size_ok(length_m); break;
     case Shape::kSphere: sizes = size_ok(radius_m); break;
+    case Shape::kMesh: CGRASP_RETURN_IF_ERROR(validate_mesh(name, mesh.get())); sizes = true; break;
   }
   if (!sizes) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "collision object '%s': sizes must lie in (0, %g] m",

@@ -32,12 +32,19 @@ Status check_stages(const std::vector<PickStageSlot>& stages) {
 }
 
 // The collision object as the map's known-object filter takes it (world does not know motion).
-world::KnownObject known_object(const motion::CollisionObject& o) {
+// The filter tests points against primitives only: a mesh is refused (its sensed points would
+// stay in the map and count twice).
+lib::Result<world::KnownObject> known_object(const motion::CollisionObject& o) {
   world::KnownObject k;
   switch (o.shape) {
     case motion::CollisionObject::Shape::kBox: k.shape = world::KnownObject::Shape::kBox; break;
     case motion::CollisionObject::Shape::kCylinder: k.shape = world::KnownObject::Shape::kCylinder; break;
     case motion::CollisionObject::Shape::kSphere: k.shape = world::KnownObject::Shape::kSphere; break;
+    case motion::CollisionObject::Shape::kMesh:
+      return lib::make_error(ErrorCode::kInvalidArgument,
+                             "pick: collision object '%s' is a mesh; the map's known-object filter takes boxes, "
+                             "cylinders and spheres",
+                             o.name.c_str());
   }
   k.X_WO = o.X_WO;
   k.size_m = o.size_m;
@@ -103,7 +110,8 @@ lib::Result<std::unique_ptr<PickPipeline>> PickPipeline::create(const PickConfig
   known.reserve(impl->parts.collision_objects.size());
   for (const motion::CollisionObject& object : impl->parts.collision_objects) {
     CGRASP_RETURN_IF_ERROR(bare->add_object(object));
-    known.push_back(known_object(object));
+    CGRASP_ASSIGN_OR_RETURN(world::KnownObject k, known_object(object));
+    known.push_back(k);
   }
   CGRASP_RETURN_IF_ERROR(impl->parts.world->set_known_objects(known));
   // The held target's allowed contacts (hold_target attaches it for every grasp tried).

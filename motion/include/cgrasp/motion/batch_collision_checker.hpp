@@ -1,5 +1,5 @@
 // BatchCollisionChecker: the verdicts of CollisionChecker::is_valid for many joint states at
-// once, against collision objects (boxes, cylinders, spheres in W) and the arm itself, with
+// once, against collision objects (boxes, cylinders, spheres, meshes in W) and the arm itself, with
 // kLanes states in the lanes of each arithmetic operation (structure of arrays, as VAMP does
 // with spheres: Thomason, Kingston, Kavraki, "Motions in Microseconds via Vectorized
 // Sampling-Based Planning", ICRA 2024). No octree: a scene with sensed voxels uses
@@ -13,7 +13,9 @@
 // body's box and its separating-axis gap along the object's three axes, all in lanes. A lane
 // is decided there only when the pair is farther apart than kDecisionSlack_m (free), or, for
 // two capsules, nearer by as much (collision); the lanes left are decided by the exact scalar
-// tests of exact_geometry.hpp that CollisionChecker uses, on the same poses. Body-object pairs
+// tests of exact_geometry.hpp that CollisionChecker uses, on the same poses (a mesh enters the
+// culls as the box of its vertices in O; its lanes left take MeshTree's triangle tests,
+// mesh_tree.hpp). Body-object pairs
 // the body can never reach (its farthest point from the shoulder against the object's
 // distance) are dropped at create(). A packet stops at the first pair once all its lanes
 // collide.
@@ -32,6 +34,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -43,6 +46,9 @@
 #include "cgrasp/motion/robot_model.hpp"
 
 namespace cgrasp::motion {
+namespace detail {
+class MeshTree;
+}
 
 class BatchCollisionChecker {
  public:
@@ -139,11 +145,13 @@ struct BatchCollisionChecker::Body {
 };
 struct BatchCollisionChecker::Object {
   CollisionObject object;
-  lib::Vector3 center_W = lib::Vector3::Zero();  // the object's box (a cylinder's, a sphere's)
+  lib::Vector3 center_W = lib::Vector3::Zero();  // the object's box (a cylinder's, a sphere's, a mesh's)
   lib::Matrix3 R_WO = lib::Matrix3::Identity();
   lib::Vector3 half_m = lib::Vector3::Zero();
   lib::Vector3 lo_W = lib::Vector3::Zero();  // its box in W
   lib::Vector3 hi_W = lib::Vector3::Zero();
+  std::shared_ptr<const detail::MeshTree> mesh;  // a mesh's triangles in O
+  lib::Isometry3 X_OW = lib::Isometry3::Identity();
 };
 
 }  // namespace cgrasp::motion

@@ -3,7 +3,8 @@
 //
 // Geometry: CollisionModel bodies (capsules and boxes on the link frames) posed by one FK pass,
 // in W through X_WB. World: an octree (occupied leaves are cubes; unknown and free cells never
-// collide, as in fcl::OcTree) plus collision objects (boxes, cylinders, spheres) in W.
+// collide, as in fcl::OcTree) plus collision objects (boxes, cylinders, spheres, triangle
+// meshes) in W.
 // Objects: every body's box against all objects' boxes a packet at a time (Eigen arrays), the
 // exact test only where they meet.
 // Fast path (is_valid): per body a world AABB, culled against the octree's occupied bounds,
@@ -106,7 +107,9 @@ class CollisionChecker {
   // Collision objects in W (init time, not thread-safe): checked exactly, closed form against
   // capsules (segment distances: Ericson 5.1.9, and the segment-box distance) and boxes
   // (separating axes; a sphere by its closest box point), cylinders by the certificate GJK of
-  // exact_geometry.hpp. Object k's verdict is kStaticObstacle with other = k.
+  // exact_geometry.hpp, meshes triangle by triangle below a tree of boxes in O (segment-triangle
+  // distance, box-triangle separating axes: mesh_tree.hpp; the plain FCL baseline holds the mesh
+  // as a BVHModel<OBBRSS>). Object k's verdict is kStaticObstacle with other = k.
   // The object's validate() errors (kInvalidArgument).
   lib::Status add_object(const CollisionObject& object);
   // The same for an unnamed box of full edge lengths size_m centred on X_WO, a cylinder of
