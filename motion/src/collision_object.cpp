@@ -123,7 +123,10 @@ lib::Status CollisionObject::validate() const {
     case Shape::kBox: sizes = size_ok(size_m.x()) && size_ok(size_m.y()) && size_ok(size_m.z()); break;
     case Shape::kCylinder: sizes = size_ok(radius_m) && size_ok(length_m); break;
     case Shape::kSphere: sizes = size_ok(radius_m); break;
-    case Shape::kMesh: CGRASP_RETURN_IF_ERROR(validate_mesh(name, mesh.get())); sizes = true; break;
+    case Shape::kMesh:
+      CGRASP_RETURN_IF_ERROR(validate_mesh(name, mesh.get()));
+      sizes = true;
+      break;
   }
   if (!sizes) {
     return lib::make_error(lib::ErrorCode::kInvalidArgument, "collision object '%s': sizes must lie in (0, %g] m",

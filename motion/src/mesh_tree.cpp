@@ -12,8 +12,7 @@ namespace {
 // inner side of, or on, all three edges.
 bool in_prism(const lib::Vector3& p, const lib::Vector3& a, const lib::Vector3& b, const lib::Vector3& c,
               const lib::Vector3& n) noexcept {
-  return n.dot((b - a).cross(p - a)) >= 0.0 && n.dot((c - b).cross(p - b)) >= 0.0 &&
-         n.dot((a - c).cross(p - c)) >= 0.0;
+  return n.dot((b - a).cross(p - a)) >= 0.0 && n.dot((c - b).cross(p - b)) >= 0.0 && n.dot((a - c).cross(p - c)) >= 0.0;
 }
 
 double edges_distance_sq(const lib::Vector3& p, const lib::Vector3& q, const lib::Vector3& a, const lib::Vector3& b,
@@ -131,8 +130,9 @@ MeshTree MeshTree::build(const TriangleMesh& mesh) {
     int axis = 0;
     (chi - clo).maxCoeff(&axis);
     const std::uint32_t mid = r.begin + (r.end - r.begin) / 2;
-    std::nth_element(order.begin() + r.begin, order.begin() + mid, order.begin() + r.end,
-                     [&centroid, axis](std::uint32_t x, std::uint32_t y) { return centroid[x][axis] < centroid[y][axis]; });
+    std::nth_element(
+        order.begin() + r.begin, order.begin() + mid, order.begin() + r.end,
+        [&centroid, axis](std::uint32_t x, std::uint32_t y) { return centroid[x][axis] < centroid[y][axis]; });
     const auto left = static_cast<std::uint32_t>(tree.nodes_.size());
     tree.nodes_[r.node].first = left;
     tree.nodes_[r.node].count = 0;

@@ -22,9 +22,8 @@ namespace cgrasp::motion::detail {
 
 // Squared distance between segment [p, q] and triangle (a, b, c); 0 when they meet. A
 // degenerate triangle (no area) is taken as its three edges.
-[[nodiscard]] double segment_triangle_distance_sq(const lib::Vector3& p, const lib::Vector3& q,
-                                                  const lib::Vector3& a, const lib::Vector3& b,
-                                                  const lib::Vector3& c) noexcept;
+[[nodiscard]] double segment_triangle_distance_sq(const lib::Vector3& p, const lib::Vector3& q, const lib::Vector3& a,
+                                                  const lib::Vector3& b, const lib::Vector3& c) noexcept;
 // Squared distance between point p and triangle (a, b, c).
 [[nodiscard]] double point_triangle_distance_sq(const lib::Vector3& p, const lib::Vector3& a, const lib::Vector3& b,
                                                 const lib::Vector3& c) noexcept;

@@ -16,11 +16,11 @@
 #include <random>
 #include <vector>
 
+#include "../../motion/src/mesh_tree.hpp"
 #include "cgrasp/lib/alloc_probe.hpp"
 #include "cgrasp/motion/batch_collision_checker.hpp"
 #include "cgrasp/motion/collision_checker.hpp"
 #include "cluttered_scene.hpp"
-#include "../../motion/src/mesh_tree.hpp"
 #include "primitive_scene.hpp"
 #include "ur5_fixture.hpp"
 
@@ -50,7 +50,8 @@ double sampled_distance(const lib::Vector3& p, const lib::Vector3& q, const lib:
   for (int s = 0; s <= n; ++s) {
     const lib::Vector3 x = p + (q - p) * (double(s) / n);
     for (int i = 0; i <= n; ++i) {
-      for (int j = 0; i + j <= n; ++j) best = std::min(best, (x - (a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n))).norm());
+      for (int j = 0; i + j <= n; ++j)
+        best = std::min(best, (x - (a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n))).norm());
     }
   }
   return best;
@@ -101,8 +102,7 @@ TEST(MeshTree, BoxTriangleAgreesWithFcl) {
     triangle.endModel();
     fcl::Box<double> fb(2.0 * half);
     fcl::CollisionResult<double> result;
-    const bool fcl_hit =
-        fcl::collide(&fb, X, &triangle, fcl::Transform3<double>::Identity(), request, result) > 0;
+    const bool fcl_hit = fcl::collide(&fb, X, &triangle, fcl::Transform3<double>::Identity(), request, result) > 0;
     ASSERT_EQ(ours, fcl_hit) << k;
     ++total;
     overlaps += ours ? 1 : 0;
@@ -164,7 +164,8 @@ TEST(MeshObjects, BothCheckersAgreeWithPlainFclOnRandomStates) {
     const CheckResult fcl = single.check_plain_fcl(states[i]);
     ASSERT_EQ(r.free(), fcl.free()) << "state " << i << ": " << describe(single, r) << " / " << describe(single, fcl);
     for (std::size_t u = 0; u < batches.size(); ++u) {
-      ASSERT_EQ(verdicts[u][i] == 1, r.free()) << BatchCollisionChecker::name(batches[u].vector_unit()) << " state " << i;
+      ASSERT_EQ(verdicts[u][i] == 1, r.free())
+          << BatchCollisionChecker::name(batches[u].vector_unit()) << " state " << i;
     }
     if (r.verdict == StateVerdict::kStaticObstacle) ++mesh_hits[static_cast<std::size_t>(r.other)];
   }
