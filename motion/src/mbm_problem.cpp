@@ -164,6 +164,65 @@ std::string indexed(std::string list_path, std::size_t index) {
   return list_path;
 }
 
+// before, count and after appended (see indexed()).
+std::string count_range(const char* before, std::size_t count, const char* after) {
+  std::string text = before;
+  text += std::to_string(count);
+  text += after;
+  return text;
+}
+
+// shape_msgs/Mesh: vertices ({x, y, z} maps or [x, y, z] lists) and triangles
+// ({vertex_indices: [a, b, c]}), checked as read (counts before anything is stored).
+lib::Result<std::shared_ptr<const TriangleMesh>> parse_mesh(const YamlDoc& doc, const YAML::Node& node,
+                                                            const std::string& path) {
+  CGRASP_ASSIGN_OR_RETURN(const YAML::Node vertices, doc.child(node, path, "vertices"));
+  CGRASP_ASSIGN_OR_RETURN(const YAML::Node triangles, doc.child(node, path, "triangles"));
+  const std::string vpath = path + ".vertices";
+  const std::string tpath = path + ".triangles";
+  if (!vertices.IsSequence() || vertices.size() == 0 || vertices.size() > kMaxMeshVertices) {
+    return doc.error(vertices, vpath, count_range("expected a list of 1..", kMaxMeshVertices, " points"));
+  }
+  if (!triangles.IsSequence() || triangles.size() == 0 || triangles.size() > kMaxMeshTriangles) {
+    return doc.error(triangles, tpath, count_range("expected a list of 1..", kMaxMeshTriangles, " triangles"));
+  }
+  auto mesh = std::make_shared<TriangleMesh>();
+  mesh->vertices_O.reserve(vertices.size());
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const std::string at = indexed(vpath, i);
+    const YAML::Node v = vertices[i];
+    lib::Vector3 p;
+    if (v.IsSequence()) {
+      CGRASP_ASSIGN_OR_RETURN(const std::vector<double> xyz, doc.numbers(v, at, 3));
+      p = {xyz[0], xyz[1], xyz[2]};
+    } else {
+      int k = 0;
+      for (const char* axis : {"x", "y", "z"}) {
+        CGRASP_ASSIGN_OR_RETURN(const YAML::Node c, doc.child(v, at, axis));
+        CGRASP_ASSIGN_OR_RETURN(p[k++], doc.number(c, YamlDoc::join(at, axis)));
+      }
+    }
+    if (!(p.cwiseAbs().maxCoeff() <= kMaxScenePositionM)) return doc.error(v, at, "beyond 1000 m of the mesh's origin");
+    mesh->vertices_O.push_back(p);
+  }
+  mesh->triangles.reserve(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    const std::string triangle = indexed(tpath, t);
+    const std::string at = triangle + ".vertex_indices";
+    CGRASP_ASSIGN_OR_RETURN(const YAML::Node indices, doc.child(triangles[t], triangle, "vertex_indices"));
+    CGRASP_ASSIGN_OR_RETURN(const std::vector<double> abc, doc.numbers(indices, at, 3));
+    std::array<std::uint32_t, 3> tri{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (!(abc[k] >= 0.0 && abc[k] < static_cast<double>(vertices.size()) && abc[k] == std::floor(abc[k]))) {
+        return doc.error(indices, at, count_range("indices must be integers in [0, ", vertices.size(), ") (the vertices)"));
+      }
+      tri[k] = static_cast<std::uint32_t>(abc[k]);
+    }
+    mesh->triangles.push_back(tri);
+  }
+  return std::shared_ptr<const TriangleMesh>(std::move(mesh));
+}
+
 // "<value> rad is outside [-4 pi, 4 pi]": a joint angle no UR joint (two turns) reaches.
 std::string joint_outside(double value_rad) {
   char text[96];
@@ -223,9 +282,31 @@ lib::Result<MbmScene> read_scene(const YamlDoc& doc, const YAML::Node& root) {
     if (obj.IsMap() && obj["pose"].IsDefined()) {
       CGRASP_ASSIGN_OR_RETURN(X_WO, doc.pose(obj["pose"], path + ".pose"));
     }
-    if (obj.IsMap() && obj["meshes"].IsDefined() && obj["meshes"].size() > 0) {
-      return doc.error(obj["meshes"], path + ".meshes", "meshes are not supported (primitives only)");
+    if (!obj.IsMap()) return doc.error(obj, path, "expected a map");
+    const auto present = [&obj](const char* key) { return obj[key].IsDefined() && !obj[key].IsNull(); };
+    if (!present("primitives") && !present("meshes")) {
+      return doc.error(obj, path, "an object needs primitives (with primitive_poses) or meshes (with mesh_poses)");
     }
+    if (present("meshes")) {
+      CGRASP_ASSIGN_OR_RETURN(const YAML::Node meshes, doc.child(obj, path, "meshes"));
+      CGRASP_ASSIGN_OR_RETURN(const YAML::Node mesh_poses, doc.child(obj, path, "mesh_poses"));
+      if (!meshes.IsSequence() || !mesh_poses.IsSequence() || meshes.size() != mesh_poses.size()) {
+        return doc.error(obj, path, "meshes and mesh_poses must be lists of the same length");
+      }
+      for (std::size_t j = 0; j < meshes.size(); ++j) {
+        const std::string mesh_path = indexed(path + ".meshes", j);
+        ScenePrimitive p;
+        p.object_id = id;
+        p.shape = PrimitiveShape::kMesh;
+        CGRASP_ASSIGN_OR_RETURN(p.mesh, parse_mesh(doc, meshes[j], mesh_path));
+        CGRASP_ASSIGN_OR_RETURN(const lib::Isometry3 X_OP, doc.pose(mesh_poses[j], indexed(path + ".mesh_poses", j)));
+        p.X_WP = X_WO * X_OP;
+        const lib::Status valid = to_collision_object(p).validate();
+        if (!valid.ok()) return doc.error(meshes[j], mesh_path, valid.message());
+        scene.primitives.push_back(std::move(p));
+      }
+    }
+    if (!present("primitives")) continue;
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node prims, doc.child(obj, path, "primitives"));
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node poses, doc.child(obj, path, "primitive_poses"));
     if (!prims.IsSequence() || !poses.IsSequence() || prims.size() != poses.size()) {
@@ -369,6 +450,15 @@ lib::Result<std::vector<MbmProblem>> load_mbm_family(const std::filesystem::path
 namespace {
 
 // Points of a rectangle centred at c spanned by half-extents u and v (vectors), spacing <= s.
+// Steps per edge of a triangle's sample grid: every point of the triangle lies within its
+// longest edge over the steps (at least 1) of a grid point.
+double mesh_triangle_steps(const TriangleMesh& mesh, const std::array<std::uint32_t, 3>& t, double s) {
+  const lib::Vector3& a = mesh.vertices_O[t[0]];
+  const lib::Vector3& b = mesh.vertices_O[t[1]];
+  const lib::Vector3& c = mesh.vertices_O[t[2]];
+  return std::max(1.0, std::ceil(std::max({(b - a).norm(), (c - a).norm(), (c - b).norm()}) / s));
+}
+
 void sample_rectangle(const lib::Vector3& c, const lib::Vector3& u, const lib::Vector3& v, double s,
                       std::vector<Eigen::Vector3f>& out) {
   const int nu = std::max(1, static_cast<int>(std::ceil(2.0 * u.norm() / s)));
@@ -410,6 +500,12 @@ lib::Status sample_primitive_surfaces(const MbmScene& scene, double spacing_m, s
   for (const ScenePrimitive& p : scene.primitives) {
     const double a = p.size_m[0] / s + 2.0, b = p.size_m[1] / s + 2.0, c = p.size_m[2] / s + 2.0;
     switch (p.shape) {
+      case PrimitiveShape::kMesh:
+        for (const auto& t : p.mesh->triangles) {
+          const double n = mesh_triangle_steps(*p.mesh, t, s);
+          needed += 0.5 * (n + 1.0) * (n + 2.0);
+        }
+        break;
       case PrimitiveShape::kBox: needed += 2.0 * (a * b + b * c + c * a); break;
       case PrimitiveShape::kCylinder: needed += (2.0 * b + a + 2.0) * (2.0 * M_PI * b + 7.0); break;
       case PrimitiveShape::kSphere: needed += (M_PI * a + 2.0) * (2.0 * M_PI * a + 2.0); break;
@@ -424,6 +520,20 @@ lib::Status sample_primitive_surfaces(const MbmScene& scene, double spacing_m, s
     const lib::Matrix3 R = p.X_WP.linear();
     const lib::Vector3 o = p.X_WP.translation();
     switch (p.shape) {
+      case PrimitiveShape::kMesh:
+        for (const auto& t : p.mesh->triangles) {
+          const lib::Vector3 a = p.X_WP * p.mesh->vertices_O[t[0]];
+          const lib::Vector3 ab = R * (p.mesh->vertices_O[t[1]] - p.mesh->vertices_O[t[0]]);
+          const lib::Vector3 ac = R * (p.mesh->vertices_O[t[2]] - p.mesh->vertices_O[t[0]]);
+          const auto n = static_cast<int>(mesh_triangle_steps(*p.mesh, t, s));
+          for (int i = 0; i <= n; ++i) {
+            for (int j = 0; i + j <= n; ++j) {
+              points_W.push_back(
+                  (a + ab * (static_cast<double>(i) / n) + ac * (static_cast<double>(j) / n)).cast<float>());
+            }
+          }
+        }
+        break;
       case PrimitiveShape::kBox: {
         const lib::Vector3 h = 0.5 * p.size_m;
         for (int axis = 0; axis < 3; ++axis) {
@@ -473,6 +583,8 @@ lib::Status sample_primitive_surfaces(const MbmScene& scene, double spacing_m, s
 
 CollisionObject to_collision_object(const ScenePrimitive& primitive) {
   switch (primitive.shape) {
+    case PrimitiveShape::kMesh:
+      return CollisionObject::triangle_mesh(primitive.object_id, primitive.X_WP, primitive.mesh);
     case PrimitiveShape::kBox: return CollisionObject::box(primitive.object_id, primitive.X_WP, primitive.size_m);
     case PrimitiveShape::kCylinder:
       return CollisionObject::cylinder(primitive.object_id, primitive.X_WP, primitive.size_m.y(), primitive.size_m.x());

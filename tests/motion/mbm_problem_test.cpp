@@ -247,5 +247,85 @@ TEST(MbmProblem, SurfaceSamplesLieOnAndCoverThePrimitives) {
   }
 }
 
+// A MoveIt collision object with a mesh (shape_msgs/Mesh, as rosbag/yaml writes it): a unit
+// right triangle and a second triangle (vertices as lists), at a mesh pose under an object pose.
+std::string mesh_scene(const std::string& indices, const std::string& poses = "") {
+  return "world:\n  collision_objects:\n    - id: bracket\n"
+         "      pose:\n        position: [1, 0, 0]\n        orientation: [0, 0, 0, 1]\n"
+         "      meshes:\n        - vertices:\n            - {x: 0, y: 0, z: 0}\n            - {x: 0.5, y: 0, z: 0}\n"
+         "            - [0, 0.5, 0]\n            - {x: 0, y: 0, z: 0.5}\n"
+         "          triangles:\n            - vertex_indices: [0, 1, 2]\n            - vertex_indices: " +
+         indices + "\n" +
+         (poses.empty() ? "      mesh_poses:\n        - position: [0, 0, 1]\n          orientation: [0, 0, 0, 1]\n"
+                        : poses);
+}
+
+TEST(MbmProblem, MeshesParseAtTheirPosesAndSampleOnTheirTriangles) {
+  auto scene = parse_mbm_scene(mesh_scene("[0, 1, 3]"), "scene0001.yaml");
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  ASSERT_EQ(scene->primitives.size(), 1u);
+  const ScenePrimitive& p = scene->primitives[0];
+  EXPECT_EQ(p.shape, PrimitiveShape::kMesh);
+  EXPECT_EQ(p.object_id, "bracket");
+  ASSERT_NE(p.mesh, nullptr);
+  EXPECT_EQ(p.mesh->vertices_O.size(), 4u);
+  EXPECT_EQ(p.mesh->triangles[1], (std::array<std::uint32_t, 3>{0, 1, 3}));
+  EXPECT_LT((p.X_WP.translation() - lib::Vector3(1, 0, 1)).norm(), 1e-12);
+  const CollisionObject object = to_collision_object(p);
+  EXPECT_EQ(object.shape, CollisionObject::Shape::kMesh);
+  EXPECT_TRUE(object.validate().ok());
+  // Samples on the two triangles (z = 1 and y = 0 planes through (1, 0, 1)), every point of the
+  // first within the spacing of one.
+  std::vector<Eigen::Vector3f> points;
+  const double spacing = 0.02;
+  ASSERT_TRUE(sample_primitive_surfaces(*scene, spacing, points).ok());
+  ASSERT_GT(points.size(), 100u);
+  for (const auto& pf : points) {
+    const lib::Vector3 q = pf.cast<double>() - lib::Vector3(1, 0, 1);
+    const bool on_first = std::abs(q.z()) < 1e-6 && q.x() >= -1e-6 && q.y() >= -1e-6 && q.x() + q.y() <= 0.5 + 1e-6;
+    const bool on_second = std::abs(q.y()) < 1e-6 && q.x() >= -1e-6 && q.z() >= -1e-6 && q.x() + q.z() <= 0.5 + 1e-6;
+    EXPECT_TRUE(on_first || on_second) << q.transpose();
+  }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 0.5);
+  for (int i = 0; i < 300; ++i) {
+    double x = u(rng), y = u(rng);
+    if (x + y > 0.5) std::tie(x, y) = std::make_pair(0.5 - x, 0.5 - y);
+    const lib::Vector3 q(1 + x, y, 1);
+    double best = 1e9;
+    for (const auto& pf : points) best = std::min(best, (pf.cast<double>() - q).norm());
+    EXPECT_LE(best, spacing + 1e-6) << q.transpose();
+  }
+  // The cap is checked before anything is sampled.
+  std::vector<Eigen::Vector3f> capped;
+  EXPECT_EQ(sample_primitive_surfaces(*scene, 0.001, capped, 1000).code(), lib::ErrorCode::kCapacityExceeded);
+  EXPECT_TRUE(capped.empty());
+}
+
+TEST(MbmProblem, MalformedMeshesNameKeyLineAndCause) {
+  const struct {
+    std::string yaml;
+    const char* expected;
+  } cases[] = {
+      {mesh_scene("[0, 1, 4]"),
+       "scene0001.yaml:15:31: key 'world.collision_objects[0].meshes[0].triangles[1]."
+       "vertex_indices': indices must be integers in [0, 4)"},
+      {mesh_scene("[0, 1.5, 2]"), "indices must be integers"},
+      {mesh_scene("[0, 1]"), "vertex_indices': expected 3 numbers, got 2"},
+      {mesh_scene("[0, 1, 3]", "      mesh_poses: []\n"), "meshes and mesh_poses must be lists of the same length"},
+      {mesh_scene("[0, 1, 3]", " "), "required key is missing"},
+      // Both triangles on one line: nothing but degenerate triangles.
+      {mesh_scene("[0, 0, 1]").replace(mesh_scene("[0, 0, 1]").find("[0, 0.5, 0]"), 11, "[1.0, 0, 0]"),
+       "collision object 'bracket': mesh has only degenerate triangles"},
+      {"world:\n  collision_objects:\n    - id: empty\n", "an object needs primitives"},
+  };
+  for (const auto& c : cases) {
+    auto scene = parse_mbm_scene(c.yaml, "scene0001.yaml");
+    ASSERT_FALSE(scene.ok()) << c.yaml;
+    EXPECT_EQ(scene.status().code(), lib::ErrorCode::kParseError);
+    EXPECT_NE(scene.status().message().find(c.expected), std::string_view::npos) << scene.status().message();
+  }
+}
+
 }  // namespace
 }  // namespace cgrasp::motion

@@ -1,6 +1,6 @@
 // libFuzzer target for the MotionBenchMaker reader: any text is read as a scene and as a
-// request (the readers the file paths also use); an accepted scene's primitives are sampled
-// into surface points as a planning scene samples them. Accepted or refused with a Status,
+// request (the readers the file paths also use); an accepted scene's primitives and meshes are
+// sampled into surface points as a planning scene samples them. Accepted or refused with a Status,
 // never a crash, hang or undefined behaviour; an accepted request's joints are finite.
 #include <Eigen/Core>
 

@@ -1,19 +1,25 @@
 // MotionBenchMaker problems (Chamzas et al., "MotionBenchMaker: A Tool to Generate and
 // Benchmark Motion Planning Datasets", RA-L 2022): a MoveIt planning scene of box, cylinder and
-// sphere primitives (sceneNNNN.yaml) and a MoveIt motion-plan request with a start joint state
+// sphere primitives and triangle meshes (sceneNNNN.yaml) and a MoveIt motion-plan request with a start joint state
 // and a joint-space goal (requestNNNN.yaml), numbered in pairs inside one family folder.
 //
 // Frames: W is the scene's planning frame (the URDF root; MBM's fixed_frame_transforms give
 // world = identity). A collision object's pose X_WO (optional, identity when absent, as in
 // MoveIt's CollisionObject.pose) carries its primitives at X_OP (primitive_poses), so
 // X_WP = X_WO X_OP. Dimensions follow moveit_msgs/SolidPrimitive: box (x, y, z), cylinder
-// (height, radius) along the primitive's z axis, sphere (radius). Units: metres, radians.
+// (height, radius) along the primitive's z axis, sphere (radius). Meshes follow
+// shape_msgs/Mesh at mesh_poses as primitives at primitive_poses:
+//   meshes: [{vertices: [{x: 0, y: 0, z: 0}, ...], triangles: [{vertex_indices: [0, 1, 2]}, ...]}]
+// (a vertex may also be a list [x, y, z]); vertices within kMaxScenePositionM of the mesh's
+// frame, indices in range, counts capped as collision_object.hpp's. An object may have
+// primitives, meshes or both. Units: metres, radians.
 // Loading allocates (init time, not real-time).
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,13 +33,14 @@
 
 namespace cgrasp::motion {
 
-enum class PrimitiveShape { kBox, kCylinder, kSphere };
+enum class PrimitiveShape { kBox, kCylinder, kSphere, kMesh };
 
 struct ScenePrimitive {
   std::string object_id;
   PrimitiveShape shape = PrimitiveShape::kBox;
   lib::Vector3 size_m = lib::Vector3::Zero();  // box: x y z; cylinder: height radius 0; sphere: r 0 0
   lib::Isometry3 X_WP = lib::Isometry3::Identity();
+  std::shared_ptr<const TriangleMesh> mesh;  // kMesh: vertices in P
 };
 
 // The primitive as a collision object of the same shape, pose and name (its object_id).
@@ -92,7 +99,8 @@ inline constexpr double kMaxScenePositionM = 1000.0;
 inline constexpr std::size_t kMaxSurfacePoints = std::size_t{1} << 23;
 
 // Points on the surfaces of the scene's primitives in W, appended to points_W: grids and rings
-// no more than spacing_m apart, so every surface point lies within spacing_m of a sample (for an
+// no more than spacing_m apart (on a mesh, a grid on each triangle of n + 1 points per edge,
+// n = ceil(longest edge / spacing_m)), so every surface point lies within spacing_m of a sample (for an
 // occupancy octree, spacing of half a voxel marks the voxels a surface passes through).
 // kInvalidArgument for a spacing that is not finite and > 0; kCapacityExceeded, before any
 // point is added, when the samples would number more than max_points.
