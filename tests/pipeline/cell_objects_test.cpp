@@ -88,6 +88,24 @@ TEST(CellObjects, BadObjectsAreErrorsNamingTheKey) {
   }
 }
 
+// The map's known-object filter takes primitives only: a mesh among the cell's objects is
+// refused by name when the pick is built (its sensed points would count twice otherwise).
+TEST(CellObjects, AMeshObjectIsRefusedByTheKnownObjectFilter) {
+  auto config = load_sim_cell_config(cell_file());
+  ASSERT_TRUE(config.ok()) << config.status().to_string();
+  auto mesh = std::make_shared<motion::TriangleMesh>();
+  mesh->vertices_O = {{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}};
+  mesh->triangles = {{0, 1, 2}};
+  lib::Isometry3 X_WO = lib::Isometry3::Identity();
+  X_WO.translation() = lib::Vector3(0.3, 0.4, 0.2);
+  config->collision_objects.push_back(motion::CollisionObject::triangle_mesh("bracket", X_WO, mesh));
+  auto cell = SimCell::create(*config, CellInput{});
+  ASSERT_FALSE(cell.ok());
+  EXPECT_EQ(cell.status().code(), lib::ErrorCode::kInvalidArgument);
+  EXPECT_NE(cell.status().message().find("collision object 'bracket' is a mesh"), std::string_view::npos)
+      << cell.status().message();
+}
+
 // The tool pointing straight down over (x, y), the fingers' x along W's x: the fingers box
 // (robot YAML: 0.05 m high, its bottom face 0.01 m beyond the tool point along z_T) has its
 // bottom face at z_T - 0.01 m.
