@@ -112,8 +112,8 @@ TEST(MeshTree, BoxTriangleAgreesWithFcl) {
   EXPECT_LT(overlaps, total - total / 10);
 }
 
-// The scene of the exact checks' tests with the crate and the ball as meshes, and a tilted
-// tessellated bar (1280 triangles) where the arm reaches it.
+// The scene of the exact checks' tests with the crate (12 triangles) and the ball (1280) as
+// meshes, and a second tessellated ball (1280 triangles, turned) where the arm reaches it.
 std::vector<CollisionObject> mesh_scene() {
   std::vector<CollisionObject> objects = test::objects_within_reach();
   for (CollisionObject& o : objects) {
@@ -121,7 +121,7 @@ std::vector<CollisionObject> mesh_scene() {
     if (o.name == "ball") o = CollisionObject::triangle_mesh("ball", o.X_WO, test::ball_mesh(o.radius_m, 3));
   }
   lib::Isometry3 X = pose({-0.35, -0.3, 0.45}, 0.7, {1, 1, 0});
-  objects.push_back(CollisionObject::triangle_mesh("bar", X, test::ball_mesh(0.1, 3)));
+  objects.push_back(CollisionObject::triangle_mesh("globe", X, test::ball_mesh(0.1, 3)));
   return objects;
 }
 
@@ -169,7 +169,7 @@ TEST(MeshObjects, BothCheckersAgreeWithPlainFclOnRandomStates) {
     }
     if (r.verdict == StateVerdict::kStaticObstacle) ++mesh_hits[static_cast<std::size_t>(r.other)];
   }
-  std::printf("object hits (table crate post ball bar): %d %d %d %d %d of %d\n", mesh_hits[0], mesh_hits[1],
+  std::printf("object hits (table crate post ball globe): %d %d %d %d %d of %d\n", mesh_hits[0], mesh_hits[1],
               mesh_hits[2], mesh_hits[3], mesh_hits[4], kRandomStates);
   for (int k : {1, 3, 4}) EXPECT_GT(mesh_hits[static_cast<std::size_t>(k)], kRandomStates / 500) << objects[k].name;
 }

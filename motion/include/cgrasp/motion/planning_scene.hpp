@@ -1,9 +1,9 @@
 // PlanningScene: a robot, its collision model and a world of primitives (boxes, cylinders,
-// spheres in W) turned into an octree through world::WorldModel, with the CollisionChecker
+// spheres and triangle meshes in W) turned into an octree through world::WorldModel, with the CollisionChecker
 // the planner uses. MotionBenchMaker scenes and the planner-comparison scenes are built this
 // way, so they are planned against the same octree path as a camera-built map.
 //
-// The primitives' surfaces are sampled at half the voxel size and inserted as occupied
+// The primitives' surfaces (a mesh's triangles) are sampled at half the voxel size and inserted as occupied
 // voxels (world::WorldModel::insert_occupied); unknown space is free (the scene is fully
 // known). Voxelisation grows each obstacle by up to one voxel, so a state that just clears a
 // primitive may collide here: callers report such starts and goals as invalid problems.
