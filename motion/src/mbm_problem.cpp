@@ -214,7 +214,8 @@ lib::Result<std::shared_ptr<const TriangleMesh>> parse_mesh(const YamlDoc& doc, 
     std::array<std::uint32_t, 3> tri{};
     for (std::size_t k = 0; k < 3; ++k) {
       if (!(abc[k] >= 0.0 && abc[k] < static_cast<double>(vertices.size()) && abc[k] == std::floor(abc[k]))) {
-        return doc.error(indices, at, count_range("indices must be integers in [0, ", vertices.size(), ") (the vertices)"));
+        return doc.error(indices, at,
+                         count_range("indices must be integers in [0, ", vertices.size(), ") (the vertices)"));
       }
       tri[k] = static_cast<std::uint32_t>(abc[k]);
     }
