@@ -24,6 +24,9 @@ motion::CollisionObject grown(motion::CollisionObject object, double pad_m) {
       object.length_m += 2.0 * pad_m;
       break;
     case motion::CollisionObject::Shape::kSphere: object.radius_m += pad_m; break;
+    // The held body is the target's box: an attached body is never a mesh (AttachedBody
+    // refuses one), so there is nothing to grow.
+    case motion::CollisionObject::Shape::kMesh: break;
   }
   return object;
 }
