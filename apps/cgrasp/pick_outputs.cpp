@@ -17,13 +17,14 @@ nlohmann::json joints(const motion::JointVector& q) { return {q[0], q[1], q[2], 
 
 nlohmann::json execution_json(const std::optional<hal::control::ExecutionReport>& e) {
   if (!e) return nullptr;
-  return {{"status", std::string(lib::to_string(e->status.code()))},
-          {"cycles", e->cycles},
-          {"points_streamed", e->points_streamed},
-          {"overruns", e->overruns},
-          {"realtime", e->realtime},
-          {"period_jitter_us", {{"median", e->period_jitter.median_us}, {"p99", e->period_jitter.p99_us},
-                                {"max", e->period_jitter.max_us}}}};
+  return {
+      {"status", std::string(lib::to_string(e->status.code()))},
+      {"cycles", e->cycles},
+      {"points_streamed", e->points_streamed},
+      {"overruns", e->overruns},
+      {"realtime", e->realtime},
+      {"period_jitter_us",
+       {{"median", e->period_jitter.median_us}, {"p99", e->period_jitter.p99_us}, {"max", e->period_jitter.max_us}}}};
 }
 
 // A round tick step (1, 2 or 5 times a power of ten) giving about five ticks over range.

@@ -210,8 +210,10 @@ struct CollisionChecker::Impl {
       const Eigen::Vector3i lo = ((c.array() - h + 0.25 * cell_m) / cell_m).floor().cast<int>();
       const Eigen::Vector3i hi = ((c.array() + h - 0.25 * cell_m) / cell_m).floor().cast<int>();
       for (int x = std::max(lo.x(), grid_origin.x()); x <= std::min(hi.x(), grid_origin.x() + grid_size.x() - 1); ++x) {
-        for (int y = std::max(lo.y(), grid_origin.y()); y <= std::min(hi.y(), grid_origin.y() + grid_size.y() - 1); ++y) {
-          for (int z = std::max(lo.z(), grid_origin.z()); z <= std::min(hi.z(), grid_origin.z() + grid_size.z() - 1); ++z) {
+        for (int y = std::max(lo.y(), grid_origin.y()); y <= std::min(hi.y(), grid_origin.y() + grid_size.y() - 1);
+             ++y) {
+          for (int z = std::max(lo.z(), grid_origin.z()); z <= std::min(hi.z(), grid_origin.z() + grid_size.z() - 1);
+               ++z) {
             grid[cell_index(x - grid_origin.x(), y - grid_origin.y(), z - grid_origin.z())] = &*it;
           }
         }
@@ -222,8 +224,8 @@ struct CollisionChecker::Impl {
     return (std::size_t(z) * grid_size.y() + y) * grid_size.x() + x;
   }
   std::vector<std::shared_ptr<fcl::CollisionGeometry<double>>> body_geometry;  // padded
-  JointVector sweep_radius_m = JointVector::Zero();  // max over bodies of body_sweep_m
-  std::vector<JointVector> body_sweep_m;             // per body, per joint
+  JointVector sweep_radius_m = JointVector::Zero();                            // max over bodies of body_sweep_m
+  std::vector<JointVector> body_sweep_m;                                       // per body, per joint
 
   // Per body and joint j: a bound on the distance of any point of the (padded) body from joint
   // j's axis, in every configuration (0 for joints that do not move it). Joint j turns about
@@ -294,7 +296,8 @@ struct CollisionChecker::Impl {
       } else {
         const lib::Vector3 h = 0.5 * b.size_m.array() + pad;
         for (int k = 0; k < 8; ++k) {
-          points.push_back(b.X_LS * lib::Vector3((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(), (k & 4) ? h.z() : -h.z()));
+          points.push_back(b.X_LS *
+                           lib::Vector3((k & 1) ? h.x() : -h.x(), (k & 2) ? h.y() : -h.y(), (k & 4) ? h.z() : -h.z()));
         }
         // Bounding capsule: the segment through the longest axis, the other two half-sizes'
         // hypotenuse as radius.
@@ -362,10 +365,10 @@ struct CollisionChecker::Impl {
   std::vector<Core> core;
   std::vector<lib::Vector3> core_a_L;  // per body: its core's ends in its link frame
   std::vector<lib::Vector3> core_b_L;
-  std::vector<JointVector> core_rate_m;  // per body, per joint: how fast its core moves (m/rad)
-  std::vector<JointVector> pair_rate_m;  // per self pair: how fast the pair can close (m/rad)
-  std::vector<JointVector> pair_mask;    // per self pair: 1 for the joints that move it, else 0
-  std::vector<int> pair_high;            // per self pair: the body on the higher link
+  std::vector<JointVector> core_rate_m;                  // per body, per joint: how fast its core moves (m/rad)
+  std::vector<JointVector> pair_rate_m;                  // per self pair: how fast the pair can close (m/rad)
+  std::vector<JointVector> pair_mask;                    // per self pair: 1 for the joints that move it, else 0
+  std::vector<int> pair_high;                            // per self pair: the body on the higher link
   std::vector<std::array<JointVector, 8>> piece_rate_m;  // per body, per core piece
   detail::ClearanceGrid clearance;
 
@@ -477,7 +480,8 @@ struct CollisionChecker::Impl {
   CheckResult check(const JointVector& q, const double* extra_m) const noexcept;
 
   // extra_m[i] grows body i beyond the model's padding (margin checks; null: none).
-  void pose_bodies(const JointVector& q, const double* extra_m, std::array<PosedBody, kMaxBodies>& posed) const noexcept {
+  void pose_bodies(const JointVector& q, const double* extra_m,
+                   std::array<PosedBody, kMaxBodies>& posed) const noexcept {
     LinkPoses X_WL;
     robot.link_poses(q, X_WL, robot.X_WB());
     for (std::size_t i = 0; i < model.bodies.size(); ++i) {
@@ -500,11 +504,9 @@ struct CollisionChecker::Impl {
     }
   }
 
-  bool body_hits_aabb(int i, const PosedBody& p, const lib::Vector3& lo,
-                      const lib::Vector3& hi) const noexcept {
-    return model.bodies[i].shape == CollisionBody::Shape::kCapsule
-               ? detail::capsule_aabb_overlap(p.capsule, lo, hi)
-               : detail::obb_aabb_overlap(p.box, lo, hi);
+  bool body_hits_aabb(int i, const PosedBody& p, const lib::Vector3& lo, const lib::Vector3& hi) const noexcept {
+    return model.bodies[i].shape == CollisionBody::Shape::kCapsule ? detail::capsule_aabb_overlap(p.capsule, lo, hi)
+                                                                   : detail::obb_aabb_overlap(p.box, lo, hi);
   }
 
   bool self_pair_collides(int i, int j, const PosedBody& a, const PosedBody& b) const noexcept {
@@ -524,8 +526,7 @@ struct CollisionChecker::Impl {
       return capsule ? mesh_capsule_overlap(o, p.capsule) : mesh_obb_overlap(o, p.box);
     }
     if (o.object.shape == CollisionObject::Shape::kBox) {
-      return capsule ? detail::capsule_obb_overlap(p.capsule, o.obb)
-                     : detail::obb_obb_overlap(p.box, o.obb);
+      return capsule ? detail::capsule_obb_overlap(p.capsule, o.obb) : detail::obb_obb_overlap(p.box, o.obb);
     }
     if (o.object.shape == CollisionObject::Shape::kSphere) {
       return capsule ? detail::capsule_sphere_overlap(p.capsule, o.obb.center, o.object.radius_m)
@@ -566,8 +567,7 @@ struct CollisionChecker::Impl {
       const double child_half = 0.5 * e.half_m;
       for (unsigned c = 0; c < 8; ++c) {
         if (!tree.nodeChildExists(e.node, c)) continue;
-        const lib::Vector3 offset((c & 1) ? child_half : -child_half,
-                                  (c & 2) ? child_half : -child_half,
+        const lib::Vector3 offset((c & 1) ? child_half : -child_half, (c & 2) ? child_half : -child_half,
                                   (c & 4) ? child_half : -child_half);
         stack[top++] = {tree.getNodeChild(e.node, c), e.center + offset, child_half};
       }
@@ -616,19 +616,16 @@ lib::Result<CollisionChecker> CollisionChecker::create(const RobotModel& robot, 
   return create(robot, model, std::move(obstacles));
 }
 
-lib::Result<CollisionChecker> CollisionChecker::create(const RobotModel& robot,
-                                                       const CollisionModel& model,
+lib::Result<CollisionChecker> CollisionChecker::create(const RobotModel& robot, const CollisionModel& model,
                                                        OctreeObstacles world) {
   if (model.bodies.empty() || model.bodies.size() > static_cast<std::size_t>(kMaxBodies)) {
-    return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                           "collision model has %zu bodies, need 1..%d", model.bodies.size(),
-                           kMaxBodies);
+    return lib::make_error(lib::ErrorCode::kInvalidArgument, "collision model has %zu bodies, need 1..%d",
+                           model.bodies.size(), kMaxBodies);
   }
   auto impl = std::make_unique<Impl>(robot, model);
   if (world.octree && !world.occupied_bounds_W.isEmpty()) {
     if (!world.geometry) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument,
-                             "octree given without its fcl::OcTree geometry");
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "octree given without its fcl::OcTree geometry");
     }
     impl->has_octree = true;
     impl->occupied_log_odds = world.octree->getOccupancyThresLog();
@@ -644,8 +641,7 @@ lib::Result<CollisionChecker> CollisionChecker::create(const RobotModel& robot,
     if (b.shape == CollisionBody::Shape::kCapsule) {
       impl->body_geometry.push_back(std::make_shared<fcl::Capsule<double>>(b.radius_m + pad, b.length_m));
     } else {
-      impl->body_geometry.push_back(
-          std::make_shared<fcl::Box<double>>(b.size_m + lib::Vector3::Constant(2.0 * pad)));
+      impl->body_geometry.push_back(std::make_shared<fcl::Box<double>>(b.size_m + lib::Vector3::Constant(2.0 * pad)));
     }
   }
   return CollisionChecker(std::move(impl));
@@ -700,8 +696,7 @@ lib::Status CollisionChecker::add_static_box(const lib::Isometry3& X_WO, const l
   return add_object(CollisionObject::box("box " + std::to_string(impl_->obstacles.size()), X_WO, size_m));
 }
 
-lib::Status CollisionChecker::add_static_cylinder(const lib::Isometry3& X_WO, double radius_m,
-                                                  double length_m) {
+lib::Status CollisionChecker::add_static_cylinder(const lib::Isometry3& X_WO, double radius_m, double length_m) {
   return add_object(
       CollisionObject::cylinder("cylinder " + std::to_string(impl_->obstacles.size()), X_WO, radius_m, length_m));
 }
@@ -711,9 +706,7 @@ const CollisionObject& CollisionChecker::object(std::size_t k) const noexcept {
   return impl_->obstacles[k].object;
 }
 
-std::size_t CollisionChecker::static_obstacle_count() const noexcept {
-  return impl_->obstacles.size();
-}
+std::size_t CollisionChecker::static_obstacle_count() const noexcept { return impl_->obstacles.size(); }
 
 lib::Status CollisionChecker::attach(const AttachedBody& body) {
   Impl& m = *impl_;
@@ -843,8 +836,7 @@ CheckResult CollisionChecker::Impl::check(const JointVector& q, const double* ex
       if (!m.model.bodies[i].check_world) continue;
       const int hit = m.first_object_hit(i, posed[i]);
       if (hit >= 0) r = {StateVerdict::kStaticObstacle, i, hit};
-      if (r.free() && m.has_octree &&
-          aabb_overlap(posed[i].lo, posed[i].hi, m.occupied_lo, m.occupied_hi) &&
+      if (r.free() && m.has_octree && aabb_overlap(posed[i].lo, posed[i].hi, m.occupied_lo, m.occupied_hi) &&
           (extra_m != nullptr || !m.octree_clear_by_bounds(i, posed[i])) && m.octree_collides(i, posed[i])) {
         r = {StateVerdict::kOctree, i, -1};
       }
@@ -969,8 +961,10 @@ double CollisionChecker::free_stretch(const JointVector& q, const JointVector& d
         const lib::Vector3 to = piece_W(p + 1);
         const double dp = std::sqrt(detail::segment_segment_distance_sq(from, to, la, lb)) - radii - kBoundSlack_m;
         const double rp = m.piece_rate_m[hs][static_cast<std::size_t>(p)].cwiseProduct(m.pair_mask[k]).dot(speed);
-        if (dp <= 0.0) pieces = 0.0;
-        else if (rp > 0.0) pieces = std::min(pieces, dp / rp);
+        if (dp <= 0.0)
+          pieces = 0.0;
+        else if (rp > 0.0)
+          pieces = std::min(pieces, dp / rp);
         from = to;
       }
       if (pieces > (d - kBoundSlack_m) / rate) {
@@ -1012,21 +1006,17 @@ CheckResult CollisionChecker::check_plain_fcl(const JointVector& q) const {
         return {StateVerdict::kStaticObstacle, i, static_cast<int>(k)};
       }
     }
-    if (m.has_octree && collide(m.body_geometry[i].get(), X_WS[i], m.world.geometry.get(),
-                                fcl::Transform3<double>::Identity())) {
+    if (m.has_octree &&
+        collide(m.body_geometry[i].get(), X_WS[i], m.world.geometry.get(), fcl::Transform3<double>::Identity())) {
       return {StateVerdict::kOctree, i, -1};
     }
   }
   return {};
 }
 
-bool CollisionChecker::is_valid_plain_fcl(const JointVector& q) const {
-  return check_plain_fcl(q).free();
-}
+bool CollisionChecker::is_valid_plain_fcl(const JointVector& q) const { return check_plain_fcl(q).free(); }
 
-std::uint64_t CollisionChecker::checks() const noexcept {
-  return impl_->checks.load(std::memory_order_relaxed);
-}
+std::uint64_t CollisionChecker::checks() const noexcept { return impl_->checks.load(std::memory_order_relaxed); }
 std::uint64_t CollisionChecker::collisions() const noexcept {
   return impl_->collisions.load(std::memory_order_relaxed);
 }

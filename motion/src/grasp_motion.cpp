@@ -108,7 +108,8 @@ DistanceOutcome goals_at(const RobotModel& robot, const ViewOps& transit, const 
   IkSolutions pre_q;
   const int n_pre = robot.inverse_kinematics(X_BW * X_WT_pre, pre_q, start);
   if (n_pre == 0) {
-    out.why = make_error(ErrorCode::kNoSolution, "grasp: pre-grasp %.3f m back unreachable (no IK solution)", distance_m);
+    out.why =
+        make_error(ErrorCode::kNoSolution, "grasp: pre-grasp %.3f m back unreachable (no IK solution)", distance_m);
     return out;
   }
   const bool lifting = a.lift_height_m > 0.0;
@@ -119,7 +120,8 @@ DistanceOutcome goals_at(const RobotModel& robot, const ViewOps& transit, const 
     const JointVector& p = pre_q[static_cast<std::size_t>(i)];
     if (!transit.valid(p)) continue;
     ++pre_free;
-    const JointVector* g = nearest_on_branch(grasp_q, p, a.max_branch_jump_rad, [](const JointVector&) { return true; });
+    const JointVector* g =
+        nearest_on_branch(grasp_q, p, a.max_branch_jump_rad, [](const JointVector&) { return true; });
     if (g == nullptr) {
       ++no_branch;
       continue;

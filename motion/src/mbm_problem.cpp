@@ -58,8 +58,7 @@ class YamlDoc {
                                            std::size_t expected) const {
     if (!node.IsSequence()) return error(node, path, "expected a list of numbers");
     if (expected != 0 && node.size() != expected) {
-      return error(node, path, "expected " + std::to_string(expected) + " numbers, got " +
-                                   std::to_string(node.size()));
+      return error(node, path, "expected " + std::to_string(expected) + " numbers, got " + std::to_string(node.size()));
     }
     std::vector<double> out;
     for (std::size_t i = 0; i < node.size(); ++i) {
@@ -82,8 +81,7 @@ class YamlDoc {
     for (double v : xyz) {
       if (std::abs(v) > kMaxScenePositionM) return error(p, join(path, "position"), "beyond 1000 m of the origin");
     }
-    CGRASP_ASSIGN_OR_RETURN(const std::vector<double> q,
-                            vector_of(o, join(path, "orientation"), {"x", "y", "z", "w"}));
+    CGRASP_ASSIGN_OR_RETURN(const std::vector<double> q, vector_of(o, join(path, "orientation"), {"x", "y", "z", "w"}));
     // MoveIt writes quaternions with a few digits; accept a norm off by 1e-4, then normalise.
     auto X = lib::pose_from_position_quaternion(lib::Vector3(xyz[0], xyz[1], xyz[2]), q[0], q[1], q[2], q[3], 1e-4);
     if (!X.ok()) return error(o, join(path, "orientation"), X.status().message());
@@ -125,9 +123,8 @@ lib::Result<YAML::Node> parse_yaml(std::string_view text, const std::string& sou
   }
 }
 
-lib::Result<ScenePrimitive> parse_primitive(const YamlDoc& doc, const YAML::Node& prim,
-                                            const std::string& path, const YAML::Node& prim_pose,
-                                            const std::string& pose_path) {
+lib::Result<ScenePrimitive> parse_primitive(const YamlDoc& doc, const YAML::Node& prim, const std::string& path,
+                                            const YAML::Node& prim_pose, const std::string& pose_path) {
   ScenePrimitive out;
   CGRASP_ASSIGN_OR_RETURN(const YAML::Node type_node, doc.child(prim, path, "type"));
   CGRASP_ASSIGN_OR_RETURN(const std::string type, doc.text(type_node, path + ".type"));
@@ -227,7 +224,8 @@ lib::Result<std::shared_ptr<const TriangleMesh>> parse_mesh(const YamlDoc& doc, 
 // "<value> rad is outside [-4 pi, 4 pi]": a joint angle no UR joint (two turns) reaches.
 std::string joint_outside(double value_rad) {
   char text[96];
-  std::snprintf(text, sizeof text, "%g rad is outside [%g, %g]", value_rad, -kMaxJointPositionRad, kMaxJointPositionRad);
+  std::snprintf(text, sizeof text, "%g rad is outside [%g, %g]", value_rad, -kMaxJointPositionRad,
+                kMaxJointPositionRad);
   return text;
 }
 
@@ -255,15 +253,15 @@ lib::Result<MbmScene> read_scene(const YamlDoc& doc, const YAML::Node& root) {
       CGRASP_ASSIGN_OR_RETURN(const YAML::Node transform, doc.child(fixed[i], path, "transform"));
       CGRASP_ASSIGN_OR_RETURN(const YAML::Node translation, doc.child(transform, path + ".transform", "translation"));
       CGRASP_ASSIGN_OR_RETURN(const YAML::Node rotation, doc.child(transform, path + ".transform", "rotation"));
-      CGRASP_ASSIGN_OR_RETURN(const std::vector<double> t, doc.numbers(translation, path + ".transform.translation", 3));
+      CGRASP_ASSIGN_OR_RETURN(const std::vector<double> t,
+                              doc.numbers(translation, path + ".transform.translation", 3));
       CGRASP_ASSIGN_OR_RETURN(const std::vector<double> r, doc.numbers(rotation, path + ".transform.rotation", 4));
       constexpr double kTolerance = 1e-9;
       const bool identity = std::abs(t[0]) < kTolerance && std::abs(t[1]) < kTolerance && std::abs(t[2]) < kTolerance &&
                             std::abs(r[0]) < kTolerance && std::abs(r[1]) < kTolerance && std::abs(r[2]) < kTolerance &&
                             std::abs(std::abs(r[3]) - 1.0) < kTolerance;
       if (!identity) {
-        return doc.error(fixed[i], path,
-                         "not the identity; only scenes in the planning frame are supported");
+        return doc.error(fixed[i], path, "not the identity; only scenes in the planning frame are supported");
       }
     }
   }
@@ -429,8 +427,8 @@ lib::Result<std::vector<MbmProblem>> load_mbm_family(const std::filesystem::path
   if (ec) return make_error(ErrorCode::kIoError, "%s: %s", folder.c_str(), ec.message().c_str());
   if (numbers.empty()) return make_error(ErrorCode::kNotFound, "%s: no sceneNNNN.yaml files", folder.c_str());
   std::sort(numbers.begin(), numbers.end());
-  const std::string family = folder.filename().empty() ? folder.parent_path().filename().string()
-                                                       : folder.filename().string();
+  const std::string family =
+      folder.filename().empty() ? folder.parent_path().filename().string() : folder.filename().string();
   std::vector<MbmProblem> problems;
   problems.reserve(numbers.size());
   for (const std::string& n : numbers) {

@@ -292,8 +292,8 @@ lib::Status set_checked(ob::Planner& planner, const std::string& name, const std
   try {
     took = params.setParam(name, value);
   } catch (const std::exception& e) {  // OMPL's number parsing throws on text it cannot read
-    return make_error(ErrorCode::kInvalidArgument, "planner %s: %s = %s: %s", planner.getName().c_str(),
-                      name.c_str(), value.c_str(), e.what());
+    return make_error(ErrorCode::kInvalidArgument, "planner %s: %s = %s: %s", planner.getName().c_str(), name.c_str(),
+                      value.c_str(), e.what());
   }
   if (!took) {
     return make_error(ErrorCode::kInvalidArgument, "planner %s refused %s = %s", planner.getName().c_str(),
@@ -614,8 +614,9 @@ lib::Status Planner::collect_goals(std::span<const JointVector> goals, ob::GoalS
     if (const char* why = joint_problem(goals[i], impl_->limits, joint)) {
       ++outside;
       if (first_problem.ok()) {
-        first_problem = make_error(std::isfinite(goals[i][joint]) ? ErrorCode::kOutOfRange : ErrorCode::kInvalidArgument,
-                                   "plan: goal %zu joint %d = %g %s", i, joint, goals[i][joint], why);
+        first_problem =
+            make_error(std::isfinite(goals[i][joint]) ? ErrorCode::kOutOfRange : ErrorCode::kInvalidArgument,
+                       "plan: goal %zu joint %d = %g %s", i, joint, goals[i][joint], why);
       }
       continue;
     }
@@ -718,8 +719,8 @@ lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const 
   const std::size_t cap = impl_->config.max_states;
   CountingStateSpace* space = impl_->space.get();
   std::atomic<bool> cap_hit{false};
-  const lib::Deadline deadline =
-      lib::Deadline::after(std::chrono::duration_cast<lib::Nanoseconds>(std::chrono::duration<double>(options.time_limit_s)));
+  const lib::Deadline deadline = lib::Deadline::after(
+      std::chrono::duration_cast<lib::Nanoseconds>(std::chrono::duration<double>(options.time_limit_s)));
   const ob::PlannerTerminationCondition ptc([&] {
     if (space->live() > cap) {
       cap_hit.store(true, std::memory_order_relaxed);

@@ -6,8 +6,8 @@
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/tools/benchmark/Benchmark.h>
 
-#include "cgrasp/motion/planner.hpp"
 #include "cgrasp/motion/margin_validity.hpp"
+#include "cgrasp/motion/planner.hpp"
 #include "cgrasp/motion/planner_registry.hpp"
 
 namespace cgrasp::motion {
@@ -86,7 +86,8 @@ lib::Result<ComparisonScene> make_comparison_scene(const std::string& name, cons
     p.push_back(can("can_low", {0.66, 0.10, 0.085}, 0.14, 0.03));
     p.push_back(can("can_top", {0.66, -0.10, 0.705}, 0.14, 0.03));
     // Goal: tool inside the middle compartment, approaching along +x, fingers vertical.
-    for (const double x : {0.68, 0.66, 0.64, 0.62, 0.60}) goals.push_back(tool_pose({x, 0.0, 0.46}, {1, 0, 0}, {0, 0, 1}));
+    for (const double x : {0.68, 0.66, 0.64, 0.62, 0.60})
+      goals.push_back(tool_pose({x, 0.0, 0.46}, {1, 0, 0}, {0, 0, 1}));
     // Start: above and to the left, tool pointing down.
     for (const double y : {0.45, 0.40, 0.50}) starts.push_back(tool_pose({0.15, y, 0.55}, down, {1, 0, 0}));
   } else if (name == "long") {
@@ -136,7 +137,8 @@ lib::Result<ComparisonScene> comparison_scene_from_mbm(const std::filesystem::pa
 
 double PlannerRuns::solved_percent() const {
   if (solved.empty()) return 0.0;
-  return 100.0 * static_cast<double>(std::count(solved.begin(), solved.end(), true)) / static_cast<double>(solved.size());
+  return 100.0 * static_cast<double>(std::count(solved.begin(), solved.end(), true)) /
+         static_cast<double>(solved.size());
 }
 
 namespace {
@@ -186,11 +188,11 @@ lib::Result<ComparisonResult> run_comparison(const ComparisonScene& scene, const
   result.scene = scene.name;
 
   const auto run_one = [&](bool plain_fcl, bool sweep_steps, bool margins, bool stretches,
-                           const std::vector<std::string>& names,
-                           const std::string& suffix,
+                           const std::vector<std::string>& names, const std::string& suffix,
                            const std::filesystem::path& log) -> lib::Status {
-    StateValidityFn fn = plain_fcl ? StateValidityFn([&checker](const JointVector& q) { return checker.is_valid_plain_fcl(q); })
-                                   : StateValidityFn([&checker](const JointVector& q) { return checker.is_valid(q); });
+    StateValidityFn fn =
+        plain_fcl ? StateValidityFn([&checker](const JointVector& q) { return checker.is_valid_plain_fcl(q); })
+                  : StateValidityFn([&checker](const JointVector& q) { return checker.is_valid(q); });
     PlannerConfig run_pc = pc;
     if (sweep_steps || margins) run_pc.sweep_radius_m = checker.sweep_radius_m();
     if (margins) run_pc.margin = margin_validity(checker, config.max_margin_m);
@@ -216,8 +218,7 @@ lib::Result<ComparisonResult> run_comparison(const ComparisonScene& scene, const
       bench.addPlanner(p);
     }
     ompl::tools::Benchmark::Request request(config.time_limit_s, config.memory_limit_mb,
-                                            static_cast<unsigned>(config.runs), 0.05, false, false,
-                                            config.simplify);
+                                            static_cast<unsigned>(config.runs), 0.05, false, false, config.simplify);
     bench.benchmark(request);
     if (!bench.saveResultsToFile(log.c_str())) {
       return make_error(ErrorCode::kIoError, "%s: could not write the benchmark log", log.c_str());

@@ -55,7 +55,9 @@ struct Entry {
 template <typename P>
 class WithoutProgress final : public P {
  public:
-  explicit WithoutProgress(const ompl::base::SpaceInformationPtr& si) : P(si) { this->plannerProgressProperties_.clear(); }
+  explicit WithoutProgress(const ompl::base::SpaceInformationPtr& si) : P(si) {
+    this->plannerProgressProperties_.clear();
+  }
 };
 
 template <typename P>
@@ -65,25 +67,42 @@ ompl::base::PlannerPtr make(const ompl::base::SpaceInformationPtr& si, bool prog
 }
 
 constexpr std::array kPlanners = {
-    Entry{"BiTRRT", make<og::BiTRRT>},       Entry{"RRTConnect", make<og::RRTConnect>},
-    Entry{"RRT", make<og::RRT>},             Entry{"RRTstar", make<og::RRTstar>},
-    Entry{"TRRT", make<og::TRRT>},           Entry{"LBTRRT", make<og::LBTRRT>},
+    Entry{"BiTRRT", make<og::BiTRRT>},
+    Entry{"RRTConnect", make<og::RRTConnect>},
+    Entry{"RRT", make<og::RRT>},
+    Entry{"RRTstar", make<og::RRTstar>},
+    Entry{"TRRT", make<og::TRRT>},
+    Entry{"LBTRRT", make<og::LBTRRT>},
     Entry{"LazyRRT", make<og::LazyRRT>},
-    Entry{"InformedRRTstar", make<og::InformedRRTstar>}, Entry{"SORRTstar", make<og::SORRTstar>},
-    Entry{"RRTXstatic", make<og::RRTXstatic>}, Entry{"RRTsharp", make<og::RRTsharp>},
-    Entry{"pRRT", make<og::pRRT>},           Entry{"EST", make<og::EST>},
-    Entry{"BiEST", make<og::BiEST>},         Entry{"ProjEST", make<og::ProjEST>},
-    Entry{"KPIECE1", make<og::KPIECE1>},     Entry{"BKPIECE1", make<og::BKPIECE1>},
-    Entry{"LBKPIECE1", make<og::LBKPIECE1>}, Entry{"SBL", make<og::SBL>},
-    Entry{"pSBL", make<og::pSBL>},           Entry{"STRIDE", make<og::STRIDE>},
-    Entry{"PDST", make<og::PDST>},           Entry{"PRM", make<og::PRM>},
-    Entry{"PRMstar", make<og::PRMstar>},     Entry{"LazyPRM", make<og::LazyPRM>},
-    Entry{"LazyPRMstar", make<og::LazyPRMstar>}, Entry{"SPARS", make<og::SPARS>},
-    Entry{"SPARStwo", make<og::SPARStwo>},   Entry{"FMT", make<og::FMT>},
-    Entry{"BFMT", make<og::BFMT>},           Entry{"BITstar", make<og::BITstar>},
-    Entry{"ABITstar", make<og::ABITstar>},   
-    Entry{"SST", make<og::SST>},             Entry{"RLRT", make<og::RLRT>},
-    Entry{"BiRLRT", make<og::BiRLRT>},       Entry{"CForest", make<og::CForest>},
+    Entry{"InformedRRTstar", make<og::InformedRRTstar>},
+    Entry{"SORRTstar", make<og::SORRTstar>},
+    Entry{"RRTXstatic", make<og::RRTXstatic>},
+    Entry{"RRTsharp", make<og::RRTsharp>},
+    Entry{"pRRT", make<og::pRRT>},
+    Entry{"EST", make<og::EST>},
+    Entry{"BiEST", make<og::BiEST>},
+    Entry{"ProjEST", make<og::ProjEST>},
+    Entry{"KPIECE1", make<og::KPIECE1>},
+    Entry{"BKPIECE1", make<og::BKPIECE1>},
+    Entry{"LBKPIECE1", make<og::LBKPIECE1>},
+    Entry{"SBL", make<og::SBL>},
+    Entry{"pSBL", make<og::pSBL>},
+    Entry{"STRIDE", make<og::STRIDE>},
+    Entry{"PDST", make<og::PDST>},
+    Entry{"PRM", make<og::PRM>},
+    Entry{"PRMstar", make<og::PRMstar>},
+    Entry{"LazyPRM", make<og::LazyPRM>},
+    Entry{"LazyPRMstar", make<og::LazyPRMstar>},
+    Entry{"SPARS", make<og::SPARS>},
+    Entry{"SPARStwo", make<og::SPARStwo>},
+    Entry{"FMT", make<og::FMT>},
+    Entry{"BFMT", make<og::BFMT>},
+    Entry{"BITstar", make<og::BITstar>},
+    Entry{"ABITstar", make<og::ABITstar>},
+    Entry{"SST", make<og::SST>},
+    Entry{"RLRT", make<og::RLRT>},
+    Entry{"BiRLRT", make<og::BiRLRT>},
+    Entry{"CForest", make<og::CForest>},
 };
 
 constexpr std::array<std::string_view, kPlanners.size()> kNames = [] {
@@ -94,9 +113,9 @@ constexpr std::array<std::string_view, kPlanners.size()> kNames = [] {
 
 // moveit_planners_ompl's planner list (SBL ... SPARStwo), by OMPL class name.
 constexpr std::array<std::string_view, 23> kMoveItNames = {
-    "SBL",  "EST",   "LBKPIECE1", "BKPIECE1", "KPIECE1", "RRT",   "RRTConnect", "RRTstar",
-    "TRRT", "PRM",   "PRMstar",   "FMT",      "BFMT",    "PDST",  "STRIDE",     "BiTRRT",
-    "LBTRRT", "BiEST", "ProjEST", "LazyPRM",  "LazyPRMstar", "SPARS", "SPARStwo"};
+    "SBL",    "EST",   "LBKPIECE1", "BKPIECE1", "KPIECE1",     "RRT",   "RRTConnect", "RRTstar",
+    "TRRT",   "PRM",   "PRMstar",   "FMT",      "BFMT",        "PDST",  "STRIDE",     "BiTRRT",
+    "LBTRRT", "BiEST", "ProjEST",   "LazyPRM",  "LazyPRMstar", "SPARS", "SPARStwo"};
 
 }  // namespace
 

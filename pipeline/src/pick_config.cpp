@@ -25,7 +25,8 @@ lib::Status validate(const PickConfig& c) noexcept {
                             b.execute,  b.close,     b.lift,  b.release};
   for (double budget : budgets) {
     if (!(budget > 0.0) || !std::isfinite(budget)) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument, "pick: every stage budget must be > 0 ms (got %g)", budget);
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "pick: every stage budget must be > 0 ms (got %g)",
+                             budget);
     }
   }
   if (c.pregrasp_distances_m.empty()) {
@@ -36,8 +37,8 @@ lib::Status validate(const PickConfig& c) noexcept {
       return lib::make_error(lib::ErrorCode::kInvalidArgument, "pick: pre-grasp distance %g m must be > 0", d);
     }
   }
-  if (!(c.lift_height_m >= 0.0) || !(c.target_margin_m >= 0.0) ||
-      !(c.grasp_crop_margin_m >= 0.0) || !std::isfinite(c.grasp_crop_margin_m)) {
+  if (!(c.lift_height_m >= 0.0) || !(c.target_margin_m >= 0.0) || !(c.grasp_crop_margin_m >= 0.0) ||
+      !std::isfinite(c.grasp_crop_margin_m)) {
     return lib::Status(lib::ErrorCode::kInvalidArgument, "pick: distances must be >= 0");
   }
   if (!(c.close_force_n > 0.0)) return lib::Status(lib::ErrorCode::kInvalidArgument, "pick: close_force_n must be > 0");

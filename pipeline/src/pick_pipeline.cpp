@@ -83,10 +83,11 @@ lib::Result<std::unique_ptr<PickPipeline>> PickPipeline::create(const PickConfig
   CGRASP_RETURN_IF_ERROR(validate(config));
   CGRASP_RETURN_IF_ERROR(check_stages(stages));
   if (parts.camera == nullptr || parts.frame == nullptr || parts.world == nullptr || parts.grasp == nullptr ||
-      parts.robot == nullptr || parts.collision_model == nullptr || parts.arm == nullptr ||
-      parts.executor == nullptr || parts.gripper == nullptr || !parts.step_gripper) {
-    return Status(ErrorCode::kInvalidArgument, "pick: every part (camera, frame, world, grasp, robot, collision "
-                                               "model, arm, executor, gripper, step_gripper) must be given");
+      parts.robot == nullptr || parts.collision_model == nullptr || parts.arm == nullptr || parts.executor == nullptr ||
+      parts.gripper == nullptr || !parts.step_gripper) {
+    return Status(ErrorCode::kInvalidArgument,
+                  "pick: every part (camera, frame, world, grasp, robot, collision "
+                  "model, arm, executor, gripper, step_gripper) must be given");
   }
   // One source of joint limits: the guard that checks the streamed targets holds the limits
   // the trajectories are parameterised within.
@@ -139,7 +140,9 @@ lib::Result<std::unique_ptr<PickPipeline>> PickPipeline::create(const PickConfig
   }
   auto planner = motion::Planner::create(
       impl->parts.robot->limits(),
-      [&planning](const motion::JointVector& q) { return planning.checker.has_value() && planning.checker->is_valid(q); },
+      [&planning](const motion::JointVector& q) {
+        return planning.checker.has_value() && planning.checker->is_valid(q);
+      },
       planner_config);
   if (!planner.ok()) return planner.status();
   planning.planner = std::move(planner).value();

@@ -16,11 +16,8 @@ std::string_view to_string(StageOutcome outcome) noexcept {
   return "unknown";
 }
 
-StageRunner::StageRunner(OverrunPolicy policy, ProgressCallback on_stage_done,
-                         AllocationCounter allocation_counter)
-    : policy_(policy),
-      on_stage_done_(std::move(on_stage_done)),
-      allocation_counter_(std::move(allocation_counter)) {}
+StageRunner::StageRunner(OverrunPolicy policy, ProgressCallback on_stage_done, AllocationCounter allocation_counter)
+    : policy_(policy), on_stage_done_(std::move(on_stage_done)), allocation_counter_(std::move(allocation_counter)) {}
 
 lib::Status StageRunner::run(std::string_view name, double budget_ms, const Stage& stage) {
   StageRecord record;
@@ -32,8 +29,8 @@ lib::Status StageRunner::run(std::string_view name, double budget_ms, const Stag
     if (on_stage_done_) on_stage_done_(records_.back());
     return record.status;
   }
-  const auto budget_ns = std::chrono::duration_cast<lib::Nanoseconds>(
-      std::chrono::duration<double, std::milli>(budget_ms));
+  const auto budget_ns =
+      std::chrono::duration_cast<lib::Nanoseconds>(std::chrono::duration<double, std::milli>(budget_ms));
   const std::uint64_t allocations_before = allocation_counter_ ? allocation_counter_() : 0;
   const double process_before = lib::process_cpu_ms();
   const double thread_before = lib::thread_cpu_ms();

@@ -105,7 +105,8 @@ TEST_F(Ur5PlannerTest, MarginCheckedPathIsFreeUnderPlainFcl) {
   PlannerConfig config;
   config.sweep_radius_m = checker.sweep_radius_m();
   config.margin = margin_validity(checker);
-  auto planner = Planner::create(ur5->robot.limits(), [&](const JointVector& q) { return checker.is_valid(q); }, config);
+  auto planner = Planner::create(
+      ur5->robot.limits(), [&](const JointVector& q) { return checker.is_valid(q); }, config);
   ASSERT_TRUE(planner.ok());
   auto r = (*planner)->plan(start, goal, {.time_limit_s = 5.0});
   ASSERT_TRUE(r.ok()) << r.status().to_string();
@@ -114,7 +115,8 @@ TEST_F(Ur5PlannerTest, MarginCheckedPathIsFreeUnderPlainFcl) {
     const JointVector& a = r->path[i - 1];
     const JointVector& b = r->path[i];
     const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.002)));
-    for (int k = 0; k <= n; ++k) ASSERT_TRUE(checker.is_valid_plain_fcl(a + (b - a) * (double(k) / n))) << i << " " << k;
+    for (int k = 0; k <= n; ++k)
+      ASSERT_TRUE(checker.is_valid_plain_fcl(a + (b - a) * (double(k) / n))) << i << " " << k;
   }
 }
 
@@ -142,7 +144,8 @@ TEST_F(Ur5PlannerTest, BadInputIsATypedErrorNotACrash) {
   JointVector outside = free_start;
   outside[2] = 4.0;  // elbow limit is +-pi
   EXPECT_EQ((*planner)->plan(free_start, outside).status().code(), lib::ErrorCode::kOutOfRange);
-  EXPECT_EQ((*planner)->plan(free_start, start, {.time_limit_s = 0.0}).status().code(), lib::ErrorCode::kInvalidArgument);
+  EXPECT_EQ((*planner)->plan(free_start, start, {.time_limit_s = 0.0}).status().code(),
+            lib::ErrorCode::kInvalidArgument);
 
   lib::Isometry3 far = X_WT0;
   far.translation() = lib::Vector3(3.0, 0.0, 0.5);  // beyond the UR5's 0.85 m reach
@@ -152,7 +155,8 @@ TEST_F(Ur5PlannerTest, BadInputIsATypedErrorNotACrash) {
 
   lib::Isometry3 nan_pose = X_WT0;
   nan_pose.translation().x() = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(plan_to_grasp(**planner, ur5->robot, free_start, nan_pose).status().code(), lib::ErrorCode::kInvalidArgument);
+  EXPECT_EQ(plan_to_grasp(**planner, ur5->robot, free_start, nan_pose).status().code(),
+            lib::ErrorCode::kInvalidArgument);
 
   // The grasp inside the box: every pre-grasp solution of a pose 5 cm into it collides.
   auto blocked = plan_to_grasp(**planner, ur5->robot, free_start, X_WT0, {.pre_grasp_distances_m = {0.05}});
@@ -191,8 +195,8 @@ std::optional<TwoViewCell> two_view_cell(const Ur5& ur5) {
   if (!transit.ok() || !approach.ok()) return std::nullopt;
   TwoViewCell cell{std::move(transit).value(), std::move(approach).value()};
   // Tool z (the approach) pointing down, the tool point 2 cm below the object's top.
-  cell.X_WT = Eigen::Translation3d(object_centre + lib::Vector3(0, 0, 0.02)) *
-              Eigen::AngleAxisd(M_PI, lib::Vector3::UnitX());
+  cell.X_WT =
+      Eigen::Translation3d(object_centre + lib::Vector3(0, 0, 0.02)) * Eigen::AngleAxisd(M_PI, lib::Vector3::UnitX());
   cell.start << 0.0, -1.8, 1.4, -1.57, -1.57, 0.0;
   return cell;
 }
@@ -219,7 +223,8 @@ TEST_F(TwoViewCellTest, TwoViewsReachAGraspAroundTheObjectThatOneViewRefuses) {
   config.free_stretch = [&transit](const JointVector& q, const JointVector& d, double cap, double floor) {
     return transit.free_stretch(q, d, cap, floor);
   };
-  auto planner = Planner::create(ur5->robot.limits(), [&](const JointVector& q) { return transit.is_valid(q); }, config);
+  auto planner = Planner::create(
+      ur5->robot.limits(), [&](const JointVector& q) { return transit.is_valid(q); }, config);
   ASSERT_TRUE(planner.ok());
   const GraspApproach request{.pre_grasp_distances_m = {0.10}, .lift_height_m = 0.08};
 

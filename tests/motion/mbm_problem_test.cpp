@@ -45,9 +45,9 @@ TEST(MbmProblem, TablePickFamilyParses) {
   ASSERT_NE(table, nullptr);
   EXPECT_EQ(table->shape, PrimitiveShape::kBox);
   EXPECT_DOUBLE_EQ(table->size_m[0], 1.2);
-  const lib::Isometry3 X_WO = *lib::pose_from_position_quaternion(
-      {-0.08882545052091238, -0.0838528117056479, 0.08705641176758652}, 0, 0, 0.9972514405491772,
-      0.07409159414259424, 1e-4);
+  const lib::Isometry3 X_WO =
+      *lib::pose_from_position_quaternion({-0.08882545052091238, -0.0838528117056479, 0.08705641176758652}, 0, 0,
+                                          0.9972514405491772, 0.07409159414259424, 1e-4);
   const lib::Vector3 expected = X_WO * lib::Vector3(1.05, 0, 0.7);
   EXPECT_LT((table->X_WP.translation() - expected).norm(), 1e-12);
   // The table lies on the far side of the robot's mount, below the 0.9144 m base.
@@ -70,25 +70,26 @@ TEST(MbmProblem, BookshelfFamilyParsesWithoutObjectPoses) {
 }
 
 TEST(MbmProblem, MalformedFilesNameFileKeyAndLine) {
-  const auto scene = [](const std::string& body) {
-    return "world:\n  collision_objects:\n    - id: a\n" + body;
-  };
-  auto unknown = load_mbm_scene(write_temp("unknown.yaml", scene(
-      "      primitives:\n        - type: cone\n          dimensions: [1, 2]\n"
-      "      primitive_poses:\n        - position: [0, 0, 0]\n          orientation: [0, 0, 0, 1]\n")));
+  const auto scene = [](const std::string& body) { return "world:\n  collision_objects:\n    - id: a\n" + body; };
+  auto unknown = load_mbm_scene(write_temp(
+      "unknown.yaml",
+      scene("      primitives:\n        - type: cone\n          dimensions: [1, 2]\n"
+            "      primitive_poses:\n        - position: [0, 0, 0]\n          orientation: [0, 0, 0, 1]\n")));
   ASSERT_EQ(unknown.status().code(), lib::ErrorCode::kParseError);
   EXPECT_NE(unknown.status().message().find("unknown.yaml:5:"), std::string_view::npos) << unknown.status().message();
   EXPECT_NE(unknown.status().message().find("primitives[0].type"), std::string_view::npos);
 
-  auto bad_number = load_mbm_scene(write_temp("bad_number.yaml", scene(
-      "      primitives:\n        - type: box\n          dimensions: [1, wide, 2]\n"
-      "      primitive_poses:\n        - position: [0, 0, 0]\n          orientation: [0, 0, 0, 1]\n")));
+  auto bad_number = load_mbm_scene(write_temp(
+      "bad_number.yaml",
+      scene("      primitives:\n        - type: box\n          dimensions: [1, wide, 2]\n"
+            "      primitive_poses:\n        - position: [0, 0, 0]\n          orientation: [0, 0, 0, 1]\n")));
   ASSERT_EQ(bad_number.status().code(), lib::ErrorCode::kParseError);
   EXPECT_NE(bad_number.status().message().find("dimensions[1]"), std::string_view::npos);
 
-  auto bad_quat = load_mbm_scene(write_temp("bad_quat.yaml", scene(
-      "      primitives:\n        - type: box\n          dimensions: [1, 1, 2]\n"
-      "      primitive_poses:\n        - position: [0, 0, 0]\n          orientation: [0, 0, 0, 2]\n")));
+  auto bad_quat = load_mbm_scene(write_temp(
+      "bad_quat.yaml",
+      scene("      primitives:\n        - type: box\n          dimensions: [1, 1, 2]\n"
+            "      primitive_poses:\n        - position: [0, 0, 0]\n          orientation: [0, 0, 0, 2]\n")));
   EXPECT_EQ(bad_quat.status().code(), lib::ErrorCode::kParseError);
 
   auto missing = load_mbm_scene(write_temp("missing.yaml", scene("      primitives: []\n")));
@@ -99,7 +100,8 @@ TEST(MbmProblem, MalformedFilesNameFileKeyAndLine) {
   EXPECT_EQ(broken.status().code(), lib::ErrorCode::kParseError);
   EXPECT_EQ(load_mbm_scene("/nonexistent/scene0001.yaml").status().code(), lib::ErrorCode::kNotFound);
 
-  auto no_joint = load_mbm_request(write_temp("request.yaml",
+  auto no_joint = load_mbm_request(write_temp(
+      "request.yaml",
       "start_state:\n  joint_state:\n    name: [shoulder_pan_joint]\n    position: [0]\n"
       "goal_constraints:\n  - joint_constraints:\n      - joint_name: shoulder_pan_joint\n        position: 1\n"));
   ASSERT_EQ(no_joint.status().code(), lib::ErrorCode::kInvalidArgument);
@@ -113,16 +115,19 @@ const char* kOneBox =
     "      primitive_poses:\n        - position: [0, 0, 0]\n          orientation: [0, 0, 0, 1]\n";
 
 TEST(MbmProblem, FixedFrameTransformThatIsNotIdentityIsRefusedNotIgnored) {
-  const std::string frames = "fixed_frame_transforms:\n  - transform:\n      rotation: [0, 0, 0, 1]\n"
-                             "      translation: [0, 0, 0]\n    child_frame_id: world\n";
+  const std::string frames =
+      "fixed_frame_transforms:\n  - transform:\n      rotation: [0, 0, 0, 1]\n"
+      "      translation: [0, 0, 0]\n    child_frame_id: world\n";
   auto identity = load_mbm_scene(write_temp("identity_frame.yaml", frames + kOneBox));
   ASSERT_TRUE(identity.ok()) << identity.status().to_string();  // as every MotionBenchMaker scene writes it
   EXPECT_EQ(identity->primitives.size(), 1u);
-  const std::string moved = "fixed_frame_transforms:\n  - transform:\n      rotation: [0, 0, 0, 1]\n"
-                            "      translation: [0.5, 0, 0]\n    child_frame_id: world\n";
+  const std::string moved =
+      "fixed_frame_transforms:\n  - transform:\n      rotation: [0, 0, 0, 1]\n"
+      "      translation: [0.5, 0, 0]\n    child_frame_id: world\n";
   auto refused = load_mbm_scene(write_temp("moved_frame.yaml", moved + kOneBox));
   ASSERT_EQ(refused.status().code(), lib::ErrorCode::kParseError);
-  EXPECT_NE(refused.status().message().find("moved_frame.yaml:2:"), std::string_view::npos) << refused.status().message();
+  EXPECT_NE(refused.status().message().find("moved_frame.yaml:2:"), std::string_view::npos)
+      << refused.status().message();
   EXPECT_NE(refused.status().message().find("fixed_frame_transforms[0]': not the identity"), std::string_view::npos)
       << refused.status().message();
 }
@@ -131,7 +136,8 @@ TEST(MbmProblem, DuplicateKeyInASceneNamesBothLines) {
   auto r = load_mbm_scene(write_temp("duplicate.yaml", std::string(kOneBox) + "world: {}\n"));
   ASSERT_EQ(r.status().code(), lib::ErrorCode::kParseError);
   EXPECT_NE(r.status().message().find("duplicate.yaml:10:1: key 'world': given twice (lines 1 and 10)"),
-            std::string_view::npos) << r.status().message();
+            std::string_view::npos)
+      << r.status().message();
 }
 
 // A case of fuzz_mbm: a key looked up in a node of another kind (world: a scalar) is a parse
@@ -142,7 +148,8 @@ TEST(MbmProblem, FuzzWorldThatIsAScalarIsAParseError) {
   EXPECT_EQ(r.status().message(), "scene0001.yaml:1:8: key 'world': expected a map");
   auto objects = parse_mbm_scene("world:\n  collision_objects:\n    - 7\n", "scene0002.yaml");
   ASSERT_EQ(objects.status().code(), lib::ErrorCode::kParseError);
-  EXPECT_NE(objects.status().message().find("scene0002.yaml:3:7: key 'world.collision_objects[0]'"), std::string_view::npos)
+  EXPECT_NE(objects.status().message().find("scene0002.yaml:3:7: key 'world.collision_objects[0]'"),
+            std::string_view::npos)
       << objects.status().message();
 }
 
@@ -152,14 +159,17 @@ TEST(MbmProblem, HugePrimitiveIsRefusedAndSamplingIsCapped) {
   auto huge = parse_mbm_scene(
       "world:\n  collision_objects:\n    - id: a\n      primitives:\n        - type: box\n"
       "          dimensions: [1e300, 1, 1]\n      primitive_poses:\n"
-      "        - position: [0, 0, 0]\n          orientation: [0, 0, 0, 1]\n", "scene0001.yaml");
+      "        - position: [0, 0, 0]\n          orientation: [0, 0, 0, 1]\n",
+      "scene0001.yaml");
   ASSERT_EQ(huge.status().code(), lib::ErrorCode::kParseError);
   EXPECT_EQ(huge.status().message(),
-            "scene0001.yaml:6:23: key 'world.collision_objects[0].primitives[0].dimensions': dimensions must lie in (0, 100] m");
+            "scene0001.yaml:6:23: key 'world.collision_objects[0].primitives[0].dimensions': dimensions must lie in "
+            "(0, 100] m");
   auto far = parse_mbm_scene(
       "world:\n  collision_objects:\n    - id: a\n      primitives:\n        - type: sphere\n"
       "          dimensions: [1]\n      primitive_poses:\n"
-      "        - position: [1e9, 0, 0]\n          orientation: [0, 0, 0, 1]\n", "scene0001.yaml");
+      "        - position: [1e9, 0, 0]\n          orientation: [0, 0, 0, 1]\n",
+      "scene0001.yaml");
   ASSERT_EQ(far.status().code(), lib::ErrorCode::kParseError);
   EXPECT_NE(far.status().message().find("position': beyond 1000 m of the origin"), std::string_view::npos)
       << far.status().message();
@@ -181,16 +191,21 @@ TEST(MbmProblem, HugePrimitiveIsRefusedAndSamplingIsCapped) {
 // A case of tests/apps/hostile_inputs.py: a request's joint of 1e300 rad is refused where it is
 // read, naming its key.
 TEST(MbmProblem, RequestJointOf1e300IsRefusedWhereItIsRead) {
-  const std::string goal = "goal_constraints:\n  - joint_constraints:\n      - joint_name: shoulder_pan_joint\n        position: ";
-  auto start = parse_mbm_request("start_state:\n  joint_state:\n    name: [shoulder_pan_joint]\n    position: [1e300]\n" +
-                                     goal + "0\n", "request0001.yaml");
+  const std::string goal =
+      "goal_constraints:\n  - joint_constraints:\n      - joint_name: shoulder_pan_joint\n        position: ";
+  auto start = parse_mbm_request(
+      "start_state:\n  joint_state:\n    name: [shoulder_pan_joint]\n    position: [1e300]\n" + goal + "0\n",
+      "request0001.yaml");
   ASSERT_EQ(start.status().code(), lib::ErrorCode::kParseError);
-  EXPECT_EQ(start.status().message(),
-            "request0001.yaml:4:16: key 'start_state.joint_state.position[0]': 1e+300 rad is outside [-12.5664, 12.5664]");
-  auto goal_far = parse_mbm_request("start_state:\n  joint_state:\n    name: [shoulder_pan_joint]\n    position: [0]\n" +
-                                        goal + "-20\n", "request0001.yaml");
+  EXPECT_EQ(
+      start.status().message(),
+      "request0001.yaml:4:16: key 'start_state.joint_state.position[0]': 1e+300 rad is outside [-12.5664, 12.5664]");
+  auto goal_far = parse_mbm_request(
+      "start_state:\n  joint_state:\n    name: [shoulder_pan_joint]\n    position: [0]\n" + goal + "-20\n",
+      "request0001.yaml");
   ASSERT_EQ(goal_far.status().code(), lib::ErrorCode::kParseError);
-  EXPECT_NE(goal_far.status().message().find("joint_constraints[0].position': -20 rad is outside"), std::string_view::npos)
+  EXPECT_NE(goal_far.status().message().find("joint_constraints[0].position': -20 rad is outside"),
+            std::string_view::npos)
       << goal_far.status().message();
 }
 

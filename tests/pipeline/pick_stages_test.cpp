@@ -66,9 +66,7 @@ struct CloseStageFixture {
     parts.gripper = &gripper;
     parts.step_gripper = [this](std::uint32_t dt_us) { return gripper.process(dt_us); };
   }
-  lib::Status run_close(lib::Nanoseconds budget) {
-    return make_close_stage()->run(context, lib::Budget(budget));
-  }
+  lib::Status run_close(lib::Nanoseconds budget) { return make_close_stage()->run(context, lib::Budget(budget)); }
 };
 
 TEST(PickStages, CloseStageSucceedsWhenTheGripperHoldsTheObject) {
@@ -103,8 +101,8 @@ TEST(PickStages, DefaultListIsTheEightStagesWithTheConfiguredBudgets) {
   PickConfig config;
   config.budgets_ms.plan = 123.0;
   const std::vector<PickStageSlot> stages = default_pick_stages(config);
-  const std::vector<std::string> expected = {"perceive", "integrate", "grasp", "plan",
-                                             "parameterise", "execute", "close", "lift"};
+  const std::vector<std::string> expected = {"perceive",     "integrate", "grasp", "plan",
+                                             "parameterise", "execute",   "close", "lift"};
   ASSERT_EQ(stages.size(), expected.size());
   for (std::size_t i = 0; i < stages.size(); ++i) {
     EXPECT_EQ(stages[i].stage->name(), expected[i]);
@@ -175,8 +173,8 @@ TEST(PickStages, ReplacedPerceiveAndAnInsertedStageRunInOrder) {
   EXPECT_EQ(candidates_seen, report.grasps_ranked);
   std::vector<std::string> names;
   for (const StageRecord& r : report.stages) names.push_back(r.name);
-  const std::vector<std::string> expected = {"perceive", "integrate", "grasp", "check_candidates", "plan",
-                                             "parameterise"};
+  const std::vector<std::string> expected = {"perceive",         "integrate", "grasp",
+                                             "check_candidates", "plan",      "parameterise"};
   EXPECT_EQ(names, expected);
   EXPECT_FALSE(report.approach.empty());
 }

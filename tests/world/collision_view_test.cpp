@@ -38,9 +38,9 @@ TEST(CollisionView, FreePolicyWrapsTheLiveTree) {
   EXPECT_LT(view.occupied_bounds_W.max().x(), 0.96);
   EXPECT_LT(view.occupied_bounds_W.sizes().maxCoeff(), 2.0);
 
-  EXPECT_TRUE(collides(view, {0.05, 0.0, 0.6}, 0.02));    // sphere's visible surface
-  EXPECT_FALSE(collides(view, {-0.3, 0.0, 0.6}, 0.05));   // free space in front
-  EXPECT_FALSE(collides(view, {0.6, 0.0, 0.6}, 0.05));    // shadow: unknown counts as free here
+  EXPECT_TRUE(collides(view, {0.05, 0.0, 0.6}, 0.02));   // sphere's visible surface
+  EXPECT_FALSE(collides(view, {-0.3, 0.0, 0.6}, 0.05));  // free space in front
+  EXPECT_FALSE(collides(view, {0.6, 0.0, 0.6}, 0.05));   // shadow: unknown counts as free here
   // Cached: the same view until the map changes.
   EXPECT_EQ(model->collision_view().geometry.get(), view.geometry.get());
 }
@@ -50,12 +50,12 @@ TEST(CollisionView, UnknownInsideTheWorkspaceCollidesByDefault) {
   const OctreeCollisionView view = model->collision_view();
   EXPECT_TRUE(view.unknown_is_occupied);
   EXPECT_NE(view.octree.get(), &model->octree());
-  EXPECT_TRUE(collides(view, {0.05, 0.0, 0.6}, 0.02));    // occupied
-  EXPECT_TRUE(collides(view, {0.6, 0.0, 0.6}, 0.03));     // shadow behind the sphere: unknown
-  EXPECT_TRUE(collides(view, {-0.95, 0.0, 0.6}, 0.02));   // behind the camera, never seen
-  EXPECT_FALSE(collides(view, {-0.3, 0.0, 0.6}, 0.05));   // observed free
-  EXPECT_FALSE(collides(view, {0.5, 0.45, 0.6}, 0.03));   // observed free beside the sphere
-  EXPECT_FALSE(collides(view, {1.5, 0.0, 0.6}, 0.1));     // unknown outside the workspace
+  EXPECT_TRUE(collides(view, {0.05, 0.0, 0.6}, 0.02));   // occupied
+  EXPECT_TRUE(collides(view, {0.6, 0.0, 0.6}, 0.03));    // shadow behind the sphere: unknown
+  EXPECT_TRUE(collides(view, {-0.95, 0.0, 0.6}, 0.02));  // behind the camera, never seen
+  EXPECT_FALSE(collides(view, {-0.3, 0.0, 0.6}, 0.05));  // observed free
+  EXPECT_FALSE(collides(view, {0.5, 0.45, 0.6}, 0.03));  // observed free beside the sphere
+  EXPECT_FALSE(collides(view, {1.5, 0.0, 0.6}, 0.1));    // unknown outside the workspace
   EXPECT_TRUE(view.occupied_bounds_W.contains(Eigen::Vector3d(0.6, 0.0, 0.6)));
   EXPECT_LE(view.occupied_bounds_W.max().x(), 1.0 + 0.02);
 
@@ -92,10 +92,10 @@ TEST(CollisionView, TargetShadowBoxClearsOnlyNeverObservedVoxels) {
   const Eigen::AlignedBox3d shadow(Eigen::Vector3d(0.03, -0.5, 0.43), Eigen::Vector3d(0.97, 0.5, 0.62));
   ASSERT_TRUE(model->set_target_shadow_box(shadow).ok());
   const OctreeCollisionView view = model->collision_view();
-  EXPECT_FALSE(collides(view, {0.6, 0.0, 0.5}, 0.03));    // the sphere's shadow: unknown, the target's
-  EXPECT_TRUE(collides(view, {0.05, 0.0, 0.6}, 0.02));    // the sphere's seen surface still blocks
-  EXPECT_TRUE(collides(view, {0.905, 0.45, 0.6}, 0.01));  // the seen wall inside the box still blocks
-  EXPECT_TRUE(collides(view, {0.6, 0.0, 0.72}, 0.02));    // the shadow above the box still blocks
+  EXPECT_FALSE(collides(view, {0.6, 0.0, 0.5}, 0.03));                // the sphere's shadow: unknown, the target's
+  EXPECT_TRUE(collides(view, {0.05, 0.0, 0.6}, 0.02));                // the sphere's seen surface still blocks
+  EXPECT_TRUE(collides(view, {0.905, 0.45, 0.6}, 0.01));              // the seen wall inside the box still blocks
+  EXPECT_TRUE(collides(view, {0.6, 0.0, 0.72}, 0.02));                // the shadow above the box still blocks
   EXPECT_EQ(model->occupancy({0.6, 0.0, 0.5}), Occupancy::kUnknown);  // the map is unchanged
 
   model->clear_target();
@@ -115,9 +115,9 @@ TEST(CollisionView, TargetAsObstacleViewKeepsTheObjectAndItsShadow) {
   EXPECT_NE(left_out.geometry.get(), obstacle.geometry.get());
   EXPECT_FALSE(collides(left_out, {0.05, 0.0, 0.6}, 0.02));  // the object's surface
   EXPECT_TRUE(collides(obstacle, {0.05, 0.0, 0.6}, 0.02));
-  EXPECT_FALSE(collides(left_out, {0.6, 0.0, 0.5}, 0.03));   // its shadow
+  EXPECT_FALSE(collides(left_out, {0.6, 0.0, 0.5}, 0.03));  // its shadow
   EXPECT_TRUE(collides(obstacle, {0.6, 0.0, 0.5}, 0.03));
-  EXPECT_TRUE(collides(obstacle, {0.905, 0.45, 0.6}, 0.01)); // the wall blocks in both
+  EXPECT_TRUE(collides(obstacle, {0.905, 0.45, 0.6}, 0.01));  // the wall blocks in both
   EXPECT_TRUE(collides(left_out, {0.905, 0.45, 0.6}, 0.01));
   // Each view is cached on its own, and one built before a target change keeps its content.
   EXPECT_EQ(model->collision_view(TargetInView::kObstacle).geometry.get(), obstacle.geometry.get());

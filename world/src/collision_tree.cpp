@@ -137,8 +137,7 @@ class Builder {
     // maximum child is below the threshold when unknown does not count.
     if (unknown && (!spec_.unknown_occupied || ws == Relation::kDisjoint)) return;
     if (is_leaf && value < occupied_log_odds_) return;
-    if (!is_leaf && !unknown && value < occupied_log_odds_ &&
-        (!spec_.unknown_occupied || ws == Relation::kDisjoint))
+    if (!is_leaf && !unknown && value < occupied_log_odds_ && (!spec_.unknown_occupied || ws == Relation::kDisjoint))
       return;
     Relation ex = excluded(c);
     if (ex == Relation::kInside) return;

@@ -59,9 +59,9 @@ namespace cgrasp::motion {
 
 // The octree as the checker needs it (what world::OctreeCollisionView carries).
 struct OctreeObstacles {
-  std::shared_ptr<const octomap::OcTree> octree;             // for the culled descent
-  std::shared_ptr<const fcl::OcTree<double>> geometry;       // for the plain FCL baseline
-  Eigen::AlignedBox3d occupied_bounds_W;                     // bounds of occupied cubes; empty ok
+  std::shared_ptr<const octomap::OcTree> octree;        // for the culled descent
+  std::shared_ptr<const fcl::OcTree<double>> geometry;  // for the plain FCL baseline
+  Eigen::AlignedBox3d occupied_bounds_W;                // bounds of occupied cubes; empty ok
 };
 
 // Why a state is not valid (first reason found).
@@ -96,8 +96,7 @@ class CollisionChecker {
   // view may be null (no octree). Copies the robot and collision models.
   static lib::Result<CollisionChecker> create(const RobotModel& robot, const CollisionModel& model,
                                               const std::shared_ptr<const world::OctreeCollisionView>& view);
-  static lib::Result<CollisionChecker> create(const RobotModel& robot,
-                                              const CollisionModel& model,
+  static lib::Result<CollisionChecker> create(const RobotModel& robot, const CollisionModel& model,
                                               OctreeObstacles world);
 
   CollisionChecker(CollisionChecker&&) noexcept;

@@ -79,12 +79,12 @@ struct GraspGoals {
 };
 
 struct GraspMotion {
-  JointPath path;               // start ... pre-grasp, grasp (the last segment is the approach)
+  JointPath path;  // start ... pre-grasp, grasp (the last segment is the approach)
   JointVector pre_grasp = JointVector::Zero();
   JointVector grasp = JointVector::Zero();
   JointVector lift = JointVector::Zero();  // = grasp when no lift was asked for
   double pre_grasp_distance_m = 0.0;       // of GraspApproach::pre_grasp_distances_m, the one used
-  PlanResult transit;           // the planner's part (start to pre-grasp)
+  PlanResult transit;                      // the planner's part (start to pre-grasp)
   double approach_deviation_m = 0.0;
   // The chosen goal's (GraspGoal): not empty when the lift is to be planned (plan_lift).
   std::vector<JointVector> lift_goals;
@@ -121,8 +121,9 @@ struct GraspMotionViews {
                                 double step_m) noexcept;
 
 // One view: the planner's validity for every state.
-[[nodiscard]] lib::Result<GraspMotion> plan_to_grasp(Planner& planner, const RobotModel& robot, const JointVector& start,
-                                                     const lib::Isometry3& X_WT, const GraspApproach& approach = {},
+[[nodiscard]] lib::Result<GraspMotion> plan_to_grasp(Planner& planner, const RobotModel& robot,
+                                                     const JointVector& start, const lib::Isometry3& X_WT,
+                                                     const GraspApproach& approach = {},
                                                      const PlanOptions& options = {});
 
 // Two views, everything but the planner query: the goals of X_WT, or the error plan_to_grasp

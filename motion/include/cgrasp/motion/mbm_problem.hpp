@@ -53,7 +53,7 @@ struct MbmScene {
 struct MbmRequest {
   JointVector start_rad = JointVector::Zero();
   JointVector goal_rad = JointVector::Zero();
-  std::string planner_id;             // what the request asked MoveIt for (informative)
+  std::string planner_id;  // what the request asked MoveIt for (informative)
   double allowed_planning_time_s = 0.0;
 };
 
@@ -65,8 +65,7 @@ struct MbmProblem {
 
 // The UR arm joints that plan, in order; other joints in a request (the gripper's) are ignored.
 inline const std::array<std::string, kNumJoints> kUrArmJointNames = {
-    "shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
-    "wrist_1_joint",      "wrist_2_joint",       "wrist_3_joint"};
+    "shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint", "wrist_3_joint"};
 
 // A primitive's dimensions lie in (0, kMaxPrimitiveSizeM], every position within
 // kMaxScenePositionM of the origin of its frame; a request's joint angles within
@@ -80,8 +79,7 @@ inline constexpr double kMaxScenePositionM = 1000.0;
 // the goal).
 [[nodiscard]] lib::Result<MbmScene> load_mbm_scene(const std::filesystem::path& file);
 [[nodiscard]] lib::Result<MbmRequest> load_mbm_request(
-    const std::filesystem::path& file,
-    const std::array<std::string, kNumJoints>& arm_joints = kUrArmJointNames);
+    const std::filesystem::path& file, const std::array<std::string, kNumJoints>& arm_joints = kUrArmJointNames);
 // The same from a file's text (at most kMaxYamlBytes when read from a file); source_name
 // stands in for the file in messages.
 [[nodiscard]] lib::Result<MbmScene> parse_mbm_scene(std::string_view yaml, std::string_view source_name);
@@ -92,8 +90,7 @@ inline constexpr double kMaxScenePositionM = 1000.0;
 // Every sceneNNNN.yaml / requestNNNN.yaml pair in folder, by number. kNotFound when the folder
 // has none or a scene lacks its request; the first bad file's error otherwise.
 [[nodiscard]] lib::Result<std::vector<MbmProblem>> load_mbm_family(
-    const std::filesystem::path& folder,
-    const std::array<std::string, kNumJoints>& arm_joints = kUrArmJointNames);
+    const std::filesystem::path& folder, const std::array<std::string, kNumJoints>& arm_joints = kUrArmJointNames);
 
 // Surface samples a planning scene holds at most (12 bytes each): 8 Mi, a 10 m table at 5 mm.
 inline constexpr std::size_t kMaxSurfacePoints = std::size_t{1} << 23;

@@ -76,10 +76,10 @@ using StateValidityFn = std::function<bool(const JointVector& q)>;
 // With no optimization objective every state costs the same, so the temperature test always
 // passes and BiTRRT behaves as a bidirectional RRT with frontier/refinement control.
 struct BiTrrtParams {
-  double range = 0.0;                 // rad, maximum extension step
+  double range = 0.0;  // rad, maximum extension step
   double temp_change_factor = 0.1;
   double init_temperature = 100.0;
-  double frontier_threshold = 0.0;    // rad
+  double frontier_threshold = 0.0;  // rad
   double frontier_node_ratio = 0.1;
   double cost_threshold = std::numeric_limits<double>::infinity();
 };
@@ -126,8 +126,8 @@ struct PlannerConfig {
   // motion_resolution_rad, on how far any arm point moves between checked states (the wrist
   // joints move the arm less than the shoulder, so their steps may be longer).
   JointVector sweep_radius_m = JointVector::Zero();
-  double segment_length_rad = 0.5;      // OMPL's longest valid segment (a planner length scale)
-  std::size_t max_states = 200000;      // cap on live OMPL states (about 10 MB for BiTRRT)
+  double segment_length_rad = 0.5;  // OMPL's longest valid segment (a planner length scale)
+  std::size_t max_states = 200000;  // cap on live OMPL states (about 10 MB for BiTRRT)
   // Independent searches of the same planner racing on their own threads; the first exact
   // solution stops the others (ompl::tools::ParallelPlan, no hybridisation). 1 = one search
   // on the calling thread. The validity function, free stretches and margins must then be
@@ -136,21 +136,21 @@ struct PlannerConfig {
   // other; docs/benchmarks.md, "Motion planning runs"). The CPU is that of every search. max_states
   // caps them together. Per query it starts and joins the threads.
   int parallel_searches = 1;
-  MarginValidity margin;                // off when empty: exact checks at every step
-  FreeStretchFn free_stretch;           // off when empty; not together with margin
-  SegmentFreeFn segment_free;           // off when empty; not together with margin or free_stretch
-  BiTrrtParams bitrrt;                  // applied when planner == "BiTRRT"
+  MarginValidity margin;       // off when empty: exact checks at every step
+  FreeStretchFn free_stretch;  // off when empty; not together with margin
+  SegmentFreeFn segment_free;  // off when empty; not together with margin or free_stretch
+  BiTrrtParams bitrrt;         // applied when planner == "BiTRRT"
   // Further parameters by OMPL name ("range", "goal_bias", ...), applied after the above; an
   // unknown name or a value that does not read back is an error at create().
   std::vector<std::pair<std::string, std::string>> params;
 };
 
 struct PlanOptions {
-  double time_limit_s = 1.0;            // for the planner's search
+  double time_limit_s = 1.0;  // for the planner's search
   bool simplify = true;
-  double simplify_time_limit_s = 0.2;   // for shortcutting (stops earlier when nothing improves)
-  int simplify_passes = 64;             // at most this many reduceVertices + shortcutPath passes
-  bool smooth = false;                  // also B-spline smoothing (adds waypoints)
+  double simplify_time_limit_s = 0.2;  // for shortcutting (stops earlier when nothing improves)
+  int simplify_passes = 64;            // at most this many reduceVertices + shortcutPath passes
+  bool smooth = false;                 // also B-spline smoothing (adds waypoints)
   // Before searching, try the straight segment from the start to each goal: when it is free
   // that segment is the plan (PlanResult::direct) and the planner does not run.
   bool try_direct = true;
@@ -162,20 +162,20 @@ struct PlanOptions {
 };
 
 struct PlanResult {
-  JointPath path;            // simplified (or raw when simplify is off); path.front() = start
-  JointPath raw_path;        // as the planner returned it
+  JointPath path;              // simplified (or raw when simplify is off); path.front() = start
+  JointPath raw_path;          // as the planner returned it
   std::size_t goal_index = 0;  // which of the goals the path reaches
   double plan_time_s = 0.0;
   double simplify_time_s = 0.0;
   double raw_length_rad = 0.0;
   double length_rad = 0.0;
-  std::size_t peak_states = 0;     // live OMPL states at the end of the search
+  std::size_t peak_states = 0;      // live OMPL states at the end of the search
   std::size_t validity_checks = 0;  // exact state checks (validity calls, free stretches, batches)
-  std::size_t stretch_checks = 0;  // of which free stretches (FreeStretchFn calls)
-  std::size_t segment_states = 0;  // of which states checked in batches (SegmentFreeFn)
-  std::size_t simplify_checks = 0; // of validity_checks, those made by the simplification
-  std::size_t margin_checks = 0;   // margin checks of motion validation (MarginValidity)
-  bool direct = false;             // the straight segment start-goal was free (no search)
+  std::size_t stretch_checks = 0;   // of which free stretches (FreeStretchFn calls)
+  std::size_t segment_states = 0;   // of which states checked in batches (SegmentFreeFn)
+  std::size_t simplify_checks = 0;  // of validity_checks, those made by the simplification
+  std::size_t margin_checks = 0;    // margin checks of motion validation (MarginValidity)
+  bool direct = false;              // the straight segment start-goal was free (no search)
   // A shortcut's segment failed its own check: path has the planner's states less vertex
   // reductions only (planner.cpp simplify_path).
   bool simplify_fell_back = false;

@@ -43,16 +43,17 @@ struct ComparisonScene {
 // An MBM problem as a comparison scene (`--scene FILE` with FILE a sceneNNNN.yaml beside its
 // requestNNNN.yaml). kInvalidArgument when its start or goal collides under our geometry.
 [[nodiscard]] lib::Result<ComparisonScene> comparison_scene_from_mbm(const std::filesystem::path& scene_file,
-                                                                     const RobotModel& robot, const CollisionModel& model,
+                                                                     const RobotModel& robot,
+                                                                     const CollisionModel& model,
                                                                      double voxel_m = 0.01);
 
 struct ComparisonConfig {
-  std::vector<std::string> planners;   // names from planner_registry.hpp
+  std::vector<std::string> planners;  // names from planner_registry.hpp
   int runs = 30;
   double time_limit_s = 3.0;
   double memory_limit_mb = 4096.0;
-  bool simplify = true;                // OMPL's Benchmark simplifies each solution (reported apart)
-  bool plain_fcl_baseline = true;      // also BiTRRT with plain FCL checks, as "BiTRRT_plainFCL"
+  bool simplify = true;            // OMPL's Benchmark simplifies each solution (reported apart)
+  bool plain_fcl_baseline = true;  // also BiTRRT with plain FCL checks, as "BiTRRT_plainFCL"
   // With our checker: segment steps scaled by how far the arm moves (PlannerConfig::
   // sweep_radius_m), and optionally margin checks (MarginValidity). The plain FCL baseline
   // uses joint-space steps of motion_resolution_rad.
@@ -72,9 +73,9 @@ struct ComparisonConfig {
 // Per planner, per run: what Fig. 5 plots.
 struct PlannerRuns {
   std::string planner;
-  std::vector<bool> solved;              // exact solution found
-  std::vector<double> time_s;            // planning time of each run
-  std::vector<double> length_rad;        // solution length of solved runs (before simplification)
+  std::vector<bool> solved;                   // exact solution found
+  std::vector<double> time_s;                 // planning time of each run
+  std::vector<double> length_rad;             // solution length of solved runs (before simplification)
   std::vector<double> simplified_length_rad;  // after OMPL's simplification (solved runs)
   [[nodiscard]] double solved_percent() const;
 };
@@ -82,7 +83,7 @@ struct PlannerRuns {
 struct ComparisonResult {
   std::string scene;
   std::vector<PlannerRuns> planners;
-  std::filesystem::path log_file;      // OMPL benchmark log
+  std::filesystem::path log_file;  // OMPL benchmark log
 };
 
 // Runs the comparison on one scene and writes <out_dir>/<scene>.log (OMPL format).

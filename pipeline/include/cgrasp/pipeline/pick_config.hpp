@@ -32,9 +32,9 @@ struct PickConfig {
   // The hand stops this far back along the approach first; tried in order until one gives a
   // reachable pre-grasp (a grasp near the robot may have no 10 cm pre-grasp but a 5 cm one).
   std::vector<double> pregrasp_distances_m = {0.10, 0.07, 0.05};
-  double lift_height_m = 0.10;        // straight up in W after closing
+  double lift_height_m = 0.10;  // straight up in W after closing
   double close_force_n = 20.0;
-  double target_margin_m = 0.01;      // the object's box, grown by this, is left out of collision
+  double target_margin_m = 0.01;  // the object's box, grown by this, is left out of collision
   // The object's own shadow: never-observed voxels in the box of the object's points and the
   // grasp search's unseen part (grown by target_margin_m, not below the object's lowest
   // point) count as the object's hidden part for the planner; observed voxels there still
@@ -69,7 +69,7 @@ struct PickConfig {
   bool free_stretches = false;
   double clearance_cell_m = 0.02;
   double clearance_margin_m = 0.3;
-  double velocity_scaling = 1.0;      // of the robot's joint limits, in (0, 1]
+  double velocity_scaling = 1.0;  // of the robot's joint limits, in (0, 1]
   double acceleration_scaling = 1.0;
   std::uint32_t gripper_step_us = 1000;  // period at which the gripper is stepped while closing
   // The robot's tool frame T in the grasp frame G (grasp_planner.hpp): the tool's z is the

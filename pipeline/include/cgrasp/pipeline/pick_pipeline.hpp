@@ -56,11 +56,11 @@ namespace cgrasp::pipeline {
 
 struct PickParts {
   hal::DepthCamera* camera = nullptr;
-  hal::CameraFrame* frame = nullptr;           // reserved by the caller for the camera's frames
-  std::optional<lib::Isometry3> X_WC;          // fixed mount; used when the frame carries none
+  hal::CameraFrame* frame = nullptr;   // reserved by the caller for the camera's frames
+  std::optional<lib::Isometry3> X_WC;  // fixed mount; used when the frame carries none
   world::WorldModel* world = nullptr;
   grasp::GraspPlanner* grasp = nullptr;
-  const motion::RobotModel* robot = nullptr;   // X_WB and the tool X_ET included
+  const motion::RobotModel* robot = nullptr;  // X_WB and the tool X_ET included
   const motion::CollisionModel* collision_model = nullptr;
   // The cell's known solids in W (the table, fixtures): every checker the pick builds (transit,
   // approach, grasp, lift) tests them exactly beside the map (CollisionChecker::add_object).
@@ -70,7 +70,7 @@ struct PickParts {
   // activated around each motion.
   hal::Arm* arm = nullptr;
   hal::control::CyclicExecutor* executor = nullptr;
-  hal::Gripper* gripper = nullptr;             // configured and active
+  hal::Gripper* gripper = nullptr;  // configured and active
   // Advances the gripper by dt_us (its driver's process(), or a co-simulation's step()).
   std::function<lib::Status(std::uint32_t dt_us)> step_gripper;
   // Called with the grasp in W before closing: a simulation places its object between the
@@ -92,14 +92,14 @@ struct PickReport {
   std::optional<grasp::GraspResult> grasp;
   std::vector<Eigen::Vector3f> object_C;     // the grasp's object (camera frame)
   std::vector<Eigen::Vector3f> enveloped_C;  // the points its best-ranked grasp envelops
-  std::size_t objects_found = 0;     // objects the grasp planner found on the table
-  std::size_t objects_tried = 0;     // of them, whose grasps were searched with the reach filter or planned to
+  std::size_t objects_found = 0;             // objects the grasp planner found on the table
+  std::size_t objects_tried = 0;             // of them, whose grasps were searched with the reach filter or planned to
   // Alternatives the grasp planner returned for the object (best first), each with free IK
   // solutions for its pre-grasp, approach and lift: the search's reach filter dropped the others.
   std::size_t grasps_ranked = 0;
-  std::size_t grasps_unreachable = 0;  // grasps the reach filter dropped, over every object searched
-  std::size_t grasps_tried = 0;      // grasps tried by the plan stage, over every object tried
-  int grasp_rank = -1;               // rank of the grasp planned to (0 = best); -1 when none
+  std::size_t grasps_unreachable = 0;       // grasps the reach filter dropped, over every object searched
+  std::size_t grasps_tried = 0;             // grasps tried by the plan stage, over every object tried
+  int grasp_rank = -1;                      // rank of the grasp planned to (0 = best); -1 when none
   std::vector<lib::Isometry3> ranked_X_WG;  // the object's ranked grasps in W, best first
   // Why each grasp the reach filter dropped, then each the plan stage tried before the one
   // planned to (or every one), was not reachable.
@@ -108,13 +108,13 @@ struct PickReport {
   lib::Isometry3 X_WT = lib::Isometry3::Identity();
   double pregrasp_distance_m = 0.0;  // of PickConfig::pregrasp_distances_m, the one used
   // Motion.
-  motion::JointPath path;            // measured start .. pre-grasp .. grasp
+  motion::JointPath path;  // measured start .. pre-grasp .. grasp
   double path_length_rad = 0.0;
   double plan_time_s = 0.0;
-  std::size_t validity_checks = 0;   // the planner's exact checks (free stretches included)
-  std::size_t stretch_checks = 0;    // of which free stretches (PickConfig::free_stretches)
-  bool clearance_built = false;      // the transit checker's clearance grid was built
-  double clearance_ms = 0.0;         // building it (wall, inside the plan stage)
+  std::size_t validity_checks = 0;  // the planner's exact checks (free stretches included)
+  std::size_t stretch_checks = 0;   // of which free stretches (PickConfig::free_stretches)
+  bool clearance_built = false;     // the transit checker's clearance grid was built
+  double clearance_ms = 0.0;        // building it (wall, inside the plan stage)
   // The lift: planned around what the object in the hand meets on the straight lift (its path
   // has more than two states), and that query's planner time.
   bool lift_planned = false;
