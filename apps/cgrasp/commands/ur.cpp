@@ -41,7 +41,6 @@ int run_sim(const SimOptions& o) {
   c.script_port = static_cast<std::uint16_t>(o.script_port);
   c.control_rate_hz = o.rate_hz;
   c.realtime_priority = o.realtime_priority;
-  c.lock_memory = true;  // this process is the simulator's own
   if (o.cb3) {
     // A CB3: 125 Hz, its field set, a 3.x version (the backend refuses 500 Hz from it).
     c.control_rate_hz = std::min(o.rate_hz, 125.0);
@@ -81,8 +80,7 @@ int run_sim(const SimOptions& o) {
                      {"scripts_refused", s.scripts_refused},
                      {"refused_connections", s.refused_connections},
                      {"late_ticks", s.late_ticks},
-                     {"realtime", s.realtime},
-                     {"memory_locked", s.memory_locked}});
+                     {"realtime", s.realtime}});
   } else {
     std::printf(
         "stopped after %.1f s of robot time: %llu data packages sent, %llu scripts run, %llu refused, "
@@ -168,8 +166,7 @@ const app::CommandRegistration kUr{
       s->add_option("--duration", sim->duration_s, "Stop after this many seconds (0 = until Ctrl-C)")
           ->check(cgrasp::app::number_in(0.0, 1e7));
       s->add_option("--realtime-priority", sim->realtime_priority,
-                    "SCHED_FIFO priority of the control thread, as a real controller's, with the memory locked (0 = "
-                    "normal scheduling)")
+                    "SCHED_FIFO priority of the control thread, as a real controller's (0 = normal scheduling)")
           ->check(cgrasp::app::integer_in(0, 99));
       s->add_flag("--cb3", sim->cb3, "A CB3 controller: 125 Hz, the CB3 field set, version 3.15");
       s->add_flag("--json", sim->json, "Print the final counters as JSON");

@@ -2,7 +2,6 @@
 
 #include <pthread.h>
 #include <sched.h>
-#include <sys/mman.h>
 #include <time.h>
 
 #include <algorithm>
@@ -1125,10 +1124,8 @@ void UrSimController::run() noexcept {
     sched_param p{};
     p.sched_priority = config_.realtime_priority;
     const bool granted = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
-    const bool locked = granted && config_.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
     std::lock_guard lock(mutex_);
     impl_->counters.realtime = granted;
-    impl_->counters.memory_locked = locked;
   }
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);

@@ -41,8 +41,7 @@ def main():
     c.close()
     counters = json.loads(sim.communicate(timeout=20)[0])
     print(f"{len(names) + 1} outputs in recipes {recipes}: {packages} data packages in 10 s; simulator over "
-          f"{counters['robot_time_s']:.1f} s: late ticks {counters['late_ticks']}, SCHED_FIFO {counters['realtime']}, "
-          f"memory locked {counters['memory_locked']}")
+          f"{counters['robot_time_s']:.1f} s: late ticks {counters['late_ticks']}, SCHED_FIFO {counters['realtime']}")
 
 
 if __name__ == "__main__":

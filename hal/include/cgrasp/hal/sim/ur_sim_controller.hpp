@@ -73,10 +73,6 @@ struct UrSimConfig {
   // SCHED_FIFO priority for the server thread (a real controller is hard real-time); 0 = do not
   // ask. Benchmarks set it so a loaded machine does not starve the "robot".
   int realtime_priority = 0;
-  // With SCHED_FIFO granted, also lock the process's memory (mlockall, current and future
-  // pages), as real-time loops do, so that no tick waits on a page fault. Only for a process
-  // that is the simulator's own (`cgrasp ur sim`): it locks every mapping of the process.
-  bool lock_memory = false;
 };
 
 struct UrSimSnapshot {
@@ -101,7 +97,6 @@ struct UrSimSnapshot {
   std::uint64_t scripts_refused = 0;
   std::uint64_t late_ticks = 0;  // server ticks that woke more than a period late
   bool realtime = false;         // the server thread got SCHED_FIFO
-  bool memory_locked = false;    // lock_memory asked and mlockall succeeded
 };
 
 class UrSimController {
