@@ -10,42 +10,10 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
-jobs=$(nproc)
-[ "$jobs" -le 2 ] || jobs=2
-tick=$(getconf CLK_TCK)
-# CPU seconds used so far by this shell and every child it has waited for (clang-tidy under
-# run-clang-tidy, clang-format, cmake): fields utime, stime, cutime, cstime of /proc/PID/stat.
-cpu_ticks() {
-  local f
-  read -r -a f </proc/$$/stat
-  echo $(( f[13] + f[14] + f[15] + f[16] ))
-}
-t0=$(date +%s)
-last=$t0
-last_cpu=$(cpu_ticks)
-step() {
-  local now cpu
-  now=$(date +%s)
-  cpu=$(cpu_ticks)
-  echo "--- lint: $1 done in $(( now - last )) s wall, $(( (cpu - last_cpu) / tick )) s CPU" \
-       "(stage total $(( now - t0 )) s; load average $(cut -d' ' -f1-3 /proc/loadavg))"
-  last=$now
-  last_cpu=$cpu
-}
-# bounded NAME CMD...: runs CMD, under CI cut at the run's end less a minute for the report.
-bounded() {
-  local name=$1 left status=0
-  shift
-  if [ -z "${CGRASP_CI_DEADLINE_EPOCH_S:-}" ]; then "$@"; return; fi
-  left=$(( CGRASP_CI_DEADLINE_EPOCH_S - $(date +%s) - 60 ))
-  if [ "$left" -gt 0 ]; then timeout -k 20 "$left" "$@" || status=$?; else status=124; fi
-  if [ "$status" -eq 124 ] || [ "$status" -eq 137 ]; then
-    echo "=== lint: SKIPPED the rest at the CI run's end: '$name' did not finish; not verified from '$name' on"
-    exit 0
-  fi
-  return "$status"
-}
-echo "--- lint: start on $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+stage_label=lint
+stage_steps=""
+# shellcheck source=lib/stage_clock.sh
+source "$root/scripts/ci/lib/stage_clock.sh"
 
 bounded "packages" "$root/scripts/install-packages.sh" "$root/scripts/packages/lint.txt"
 step "packages"

@@ -14,46 +14,12 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
-jobs=$(nproc)
-[ "$jobs" -le 2 ] || jobs=2
-tick=$(getconf CLK_TCK)
-# CPU seconds used so far by this shell and every child it has waited for (compilers under
-# ninja, tests under ctest, qemu): fields utime, stime, cutime, cstime of /proc/PID/stat.
-cpu_ticks() {
-  local f
-  read -r -a f </proc/$$/stat
-  echo $(( f[13] + f[14] + f[15] + f[16] ))
-}
-t0=$(date +%s)
-last=$t0
-last_cpu=$(cpu_ticks)
-step() {
-  local now cpu
-  now=$(date +%s)
-  cpu=$(cpu_ticks)
-  echo "--- aarch64: $1 done in $(( now - last )) s wall, $(( (cpu - last_cpu) / tick )) s CPU" \
-       "(stage total $(( now - t0 )) s; load average $(cut -d' ' -f1-3 /proc/loadavg))"
-  last=$now
-  last_cpu=$cpu
-}
-echo "--- aarch64: start on $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
-
 steps="cross packages, sysroot, configure, build, ctest under qemu, install + tarball,"
 steps+=" emulated grasp figure, minimal_controller against the tarball"
-# bounded NAME CMD...: runs CMD, under CI cut at the run's end less a minute for the report.
-bounded() {
-  local name=$1 left status=0
-  shift
-  if [ -z "${CGRASP_CI_DEADLINE_EPOCH_S:-}" ]; then "$@"; return; fi
-  left=$(( CGRASP_CI_DEADLINE_EPOCH_S - $(date +%s) - 60 ))
-  if [ "$left" -gt 0 ]; then timeout -k 20 "$left" "$@" || status=$?; else status=124; fi
-  if [ "$status" -eq 124 ] || [ "$status" -eq 137 ]; then
-    echo "=== aarch64: SKIPPED the rest at the CI run's end: '$name' did not finish; not verified" \
-         "from '$name' on (steps: $steps)"
-    exit 0
-  fi
-  return "$status"
-}
+stage_label=aarch64
+stage_steps=$steps
+# shellcheck source=lib/stage_clock.sh
+source "$root/scripts/ci/lib/stage_clock.sh"
 
 bounded "cross packages" "$root/scripts/install-packages.sh" "$root/scripts/packages/cross.txt"
 step "cross packages"
