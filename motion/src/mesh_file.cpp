@@ -160,12 +160,11 @@ lib::Result<TriangleMesh> parse_stl(std::string_view bytes, std::string_view sou
     std::uint32_t count = 0;
     std::memcpy(&count, bytes.data() + 80, 4);
     if constexpr (std::endian::native == std::endian::big) count = __builtin_bswap32(count);
+    const std::uint64_t counted_bytes = kStlHeaderBytes + std::uint64_t{count} * kStlFacetBytes;
     return make_error(ErrorCode::kParseError,
                       "%s: byte 80: binary STL header counts %u triangles (%llu bytes), the file has %zu bytes; "
                       "nor is it ASCII ('solid')",
-                      source.c_str(), count,
-                      static_cast<unsigned long long>(kStlHeaderBytes + std::uint64_t{count} * kStlFacetBytes),
-                      bytes.size());
+                      source.c_str(), count, static_cast<unsigned long long>(counted_bytes), bytes.size());
   }
   return make_error(ErrorCode::kParseError,
                     "%s: byte 0: neither ASCII STL ('solid') nor binary STL (%zu bytes, less than its 84-byte header)",
