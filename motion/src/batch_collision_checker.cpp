@@ -20,7 +20,7 @@ constexpr int kLanes = BatchCollisionChecker::kLanes;
 constexpr int kMaxBodies = 32;
 constexpr double kSlack_m = BatchCollisionChecker::kDecisionSlack_m;
 
-// The helpers below take any detail::Lanes<W> (lanes.hpp) as Lane: Kernels, at the end, pick
+// The helpers below take any detail::Lanes<W> (lanes.hpp) as Lane: Kernels (below) pick
 // the width of the unit each is compiled for.
 template <typename Lane>
 struct LaneVector {
