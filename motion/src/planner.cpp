@@ -552,10 +552,10 @@ lib::Status solve_error(const ob::PlannerStatus& status, const std::string& plan
 // optional B-spline smoothing. A shortcut joins two states interpolated on checked segments, and
 // the pieces of those segments it keeps were checked at the segment's steps, not at their own:
 // so every segment of the result is checked again as a motion. When one fails, the path is the
-// planner's with vertex reductions only (each new segment is the motion it checked). Returns
-// whether it fell back.
-bool simplify_path(const ob::SpaceInformationPtr& si, og::PathGeometric& path, const PlanOptions& options) {
-  const og::PathGeometric planned(path);
+// planner's (planned, the states path held on entry) with vertex reductions only (each new
+// segment is the motion it checked). Returns whether it fell back.
+bool simplify_path(const ob::SpaceInformationPtr& si, og::PathGeometric& path, const JointPath& planned,
+                   const PlanOptions& options) {
   const ob::PlannerTerminationCondition simplify_ptc =
       ob::timedPlannerTerminationCondition(options.simplify_time_limit_s);
   og::PathSimplifier simplifier(si);
@@ -568,7 +568,13 @@ bool simplify_path(const ob::SpaceInformationPtr& si, og::PathGeometric& path, c
   if (options.smooth && !simplify_ptc()) simplifier.smoothBSpline(path);
   for (std::size_t i = 1; i < path.getStateCount(); ++i) {
     if (si->checkMotion(path.getState(i - 1), path.getState(i))) continue;
-    path = planned;
+    path.clear();
+    ob::State* state = si->allocState();
+    for (const JointVector& q : planned) {
+      from_joints(q, state);
+      path.append(state);
+    }
+    si->freeState(state);
     for (int pass = 0; pass < options.simplify_passes && !simplify_ptc(); ++pass) {
       if (!simplifier.reduceVertices(path)) break;
     }
@@ -751,7 +757,7 @@ lib::Result<PlanResult> Planner::plan(const JointVector& start, std::span<const 
       searched.checks - before.checks + searched.stretch - before.stretch + searched.segment - before.segment;
   if (options.simplify && path.getStateCount() > 2) {
     const lib::TimePoint s0 = lib::SteadyClock::now();
-    result.simplify_fell_back = simplify_path(si, path, options);
+    result.simplify_fell_back = simplify_path(si, path, result.raw_path, options);
     result.simplify_time_s = std::chrono::duration<double>(lib::SteadyClock::now() - s0).count();
   }
   result.path = joints_of(path);
