@@ -566,7 +566,6 @@ bool BatchCollisionChecker::segment_free(const JointVector& a, const JointVector
   const int stride = (steps + kLanes - 1) / kLanes;
   int bits = 0;
   while ((1 << bits) < stride) ++bits;
-  const JointVector delta = b - a;
   std::array<JointVector, kLanes> packet;
   std::array<std::uint8_t, kLanes> free{};
   std::size_t checked = 0;
@@ -581,10 +580,7 @@ bool BatchCollisionChecker::segment_free(const JointVector& a, const JointVector
     for (int k = 0; k < kLanes; ++k) {
       const int i = steps - offset - k * stride;
       if (i < 1) break;
-      // As OMPL's RealVectorStateSpace::interpolate: a + (b - a) t; b itself at the end (a + (b -
-      // a) may round past a b on a joint limit).
-      packet[static_cast<std::size_t>(count++)] =
-          i == steps ? b : JointVector(a + delta * (static_cast<double>(i) / steps));
+      packet[static_cast<std::size_t>(count++)] = segment_step(a, b, i, steps);
     }
     packet_check_(*this, packet.data(), count, free.data());
     checked += static_cast<std::size_t>(count);

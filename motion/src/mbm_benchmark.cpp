@@ -91,7 +91,7 @@ lib::Result<std::unique_ptr<MbmRunner>> MbmRunner::create(const RobotModel& robo
       if (!self->plain_fcl_) return self->current_batch_->segment_free(a, b, steps, states_checked);
       for (int i = steps; i >= 1; --i) {
         ++*states_checked;
-        if (!self->current_->is_valid_plain_fcl(a + (b - a) * (static_cast<double>(i) / steps))) return false;
+        if (!self->current_->is_valid_plain_fcl(segment_step(a, b, i, steps))) return false;
       }
       return true;
     };

@@ -226,7 +226,7 @@ TEST(BatchCollisionChecker, SegmentFreeIsEveryStepFree) {
     const int steps = 1 + trial % 70;
     bool every_step_free = true;
     for (int i = 1; i <= steps; ++i) {
-      every_step_free = every_step_free && c.single.is_valid(a + (b - a) * (static_cast<double>(i) / steps));
+      every_step_free = every_step_free && c.single.is_valid(segment_step(a, b, i, steps));
     }
     std::size_t checked = 0;
     const bool free = c.batch.segment_free(a, b, steps, &checked);

@@ -218,7 +218,7 @@ TEST(MbmBenchmark, ExactPlansAreFreeAtEveryStep) {
         const int steps =
             std::max(1, static_cast<int>(std::ceil(moved_m / (r.norm() * config.planner.motion_resolution_rad))));
         for (int i = 0; i <= steps; ++i) {
-          const JointVector q = i == steps ? b : JointVector(a + (b - a) * (static_cast<double>(i) / steps));
+          const JointVector q = segment_step(a, b, i, steps);
           ASSERT_TRUE(exact->is_valid(q)) << p.name << ", segment " << w << ", step " << i << " of " << steps;
           ASSERT_TRUE(exact->is_valid_plain_fcl(q)) << p.name << ", segment " << w << ", step " << i;
           ++states;

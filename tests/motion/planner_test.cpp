@@ -407,7 +407,7 @@ TEST_F(PlannerTest, SegmentChecksTakeTheResolutionsStepsAndDecide) {
     if (steps != std::max(1, static_cast<int>(wanted))) ++wrong_steps;
     for (int i = steps; i >= 1; --i) {
       ++*checked;
-      if (!grown_wall_with_hole(a + (b - a) * (static_cast<double>(i) / steps))) return false;
+      if (!grown_wall_with_hole(segment_step(a, b, i, steps))) return false;
     }
     return true;
   };

@@ -25,4 +25,11 @@ using lib::kMaxJointVelocityRadS;
 // kInvalidArgument naming the first non-finite joint, ok otherwise.
 [[nodiscard]] lib::Status check_finite(const JointVector& q) noexcept;
 
+// Step i of `steps` along the segment a-b: a + (b - a) i / steps, as OMPL's
+// RealVectorStateSpace::interpolate computes it, and b itself at i = steps (a + (b - a) may
+// round past a b that lies on a joint limit).
+[[nodiscard]] inline JointVector segment_step(const JointVector& a, const JointVector& b, int i, int steps) noexcept {
+  return i == steps ? b : JointVector(a + (b - a) * (static_cast<double>(i) / steps));
+}
+
 }  // namespace cgrasp::motion
