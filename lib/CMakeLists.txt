@@ -1,7 +1,7 @@
 cgrasp_add_module(lib
   SOURCES src/status.cpp src/arena.cpp src/stage_stats.cpp src/counters.cpp src/frames.cpp
           src/log.cpp src/config.cpp src/invariant.cpp src/cpu_time.cpp src/input_file.cpp
-          src/joint_limits.cpp
+          src/joint_limits.cpp src/cleanup_status.cpp
   PUBLIC_DEPENDS Eigen3::Eigen yaml-cpp Threads::Threads)
 
 # Test-only: replaces global operator new/delete so AllocationProbe can count. Never link it

@@ -203,7 +203,7 @@ int run_command(const std::string& action, const Options& o) {
     return app::report_error(name, s, o.json);
   }
   print_status(action.c_str(), d.status(), o.json);
-  (void)d.deactivate();
+  if (const lib::Status s_off = d.deactivate(); !s_off.ok()) return app::report_error(name, s_off, o.json);
   return 0;
 }
 

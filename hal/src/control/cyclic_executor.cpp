@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "cgrasp/lib/cleanup_status.hpp"
+
 namespace cgrasp::hal::control {
 namespace {
 
@@ -142,7 +144,9 @@ ExecutionReport CyclicExecutor::run(Arm& arm, const JointTrajectoryView& traject
   stop_requested_.store(false, std::memory_order_relaxed);
   auto finish = [&](Status status) {
     report.status = status;
-    if (!status.ok() && arm.state() == LifecycleState::kActive) (void)arm.deactivate();
+    if (!status.ok() && arm.state() == LifecycleState::kActive) {
+      report.status = lib::with_cleanup(status, "deactivating the arm", arm.deactivate());
+    }
     report.period = period_stats_.summary();
     report.period_jitter = jitter_stats_.summary();
     report.wake_latency = latency_stats_.summary();

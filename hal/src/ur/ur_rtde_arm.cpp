@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "cgrasp/hal/ur/robot_status.hpp"
+#include "cgrasp/lib/cleanup_status.hpp"
 #include "cgrasp/lib/log.hpp"
 
 namespace cgrasp::hal::ur {
@@ -105,10 +106,22 @@ Status UrRtdeArm::fail(Status status) noexcept {
 
 void UrRtdeArm::disconnect() noexcept {
   if (socket_.valid()) {
-    if (state_ == LifecycleState::kActive) (void)send_command(kCommandStop, guard_.last_q_rad());
+    // disconnect() cannot fail: a stop or pause that does not reach the controller is logged
+    // (the servo program stops itself once its keepalive goes stale, servo_program.cpp).
+    if (state_ == LifecycleState::kActive) {
+      if (const Status s = send_command(kCommandStop, guard_.last_q_rad()); !s.ok()) {
+        CGRASP_LOG_WARN("ur", "disconnect: the stop command was not sent: %.*s", static_cast<int>(s.message().size()),
+                        s.message().data());
+      }
+    }
     // Wait briefly for the pause reply: a socket closed with data still unread is reset, and
     // the reset can discard the pause before the controller has read it.
-    if (const auto n = encode_pause(tx_); n.ok()) (void)request(n.value(), PackageType::kPause, kPauseReplyTimeout);
+    const auto n = encode_pause(tx_);
+    const Status paused = n.ok() ? request(n.value(), PackageType::kPause, kPauseReplyTimeout).status() : n.status();
+    if (!paused.ok()) {
+      CGRASP_LOG_WARN("ur", "disconnect: no pause reply: %.*s", static_cast<int>(paused.message().size()),
+                      paused.message().data());
+    }
     socket_.reset();
   }
   state_ = LifecycleState::kUnconfigured;
@@ -143,7 +156,7 @@ Result<std::span<const std::uint8_t>> UrRtdeArm::request(std::size_t package_byt
                           static_cast<int>(m->source.size()), m->source.data());
         }
       }
-      (void)handle_package(p);
+      CGRASP_RETURN_IF_ERROR(handle_package(p));  // a package of ours that does not parse, as in pump()
     }
     std::memmove(rx_.get(), rx_.get() + at, rx_bytes_ - at);
     rx_bytes_ -= at;
@@ -283,9 +296,10 @@ Status UrRtdeArm::activate() {
     return Status::ok_status();
   };
   if (Status s = send_program(); !s.ok()) {
-    (void)send_command(kCommandStop, held_q_);
-    return lib::make_error(s.code(), "ur: sending the servo program to %s:%u: %.*s", config_.robot_address.c_str(),
-                           config_.script_port, static_cast<int>(s.message().size()), s.message().data());
+    return lib::with_cleanup(
+        lib::make_error(s.code(), "ur: sending the servo program to %s:%u: %.*s", config_.robot_address.c_str(),
+                        config_.script_port, static_cast<int>(s.message().size()), s.message().data()),
+        "the stop command", send_command(kCommandStop, held_q_));
   }
   const Status started = wait_for(
       [](const UrRtdeArm& a) {
@@ -293,11 +307,13 @@ Status UrRtdeArm::activate() {
       },
       config_.program_start_timeout, true);
   if (!started.ok()) {
-    (void)send_command(kCommandStop, held_q_);
-    if (started.code() != ErrorCode::kTimeout) return fail(started);
-    return lib::make_error(ErrorCode::kTimeout, "ur: servo program did not start within %.0f ms (controller: %.*s)",
-                           lib::to_ms(config_.program_start_timeout), static_cast<int>(text_message_length_),
-                           text_message_.data());
+    const Status stopped = send_command(kCommandStop, held_q_);
+    if (started.code() != ErrorCode::kTimeout) return fail(lib::with_cleanup(started, "the stop command", stopped));
+    return lib::with_cleanup(
+        lib::make_error(ErrorCode::kTimeout, "ur: servo program did not start within %.0f ms (controller: %.*s)",
+                        lib::to_ms(config_.program_start_timeout), static_cast<int>(text_message_length_),
+                        text_message_.data()),
+        "the stop command", stopped);
   }
   guard_.reset(held_q_);
   watchdog_.fed();
