@@ -55,8 +55,7 @@ lib::Status GripperCoSim::step(std::uint32_t dt_us) noexcept {
   }
   CGRASP_RETURN_IF_ERROR(driver_->process(dt_us));
   if (log_.is_open()) {
-    CGRASP_ASSIGN_OR_RETURN(const std::size_t n, log_.drain(*monitor_ep_));
-    (void)n;
+    CGRASP_RETURN_IF_ERROR(log_.drain(*monitor_ep_).status());  // the log counts its lines
   } else {
     hal::can::CanFrame f;
     for (;;) {

@@ -1,7 +1,9 @@
 #include "cgrasp/firmware_bridge/gripper_driver.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <tuple>
 
 namespace cgrasp::firmware_bridge {
 
@@ -30,12 +32,12 @@ std::string_view to_string(DriverPhase phase) noexcept {
 }
 
 hal::can::CanBusOptions driver_bus_options(std::uint8_t node_id) noexcept {
+  const std::array<std::uint32_t, 5> received_cob_ids = {
+      canopen::emcy_cob_id(node_id), canopen::tpdo_cob_id(1, node_id), canopen::tpdo_cob_id(2, node_id),
+      canopen::sdo_tx_cob_id(node_id), canopen::heartbeat_cob_id(node_id)};
+  static_assert(std::tuple_size_v<decltype(received_cob_ids)> <= hal::can::CanBusOptions::kMaxFilters);
   hal::can::CanBusOptions o;
-  (void)o.add_filter(hal::can::CanFilter::standard(canopen::emcy_cob_id(node_id)));
-  (void)o.add_filter(hal::can::CanFilter::standard(canopen::tpdo_cob_id(1, node_id)));
-  (void)o.add_filter(hal::can::CanFilter::standard(canopen::tpdo_cob_id(2, node_id)));
-  (void)o.add_filter(hal::can::CanFilter::standard(canopen::sdo_tx_cob_id(node_id)));
-  (void)o.add_filter(hal::can::CanFilter::standard(canopen::heartbeat_cob_id(node_id)));
+  for (const std::uint32_t id : received_cob_ids) o.filters[o.filter_count++] = hal::can::CanFilter::standard(id);
   o.error_mask = hal::can::error_class::kAll;
   return o;
 }
@@ -100,11 +102,17 @@ Status GripperDriver::deactivate() {
   // Leave the drive powerless and the node pre-operational, as a master does on shutdown.
   send_controlword(cw::kDisableVoltage);
   send(canopen::encode_nmt(canopen::NmtCommand::kEnterPreOperational, config_.node_id));
-  (void)bus_.flush();
+  const Status flushed = bus_.flush();
   phase_ = DriverPhase::kInactive;
   status_.ready = false;
   lifecycle_ = hal::LifecycleState::kInactive;
-  return bus_.deactivate();
+  CGRASP_RETURN_IF_ERROR(bus_.deactivate());
+  // The bus goes down even when the shutdown frames did not all go out; the error says so.
+  if (!flushed.ok()) {
+    return lib::make_error(flushed.code(), "gripper driver: deactivated, but the shutdown frames were not sent: %.*s",
+                           static_cast<int>(flushed.message().size()), flushed.message().data());
+  }
+  return Status::ok_status();
 }
 
 void GripperDriver::send(const CanFrame& frame) noexcept {
@@ -444,7 +452,8 @@ Status GripperDriver::request(std::int32_t target_um, std::uint16_t force_cn) no
   command_tries_ = 0;
   command_since_us_ = now_us_;
   if (force_cn_ != node_force_cn_) {
-    CGRASP_RETURN_IF_ERROR(sdo_.start_download(od::kForceLimit, 0, force_cn_, 2));
+    // A failed send leaves the transfer busy: its timeout retries it, so the command goes on.
+    if (!sdo_.start_download(od::kForceLimit, 0, force_cn_, 2).ok()) ++counters_.send_failures;
     command_ = Command::kForceSdo;
     return Status::ok_status();
   }
@@ -459,7 +468,8 @@ void GripperDriver::step_command() noexcept {
       if (queued_ && !user_sdo_active_) {
         queued_ = false;
         --status_.commands_sent;  // counted when queued
-        (void)request(queued_target_um_, queued_force_cn_);
+        // A queued command that cannot start is rejected, as one the node refuses.
+        if (!request(queued_target_um_, queued_force_cn_).ok()) raise_fault(GripperFault::kCommandRejected);
       }
       return;
     case Command::kForceSdo:
@@ -665,7 +675,7 @@ Status GripperDriver::process(std::uint32_t elapsed_us) noexcept {
   if (track_bus_off()) return Status::ok_status();  // a bus-off controller sends nothing
   handle_heartbeat();
   handle_emcy();
-  sdo_.process(elapsed_us);
+  if (!sdo_.process(elapsed_us).ok()) ++counters_.send_failures;
   handle_pdos();
   check_heartbeat_timeout();
   step_phase();

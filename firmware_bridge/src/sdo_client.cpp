@@ -48,10 +48,10 @@ void SdoClient::on_frame(const hal::can::CanFrame& frame) noexcept {
   response_pending_ = true;
 }
 
-void SdoClient::process(std::uint32_t elapsed_us) noexcept {
+Status SdoClient::process(std::uint32_t elapsed_us) noexcept {
   if (state_ != State::kBusy) {
     response_pending_ = false;
-    return;
+    return Status::ok_status();
   }
   if (response_pending_) {
     response_pending_ = false;
@@ -61,33 +61,32 @@ void SdoClient::process(std::uint32_t elapsed_us) noexcept {
       if (msg->kind == Kind::kAbort) {
         abort_code_ = msg->value;
         state_ = State::kAborted;
-        return;
+        return Status::ok_status();
       }
       if (upload_ && msg->kind == Kind::kUploadResponse) {
         value_ = msg->value;
         state_ = State::kDone;
-        return;
+        return Status::ok_status();
       }
       if (!upload_ && msg->kind == Kind::kDownloadResponse) {
         state_ = State::kDone;
-        return;
+        return Status::ok_status();
       }
     }
     // Anything else (malformed, another object, wrong service) is not our answer.
   }
   waited_us_ += elapsed_us;
-  if (waited_us_ < config_.timeout_us) return;
+  if (waited_us_ < config_.timeout_us) return Status::ok_status();
   ++timeouts_;
   if (tries_ < config_.retries) {
     ++tries_;
     ++retries_sent_;
-    (void)send_request();  // a failed send times out again and is retried
-    return;
+    return send_request();  // a failed send times out again and is retried
   }
-  (void)bus_.send(
-      canopen::encode_sdo_abort(canopen::sdo_rx_cob_id(node_id_), index_, sub_, canopen::sdo_abort::kTimeout));
   abort_code_ = canopen::sdo_abort::kTimeout;
   state_ = State::kTimedOut;
+  return bus_.send(
+      canopen::encode_sdo_abort(canopen::sdo_rx_cob_id(node_id_), index_, sub_, canopen::sdo_abort::kTimeout));
 }
 
 }  // namespace cgrasp::firmware_bridge

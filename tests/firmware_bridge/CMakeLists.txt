@@ -1,6 +1,6 @@
 cgrasp_add_test(test_firmware_bridge
   SOURCES canopen_test.cpp cia402_test.cpp object_dictionary_test.cpp finger_model_test.cpp
-          gripper_node_test.cpp gripper_driver_test.cpp fetch_gripper_test.cpp
+          gripper_node_test.cpp gripper_driver_test.cpp sdo_client_test.cpp fetch_gripper_test.cpp
   LIBS cgrasp::gripper_sim cgrasp::alloc_probe)
 
 # The real-SocketCAN programs (tests/vcan) are not unit tests: scripts/ci/20-vcan.sh runs them

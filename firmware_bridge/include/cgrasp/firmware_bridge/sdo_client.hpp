@@ -31,7 +31,10 @@ class SdoClient {
   lib::Status start_download(std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint8_t size) noexcept;
   // Receive path: copies a frame on 0x580+id and flags it.
   void on_frame(const hal::can::CanFrame& frame) noexcept;
-  void process(std::uint32_t elapsed_us) noexcept;
+  // Matches the answer and runs the timer. The failed send of a retry or of the timeout's abort
+  // is returned; the transfer goes on as if it had been sent (a retry times out again, the
+  // abort's transfer is kTimedOut all the same).
+  lib::Status process(std::uint32_t elapsed_us) noexcept;
   // Back to kIdle after a result was read; also cancels a busy transfer (no abort sent).
   void reset() noexcept {
     state_ = State::kIdle;
