@@ -4,7 +4,7 @@
 # Configures the release preset for its compile_commands.json, then runs run-clang-tidy-14 on
 # every source under src/ of the modules CMakeLists.txt lists in CGRASP_MODULES (their runtime
 # targets and their simulator and benchmark components) that matches FILE_REGEX (all by
-# default). Exits non-zero on any warning. CI runs it over the whole library
+# default), with the headers of those modules. Exits non-zero on any warning. CI runs it over the whole library
 # (scripts/ci/15-lint.sh; its time is in docs/benchmarks.md, Lint). The OpenNI2 grabber
 # (hal/src/camera/openni2/) is checked only in a build with CGRASP_WITH_OPENNI2=ON: without
 # that option it is not compiled, so it has no compile command.
@@ -32,6 +32,9 @@ for entry in json.load(open(db)):
 PY
 )
 [ -n "$files" ] || { echo "tidy: no library source matches '$filter'" >&2; exit 2; }
+# Headers: those of the same modules (include/ and src/), so a module's own header is checked
+# once per source that includes it and no system or test header is.
+header_filter="/($(echo "$modules" | tr ' ' '|'))/(include|src)/"
 echo "tidy: $(echo "$files" | wc -l) sources of $modules, $jobs jobs"
 # shellcheck disable=SC2086
-run-clang-tidy-14 -quiet -j "$jobs" -p build/release $files
+run-clang-tidy-14 -quiet -j "$jobs" -p build/release -header-filter "$header_filter" $files
