@@ -163,6 +163,49 @@ TEST(PickPipeline, RealCapturesArePlacedByTheirTableAndPicked) {
   EXPECT_GE(static_cast<double>(picked), kMinPickedFraction * static_cast<double>(files.size()));
 }
 
+// The box the hand holds on the lift starts 5 mm above the support the object stands on, the
+// cell's table, for every shared capture, whether it was placed by a table of its own (whose
+// points near the table the map leaves out) or stood by its lowest point on the cell's table
+// (pcl__milk_color has no table in view). Dry runs: the lift's check is in the plan stage.
+TEST(PickPipeline, TheHeldBoxOfEveryCaptureStartsAboveTheCellTable) {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(test::data_dir() / "clouds", ec)) {
+    if (e.path().extension() == ".pcd") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) GTEST_SKIP() << "no clouds/*.pcd under " << test::data_dir() << " (set CGRASP_DATA_DIR)";
+  auto config = test_config();
+  ASSERT_TRUE(config.ok()) << config.status().to_string();
+  const auto table = std::find_if(config->collision_objects.begin(), config->collision_objects.end(),
+                                  [](const motion::CollisionObject& o) { return o.name == "table"; });
+  ASSERT_NE(table, config->collision_objects.end()) << "the cell file names its table 'table'";
+  const double table_top_z = table->world_bounds_W().max().z();
+  std::size_t held = 0, without_table = 0;
+  for (const auto& file : files) {
+    CellInput input;
+    input.cloud_file = file;
+    auto cell = SimCell::create(*config, input);
+    if (!cell.ok()) continue;  // not placed: RealCapturesArePlacedByTheirTableAndPicked names them
+    const PickReport r = (*cell)->pipeline().run({}, {}, RunMode::kPlanOnly);
+    if (!r.held_W.has_value()) continue;
+    ++held;
+    const double bottom_z = r.held_W->X_WO.translation().z() - 0.5 * r.held_W->size_m.z();
+    EXPECT_GE(bottom_z, table_top_z + 0.005 - 1e-9) << file.filename();
+    if (!(*cell)->capture_placement()->has_table) {
+      ++without_table;
+      EXPECT_TRUE(r.outcome.ok()) << file.filename() << ": " << r.outcome.to_string();
+    }
+  }
+  std::printf("%zu captures held a box, %zu of them placed without a table of their own\n", held, without_table);
+  EXPECT_GE(held, files.size() / 2);
+  const bool has_milk = std::any_of(files.begin(), files.end(),
+                                    [](const std::filesystem::path& f) { return f.filename() == "pcl__milk_color.pcd"; });
+  if (has_milk) {
+    EXPECT_GE(without_table, 1u) << "pcl__milk_color is placed without a table";
+  }
+}
+
 // A dry run: the transit (start to pre-grasp) is free with the object and its shadow as
 // obstacles; only the approach (the last segment) and the lift use the view without them.
 TEST(PickPipeline, TransitAvoidsTheObjectAndOnlyTheApproachEntersIt) {

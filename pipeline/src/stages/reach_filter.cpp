@@ -1,7 +1,9 @@
 #include "stages/reach_filter.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <utility>
+#include <vector>
 
 #include "cgrasp/pipeline/pick_pipeline.hpp"
 #include "stages/grasp_checkers.hpp"
@@ -24,9 +26,25 @@ Eigen::AlignedBox3d shadow_box_W(std::span<const Eigen::Vector3f> object_W, std:
   return box;
 }
 
-// The held object's box starts this far above the object's lowest observed point: the object
-// standing on its support does not touch it at the grasp.
+// The held object's box starts this far above the object's foot: the object standing on its
+// support does not touch it at the grasp.
 constexpr double kHeldFootClearanceM = 0.005;
+
+// The highest top of the cell's collision objects under box (overlapping it in x-y, their top
+// at most reach_m above its floor): the support the object stands on, -inf when none. A
+// capture placed without a table of its own stands its lowest point on the cell's table, so
+// its foot is that top and not a known-object margin below its lowest point.
+double support_top_z(const std::vector<motion::CollisionObject>& objects, const Eigen::AlignedBox3d& box,
+                     double reach_m) {
+  double top = -std::numeric_limits<double>::infinity();
+  for (const motion::CollisionObject& o : objects) {
+    const Eigen::AlignedBox3d b = o.world_bounds_W();
+    const bool under = b.min().x() <= box.max().x() && b.max().x() >= box.min().x() && b.min().y() <= box.max().y() &&
+                       b.max().y() >= box.min().y() && b.max().z() <= box.min().z() + reach_m;
+    if (under) top = std::max(top, b.max().z());
+  }
+  return top;
+}
 
 }  // namespace
 
@@ -47,8 +65,11 @@ lib::Status ReachFilter::begin_object(std::span<const Eigen::Vector3f> object_F,
   if (c.target_shadow) CGRASP_RETURN_IF_ERROR(world.set_target_shadow_box(held));
   // What the hand will hold: the same box, from just above the object's foot. The map leaves out
   // the points within known_object_margin_m of a known object (the table), so the foot of an
-  // object standing on one lies up to that much below its lowest observed point.
-  const double foot_z = held.min().z() - world.config().known_object_margin_m;
+  // object standing on one lies up to that much below its lowest observed point, but not
+  // below the top of what it stands on.
+  const double margin_m = world.config().known_object_margin_m;
+  const double foot_z =
+      std::max(held.min().z() - margin_m, support_top_z(context_.parts.collision_objects, held, margin_m));
   held.min().z() = std::min(foot_z + kHeldFootClearanceM, held.max().z() - kHeldFootClearanceM);
   lib::Isometry3 X_WO = lib::Isometry3::Identity();
   X_WO.translation() = held.center();
