@@ -199,8 +199,8 @@ TEST(PickPipeline, TheHeldBoxOfEveryCaptureStartsAboveTheCellTable) {
   }
   std::printf("%zu captures held a box, %zu of them placed without a table of their own\n", held, without_table);
   EXPECT_GE(held, files.size() / 2);
-  const bool has_milk = std::any_of(files.begin(), files.end(),
-                                    [](const std::filesystem::path& f) { return f.filename() == "pcl__milk_color.pcd"; });
+  const bool has_milk = std::any_of(
+      files.begin(), files.end(), [](const std::filesystem::path& f) { return f.filename() == "pcl__milk_color.pcd"; });
   if (has_milk) {
     EXPECT_GE(without_table, 1u) << "pcl__milk_color is placed without a table";
   }
