@@ -192,6 +192,53 @@ TEST(CollisionView, ShadowPolicyLeavesTheTargetsHiddenPartOut) {
   EXPECT_TRUE(collides(model->collision_view(TargetInView::kLeftOut), {0.95, 0.45, 0.69}, 0.005));
 }
 
+TEST(CollisionView, ObservedOnlyViewHoldsWhatTheCameraSawOccupiedOutsideTheTarget) {
+  // The object in the hand meets this view: sensed obstacles, never its own hidden part.
+  auto model = scene_model(UnknownPolicy::kOccupiedInShadows, 0.3);
+  const Eigen::AlignedBox3d object(Eigen::Vector3d(0.03, -0.17, 0.43), Eigen::Vector3d(0.37, 0.17, 0.77));
+  const Eigen::AlignedBox3d shadow(Eigen::Vector3d(0.03, -0.5, 0.43), Eigen::Vector3d(0.97, 0.5, 0.62));
+  ASSERT_TRUE(model->set_target_box(object).ok());
+  ASSERT_TRUE(model->set_target_shadow_box(shadow).ok());
+  const OctreeCollisionView observed = model->collision_view(TargetInView::kLeftOutObservedOnly);
+  ASSERT_FALSE(observed.empty());
+  EXPECT_FALSE(observed.unknown_is_occupied);
+  EXPECT_FALSE(collides(observed, {0.05, 0.0, 0.6}, 0.02));  // the object's surface: the target box
+  EXPECT_FALSE(collides(observed, {0.2, 0.0, 0.6}, 0.03));   // its hidden inside
+  // The wall the camera saw, inside the shadow box and above it, collides; the never-observed
+  // voxels behind it, which the approach view holds above the shadow box, do not.
+  EXPECT_TRUE(collides(observed, {0.905, 0.3, 0.5}, 0.01));
+  EXPECT_TRUE(collides(observed, {0.905, 0.45, 0.69}, 0.01));
+  EXPECT_TRUE(collides(model->collision_view(TargetInView::kLeftOut), {0.95, 0.45, 0.69}, 0.005));
+  EXPECT_FALSE(collides(observed, {0.95, 0.45, 0.69}, 0.005));
+  // Every colliding cube is an occupied voxel of the map outside the target box.
+  for (auto it = observed.octree->begin_leafs(); it != observed.octree->end_leafs(); ++it) {
+    if (!observed.octree->isNodeOccupied(*it)) continue;
+    const double h = 0.5 * it.getSize() - 1e-6;
+    for (int k = 0; k < 8; ++k) {
+      const lib::Vector3 p(it.getX() + ((k & 1) ? h : -h), it.getY() + ((k & 2) ? h : -h),
+                           it.getZ() + ((k & 4) ? h : -h));
+      ASSERT_EQ(model->occupancy(p), Occupancy::kOccupied) << p.transpose() << " in a cube of " << it.getSize();
+      ASSERT_FALSE(object.contains(p)) << p.transpose();
+    }
+  }
+  // Cached on its own, apart from the other two views.
+  EXPECT_EQ(model->collision_view(TargetInView::kLeftOutObservedOnly).geometry.get(), observed.geometry.get());
+  EXPECT_NE(model->collision_view(TargetInView::kLeftOut).geometry.get(), observed.geometry.get());
+  EXPECT_NE(model->collision_view(TargetInView::kObstacle).geometry.get(), observed.geometry.get());
+}
+
+TEST(CollisionView, ObservedOnlyViewLeavesUnknownFreeUnderEveryPolicy) {
+  auto model = scene_model(UnknownPolicy::kOccupiedInWorkspace);
+  // Behind the camera: never observed, occupied for the planner's views.
+  EXPECT_TRUE(collides(model->collision_view(), {-0.9, 0.5, 0.5}, 0.03));
+  const OctreeCollisionView observed = model->collision_view(TargetInView::kLeftOutObservedOnly);
+  EXPECT_FALSE(observed.unknown_is_occupied);
+  EXPECT_FALSE(collides(observed, {-0.9, 0.5, 0.5}, 0.03));
+  EXPECT_TRUE(collides(observed, {0.05, 0.0, 0.6}, 0.02));  // no target set: the sphere collides
+  // With no target and no self-filter it is the live map itself.
+  EXPECT_EQ(observed.octree.get(), &model->octree());
+}
+
 // With every observed voxel left out (the target's box) only shadow voxels collide: the view
 // holds nothing else, however far from them (an empty first pass must not leave the tree's
 // root to read as a pruned leaf, whose expansion would make every sibling cube occupied).

@@ -90,8 +90,8 @@ struct WorldModel::Impl {
   std::shared_ptr<const fcl::OcTree<double>> live_geometry;
   // Collision view cache (rebuilt when the generation moved on).
   // One cached view per TargetInView (index = the enum's value).
-  mutable std::uint64_t view_generation[2] = {0, 0};
-  mutable OctreeCollisionView view[2];
+  mutable std::uint64_t view_generation[3] = {0, 0, 0};
+  mutable OctreeCollisionView view[3];
 
   // Per-frame job data, filled by integrate() before the threads run.
   struct Job {
@@ -575,15 +575,16 @@ bool WorldModel::any_occupied_in_box(const Eigen::AlignedBox3d& box_W) const noe
 
 OctreeCollisionView WorldModel::collision_view(TargetInView target) const {
   Impl& impl = *impl_;
-  const std::size_t slot = target == TargetInView::kObstacle ? 1 : 0;
+  const auto slot = static_cast<std::size_t>(target);
   if (impl.view_generation[slot] == generation_ && impl.view[slot].geometry) return impl.view[slot];
-  const bool leave_target_out = target == TargetInView::kLeftOut;
+  const bool observed_only = target == TargetInView::kLeftOutObservedOnly;
+  const bool leave_target_out = target != TargetInView::kObstacle;
+  const bool shadows = !observed_only && impl.voxels.has_shadows();
   OctreeCollisionView view;
   view.resolution_m = config_.resolution_m;
   view.map_generation = generation_;
-  view.unknown_is_occupied = config_.unknown_policy == UnknownPolicy::kOccupiedInWorkspace;
-  if (!view.unknown_is_occupied && !impl.voxels.has_shadows() && (!impl.target_keys || !leave_target_out) &&
-      impl.capsules.empty()) {
+  view.unknown_is_occupied = !observed_only && config_.unknown_policy == UnknownPolicy::kOccupiedInWorkspace;
+  if (!view.unknown_is_occupied && !shadows && (!impl.target_keys || !leave_target_out) && impl.capsules.empty()) {
     view.octree = tree_;
     view.geometry = impl.live_geometry;
     view.occupied_bounds_W = detail::occupied_bounds(*tree_);
@@ -600,7 +601,7 @@ OctreeCollisionView WorldModel::collision_view(TargetInView target) const {
       spec.unknown_target = impl.shadow_keys;
     }
     spec.capsules = impl.capsules;
-    if (impl.voxels.has_shadows()) spec.shadows = &impl.voxels;
+    if (shadows) spec.shadows = &impl.voxels;
     view.occupied_bounds_W = detail::build_collision_tree(spec, *derived);
     view.octree = derived;
     view.geometry =

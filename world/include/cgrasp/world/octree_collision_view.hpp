@@ -6,6 +6,8 @@
 // shadow of an observed point, minus the target-object region and the current self-filter
 // shapes (so the robot's own volume and the object being grasped do not block the plan).
 // With kFree and no target region set, geometry wraps the live map itself (no derived tree).
+// The observed-only view (TargetInView::kLeftOutObservedOnly) holds the occupied voxels alone,
+// whatever the policy, minus the target box and the self-filter shapes.
 //
 // fcl::OcTree's own AABB spans the whole 2^16-voxel key space, so FCL's broadphase never culls
 // it; occupied_bounds_W is a tight (conservative) box around every colliding cell: cull with

@@ -53,8 +53,11 @@ enum class Occupancy : std::uint8_t { kFree, kOccupied, kUnknown };
 // kLeftOut: the target box and the never-observed voxels of its shadow box are not obstacles
 // (for the final approach, the fingers closing and the lift, which touch the object);
 // kObstacle: they stay obstacles like the rest of the map (for the transit to the pre-grasp,
-// which must not pass through the object or its hidden back).
-enum class TargetInView : std::uint8_t { kLeftOut, kObstacle };
+// which must not pass through the object or its hidden back);
+// kLeftOutObservedOnly: the target box left out as in kLeftOut, and every never-observed voxel
+// free whatever the unknown policy: only voxels the camera saw occupied collide (for the object
+// in the hand, which sensed obstacles beside it must block, its own shadow not).
+enum class TargetInView : std::uint8_t { kLeftOut, kObstacle, kLeftOutObservedOnly };
 
 // A robot part for the self-filter, in W: the points within radius_m (+ padding) of the
 // segment a_W-b_W are the robot's own. a_W == b_W is a sphere.
@@ -175,8 +178,9 @@ class WorldModel {
   // last call; otherwise rebuilds the derived collision tree (kOccupiedInWorkspace or a target
   // region), which allocates. Its cost is in the world bench. Each TargetInView has its own
   // cached view; a view holds its own trees, so one built before a target change stays valid
-  // (and unchanged) after it, but not after integrate() under UnknownPolicy::kFree with no
-  // target and no self-filter, where the view is the live map itself.
+  // (and unchanged) after it, but not after integrate() when it is the live map itself: with
+  // no target and no self-filter, under UnknownPolicy::kFree, or for kLeftOutObservedOnly
+  // under any policy.
   [[nodiscard]] OctreeCollisionView collision_view(TargetInView target = TargetInView::kLeftOut) const;
 
   // .bt (OctoMap binary, opens in octovis). load_bt: kNotFound, kParseError for a file that is
