@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -169,24 +170,44 @@ bool shape_object_overlap(const PosedShape& s, const StaticObstacle& obstacle) n
   return true;
 }
 
-}  // namespace
-
-struct CollisionChecker::Impl {
-  RobotModel robot;
-  CollisionModel model;
+// One octree as the checks read it: the tight box of its occupied cubes, and the occupied
+// nodes at one depth (cells of cell_m, aligned with the octree) in a dense grid over that box,
+// so a body's descent starts near the leaves instead of at the root (null where nothing below
+// is occupied). Built at init time; read-only after.
+struct OctreeIndex {
   OctreeObstacles world;
-  bool has_octree = false;
+  bool present = false;  // false: nothing of this octree collides
   float occupied_log_odds = 0.0f;
   double resolution_m = 0.0;
   lib::Vector3 occupied_lo;
   lib::Vector3 occupied_hi;
-  // The occupied octree nodes at one depth (cells of cell_m, aligned with the octree) in a dense
-  // grid over the occupied bounds, so a body's descent starts near the leaves instead of at the
-  // root; null where nothing below is occupied.
   std::vector<const octomap::OcTreeNode*> grid;
   Eigen::Vector3i grid_origin = Eigen::Vector3i::Zero();  // cell index of grid[0]
   Eigen::Vector3i grid_size = Eigen::Vector3i::Zero();
   double cell_m = 0.0;
+
+  // An octree without occupied bounds holds nothing that collides (present stays false).
+  static lib::Result<OctreeIndex> build(OctreeObstacles obstacles) {
+    OctreeIndex index;
+    if (obstacles.octree && !obstacles.occupied_bounds_W.isEmpty()) {
+      if (!obstacles.geometry) {
+        return lib::make_error(lib::ErrorCode::kInvalidArgument, "octree given without its fcl::OcTree geometry");
+      }
+      index.present = true;
+      index.occupied_log_odds = obstacles.octree->getOccupancyThresLog();
+      index.resolution_m = obstacles.octree->getResolution();
+      index.occupied_lo = obstacles.occupied_bounds_W.min();
+      index.occupied_hi = obstacles.occupied_bounds_W.max();
+    }
+    index.world = std::move(obstacles);
+    if (index.present) index.build_grid();
+    return index;
+  }
+
+  // Whether a box lo..hi can meet an occupied cube (the bounds' cull).
+  [[nodiscard]] bool bounds_meet(const lib::Vector3& lo, const lib::Vector3& hi) const noexcept {
+    return present && aabb_overlap(lo, hi, occupied_lo, occupied_hi);
+  }
 
   void build_grid() {
     const octomap::OcTree& tree = *world.octree;
@@ -223,6 +244,74 @@ struct CollisionChecker::Impl {
   [[nodiscard]] std::size_t cell_index(int x, int y, int z) const noexcept {
     return (std::size_t(z) * grid_size.y() + y) * grid_size.x() + x;
   }
+
+  // Descent of the octomap tree below one grid cell, pruning subtrees that are not occupied or
+  // that the body does not touch. An explicit stack (7 siblings per level at most) keeps it
+  // allocation-free.
+  // hits(lo, hi): whether the shape (inside the box body_lo..body_hi) meets that cube.
+  template <typename HitsCube>
+  bool subtree_hits(const lib::Vector3& body_lo, const lib::Vector3& body_hi, const HitsCube& hits,
+                    const octomap::OcTreeNode* root, const lib::Vector3& root_center, double root_half) const noexcept {
+    using Node = octomap::OcTreeNode;
+    struct Entry {
+      const Node* node;
+      lib::Vector3 center;
+      double half_m;
+    };
+    const octomap::OcTree& tree = *world.octree;
+    std::array<Entry, kTreeDepth * 8 + 1> stack;
+    int top = 0;
+    stack[top++] = {root, root_center, root_half};
+    while (top > 0) {
+      const Entry e = stack[--top];
+      if (e.node->getLogOdds() < occupied_log_odds) continue;  // inner value = max of children
+      const lib::Vector3 lo = e.center.array() - e.half_m;
+      const lib::Vector3 hi = e.center.array() + e.half_m;
+      if (!aabb_overlap(lo, hi, body_lo, body_hi)) continue;
+      if (!hits(lo, hi)) continue;
+      if (!tree.nodeHasChildren(e.node)) return true;  // an occupied leaf the body touches
+      const double child_half = 0.5 * e.half_m;
+      for (unsigned c = 0; c < 8; ++c) {
+        if (!tree.nodeChildExists(e.node, c)) continue;
+        const lib::Vector3 offset((c & 1) ? child_half : -child_half, (c & 2) ? child_half : -child_half,
+                                  (c & 4) ? child_half : -child_half);
+        stack[top++] = {tree.getNodeChild(e.node, c), e.center + offset, child_half};
+      }
+    }
+    return false;
+  }
+
+  template <typename HitsCube>
+  bool octree_hits(const lib::Vector3& body_lo, const lib::Vector3& body_hi, const HitsCube& hits) const noexcept {
+    const Eigen::Vector3i lo = ((body_lo / cell_m).array().floor().cast<int>() - grid_origin.array()).max(0);
+    const Eigen::Vector3i hi =
+        ((body_hi / cell_m).array().floor().cast<int>() - grid_origin.array()).min(grid_size.array() - 1);
+    for (int z = lo.z(); z <= hi.z(); ++z) {
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const octomap::OcTreeNode* node = grid[cell_index(x, y, z)];
+          if (node == nullptr) continue;
+          const lib::Vector3 center =
+              (Eigen::Vector3i(x, y, z) + grid_origin).cast<double>().array() * cell_m + 0.5 * cell_m;
+          if (subtree_hits(body_lo, body_hi, hits, node, center, 0.5 * cell_m)) return true;
+        }
+      }
+    }
+    return false;
+  }
+};
+
+}  // namespace
+
+struct CollisionChecker::Impl {
+  RobotModel robot;
+  CollisionModel model;
+  OctreeIndex map;  // the arm's octree
+  // The attached bodies' octree (set_attached_octree), and what describe() calls it; without
+  // it they take map.
+  std::optional<OctreeIndex> attached_map;
+  std::string attached_map_name;
+  [[nodiscard]] const OctreeIndex& attached_octree() const noexcept { return attached_map ? *attached_map : map; }
   std::vector<std::shared_ptr<fcl::CollisionGeometry<double>>> body_geometry;  // padded
   JointVector sweep_radius_m = JointVector::Zero();                            // max over bodies of body_sweep_m
   std::vector<JointVector> body_sweep_m;                                       // per body, per joint
@@ -424,6 +513,7 @@ struct CollisionChecker::Impl {
     AttachedBody body;
     std::array<bool, kMaxBodies> allowed{};     // per arm body: contact allowed
     JointVector sweep_m = JointVector::Zero();  // as body_sweep_m, for the attached shape
+    std::shared_ptr<fcl::CollisionGeometry<double>> geometry;  // padded, for the plain FCL baseline
   };
   std::vector<Attached> attached;
 
@@ -463,8 +553,8 @@ struct CollisionChecker::Impl {
       const auto hits_cube = [&s](const lib::Vector3& lo, const lib::Vector3& hi) {
         return shape_obb_overlap(s, detail::Obb{0.5 * (lo + hi), lib::Matrix3::Identity(), 0.5 * (hi - lo)});
       };
-      if (a.body.check_octree && has_octree && aabb_overlap(s.lo, s.hi, occupied_lo, occupied_hi) &&
-          octree_hits(s.lo, s.hi, hits_cube)) {
+      const OctreeIndex& octree = attached_octree();
+      if (a.body.check_octree && octree.bounds_meet(s.lo, s.hi) && octree.octree_hits(s.lo, s.hi, hits_cube)) {
         return {StateVerdict::kOctree, -1, -1, index};
       }
     }
@@ -539,64 +629,9 @@ struct CollisionChecker::Impl {
                    : detail::obb_cylinder_overlap(p.box, cylinder);
   }
 
-  // Descent of the octomap tree below one grid cell, pruning subtrees that are not occupied or
-  // that the body does not touch. An explicit stack (7 siblings per level at most) keeps it
-  // allocation-free.
-  // hits(lo, hi): whether the shape (inside the box body_lo..body_hi) meets that cube.
-  template <typename HitsCube>
-  bool subtree_hits(const lib::Vector3& body_lo, const lib::Vector3& body_hi, const HitsCube& hits,
-                    const octomap::OcTreeNode* root, const lib::Vector3& root_center, double root_half) const noexcept {
-    using Node = octomap::OcTreeNode;
-    struct Entry {
-      const Node* node;
-      lib::Vector3 center;
-      double half_m;
-    };
-    const octomap::OcTree& tree = *world.octree;
-    std::array<Entry, kTreeDepth * 8 + 1> stack;
-    int top = 0;
-    stack[top++] = {root, root_center, root_half};
-    while (top > 0) {
-      const Entry e = stack[--top];
-      if (e.node->getLogOdds() < occupied_log_odds) continue;  // inner value = max of children
-      const lib::Vector3 lo = e.center.array() - e.half_m;
-      const lib::Vector3 hi = e.center.array() + e.half_m;
-      if (!aabb_overlap(lo, hi, body_lo, body_hi)) continue;
-      if (!hits(lo, hi)) continue;
-      if (!tree.nodeHasChildren(e.node)) return true;  // an occupied leaf the body touches
-      const double child_half = 0.5 * e.half_m;
-      for (unsigned c = 0; c < 8; ++c) {
-        if (!tree.nodeChildExists(e.node, c)) continue;
-        const lib::Vector3 offset((c & 1) ? child_half : -child_half, (c & 2) ? child_half : -child_half,
-                                  (c & 4) ? child_half : -child_half);
-        stack[top++] = {tree.getNodeChild(e.node, c), e.center + offset, child_half};
-      }
-    }
-    return false;
-  }
-
   bool octree_collides(int i, const PosedBody& p) const noexcept {
-    return octree_hits(p.lo, p.hi,
-                       [&](const lib::Vector3& lo, const lib::Vector3& hi) { return body_hits_aabb(i, p, lo, hi); });
-  }
-
-  template <typename HitsCube>
-  bool octree_hits(const lib::Vector3& body_lo, const lib::Vector3& body_hi, const HitsCube& hits) const noexcept {
-    const Eigen::Vector3i lo = ((body_lo / cell_m).array().floor().cast<int>() - grid_origin.array()).max(0);
-    const Eigen::Vector3i hi =
-        ((body_hi / cell_m).array().floor().cast<int>() - grid_origin.array()).min(grid_size.array() - 1);
-    for (int z = lo.z(); z <= hi.z(); ++z) {
-      for (int y = lo.y(); y <= hi.y(); ++y) {
-        for (int x = lo.x(); x <= hi.x(); ++x) {
-          const octomap::OcTreeNode* node = grid[cell_index(x, y, z)];
-          if (node == nullptr) continue;
-          const lib::Vector3 center =
-              (Eigen::Vector3i(x, y, z) + grid_origin).cast<double>().array() * cell_m + 0.5 * cell_m;
-          if (subtree_hits(body_lo, body_hi, hits, node, center, 0.5 * cell_m)) return true;
-        }
-      }
-    }
-    return false;
+    return map.octree_hits(
+        p.lo, p.hi, [&](const lib::Vector3& lo, const lib::Vector3& hi) { return body_hits_aabb(i, p, lo, hi); });
   }
 };
 
@@ -605,15 +640,37 @@ CollisionChecker::CollisionChecker(CollisionChecker&&) noexcept = default;
 CollisionChecker& CollisionChecker::operator=(CollisionChecker&&) noexcept = default;
 CollisionChecker::~CollisionChecker() = default;
 
-lib::Result<CollisionChecker> CollisionChecker::create(const RobotModel& robot, const CollisionModel& model,
-                                                       const std::shared_ptr<const world::OctreeCollisionView>& view) {
+namespace {
+
+// An attached body's shape grown by pad_m as FCL holds it (AttachedBody::validate refuses a
+// mesh), as pose_shape grows it.
+std::shared_ptr<fcl::CollisionGeometry<double>> padded_geometry(const CollisionObject& o, double pad_m) {
+  switch (o.shape) {
+    case CollisionObject::Shape::kCylinder:
+      return std::make_shared<fcl::Cylinder<double>>(o.radius_m + pad_m, o.length_m + 2.0 * pad_m);
+    case CollisionObject::Shape::kSphere: return std::make_shared<fcl::Sphere<double>>(o.radius_m + pad_m);
+    case CollisionObject::Shape::kBox:
+    case CollisionObject::Shape::kMesh: break;
+  }
+  return std::make_shared<fcl::Box<double>>(o.size_m + lib::Vector3::Constant(2.0 * pad_m));
+}
+
+// What the checker needs of a view (nothing for a null or empty one).
+OctreeObstacles obstacles_of(const std::shared_ptr<const world::OctreeCollisionView>& view) {
   OctreeObstacles obstacles;
   if (view && !view->empty()) {
     obstacles.octree = view->octree;
     obstacles.geometry = view->geometry;
     obstacles.occupied_bounds_W = view->occupied_bounds_W;
   }
-  return create(robot, model, std::move(obstacles));
+  return obstacles;
+}
+
+}  // namespace
+
+lib::Result<CollisionChecker> CollisionChecker::create(const RobotModel& robot, const CollisionModel& model,
+                                                       const std::shared_ptr<const world::OctreeCollisionView>& view) {
+  return create(robot, model, obstacles_of(view));
 }
 
 lib::Result<CollisionChecker> CollisionChecker::create(const RobotModel& robot, const CollisionModel& model,
@@ -623,18 +680,7 @@ lib::Result<CollisionChecker> CollisionChecker::create(const RobotModel& robot, 
                            model.bodies.size(), kMaxBodies);
   }
   auto impl = std::make_unique<Impl>(robot, model);
-  if (world.octree && !world.occupied_bounds_W.isEmpty()) {
-    if (!world.geometry) {
-      return lib::make_error(lib::ErrorCode::kInvalidArgument, "octree given without its fcl::OcTree geometry");
-    }
-    impl->has_octree = true;
-    impl->occupied_log_odds = world.octree->getOccupancyThresLog();
-    impl->resolution_m = world.octree->getResolution();
-    impl->occupied_lo = world.occupied_bounds_W.min();
-    impl->occupied_hi = world.occupied_bounds_W.max();
-  }
-  impl->world = std::move(world);
-  if (impl->has_octree) impl->build_grid();
+  CGRASP_ASSIGN_OR_RETURN(impl->map, OctreeIndex::build(std::move(world)));
   impl->compute_sweep_radii();
   for (const CollisionBody& b : impl->model.bodies) {
     const double pad = impl->model.padding_m;
@@ -701,6 +747,24 @@ lib::Status CollisionChecker::add_static_cylinder(const lib::Isometry3& X_WO, do
       CollisionObject::cylinder("cylinder " + std::to_string(impl_->obstacles.size()), X_WO, radius_m, length_m));
 }
 
+lib::Status CollisionChecker::set_attached_octree(const std::shared_ptr<const world::OctreeCollisionView>& view,
+                                                  std::string name) {
+  return set_attached_octree(obstacles_of(view), std::move(name));
+}
+
+lib::Status CollisionChecker::set_attached_octree(OctreeObstacles octree, std::string name) {
+  if (name.empty()) {
+    return lib::make_error(lib::ErrorCode::kInvalidArgument,
+                           "the attached bodies' octree needs a name for the reasons");
+  }
+  CGRASP_ASSIGN_OR_RETURN(OctreeIndex index, OctreeIndex::build(std::move(octree)));
+  impl_->attached_map = std::move(index);
+  impl_->attached_map_name = std::move(name);
+  return lib::Status::ok_status();
+}
+
+const std::string& CollisionChecker::attached_octree_name() const noexcept { return impl_->attached_map_name; }
+
 const CollisionObject& CollisionChecker::object(std::size_t k) const noexcept {
   CGRASP_INVARIANT(k < impl_->obstacles.size(), "collision object index out of range");
   return impl_->obstacles[k].object;
@@ -733,6 +797,7 @@ lib::Status CollisionChecker::attach(const AttachedBody& body) {
   LinkPoses X_BL;
   m.robot.link_poses(JointVector::Zero(), X_BL);
   a.sweep_m = m.axis_distance_bounds(X_BL, body.link, corners, 0.0);
+  a.geometry = padded_geometry(body.object, m.model.padding_m);
   if (existing != m.attached.end()) {
     *existing = std::move(a);
   } else {
@@ -782,6 +847,9 @@ std::string describe(const CollisionChecker& checker, const CheckResult& result)
   if (result.verdict == StateVerdict::kSelfCollision && with >= 0) s += " with " + body_name(with);
   if (result.verdict == StateVerdict::kStaticObstacle && result.other >= 0) {
     s += " '" + checker.object(static_cast<std::size_t>(result.other)).name + "'";
+  }
+  if (result.verdict == StateVerdict::kOctree && result.attached >= 0 && !checker.attached_octree_name().empty()) {
+    s += " (" + checker.attached_octree_name() + ")";
   }
   return s;
 }
@@ -836,7 +904,7 @@ CheckResult CollisionChecker::Impl::check(const JointVector& q, const double* ex
       if (!m.model.bodies[i].check_world) continue;
       const int hit = m.first_object_hit(i, posed[i]);
       if (hit >= 0) r = {StateVerdict::kStaticObstacle, i, hit};
-      if (r.free() && m.has_octree && aabb_overlap(posed[i].lo, posed[i].hi, m.occupied_lo, m.occupied_hi) &&
+      if (r.free() && m.map.bounds_meet(posed[i].lo, posed[i].hi) &&
           (extra_m != nullptr || !m.octree_clear_by_bounds(i, posed[i])) && m.octree_collides(i, posed[i])) {
         r = {StateVerdict::kOctree, i, -1};
       }
@@ -851,9 +919,9 @@ bool CollisionChecker::is_valid(const JointVector& q) const noexcept { return ch
 
 bool CollisionChecker::build_clearance(double min_cell_m, double margin_m, std::size_t max_cells) {
   Impl& m = *impl_;
-  if (!m.has_octree) return false;
-  return m.clearance.build(*m.world.octree, m.occupied_log_odds, m.occupied_lo, m.occupied_hi, min_cell_m, margin_m,
-                           max_cells);
+  if (!m.map.present) return false;
+  return m.clearance.build(*m.map.world.octree, m.map.occupied_log_odds, m.map.occupied_lo, m.map.occupied_hi,
+                           min_cell_m, margin_m, max_cells);
 }
 
 bool CollisionChecker::has_clearance() const noexcept { return !impl_->clearance.empty(); }
@@ -904,13 +972,13 @@ double CollisionChecker::free_stretch(const JointVector& q, const JointVector& d
         limit(aabb_gap(p.lo, p.hi, o.aabb_W.min(), o.aabb_W.max()), rate);
       }
     }
-    if (!m.has_octree) continue;
-    const bool boxes_meet = aabb_overlap(p.lo, p.hi, m.occupied_lo, m.occupied_hi);
+    if (!m.map.present) continue;
+    const bool boxes_meet = m.map.bounds_meet(p.lo, p.hi);
     if (exact_only) {
       if (boxes_meet && !m.octree_clear_by_bounds(i, p) && m.octree_collides(i, p)) return collided();
       continue;
     }
-    double d = boxes_meet ? 0.0 : aabb_gap(p.lo, p.hi, m.occupied_lo, m.occupied_hi);
+    double d = boxes_meet ? 0.0 : aabb_gap(p.lo, p.hi, m.map.occupied_lo, m.map.occupied_hi);
     if (!boxes_meet && rate * tau <= d - kBoundSlack_m) continue;
     if (!m.clearance.empty()) {
       const double radius = m.core[static_cast<std::size_t>(i)].radius_m;
@@ -1006,9 +1074,31 @@ CheckResult CollisionChecker::check_plain_fcl(const JointVector& q) const {
         return {StateVerdict::kStaticObstacle, i, static_cast<int>(k)};
       }
     }
-    if (m.has_octree &&
-        collide(m.body_geometry[i].get(), X_WS[i], m.world.geometry.get(), fcl::Transform3<double>::Identity())) {
+    if (m.map.present &&
+        collide(m.body_geometry[i].get(), X_WS[i], m.map.world.geometry.get(), fcl::Transform3<double>::Identity())) {
       return {StateVerdict::kOctree, i, -1};
+    }
+  }
+  // Attached bodies: the arm's bodies they may not touch, the objects, their octree.
+  const OctreeIndex& attached_octree = m.attached_octree();
+  for (std::size_t k = 0; k < m.attached.size(); ++k) {
+    const Impl::Attached& a = m.attached[k];
+    const int index = static_cast<int>(k);
+    const fcl::Transform3<double> X_WO = m.robot.X_WB() * X_BL[static_cast<std::size_t>(a.body.link)] * a.body.X_LO;
+    for (int i = 0; i < n; ++i) {
+      if (!a.allowed[static_cast<std::size_t>(i)] &&
+          collide(a.geometry.get(), X_WO, m.body_geometry[i].get(), X_WS[i])) {
+        return {StateVerdict::kSelfCollision, i, -1, index};
+      }
+    }
+    for (std::size_t o = 0; o < m.obstacles.size(); ++o) {
+      if (collide(a.geometry.get(), X_WO, m.obstacles[o].geometry.get(), m.obstacles[o].object.X_WO)) {
+        return {StateVerdict::kStaticObstacle, -1, static_cast<int>(o), index};
+      }
+    }
+    if (a.body.check_octree && attached_octree.present &&
+        collide(a.geometry.get(), X_WO, attached_octree.world.geometry.get(), fcl::Transform3<double>::Identity())) {
+      return {StateVerdict::kOctree, -1, -1, index};
     }
   }
   return {};

@@ -57,6 +57,10 @@ Status explain_with_checker(const GraspCheckView& view, const IkSolutions& solut
   if (shown_why.verdict == StateVerdict::kStaticObstacle && shown_why.other >= 0) {
     contact = " '" + view.checker->object(static_cast<std::size_t>(shown_why.other)).name + "'";
   }
+  if (shown_why.verdict == StateVerdict::kOctree && shown_why.attached >= 0 &&
+      !view.checker->attached_octree_name().empty()) {
+    contact = " (" + view.checker->attached_octree_name() + ")";
+  }
   return make_error(ErrorCode::kNoSolution,
                     "%s: all %d IK solutions invalid (%d map, %d objects, %d self; e.g. %s %s%s)", what, n, against_map,
                     against_objects, self, body, to_string(shown_why.verdict), contact.c_str());

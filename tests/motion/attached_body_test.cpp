@@ -1,5 +1,6 @@
 // Attached bodies (attached_body.hpp) in the CollisionChecker: a body held by the tool moves
-// with it in every check (against collision objects and the octree), contact with the arm's
+// with it in every check (against collision objects and the octree, the checker's or one of
+// their own, which plain FCL checks alike), contact with the arm's
 // bodies it may touch does not count and with any other does, detaching leaves it in the world
 // where it is, and bad bodies are refused with their names.
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 #include "cgrasp/lib/alloc_probe.hpp"
 #include "cgrasp/motion/attached_body.hpp"
 #include "cgrasp/motion/collision_checker.hpp"
+#include "cgrasp/world/octree_collision_view.hpp"
 #include "cluttered_scene.hpp"
 #include "ur5_fixture.hpp"
 
@@ -124,6 +126,105 @@ TEST(AttachedBody, MovesWithTheToolAgainstTheOctree) {
     ASSERT_TRUE(checker->attach(*held).ok());
     EXPECT_TRUE(checker->check(q_moved).free());
   }
+}
+
+// Two maps of one scene as the pick's lift checker holds them: the planner's (the fixture's
+// observed voxels, a block of never-observed shadow voxels on the other side of the held shape
+// and a block 15 cm along W y from the tool point) and the attached bodies' (the observed fixture
+// alone).
+TEST(AttachedBody, AttachedBodiesMeetTheirOwnOctreeAndTheArmTheCheckers) {
+  const Ur5 ur5 = load_ur5();
+  const JointVector q_plus_x = moved_by(ur5.robot, {0.05, 0.0, 0.0});
+  const JointVector q_minus_x = moved_by(ur5.robot, {-0.05, 0.0, 0.0});
+  const JointVector q_side = moved_by(ur5.robot, {0.0, 0.15, 0.0});
+  const CollisionObject plate = fixture(ur5.robot);
+  const lib::Vector3 c = plate.X_WO.translation();
+  const lib::Vector3 shadow_c = c - lib::Vector3(0.16, 0.0, 0.0);  // the plate mirrored about the tool
+  const lib::Vector3 side_c = tool_pose(ur5.robot, kHome).translation() + lib::Vector3(0.0, 0.15, 0.0);
+  auto planners = std::make_shared<octomap::OcTree>(0.02);
+  test::insert_box_surface(*planners, c - 0.5 * plate.size_m, c + 0.5 * plate.size_m, 0.01);
+  test::insert_box_surface(*planners, shadow_c - 0.5 * plate.size_m, shadow_c + 0.5 * plate.size_m, 0.01);
+  test::insert_box_surface(*planners, side_c - lib::Vector3::Constant(0.03), side_c + lib::Vector3::Constant(0.03),
+                           0.01);
+  auto observed = std::make_shared<octomap::OcTree>(0.02);
+  test::insert_box_surface(*observed, c - 0.5 * plate.size_m, c + 0.5 * plate.size_m, 0.01);
+  const OctreeObstacles planner_map = test::wrap(planners);
+  const OctreeObstacles observed_map = test::wrap(observed);
+
+  const CollisionObject box = held_shapes(ur5.robot)[0];
+  auto held = AttachedBody::held_by_tool(ur5.robot, box, tool_pose(ur5.robot, kHome), {"fingers"});
+  ASSERT_TRUE(held.ok());
+  // One map for all: the held box meets the shadow block too.
+  auto one_map = CollisionChecker::create(ur5.robot, ur5.model, planner_map);
+  ASSERT_TRUE(one_map.ok());
+  ASSERT_TRUE(one_map->check(q_minus_x).free()) << describe(*one_map, one_map->check(q_minus_x));
+  ASSERT_TRUE(one_map->attach(*held).ok());
+  EXPECT_EQ(one_map->check(q_minus_x).verdict, StateVerdict::kOctree);
+  EXPECT_TRUE(one_map->attached_octree_name().empty());
+
+  auto checker = CollisionChecker::create(ur5.robot, ur5.model, planner_map);
+  ASSERT_TRUE(checker.ok());
+  ASSERT_TRUE(checker->attach(*held).ok());  // before the octree is set: it applies to it too
+  ASSERT_TRUE(checker->set_attached_octree(observed_map, "observed voxels").ok());
+  EXPECT_EQ(checker->attached_octree_name(), "observed voxels");
+  EXPECT_TRUE(checker->check(kHome).free());
+  // The observed fixture blocks the held box, and the reason names the attached bodies' map.
+  const CheckResult plus_x = checker->check(q_plus_x);
+  EXPECT_EQ(plus_x.verdict, StateVerdict::kOctree);
+  EXPECT_EQ(plus_x.attached, 0);
+  EXPECT_EQ(describe(*checker, plus_x), "attached 'held' against the map (observed voxels)");
+  // The shadow block is not in it.
+  EXPECT_TRUE(checker->check(q_minus_x).free()) << describe(*checker, checker->check(q_minus_x));
+  // The arm's bodies still meet the planner's map: the hand in the block beside it.
+  const CheckResult side = checker->check(q_side);
+  EXPECT_EQ(side.verdict, StateVerdict::kOctree);
+  EXPECT_EQ(side.attached, -1);
+  ASSERT_GE(side.body, 0);
+  EXPECT_EQ(describe(*checker, side).find("(observed voxels)"), std::string::npos) << describe(*checker, side);
+
+  // Plain FCL answers the same question: the same verdicts at those states and along the
+  // straight joint segments from kHome to them.
+  for (const JointVector& q : {kHome, q_plus_x, q_minus_x, q_side}) {
+    const CheckResult fast = checker->check(q);
+    const CheckResult fcl = checker->check_plain_fcl(q);
+    EXPECT_EQ(fast.verdict, fcl.verdict);
+    EXPECT_EQ(fast.attached, fcl.attached);
+    EXPECT_EQ(fast.body, fcl.body);
+  }
+  int fast_invalid = 0;
+  int fcl_invalid = 0;
+  for (const JointVector& q : {q_plus_x, q_minus_x, q_side}) {
+    for (int i = 0; i <= 100; ++i) {
+      const JointVector s = kHome + (q - kHome) * (i / 100.0);
+      const bool fast = checker->is_valid(s);
+      fast_invalid += fast ? 0 : 1;
+      fcl_invalid += checker->is_valid_plain_fcl(s) ? 0 : 1;
+      EXPECT_EQ(fast, checker->is_valid_plain_fcl(s)) << "step " << i << " towards " << q.transpose();
+    }
+  }
+  EXPECT_GT(fast_invalid, 0);
+  EXPECT_EQ(fast_invalid, fcl_invalid);
+  // An empty view: attached bodies meet no octree at all (not the checker's).
+  ASSERT_TRUE(checker->set_attached_octree(std::shared_ptr<const world::OctreeCollisionView>(), "nothing").ok());
+  EXPECT_TRUE(checker->check(q_plus_x).free());
+  EXPECT_TRUE(checker->is_valid_plain_fcl(q_plus_x));
+  EXPECT_EQ(checker->check(q_side).verdict, StateVerdict::kOctree);
+}
+
+TEST(AttachedBody, TheAttachedBodiesOctreeIsRefusedWithoutANameOrGeometry) {
+  const Ur5 ur5 = load_ur5();
+  auto tree = std::make_shared<octomap::OcTree>(0.02);
+  test::insert_box_surface(*tree, lib::Vector3(0.4, -0.1, 0.0), lib::Vector3(0.5, 0.1, 0.1), 0.01);
+  auto checker = CollisionChecker::create(ur5.robot, ur5.model, OctreeObstacles{});
+  ASSERT_TRUE(checker.ok());
+  const lib::Status unnamed = checker->set_attached_octree(test::wrap(tree), "");
+  EXPECT_EQ(unnamed.code(), lib::ErrorCode::kInvalidArgument);
+  OctreeObstacles no_geometry = test::wrap(tree);
+  no_geometry.geometry.reset();
+  const lib::Status bare = checker->set_attached_octree(no_geometry, "observed voxels");
+  EXPECT_EQ(bare.code(), lib::ErrorCode::kInvalidArgument);
+  EXPECT_NE(bare.to_string().find("fcl::OcTree"), std::string::npos) << bare.to_string();
+  EXPECT_TRUE(checker->attached_octree_name().empty()) << "a refused octree leaves the checker as it was";
 }
 
 TEST(AttachedBody, ChecksWithABodyAttachedMakeNoHeapAllocation) {

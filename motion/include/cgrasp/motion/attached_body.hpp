@@ -3,8 +3,9 @@
 // every check of a CollisionChecker it is attached to (CollisionChecker::attach), as MoveIt's
 // attached collision objects do.
 //
-// The body is checked against every collision object, the octree (unless check_octree is
-// false) and every arm body except those named in allowed_contacts (the fingers holding it,
+// The body is checked against every collision object, the octree (the checker's own, or the
+// one it holds for attached bodies: CollisionChecker::set_attached_octree; not at all when
+// check_octree is false) and every arm body except those named in allowed_contacts (the fingers holding it,
 // the palm it rests on): contact with those is allowed, as MoveIt's touch links. Two attached
 // bodies are not checked against each other.
 // Frames: W world, Li the link frame (robot_model.hpp, 0..6; 6 carries the flange and the tool),
@@ -39,8 +40,7 @@ struct AttachedBody {
   lib::Isometry3 X_LO = lib::Isometry3::Identity();
   // Names of the arm's collision bodies (CollisionModel::bodies) it may touch.
   std::vector<std::string> allowed_contacts;
-  // false: not tested against the octree (collision objects and the arm's bodies only), for a
-  // body whose own region the map does not leave out exactly.
+  // false: not tested against any octree (collision objects and the arm's bodies only).
   bool check_octree = true;
 
   // object_W (posed in W) held by the tool as it is when the tool is at X_WT: on link 6 with

@@ -13,8 +13,12 @@
 // capsules, separating axes for boxes), and exact tests at occupied leaves. Self pairs use exact
 // segment-segment / segment-box / box-box tests; cylinders a GJK that answers "free" only with a
 // separating direction as certificate (exact_geometry.hpp).
+// Attached bodies (attach) are checked against the checker's octree, or against an octree of
+// their own (set_attached_octree: the map of observed voxels for the object in the hand, while
+// the arm keeps a map where unknown space may collide).
 // Baseline (is_valid_plain_fcl): every body against the whole fcl::OcTree, the static obstacles
-// and the self pairs with plain fcl::collide, no culling (for the exactness test and bench).
+// and the self pairs with plain fcl::collide, no culling (for the exactness test and bench),
+// and every attached body against the arm's bodies it may not touch, the objects and its octree.
 // Exactness: the fast path calls a state free only if no geometry overlaps or touches it.
 //
 // Thread safety: after create() and add_static_*(), every const member may be called from any
@@ -88,7 +92,8 @@ struct CheckResult {
 
 class CollisionChecker;
 // The verdict as a phrase naming what meets what: "fingers against a static obstacle 'table'",
-// "attached 'target' in self-collision with wrist_1", "free". Allocates.
+// "attached 'target' in self-collision with wrist_1", "attached 'target' against the map
+// (observed voxels)" (the attached bodies' octree by its name), "free". Allocates.
 [[nodiscard]] std::string describe(const CollisionChecker& checker, const CheckResult& result);
 
 class CollisionChecker {
@@ -130,6 +135,17 @@ class CollisionChecker {
   // kInvalidArgument for a q that is not finite.
   lib::Result<CollisionObject> detach(std::string_view name, const JointVector& q);
   [[nodiscard]] std::size_t attached_count() const noexcept;
+  // The octree the attached bodies with check_octree meet instead of the checker's own, which
+  // the arm's bodies keep (init time, not thread-safe, allocates; it applies to bodies attached
+  // before and after). A null or empty view: nothing of an octree for them. Its occupied bounds
+  // and descent grid are built here as create() builds the arm's; no clearance grid, which only
+  // the arm's bodies use (free_stretch with attached bodies is the exact verdict). name says in
+  // describe() which map an attached body met: "attached 'target' against the map (name)".
+  // kInvalidArgument for an empty name or an octree without its fcl::OcTree geometry.
+  lib::Status set_attached_octree(const std::shared_ptr<const world::OctreeCollisionView>& view, std::string name);
+  lib::Status set_attached_octree(OctreeObstacles octree, std::string name);
+  // set_attached_octree's name; empty while attached bodies meet the checker's own octree.
+  [[nodiscard]] const std::string& attached_octree_name() const noexcept;
   // Attached body k (k < attached_count(), else abort).
   [[nodiscard]] const AttachedBody& attached(std::size_t k) const noexcept;
 
@@ -172,8 +188,10 @@ class CollisionChecker {
   [[nodiscard]] double free_stretch(const JointVector& q, const JointVector& delta_rad, double cap,
                                     double floor = 0.0) const noexcept;
 
-  // Baseline: the same question answered with plain fcl::collide, no culling (for the arm's
-  // bodies: attached bodies are not part of it).
+  // Baseline: the same question answered with plain fcl::collide, no culling, attached bodies
+  // included (against the attached bodies' octree when one is set). An attached cylinder
+  // meeting a cylinder or mesh object is where the fast path is conservative (its bounding
+  // box), so there the baseline may call free what check() does not.
   [[nodiscard]] bool is_valid_plain_fcl(const JointVector& q) const;
   [[nodiscard]] CheckResult check_plain_fcl(const JointVector& q) const;
 
