@@ -4,7 +4,9 @@
 // held box along the densely interpolated lift shows it clear, and a full pick streams that
 // lift from where the arm stopped and still holds the box; with a plate that
 // also covers the lifted pose there is no way around and the failure names the attached target;
-// with attach_target off (the hand checked empty) it plans the lift through. The release stage
+// with attach_target off (the hand checked empty) it plans the lift through. A plate the camera
+// sees (voxels of the map, no collision object) is planned around the same way: the held box
+// meets the voxels the camera saw occupied, the empty hand's lift does not. The release stage
 // leaves the box in the world where the lift ended; the bodies the box may touch come from the
 // cell file (by default the tool link's), every name checked against the robot's bodies.
 #include <gtest/gtest.h>
@@ -26,6 +28,7 @@
 #include "cgrasp/pipeline/pick_stages.hpp"
 #include "cgrasp/pipeline/sim_cell.hpp"
 #include "cgrasp/pipeline/sim_cell_config.hpp"
+#include "cgrasp/world/world_model.hpp"
 
 namespace cgrasp::pipeline {
 namespace {
@@ -250,6 +253,120 @@ TEST(HeldObject, NoWayAroundFailsNamingTheAttachedTarget) {
   for (const lib::Status& s : held.report.grasp_failures) std::printf("  %s\n", s.to_string().c_str());
   EXPECT_FALSE(held.report.outcome.ok());
   EXPECT_TRUE(names_the_target(held.report)) << held.report.outcome.to_string();
+}
+
+// The thin plate's top face and its face towards the camera (its -x side), as points in W at
+// 5 mm: what a camera above the robot's side of the table sees of it.
+std::vector<lib::Vector3> seen_faces_W(const motion::CollisionObject& plate) {
+  const lib::Vector3 lo = plate.X_WO.translation() - 0.5 * plate.size_m;
+  const lib::Vector3 hi = plate.X_WO.translation() + 0.5 * plate.size_m;
+  std::vector<lib::Vector3> points;
+  for (double y = lo.y(); y <= hi.y() + 1e-9; y += 0.005) {
+    for (double x = lo.x(); x <= hi.x() + 1e-9; x += 0.005) points.emplace_back(x, y, hi.z());
+    for (double z = lo.z(); z <= hi.z() + 1e-9; z += 0.005) points.emplace_back(lo.x(), y, z);
+  }
+  return points;
+}
+
+// A plan-only pick of the long box, with a plate the camera sees in a second frame (integrated
+// after the first, before the grasp search: the box's points are those of the first frame, and
+// the plate is no collision object). The cell stays alive for what the world then holds.
+struct SensedPick {
+  PlannedPick pick;
+  std::unique_ptr<SimCell> cell;
+};
+
+SensedPick plan_pick_seeing(const SimCellConfig& config, const std::vector<lib::Vector3>& plate_W) {
+  CellInput input;
+  input.object = long_box();
+  auto cell = SimCell::create(config, input);
+  EXPECT_TRUE(cell.ok()) << cell.status().to_string();
+  PickStageFunction sense = [&plate_W](PickContext& context, const lib::Budget&) {
+    std::vector<Eigen::Vector3f> points_C;
+    for (const lib::Vector3& p : plate_W) points_C.push_back((context.X_WC.inverse() * p).cast<float>());
+    return context.parts.world->integrate(points_C, context.X_WC);
+  };
+  EXPECT_TRUE((*cell)->pipeline().insert_stage("grasp", {make_stage("sense_plate", sense), 1000.0}).ok());
+  SensedPick out;
+  out.pick.report = (*cell)->pipeline().run({}, {}, RunMode::kPlanOnly);
+  out.pick.X_WT_grasp = out.pick.report.X_WT;
+  out.cell = std::move(cell).value();
+  return out;
+}
+
+// Whether a box carried by the tool rigidly from the first state meets an occupied cube of the
+// view at any of the states (plain FCL, box against the view's octree).
+bool carried_box_meets_view(const motion::RobotModel& robot, const std::vector<motion::JointVector>& states,
+                            const motion::CollisionObject& box_W, const world::OctreeCollisionView& view) {
+  if (states.empty() || view.empty()) return false;
+  const lib::Isometry3 X_WT0 = robot.X_WB() * robot.forward_kinematics(states.front());
+  const fcl::Box<double> box(box_W.size_m);
+  for (const motion::JointVector& q : states) {
+    const lib::Isometry3 X_WT = robot.X_WB() * robot.forward_kinematics(q);
+    fcl::CollisionResult<double> result;
+    if (fcl::collide(&box, X_WT * X_WT0.inverse() * box_W.X_WO, view.geometry.get(), lib::Isometry3::Identity(),
+                     fcl::CollisionRequest<double>(), result) > 0) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// The states at which the arm meets the approach view of the cell's map or the cell's
+// collision objects (plain FCL).
+std::size_t arm_hits_in_approach_view(const motion::RobotModel& robot, const motion::CollisionModel& model,
+                                      const SimCell& cell, const SimCellConfig& config,
+                                      const std::vector<motion::JointVector>& states) {
+  auto arm = motion::CollisionChecker::create(
+      robot, model,
+      std::make_shared<const world::OctreeCollisionView>(cell.world().collision_view(world::TargetInView::kLeftOut)));
+  EXPECT_TRUE(arm.ok());
+  for (const motion::CollisionObject& object : config.collision_objects) EXPECT_TRUE(arm->add_object(object).ok());
+  return static_cast<std::size_t>(std::count_if(
+      states.begin(), states.end(), [&](const motion::JointVector& q) { return !arm->check_plain_fcl(q).free(); }));
+}
+
+TEST(HeldObject, ASensedObstacleBesideTheLiftedBoxIsPlannedAround) {
+  const SimCellConfig base = test_config();
+  auto robot = motion::RobotModel::from_yaml(base.robot_file);
+  auto model = motion::CollisionModel::from_yaml(base.robot_file);
+  ASSERT_TRUE(robot.ok() && model.ok());
+  const Plates plates = plates_over_the_far_end(base, *robot, *model);
+  // The thin plate one voxel further from the grasp: the empty hand's lift clears its voxels.
+  motion::CollisionObject plate = plates.thin;
+  const double away = plate.X_WO.translation().y() > plates.free_pick.X_WT_grasp.translation().y() ? 1.0 : -1.0;
+  plate.X_WO.translation().y() += away * 0.5 * base.world.resolution_m;
+  plate.size_m.y() -= base.world.resolution_m;
+  const std::vector<lib::Vector3> plate_W = seen_faces_W(plate);
+
+  // The box held: its lift goes around the plate's voxels, which plain FCL confirms along it.
+  const SensedPick held = plan_pick_seeing(base, plate_W);
+  for (const lib::Status& s : held.pick.report.grasp_failures) std::printf("  %s\n", s.to_string().c_str());
+  ASSERT_TRUE(held.pick.report.outcome.ok()) << held.pick.report.outcome.to_string();
+  EXPECT_TRUE(held.pick.report.lift_planned);
+  std::printf("with a sensed plate and the box held: lift %s, %zu samples, planned in %.3f s\n",
+              held.pick.report.lift_planned ? "planned around" : "straight", held.pick.report.lift.size(),
+              held.pick.report.lift_plan_time_s);
+  const std::vector<motion::JointVector> lift = dense(held.pick.report.lift);
+  ASSERT_TRUE(held.pick.report.held_W.has_value());
+  EXPECT_FALSE(carried_box_meets_view(*robot, lift, *held.pick.report.held_W,
+                                      held.cell->world().collision_view(world::TargetInView::kLeftOutObservedOnly)))
+      << "the held box meets the plate's voxels on the lift";
+
+  // The hand checked empty: the straight lift, which carries that box through the plate's voxels.
+  SimCellConfig empty = base;
+  empty.pick.attach_target = false;
+  const SensedPick blind = plan_pick_seeing(empty, plate_W);
+  ASSERT_TRUE(blind.pick.report.outcome.ok()) << blind.pick.report.outcome.to_string();
+  EXPECT_FALSE(blind.pick.report.lift_planned);
+  const world::OctreeCollisionView observed =
+      blind.cell->world().collision_view(world::TargetInView::kLeftOutObservedOnly);
+  ASSERT_FALSE(observed.empty()) << "the plate's voxels are in the map";
+  const std::vector<motion::JointVector> blind_lift = dense(blind.pick.report.lift);
+  EXPECT_TRUE(carried_box_meets_view(*robot, blind_lift, *held.pick.report.held_W, observed));
+  // ... and the empty hand's lift is clear of them, as the arm is on the held box's lift.
+  EXPECT_EQ(arm_hits_in_approach_view(*robot, *model, *blind.cell, base, blind_lift), 0u);
+  EXPECT_EQ(arm_hits_in_approach_view(*robot, *model, *held.cell, base, lift), 0u);
 }
 
 // The release stage with what it leaves behind, probed at its end: whether the lift checker

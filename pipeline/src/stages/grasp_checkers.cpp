@@ -39,20 +39,25 @@ lib::Status build_grasp_checkers(PickContext& context) {
   // Each checker walks the map's leaves at creation: keep them while their views are of the
   // world's current map and target.
   const std::uint64_t now = parts.world->generation();
-  if (m.checker && m.approach_checker && m.lift_checker && m.transit_view && m.approach_view &&
-      m.transit_view->map_generation == now && m.approach_view->map_generation == now) {
+  if (m.checker && m.approach_checker && m.lift_checker && m.transit_view && m.approach_view && m.held_view &&
+      m.transit_view->map_generation == now && m.approach_view->map_generation == now &&
+      m.held_view->map_generation == now) {
     return lib::Status::ok_status();
   }
   m.transit_view =
       std::make_shared<const world::OctreeCollisionView>(parts.world->collision_view(world::TargetInView::kObstacle));
   m.approach_view =
       std::make_shared<const world::OctreeCollisionView>(parts.world->collision_view(world::TargetInView::kLeftOut));
+  m.held_view = std::make_shared<const world::OctreeCollisionView>(
+      parts.world->collision_view(world::TargetInView::kLeftOutObservedOnly));
   auto transit = motion::CollisionChecker::create(*parts.robot, *parts.collision_model, m.transit_view);
   if (!transit.ok()) return transit.status();
   auto approach = motion::CollisionChecker::create(*parts.robot, *parts.collision_model, m.approach_view);
   if (!approach.ok()) return approach.status();
   auto lift = motion::CollisionChecker::create(*parts.robot, *parts.collision_model, m.approach_view);
   if (!lift.ok()) return lift.status();
+  // The held target meets what the camera saw occupied, not its own never-observed shadow.
+  CGRASP_RETURN_IF_ERROR(lift->set_attached_octree(m.held_view, "observed voxels"));
   // The cell's known solids, exactly, in both views (the table, fixtures).
   for (const motion::CollisionObject& object : parts.collision_objects) {
     CGRASP_RETURN_IF_ERROR(transit->add_object(object));
@@ -81,9 +86,8 @@ lib::Status hold_target(PickContext& context, const lib::Isometry3& X_WT) {
       motion::AttachedBody held,
       motion::AttachedBody::held_by_tool(*context.parts.robot, *context.target_W, X_WT,
                                          held_object_contacts(context.config, *context.parts.collision_model)));
-  // Not against the map: the approach view can hold a coarse occupied leaf over the target's
-  // own place (docs/pipeline.md, "The object in the hand"), which every grasp's lift would meet.
-  held.check_octree = false;
+  // With check_octree (held_by_tool's default) it meets the lift checker's octree for attached
+  // bodies: the held view (build_grasp_checkers).
   return m.lift_checker->attach(held);
 }
 

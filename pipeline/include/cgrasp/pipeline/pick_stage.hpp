@@ -43,10 +43,13 @@ struct PickPlanningState {
   // The same map with the target left out: the approach, grasp and lift (grasp_motion.hpp).
   std::optional<motion::CollisionChecker> approach_checker;
   // The approach's map with the target held by the tool (PickContext::target_W attached, its
-  // voxels left out as in the approach's): the lift, when PickConfig::attach_target.
+  // voxels left out as in the approach's): the lift, when PickConfig::attach_target. The held
+  // target meets held_view, the arm the approach's map.
   std::optional<motion::CollisionChecker> lift_checker;
   std::shared_ptr<const world::OctreeCollisionView> transit_view;  // the checkers' maps
   std::shared_ptr<const world::OctreeCollisionView> approach_view;
+  // The observed occupied voxels with the target box left out (TargetInView::kLeftOutObservedOnly).
+  std::shared_ptr<const world::OctreeCollisionView> held_view;
   std::unique_ptr<motion::Planner> planner;
   // The planner's bound on how far an arm point moves between checked states, also used for
   // the approach and lift segments (m).
