@@ -8,3 +8,5 @@ cgrasp_add_test(test_pipeline_capture_placement SOURCES capture_placement_test.c
 cgrasp_add_test(test_pipeline_cell_objects SERIAL SOURCES cell_objects_test.cpp LIBS cgrasp::sim_cell)
 # The lift with the object in the hand: a plate over the object that only the held object meets.
 cgrasp_add_test(test_pipeline_held_object SERIAL SOURCES held_object_test.cpp LIBS cgrasp::sim_cell)
+# The held box kept clear of what the camera saw beside the object (src/stages/held_box.hpp).
+cgrasp_add_test(test_pipeline_held_box SOURCES held_box_test.cpp LIBS cgrasp::pipeline)

@@ -7,6 +7,7 @@
 
 #include "cgrasp/pipeline/pick_pipeline.hpp"
 #include "stages/grasp_checkers.hpp"
+#include "stages/held_box.hpp"
 
 namespace cgrasp::pipeline::detail {
 namespace {
@@ -29,6 +30,10 @@ Eigen::AlignedBox3d shadow_box_W(std::span<const Eigen::Vector3f> object_W, std:
 // The held object's box starts this far above the object's foot: the object standing on its
 // support does not touch it at the grasp.
 constexpr double kHeldFootClearanceM = 0.005;
+// How far the held box stays from the voxels the camera saw beside the object: more than the
+// 2 mm pad of a planned lift (grasp_checkers.cpp), with room for the straight lift's sideways
+// deviation from the vertical, so that neither meets the voxels the box was moved off.
+constexpr double kHeldObservedClearanceM = 0.005;
 
 // The highest top of the cell's collision objects under box (overlapping it in x-y, their top
 // at most reach_m above its floor): the support the object stands on, -inf when none. A
@@ -71,10 +76,14 @@ lib::Status ReachFilter::begin_object(std::span<const Eigen::Vector3f> object_F,
   const double foot_z =
       std::max(held.min().z() - margin_m, support_top_z(context_.parts.collision_objects, held, margin_m));
   held.min().z() = std::min(foot_z + kHeldFootClearanceM, held.max().z() - kHeldFootClearanceM);
+  CGRASP_RETURN_IF_ERROR(build_grasp_checkers(context_));
+  // Its unseen part stops short of what the camera saw beside the object (held_box.hpp).
+  Eigen::AlignedBox3d points_W;
+  for (const Eigen::Vector3f& p : object_W_) points_W.extend(p.cast<double>());
+  held = clear_of_observed(held, points_W, *context_.planning.held_view, kHeldObservedClearanceM);
   lib::Isometry3 X_WO = lib::Isometry3::Identity();
   X_WO.translation() = held.center();
   context_.target_W = motion::CollisionObject::box("target", X_WO, held.sizes());
-  CGRASP_RETURN_IF_ERROR(build_grasp_checkers(context_));
   if (!context_.planning.checker->is_valid(context_.arm_state.q_rad)) {
     return lib::Status(lib::ErrorCode::kFailedPrecondition, "the arm's measured joints are in collision with the map");
   }
