@@ -17,7 +17,8 @@ namespace cgrasp::pipeline::detail {
 
 // context.planning's checker (transit), approach_checker and lift_checker, and their views,
 // over the world's current map and target (kept when they already are), each with the cell's
-// collision objects (PickParts::collision_objects).
+// collision objects (PickParts::collision_objects). The lift checker's arm meets the approach
+// view, what it holds the held view (the voxels the camera saw occupied, the target's left out).
 [[nodiscard]] lib::Status build_grasp_checkers(PickContext& context);
 
 // The views over the checkers build_grasp_checkers made (valid until the next build); a failure
