@@ -3,7 +3,7 @@
 # support (MotionBenchMaker problems and runner, scenes of primitives, the planner benchmark,
 # its logs and plots) is cgrasp::motion_bench, never part of the runtime cgrasp::motion.
 file(GLOB motion_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-set(motion_bench_stems benchmark_log benchmark_plots mbm_benchmark mbm_problem planner_benchmark
+set(motion_bench_stems benchmark_log benchmark_plots mbm_benchmark mbm_generator mbm_problem planner_benchmark
                        planning_scene)
 set(motion_bench_sources)
 set(motion_bench_headers)

@@ -10,7 +10,7 @@ foreach(source IN LISTS motion_tests)
     set(environment ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
   endif()
   set(libs cgrasp::motion cgrasp::alloc_probe)
-  if(stem MATCHES "^(benchmark_log|grasp_motion|mbm_benchmark|mbm_problem)$")
+  if(stem MATCHES "^(benchmark_log|grasp_motion|mbm_benchmark|mbm_generator|mbm_problem)$")
     list(APPEND libs cgrasp::motion_bench)  # scenes of primitives, MotionBenchMaker, logs
   endif()
   if(stem STREQUAL "benchmark_log")
