@@ -1,10 +1,13 @@
 // `cgrasp plan`: plan once (--from Q --to Q | --grasp POSE), plan MotionBenchMaker problems
-// (`plan mbm DIR`), run the paper's planner comparison (`plan bench`), or draw its plots from
-// OMPL benchmark logs (`plan plot LOG...`).
+// (`plan mbm DIR`), generate them from MotionBenchMaker's configs (`plan mbm-generate`), run the
+// paper's planner comparison (`plan bench`), or draw its plots from OMPL benchmark logs
+// (`plan plot LOG...`).
 #include <ompl/util/Console.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -14,6 +17,7 @@
 #include "cgrasp/motion/benchmark_plots.hpp"
 #include "cgrasp/motion/grasp_motion.hpp"
 #include "cgrasp/motion/mbm_benchmark.hpp"
+#include "cgrasp/motion/mbm_generator.hpp"
 #include "cgrasp/motion/planner_benchmark.hpp"
 #include "cgrasp/motion/planner_registry.hpp"
 #include "cgrasp/motion/time_parameterization.hpp"
@@ -291,6 +295,92 @@ int plan_mbm(const MbmOptions& o) {
   return 0;
 }
 
+struct GenerateOptions {
+  std::string config_dir;
+  std::string family;
+  std::string out;
+  std::string urdf;
+  std::string tip_link = "ee_link";
+  std::string collision = default_robot();
+  int samples = 0;  // 0: the problems file's
+  std::int64_t seed = 1;
+  int max_scenes = 1000;
+  bool force = false;
+  bool json = false;
+};
+
+// OUT must not exist, be an empty folder, or (with --force) a folder whose problems are replaced.
+lib::Status prepare_output(const std::filesystem::path& out, bool force) {
+  std::error_code ec;
+  if (std::filesystem::exists(out, ec)) {
+    if (!std::filesystem::is_directory(out, ec)) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: not a folder", out.c_str());
+    }
+    const bool empty = std::filesystem::is_empty(out, ec);
+    if (!empty && !force) {
+      return lib::make_error(lib::ErrorCode::kInvalidArgument, "%s: not empty (--force replaces its problems)",
+                             out.c_str());
+    }
+    for (const auto& entry : std::filesystem::directory_iterator(out, ec)) {
+      const std::string name = entry.path().filename().string();
+      const bool problem_file = (name.starts_with("scene") || name.starts_with("request")) && name.ends_with(".yaml");
+      if (problem_file && !std::filesystem::remove(entry.path(), ec)) {
+        return lib::make_error(lib::ErrorCode::kIoError, "%s: %s", entry.path().c_str(), ec.message().c_str());
+      }
+    }
+  }
+  std::filesystem::create_directories(out, ec);
+  if (ec) return lib::make_error(lib::ErrorCode::kIoError, "%s: %s", out.c_str(), ec.message().c_str());
+  return {};
+}
+
+int plan_mbm_generate(const GenerateOptions& o) {
+  const char* cmd = "plan mbm-generate";
+  // The queries place the planning group's tip (the SRDF's manipulator chain ends at ee_link).
+  auto robot = RobotModel::from_urdf(o.urdf, "base_link", o.tip_link);
+  if (!robot.ok()) return app::report_error(cmd, robot.status(), o.json);
+  auto model = CollisionModel::from_yaml(o.collision);
+  if (!model.ok()) return app::report_error(cmd, model.status(), o.json);
+  auto family = load_mbm_family_config(o.config_dir, o.family, robot->X_WB());
+  if (!family.ok()) return app::report_error(cmd, family.status(), o.json);
+  const int samples = o.samples > 0 ? o.samples : family->samples;
+  if (samples > 9999) {
+    return app::report_error(
+        cmd, lib::make_error(lib::ErrorCode::kInvalidArgument, "%d samples: at most 9999 (sceneNNNN)", samples),
+        o.json);
+  }
+  MbmGeneratorOptions go;
+  go.seed = static_cast<std::uint64_t>(o.seed);
+  go.max_scenes = o.max_scenes;
+  auto generator = MbmGenerator::create(*robot, *model, std::move(*family), go);
+  if (!generator.ok()) return app::report_error(cmd, generator.status(), o.json);
+  const std::filesystem::path out(o.out);
+  const lib::Status prepared = prepare_output(out, o.force);
+  if (!prepared.ok()) return app::report_error(cmd, prepared, o.json);
+  std::size_t scenes = 0;
+  for (int i = 1; i <= samples; ++i) {
+    auto problem = generator->next();
+    if (!problem.ok()) return app::report_error(cmd, problem.status(), o.json);
+    const lib::Status written = write_mbm_problem(out, i, *problem, generator->family(), robot->name());
+    if (!written.ok()) return app::report_error(cmd, written, o.json);
+    scenes += static_cast<std::size_t>(problem->scenes_sampled);
+    std::fprintf(stderr, "\r%s: %d/%d problems (%zu scenes sampled)", o.family.c_str(), i, samples, scenes);
+  }
+  std::fprintf(stderr, "\n");
+  if (o.json) {
+    app::print_json({{"status", "ok"},
+                     {"family", o.family},
+                     {"problems", samples},
+                     {"scenes_sampled", scenes},
+                     {"seed", o.seed},
+                     {"out", out.string()}});
+  } else {
+    std::printf("%s: %d problems in %s (seed %lld, %zu scenes sampled)\n", o.family.c_str(), samples, out.c_str(),
+                static_cast<long long>(o.seed), scenes);
+  }
+  return 0;
+}
+
 struct BenchOptions {
   std::string planners = "all";
   int runs = 30;
@@ -438,6 +528,26 @@ const cgrasp::app::CommandRegistration kPlan{
         cgrasp::app::set_exit_code(plan_mbm(*mo));
       });
 
+      auto* gen = cmd->add_subcommand("mbm-generate", "Generate MotionBenchMaker problems from its generator configs");
+      auto go = std::make_shared<GenerateOptions>();
+      gen->add_option("out", go->out, "Output family folder for sceneNNNN.yaml / requestNNNN.yaml")->required();
+      gen->add_option("--config-dir", go->config_dir,
+                      "MotionBenchMaker's configs/ folder (package://motion_bench_maker/configs/ maps to it)")
+          ->required();
+      gen->add_option("--family", go->family, "Problems file stem: DIR/problems/NAME.yaml (e.g. cage_ur5)")->required();
+      gen->add_option("--samples", go->samples, "Problems to write (default: the problems file's samples)")
+          ->check(app::integer_in(1, 9999));
+      gen->add_option("--seed", go->seed, "Seed of the sampling (the same seed writes the same files)")
+          ->check(app::integer_in(0, std::numeric_limits<std::int64_t>::max()));
+      gen->add_option("--urdf", go->urdf, "Robot URDF the problems are for")->required();
+      gen->add_option("--tip-link", go->tip_link, "URDF link the queries place (the planning group's tip)");
+      gen->add_option("--collision", go->collision, "Robot YAML whose collision section models the arm");
+      gen->add_option("--max-scenes", go->max_scenes, "Scenes drawn for one problem before giving up")
+          ->check(app::integer_in(1, 1000000));
+      gen->add_flag("--force", go->force, "Replace the problems of a non-empty OUT");
+      gen->add_flag("--json", go->json, "Print as JSON on stdout");
+      gen->callback([go] { cgrasp::app::set_exit_code(plan_mbm_generate(*go)); });
+
       auto* bench = cmd->add_subcommand("bench", "The paper's planner comparison (OMPL benchmark log + PNG plots)");
       auto bo = std::make_shared<BenchOptions>();
       bench->add_option("--planners", bo->planners, "all, moveit (the paper's 23), or comma-separated names");
@@ -458,8 +568,8 @@ const cgrasp::app::CommandRegistration kPlan{
       plot->add_flag("--json", po->json, "Print as JSON on stdout");
       plot->callback([po] { cgrasp::app::set_exit_code(plan_plot(*po)); });
 
-      cmd->callback([cmd, mbm, bench, plot, once] {
-        if (mbm->parsed() || bench->parsed() || plot->parsed()) return;
+      cmd->callback([cmd, mbm, gen, bench, plot, once] {
+        if (mbm->parsed() || gen->parsed() || bench->parsed() || plot->parsed()) return;
         ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
         cgrasp::app::set_exit_code(plan_once(*once));
       });
