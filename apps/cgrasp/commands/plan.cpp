@@ -305,6 +305,7 @@ struct GenerateOptions {
   int samples = 0;  // 0: the problems file's
   std::int64_t seed = 1;
   int max_scenes = 1000;
+  double solvable_within_s = 0.0;  // 0: keep every problem with a free start and goal
   bool force = false;
   bool json = false;
 };
@@ -357,14 +358,39 @@ int plan_mbm_generate(const GenerateOptions& o) {
   const std::filesystem::path out(o.out);
   const lib::Status prepared = prepare_output(out, o.force);
   if (!prepared.ok()) return app::report_error(cmd, prepared, o.json);
+  // MBM keeps only problems its planner (RRTConnect, 60 s) solves; --solvable-within does the
+  // same with our RRTConnect under the checker `plan mbm` uses.
+  std::unique_ptr<MbmRunner> filter;
+  if (o.solvable_within_s > 0.0) {
+    MbmRunConfig rc;
+    rc.planner.planner = "RRTConnect";
+    rc.plan.time_limit_s = o.solvable_within_s;
+    auto runner = MbmRunner::create(*robot, *model, rc);
+    if (!runner.ok()) return app::report_error(cmd, runner.status(), o.json);
+    filter = std::move(*runner);
+  }
   std::size_t scenes = 0;
-  for (int i = 1; i <= samples; ++i) {
+  std::size_t unsolved = 0;
+  for (int i = 1; i <= samples;) {
     auto problem = generator->next();
     if (!problem.ok()) return app::report_error(cmd, problem.status(), o.json);
+    scenes += static_cast<std::size_t>(problem->scenes_sampled);
+    if (filter) {
+      MbmProblem candidate{o.family + "/candidate", problem->scene, {}};
+      candidate.request.start_rad = problem->start_rad;
+      candidate.request.goal_rad = problem->goal_rad;
+      auto outcome = filter->run(candidate);
+      if (!outcome.ok()) return app::report_error(cmd, outcome.status(), o.json);
+      if (!outcome->valid || !outcome->status.ok()) {
+        ++unsolved;
+        continue;
+      }
+    }
     const lib::Status written = write_mbm_problem(out, i, *problem, generator->family(), robot->name());
     if (!written.ok()) return app::report_error(cmd, written, o.json);
-    scenes += static_cast<std::size_t>(problem->scenes_sampled);
-    std::fprintf(stderr, "\r%s: %d/%d problems (%zu scenes sampled)", o.family.c_str(), i, samples, scenes);
+    std::fprintf(stderr, "\r%s: %d/%d problems (%zu scenes sampled, %zu problems unsolved and dropped)",
+                 o.family.c_str(), i, samples, scenes, unsolved);
+    ++i;
   }
   std::fprintf(stderr, "\n");
   if (o.json) {
@@ -372,11 +398,12 @@ int plan_mbm_generate(const GenerateOptions& o) {
                      {"family", o.family},
                      {"problems", samples},
                      {"scenes_sampled", scenes},
+                     {"unsolved_dropped", unsolved},
                      {"seed", o.seed},
                      {"out", out.string()}});
   } else {
-    std::printf("%s: %d problems in %s (seed %lld, %zu scenes sampled)\n", o.family.c_str(), samples, out.c_str(),
-                static_cast<long long>(o.seed), scenes);
+    std::printf("%s: %d problems in %s (seed %lld, %zu scenes sampled, %zu problems unsolved and dropped)\n",
+                o.family.c_str(), samples, out.c_str(), static_cast<long long>(o.seed), scenes, unsolved);
   }
   return 0;
 }
@@ -544,6 +571,10 @@ const cgrasp::app::CommandRegistration kPlan{
       gen->add_option("--collision", go->collision, "Robot YAML whose collision section models the arm");
       gen->add_option("--max-scenes", go->max_scenes, "Scenes drawn for one problem before giving up")
           ->check(app::integer_in(1, 1000000));
+      gen->add_option("--solvable-within", go->solvable_within_s,
+                      "Keep only problems RRTConnect solves within this long (s) under our checker, as MBM keeps "
+                      "those its planner solves (0 = keep every free start and goal)")
+          ->check(app::number_in(0.0, 3600.0));
       gen->add_flag("--force", go->force, "Replace the problems of a non-empty OUT");
       gen->add_flag("--json", go->json, "Print as JSON on stdout");
       gen->callback([go] { cgrasp::app::set_exit_code(plan_mbm_generate(*go)); });
@@ -574,6 +605,7 @@ const cgrasp::app::CommandRegistration kPlan{
         cgrasp::app::set_exit_code(plan_once(*once));
       });
       mbm->preparse_callback([](std::size_t) { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
+      gen->preparse_callback([](std::size_t) { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
       bench->preparse_callback([](std::size_t) { ompl::msg::setLogLevel(ompl::msg::LOG_ERROR); });
     }};
 
