@@ -34,7 +34,7 @@ constexpr double kQuaternionNormTolerance = 1e-3;
 // One YAML file of a config, with errors "file:line:col: key 'a.b[2]': reason".
 class ConfigDoc {
  public:
-  ConfigDoc(std::string file, YAML::Node root) : file_(std::move(file)), root_(std::move(root)) {}
+  ConfigDoc(std::string file, const YAML::Node& root) : file_(std::move(file)), root_(root) {}
 
   [[nodiscard]] const YAML::Node& root() const { return root_; }
   [[nodiscard]] const std::string& file() const { return file_; }
@@ -152,9 +152,9 @@ lib::Result<ConfigDoc> load_doc(const fs::path& file) {
                           lib::read_input_file(file, lib::kMaxYamlBytes, "MotionBenchMaker config"));
   const std::string source = file.string();
   try {
-    CGRASP_ASSIGN_OR_RETURN(YAML::Node root, lib::load_one_yaml_document(text, source));
+    CGRASP_ASSIGN_OR_RETURN(const YAML::Node root, lib::load_one_yaml_document(text, source));
     CGRASP_RETURN_IF_ERROR(lib::check_unique_keys(root, source));
-    return ConfigDoc(source, std::move(root));
+    return ConfigDoc(source, root);
   } catch (const YAML::ParserException& e) {
     return make_error(ErrorCode::kParseError, "%s:%d:%d: %s", source.c_str(), e.mark.line + 1, e.mark.column + 1,
                       e.msg.c_str());

@@ -22,8 +22,9 @@
 // an IK solution of a start query other than the goal's.
 // Not supported (refused naming the key): URDF scenes (articulated objects with mesh
 // resources), meshes, attached queries, a list of ee_offsets (several tips).
-// Determinism: a seed gives the same problems on every platform (mt19937_64 and our own
-// conversions to real numbers). Init/per-sample code: allocates.
+// Determinism: a seed gives the same problems wherever the maths library rounds alike
+// (mt19937_64 with our own conversions to reals: std's distributions differ between standard
+// libraries). Init/per-sample code: allocates.
 #pragma once
 
 #include <cstdint>
