@@ -233,6 +233,14 @@ TEST_F(CgraspCli, UnknownOptionIsNamedBeforeAMissingArgument) {
   expect_usage_error(run("world integrate --resolution -1"), {"--resolution: '-1' is outside [0.001, 1]"});
 }
 
+TEST_F(CgraspCli, PlanMbmNamesAMissingFamilyAndTheRobotItLooksForBesideIt) {
+  expect_error(run("plan mbm /no/such/family"), 7, "/no/such/family: no such directory (a MotionBenchMaker family");
+  const fs::path family = dir_ / "family";
+  fs::create_directories(family);
+  expect_error(run("plan mbm '" + family.string() + "'"), 7,
+               (dir_ / "ur5_robotiq85.urdf").string() + ": no such file (URDF) (the robot beside the family");
+}
+
 TEST_F(CgraspCli, WorldIntegrateResolutionMinusOneOrNanIsRefused) {
   const fs::path file = write_pcd("p.pcd", "0 0 1\n", 1);
   expect_usage_error(run("world integrate '" + file.string() + "' --resolution -1"),

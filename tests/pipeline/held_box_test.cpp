@@ -45,7 +45,9 @@ Scene scene(bool target_set) {
   const std::vector<Eigen::Vector3f> target = filled(s.target_points);
   EXPECT_TRUE(s.world->insert_occupied(target).ok());
   EXPECT_TRUE(s.world->insert_occupied(filled(s.neighbour)).ok());
-  if (target_set) EXPECT_TRUE(s.world->set_target_points(target, 0.01).ok());
+  if (target_set) {
+    EXPECT_TRUE(s.world->set_target_points(target, 0.01).ok());
+  }
   return s;
 }
 

@@ -224,11 +224,27 @@ struct MbmOptions {
 
 int plan_mbm(const MbmOptions& o) {
   const char* cmd = "plan mbm";
-  std::filesystem::path dir(o.dir);
+  std::filesystem::path dir = std::filesystem::absolute(o.dir).lexically_normal();
   if (dir.filename().empty()) dir = dir.parent_path();  // "family/" -> "family"
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) {
+    return app::report_error(cmd,
+                             lib::make_error(lib::ErrorCode::kNotFound,
+                                             "%s: no such directory (a MotionBenchMaker family: sceneNNNN.yaml and "
+                                             "requestNNNN.yaml)",
+                                             o.dir.c_str()),
+                             o.json);
+  }
   const std::filesystem::path urdf =
       o.urdf.empty() ? dir.parent_path() / "ur5_robotiq85.urdf" : std::filesystem::path(o.urdf);
   auto robot = RobotModel::from_urdf(urdf, "base_link", "tool0");
+  if (!robot.ok() && o.urdf.empty()) {
+    const lib::Status& s = robot.status();
+    return app::report_error(cmd,
+                             lib::make_error(s.code(), "%.*s (the robot beside the family by default; give --urdf)",
+                                             static_cast<int>(s.message().size()), s.message().data()),
+                             o.json);
+  }
   if (!robot.ok()) return app::report_error(cmd, robot.status(), o.json);
   auto model = CollisionModel::from_yaml(o.collision);
   if (!model.ok()) return app::report_error(cmd, model.status(), o.json);
