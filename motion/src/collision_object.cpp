@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <utility>
 
+#include "cgrasp/motion/mesh_file.hpp"
 #include "robot_yaml.hpp"
 
 namespace cgrasp::motion {
@@ -145,11 +148,12 @@ lib::Status CollisionObject::validate() const {
   return lib::Status::ok_status();
 }
 
-void read_collision_object(lib::ConfigReader& reader, CollisionObject& object) {
+void read_collision_object(lib::ConfigReader& reader, CollisionObject& object, const std::filesystem::path& base_dir) {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
   reader.required("name", object.name);
-  const int shapes = int(reader.has("box")) + int(reader.has("cylinder")) + int(reader.has("sphere"));
-  reader.check(shapes == 1, "box|cylinder|sphere", "give exactly one of box, cylinder or sphere");
+  const int shapes =
+      int(reader.has("box")) + int(reader.has("cylinder")) + int(reader.has("sphere")) + int(reader.has("mesh"));
+  reader.check(shapes == 1, "box|cylinder|sphere|mesh", "give exactly one of box, cylinder, sphere or mesh");
   if (reader.failed()) return;
   lib::Vector3 xyz = lib::Vector3::Zero();
   lib::Vector3 rpy = lib::Vector3::Zero();
@@ -157,6 +161,7 @@ void read_collision_object(lib::ConfigReader& reader, CollisionObject& object) {
     s.optional_in("xyz_m", xyz, -kMaxObjectPositionM, kMaxObjectPositionM);
     if (with_rotation) s.optional_in("rpy_rad", rpy, -kTwoPi, kTwoPi);
   };
+  const char* shape_key = "box";
   if (reader.has("box")) {
     object.shape = CollisionObject::Shape::kBox;
     reader.section("box", [&](lib::ConfigReader& s) {
@@ -164,27 +169,42 @@ void read_collision_object(lib::ConfigReader& reader, CollisionObject& object) {
       read_pose(s, true);
     });
   } else if (reader.has("cylinder")) {
+    shape_key = "cylinder";
     object.shape = CollisionObject::Shape::kCylinder;
     reader.section("cylinder", [&](lib::ConfigReader& s) {
       s.required_in("radius_m", object.radius_m, 1e-6, kMaxObjectSizeM)
           .required_in("length_m", object.length_m, 1e-6, kMaxObjectSizeM);
       read_pose(s, true);
     });
-  } else {
+  } else if (reader.has("sphere")) {
+    shape_key = "sphere";
     object.shape = CollisionObject::Shape::kSphere;
     reader.section("sphere", [&](lib::ConfigReader& s) {
       s.required_in("radius_m", object.radius_m, 1e-6, kMaxObjectSizeM);
       read_pose(s, false);
     });
+  } else {
+    shape_key = "mesh";
+    object.shape = CollisionObject::Shape::kMesh;
+    reader.section("mesh", [&](lib::ConfigReader& s) {
+      std::string file;
+      double scale = 1.0;
+      s.required("file", file)
+          .optional_in("scale", scale, 0.0, kMaxMeshScale)
+          .check(scale > 0.0, "scale", "must be > 0 (the file's unit in metres, e.g. 0.001 for millimetres)");
+      read_pose(s, true);
+      if (s.failed()) return;
+      const std::filesystem::path relative(file);
+      const std::filesystem::path path = relative.is_absolute() ? relative : (base_dir / relative).lexically_normal();
+      lib::Result<TriangleMesh> mesh = load_mesh_file(path, scale);
+      s.check(mesh.ok(), "file", mesh.ok() ? "" : "'" + file + "': " + std::string(mesh.status().message()));
+      if (mesh.ok()) object.mesh = std::make_shared<const TriangleMesh>(std::move(mesh).value());
+    });
   }
   if (reader.failed()) return;
   object.X_WO = detail::pose_from_xyz_rpy(xyz, rpy);
   const lib::Status valid = object.validate();
-  reader.check(valid.ok(),
-               object.shape == CollisionObject::Shape::kBox        ? "box"
-               : object.shape == CollisionObject::Shape::kCylinder ? "cylinder"
-                                                                   : "sphere",
-               valid.message());
+  reader.check(valid.ok(), shape_key, valid.message());
 }
 
 }  // namespace cgrasp::motion

@@ -24,9 +24,10 @@ camera_seed: 1
 # The cell's known solids in W, checked exactly (not as voxels) in every collision check of the
 # pick: the transit, the approach, the grasp and the lift (motion/collision_object.hpp). Each is
 # a name and one shape: box {size_m: full edge lengths, xyz_m, rpy_rad} centred on its pose,
-# cylinder {radius_m, length_m along its z, xyz_m, rpy_rad}, sphere {radius_m, xyz_m}; rpy_rad
-# is fixed-axis roll, pitch, yaw (R = Rz Ry Rx), xyz_m and rpy_rad default to 0. At most 256,
-# names unique. The table is the simulated scenes' (hal/camera/sim_scene.hpp TableSpec): top
+# cylinder {radius_m, length_m along its z, xyz_m, rpy_rad}, sphere {radius_m, xyz_m}, mesh
+# {file: an STL or OBJ relative to this folder, scale: its unit in metres (default 1, 0.001 for
+# millimetres), xyz_m, rpy_rad}; rpy_rad is fixed-axis roll, pitch, yaw (R = Rz Ry Rx), xyz_m
+# and rpy_rad default to 0. At most 256, names unique. The table is the simulated scenes' (hal/camera/sim_scene.hpp TableSpec): top
 # face z = 0 centred at x 0.5, 1.0 x 1.2 m, 0.04 m thick.
 collision_objects:
   - name: table

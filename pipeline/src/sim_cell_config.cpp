@@ -66,7 +66,7 @@ lib::Result<SimCellConfig> parse_sim_cell_config(std::string_view yaml, std::str
             s.check(k < kMaxCellCollisionObjects, "name", "more collision objects than the cell's cap (256)");
             if (s.failed()) return;
             motion::CollisionObject object;
-            motion::read_collision_object(s, object);
+            motion::read_collision_object(s, object, dir);
             for (const motion::CollisionObject& other : c.collision_objects) {
               s.check(other.name != object.name, "name", "names another collision object already");
             }

@@ -1,11 +1,17 @@
 // Collision objects (boxes, cylinders, spheres in W) in the CollisionChecker: their checks
 // against plain FCL on random states and at contact (the boundary found by bisection agrees
-// with FCL's to 10 micrometres), no heap per check, bad objects refused with their names.
+// with FCL's to 10 micrometres), no heap per check, bad objects refused with their names; the
+// YAML form of every shape, meshes from STL and OBJ files beside the YAML file included.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "cgrasp/lib/alloc_probe.hpp"
@@ -159,6 +165,125 @@ TEST(CollisionObject, BadObjectsAreRefusedByName) {
   ASSERT_TRUE(checker->add_object(CollisionObject::sphere("ball", {1, 1, 1}, 0.1)).ok());
   EXPECT_EQ(checker->object(0).name, "ball");
   EXPECT_EQ(checker->object(0).shape, CollisionObject::Shape::kSphere);
+}
+
+
+namespace fs = std::filesystem;
+
+// A folder of its own for the files of one test.
+fs::path temp_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / "cgrasp_collision_object_test" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void write_file(const fs::path& file, const std::string& bytes) {
+  fs::create_directories(file.parent_path());
+  std::ofstream(file, std::ios::binary) << bytes;
+}
+
+// A box of edges size centred on the origin as a binary STL of its 12 triangles (outward).
+std::string box_stl(const std::array<float, 3>& size) {
+  const auto corner = [&](int i) {
+    return std::array<float, 3>{(i & 1 ? 0.5f : -0.5f) * size[0], (i & 2 ? 0.5f : -0.5f) * size[1],
+                                (i & 4 ? 0.5f : -0.5f) * size[2]};
+  };
+  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  std::string out(80, ' ');
+  const std::uint32_t count = 12;
+  out.append(reinterpret_cast<const char*>(&count), 4);
+  for (const auto& f : faces) {
+    out.append(12, '\0');  // the normal, not read
+    for (const int v : f) out.append(reinterpret_cast<const char*>(corner(v).data()), 12);
+    out.append(2, '\0');
+  }
+  return out;
+}
+
+// Reads the file's collision_objects list as a cell file does, meshes relative to its folder.
+lib::Result<std::vector<CollisionObject>> read_objects(const fs::path& yaml_file) {
+  auto reader = lib::ConfigReader::from_file(yaml_file);
+  if (!reader.ok()) return reader.status();
+  std::vector<CollisionObject> objects;
+  reader->list("collision_objects", [&](lib::ConfigReader& s, std::size_t) {
+    CollisionObject o;
+    read_collision_object(s, o, yaml_file.parent_path());
+    if (!s.failed()) objects.push_back(std::move(o));
+  });
+  CGRASP_RETURN_IF_ERROR(reader->finish());
+  return objects;
+}
+
+TEST(CollisionObjectYaml, MeshesAreReadFromStlAndObjBesideTheFile) {
+  const fs::path dir = temp_dir("meshes");
+  write_file(dir / "table.stl", box_stl({1000.0f, 1200.0f, 40.0f}));  // millimetres
+  write_file(dir / "parts" / "bracket.OBJ",
+             "# an L of two quads\nv 0 0 0\nv 0.1 0 0\nv 0.1 0.05 0\nv 0 0.05 0\nv 0 0 0.08\nv 0 0.05 0.08\n"
+             "f 1 2 3 4\nf 1 4 6 5\n");
+  write_file(dir / "cell.yaml",
+             "collision_objects:\n"
+             "  - {name: table, mesh: {file: table.stl, scale: 0.001, xyz_m: [0.5, 0, -0.02]}}\n"
+             "  - name: bracket\n"
+             "    mesh: {file: parts/bracket.OBJ, xyz_m: [0.3, 0.2, 0.0], rpy_rad: [0, 0, 1.5707963267948966]}\n"
+             "  - {name: ball, sphere: {radius_m: 0.05, xyz_m: [0.2, 0.4, 0.05]}}\n");
+  auto objects = read_objects(dir / "cell.yaml");
+  ASSERT_TRUE(objects.ok()) << objects.status().to_string();
+  ASSERT_EQ(objects->size(), 3u);
+  const CollisionObject& table = (*objects)[0];
+  EXPECT_EQ(table.shape, CollisionObject::Shape::kMesh);
+  ASSERT_NE(table.mesh, nullptr);
+  EXPECT_EQ(table.mesh->triangles.size(), 12u);
+  // Scaled to metres and posed: the same box as {size_m: [1.0, 1.2, 0.04], xyz_m: [0.5, 0, -0.02]}.
+  const Eigen::AlignedBox3d table_W = table.world_bounds_W();
+  EXPECT_NEAR((table_W.min() - lib::Vector3(0.0, -0.6, -0.04)).norm(), 0.0, 1e-6);
+  EXPECT_NEAR((table_W.max() - lib::Vector3(1.0, 0.6, 0.0)).norm(), 0.0, 1e-6);
+  const CollisionObject& bracket = (*objects)[1];
+  EXPECT_EQ(bracket.shape, CollisionObject::Shape::kMesh);
+  ASSERT_NE(bracket.mesh, nullptr);
+  EXPECT_EQ(bracket.mesh->vertices_O.size(), 6u);
+  EXPECT_EQ(bracket.mesh->triangles.size(), 4u);  // two quads fanned
+  // Yaw 90 deg: the bracket's 0.1 m along O's x lies along W's y.
+  EXPECT_NEAR((bracket.X_WO * lib::Vector3(0.1, 0, 0) - lib::Vector3(0.3, 0.3, 0.0)).norm(), 0.0, 1e-12);
+  EXPECT_EQ((*objects)[2].shape, CollisionObject::Shape::kSphere);
+  EXPECT_TRUE(table.validate().ok());
+  EXPECT_TRUE(bracket.validate().ok());
+}
+
+TEST(CollisionObjectYaml, BadMeshesAreErrorsNamingTheKeyAndTheFile) {
+  const fs::path dir = temp_dir("bad");
+  write_file(dir / "part.stl", box_stl({0.1f, 0.1f, 0.1f}));
+  write_file(dir / "part.ply", "ply\nformat ascii 1.0\n");
+  write_file(dir / "broken.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  write_file(dir / "flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+  struct Case {
+    const char* object;
+    std::vector<const char*> expected;  // in the message
+  };
+  const Case cases[] = {
+      {"{name: a, mesh: {file: missing.stl}}",
+       {"collision_objects[1].mesh.file", "'missing.stl'", "no such file"}},
+      {"{name: a, mesh: {file: part.ply}}", {"collision_objects[1].mesh.file", "'part.ply'", "not a mesh file"}},
+      {"{name: a, mesh: {file: broken.obj}}", {"collision_objects[1].mesh.file", "'broken.obj'", "broken.obj:4"}},
+      {"{name: a, mesh: {file: part.stl, scale: 0}}", {"collision_objects[1].mesh.scale", "must be > 0"}},
+      {"{name: a, mesh: {file: part.stl, scale: 2000}}", {"collision_objects[1].mesh.scale", "outside"}},
+      {"{name: a, mesh: {file: part.stl, scale: -0.001}}", {"collision_objects[1].mesh.scale", "outside"}},
+      {"{name: a, mesh: {scale: 0.001}}", {"collision_objects[1].mesh.file", "required"}},
+      {"{name: a, mesh: {file: part.stl, colour: red}}", {"collision_objects[1].mesh.colour", "unknown key"}},
+      {"{name: a, mesh: {file: part.stl, xyz_m: [2000, 0, 0]}}", {"collision_objects[1].mesh.xyz_m", "outside"}},
+      {"{name: a, mesh: {file: flat.obj}}", {"collision_objects[1].mesh", "degenerate"}},
+      {"{name: a, mesh: {file: part.stl}, box: {size_m: [1, 1, 1]}}", {"exactly one of"}},
+  };
+  for (const Case& c : cases) {
+    write_file(dir / "cell.yaml", std::string("collision_objects:\n  - {name: ok, sphere: {radius_m: 0.1}}\n  - ") +
+                                      c.object + "\n");
+    auto objects = read_objects(dir / "cell.yaml");
+    ASSERT_FALSE(objects.ok()) << c.object;
+    EXPECT_EQ(objects.status().code(), lib::ErrorCode::kParseError) << c.object;
+    const std::string message = objects.status().to_string();
+    for (const char* part : c.expected) EXPECT_NE(message.find(part), std::string::npos) << message;
+  }
 }
 
 }  // namespace

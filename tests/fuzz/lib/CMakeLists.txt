@@ -10,7 +10,8 @@ add_library(cgrasp_fuzz_config STATIC
   ${src}/lib/src/status.cpp ${src}/lib/src/log.cpp ${src}/lib/src/frames.cpp ${src}/lib/src/config.cpp
   ${src}/lib/src/input_file.cpp ${src}/lib/src/joint_limits.cpp ${src}/world/src/world_config.cpp ${src}/grasp/src/grasp_config.cpp
   ${src}/grasp/src/gripper_description.cpp ${src}/motion/src/robot_yaml.cpp ${src}/motion/src/robot_model.cpp
-  ${src}/motion/src/collision_model.cpp ${src}/motion/src/collision_object.cpp ${src}/motion/src/joint_types.cpp ${src}/motion/src/ur_kinematics.cpp
+  ${src}/motion/src/collision_model.cpp ${src}/motion/src/collision_object.cpp ${src}/motion/src/mesh_file.cpp
+  ${src}/motion/src/joint_types.cpp ${src}/motion/src/ur_kinematics.cpp
   ${src}/motion/src/urdf_robot.cpp ${src}/pipeline/src/pick_config.cpp ${src}/pipeline/src/sim_cell_config.cpp)
 target_include_directories(cgrasp_fuzz_config PUBLIC ${src}/lib/include ${src}/world/include ${src}/grasp/include
                            ${src}/motion/include ${src}/motion/src ${src}/pipeline/include)

@@ -7,11 +7,11 @@
 # -max_total_time=60 corpus/urdf). The readers' sources are compiled here, with the fuzzer's
 # coverage flags, rather than linking cgrasp_motion_bench; FCL and OctoMap give headers that
 # benchmark_log.hpp includes.
-# The robot description, URDF, collision object and lib sources come with tests/fuzz/lib's
-# cgrasp_fuzz_config.
+# The robot description, URDF, collision object, mesh file and lib sources come with
+# tests/fuzz/lib's cgrasp_fuzz_config.
 add_library(cgrasp_fuzz_motion STATIC ${PROJECT_SOURCE_DIR}/motion/src/benchmark_log.cpp
-            ${PROJECT_SOURCE_DIR}/motion/src/mbm_problem.cpp ${PROJECT_SOURCE_DIR}/motion/src/mesh_file.cpp
-            ${PROJECT_SOURCE_DIR}/motion/src/mesh_tree.cpp ${PROJECT_SOURCE_DIR}/motion/src/exact_geometry.cpp)
+            ${PROJECT_SOURCE_DIR}/motion/src/mbm_problem.cpp ${PROJECT_SOURCE_DIR}/motion/src/mesh_tree.cpp
+            ${PROJECT_SOURCE_DIR}/motion/src/exact_geometry.cpp)
 target_link_libraries(cgrasp_fuzz_motion PUBLIC cgrasp_fuzz_config fcl octomap)
 
 cgrasp_add_fuzzer(benchmark_log SOURCES fuzz_benchmark_log.cpp LIBS cgrasp_fuzz_motion)

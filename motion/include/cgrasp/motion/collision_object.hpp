@@ -17,12 +17,17 @@
 //   {name: table, box: {size_m: [x, y, z], xyz_m: [x, y, z], rpy_rad: [r, p, y]}}
 //   {name: post, cylinder: {radius_m: r, length_m: l, xyz_m: [..], rpy_rad: [..]}}
 //   {name: ball, sphere: {radius_m: r, xyz_m: [..]}}
-// xyz_m and rpy_rad (fixed axes, R = Rz Ry Rx) give X_WO and default to zero.
+//   {name: bracket, mesh: {file: bracket.stl, scale: 0.001, xyz_m: [..], rpy_rad: [..]}}
+// xyz_m and rpy_rad (fixed axes, R = Rz Ry Rx) give X_WO and default to zero. A mesh's file is
+// an STL (binary or ASCII) or OBJ read by load_mesh_file (mesh_file.hpp, by its extension),
+// relative to the YAML file's folder unless absolute; its vertices are in O, times scale (the
+// file's unit in metres, in (0, kMaxMeshScale], default 1: 0.001 for a file in millimetres).
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -77,8 +82,10 @@ struct CollisionObject {
 };
 
 // Reads one object in the YAML form above from reader's map into object (sizes and positions
-// range-checked as read, then validate()); errors are the reader's, naming the key. Init time
-// (allocates).
-void read_collision_object(lib::ConfigReader& reader, CollisionObject& object);
+// range-checked as read, then validate()); a mesh file is resolved against base_dir (the YAML
+// file's folder). Errors are the reader's, naming the key; a mesh file that cannot be read
+// names the file and the mesh reader's reason ("collision_objects[2].mesh.file: 'x.stl':
+// /cell/x.stl: no such file (mesh)"). Init time (allocates; reads the mesh file).
+void read_collision_object(lib::ConfigReader& reader, CollisionObject& object, const std::filesystem::path& base_dir);
 
 }  // namespace cgrasp::motion

@@ -44,8 +44,9 @@ struct SimCellConfig {
   };
   std::optional<CameraMount> camera_mount;
   // collision_objects: the cell's known solids in W (the table, fixtures), in the YAML form of
-  // motion/collision_object.hpp, at most kMaxCellCollisionObjects, names unique. Every
-  // collision check of the pick tests them exactly (PickParts::collision_objects).
+  // motion/collision_object.hpp (mesh files relative to the cell file's folder), at most
+  // kMaxCellCollisionObjects, names unique. Every collision check of the pick tests them
+  // exactly (PickParts::collision_objects).
   std::vector<motion::CollisionObject> collision_objects;
   world::WorldConfig world;
   motion::PlannerConfig planner;
