@@ -53,6 +53,9 @@ lib::Status validate(const WorldConfig& c) noexcept {
   if (c.max_known_objects > kMaxKnownObjects)
     return lib::make_error(ErrorCode::kInvalidArgument, "max_known_objects %zu: must be <= %zu", c.max_known_objects,
                            kMaxKnownObjects);
+  if (c.max_known_triangles > kMaxKnownTriangles)
+    return lib::make_error(ErrorCode::kInvalidArgument, "max_known_triangles %zu: must be <= %zu",
+                           c.max_known_triangles, kMaxKnownTriangles);
   if (!std::isfinite(c.known_object_margin_m) || c.known_object_margin_m < 0.0 || c.known_object_margin_m > 0.1)
     return lib::make_error(ErrorCode::kInvalidArgument, "known_object_margin_m %g: must be in [0, 0.1]",
                            c.known_object_margin_m);
@@ -81,6 +84,7 @@ lib::Status read_world_config(lib::ConfigReader& reader, WorldConfig& c) {
   std::uint64_t max_points = c.max_points_per_frame;
   std::uint64_t max_shapes = c.max_robot_shapes;
   std::uint64_t max_known = c.max_known_objects;
+  std::uint64_t max_triangles = c.max_known_triangles;
   std::string policy(to_string(c.unknown_policy));
   reader.optional_in("resolution_m", c.resolution_m, 0.001, 1.0)
       .optional_in("workspace_min_W", c.workspace_min_W, -1000.0, 1000.0)
@@ -99,6 +103,7 @@ lib::Status read_world_config(lib::ConfigReader& reader, WorldConfig& c) {
       .optional_in("max_robot_shapes", max_shapes, std::uint64_t{0}, kMaxRobotShapes)
       .optional_in("self_filter_padding_m", c.self_filter_padding_m, 0.0, 1.0)
       .optional_in("max_known_objects", max_known, std::uint64_t{0}, std::uint64_t{kMaxKnownObjects})
+      .optional_in("max_known_triangles", max_triangles, std::uint64_t{0}, std::uint64_t{kMaxKnownTriangles})
       .optional_in("known_object_margin_m", c.known_object_margin_m, 0.0, 0.1)
       .optional_in("shadow_depth_m", c.shadow_depth_m, 0.01, 2.0);
   const std::optional<UnknownPolicy> parsed = unknown_policy_from_string(policy);
@@ -108,6 +113,7 @@ lib::Status read_world_config(lib::ConfigReader& reader, WorldConfig& c) {
   c.max_points_per_frame = static_cast<std::size_t>(max_points);
   c.max_robot_shapes = static_cast<std::size_t>(max_shapes);
   c.max_known_objects = static_cast<std::size_t>(max_known);
+  c.max_known_triangles = static_cast<std::size_t>(max_triangles);
   if (parsed) c.unknown_policy = *parsed;
   CGRASP_RETURN_IF_ERROR(reader.finish());
   const lib::Status valid = validate(c);

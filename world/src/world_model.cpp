@@ -6,6 +6,7 @@
 #include <cstring>
 #include <fstream>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "cgrasp/lib/time.hpp"
@@ -14,6 +15,7 @@
 #include "collision_tree.hpp"
 #include "frame_voxels.hpp"
 #include "key_set.hpp"
+#include "known_mesh_tree.hpp"
 #include "known_object_filter.hpp"
 #include "octree_batch.hpp"
 #include "voxel_ray.hpp"
@@ -84,6 +86,7 @@ struct WorldModel::Impl {
   std::size_t inner_nodes = 0;
   std::vector<CapsuleF> capsules;           // capacity max_robot_shapes, reserved at create()
   std::vector<detail::KnownObjectF> known;  // capacity max_known_objects, reserved at create()
+  detail::KnownMeshTree known_meshes;       // the known meshes' triangles, max_known_triangles
   std::optional<KeyBox> target_keys;
   Eigen::AlignedBox3d target_box_W;
   std::optional<KeyBox> shadow_keys;  // unknown voxels here are the target's hidden part
@@ -269,7 +272,8 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
   std::size_t planned = bitmap_bytes +
                         end_sets * detail::KeySet::slots_for(config.max_points_per_frame) * sizeof(std::uint64_t) +
                         config.max_robot_shapes * sizeof(CapsuleF) +
-                        config.max_known_objects * sizeof(detail::KnownObjectF) + detail::octree_bytes(0, 0);
+                        config.max_known_objects * sizeof(detail::KnownObjectF) +
+                        detail::KnownMeshTree::bytes_for(config.max_known_triangles) + detail::octree_bytes(0, 0);
   if (planned > config.memory_cap_bytes)
     return lib::make_error(
         ErrorCode::kCapacityExceeded,
@@ -279,11 +283,13 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
   for (std::size_t t = 0; t < end_sets; ++t) impl.ends[t].init(config.max_points_per_frame);
   impl.capsules.reserve(config.max_robot_shapes);
   impl.known.reserve(config.max_known_objects);
+  impl.known_meshes.reserve(config.max_known_triangles);
   impl.live_geometry =
       std::make_shared<const fcl::OcTree<double>>(std::static_pointer_cast<const octomap::OcTree>(model->tree_));
   model->buffer_bytes_ = impl.voxels.bytes() + impl.ends[0].bytes() + impl.ends[1].bytes() +
                          impl.capsules.capacity() * sizeof(CapsuleF) +
-                         impl.known.capacity() * sizeof(detail::KnownObjectF) + sizeof(Impl);
+                         impl.known.capacity() * sizeof(detail::KnownObjectF) + impl.known_meshes.bytes() +
+                         sizeof(Impl);
   model->tree_bytes_ = detail::octree_bytes(tree.size(), 0);
   if (model->memory_usage_bytes() > config.memory_cap_bytes)
     return lib::make_error(ErrorCode::kCapacityExceeded, "memory_cap_bytes %zu is below the model's buffers (%zu)",
@@ -429,12 +435,49 @@ void WorldModel::clear_self_filter() noexcept {
   ++generation_;
 }
 
+namespace {
+
+// "known object 2 ('bracket')", or its index alone when unnamed.
+std::string known_object_label(std::size_t k, const KnownObject& o) {
+  return o.name.empty() ? "known object " + std::to_string(k) : "known object " + std::to_string(k) + " ('" + o.name + "')";
+}
+
+// The limits of set_known_objects() on a mesh (world_model.hpp), the first offender named.
+lib::Status check_known_mesh(std::size_t k, const KnownObject& o, double max_m) {
+  const KnownMesh* mesh = o.mesh.get();
+  if (mesh == nullptr || mesh->triangles.empty())
+    return lib::make_error(ErrorCode::kInvalidArgument, "%s: mesh missing or without triangles",
+                           known_object_label(k, o).c_str());
+  for (std::size_t i = 0; i < mesh->vertices_O.size(); ++i) {
+    const lib::Vector3& v = mesh->vertices_O[i];
+    if (!v.allFinite() || !(v.cwiseAbs().maxCoeff() <= max_m))
+      return lib::make_error(ErrorCode::kInvalidArgument, "%s: mesh vertex %zu is not finite or beyond %g m of O",
+                             known_object_label(k, o).c_str(), i, max_m);
+  }
+  bool area = false;
+  for (std::size_t t = 0; t < mesh->triangles.size(); ++t) {
+    for (const std::uint32_t index : mesh->triangles[t]) {
+      if (index >= mesh->vertices_O.size())
+        return lib::make_error(ErrorCode::kInvalidArgument, "%s: mesh triangle %zu names vertex %u of %zu",
+                               known_object_label(k, o).c_str(), t, index, mesh->vertices_O.size());
+    }
+    area = area || detail::has_area(*mesh, mesh->triangles[t]);
+  }
+  if (!area)
+    return lib::make_error(ErrorCode::kInvalidArgument, "%s: mesh has no triangle of area above %g m^2",
+                           known_object_label(k, o).c_str(), detail::kMinKnownTriangleAreaM2);
+  return lib::Status::ok_status();
+}
+
+}  // namespace
+
 lib::Status WorldModel::set_known_objects(std::span<const KnownObject> objects_W) {
   if (objects_W.size() > config_.max_known_objects)
     return lib::make_error(ErrorCode::kCapacityExceeded, "%zu known objects exceed max_known_objects %zu",
                            objects_W.size(), config_.max_known_objects);
   constexpr double kMaxSizeM = 1000.0;
   const auto size_ok = [](double s) { return s > 0.0 && s <= kMaxSizeM; };
+  std::size_t triangles = 0;
   for (std::size_t k = 0; k < objects_W.size(); ++k) {
     const KnownObject& o = objects_W[k];
     bool sizes = false;
@@ -444,18 +487,33 @@ lib::Status WorldModel::set_known_objects(std::span<const KnownObject> objects_W
         break;
       case KnownObject::Shape::kCylinder: sizes = size_ok(o.radius_m) && size_ok(o.length_m); break;
       case KnownObject::Shape::kSphere: sizes = size_ok(o.radius_m); break;
+      case KnownObject::Shape::kMesh:
+        CGRASP_RETURN_IF_ERROR(check_known_mesh(k, o, kMaxSizeM));
+        sizes = true;
+        triangles += o.mesh->triangles.size();
+        if (triangles > config_.max_known_triangles)
+          return lib::make_error(ErrorCode::kCapacityExceeded,
+                                 "%s: its mesh brings the known meshes to %zu triangles, beyond max_known_triangles %zu",
+                                 known_object_label(k, o).c_str(), triangles, config_.max_known_triangles);
+        break;
     }
     if (!sizes)
-      return lib::make_error(ErrorCode::kInvalidArgument, "known object %zu: sizes must lie in (0, %g] m", k,
-                             kMaxSizeM);
+      return lib::make_error(ErrorCode::kInvalidArgument, "%s: sizes must lie in (0, %g] m",
+                             known_object_label(k, o).c_str(), kMaxSizeM);
     if (!lib::rigid_transform_from_matrix(o.X_WO.matrix()).ok() || !(o.X_WO.translation().norm() <= kMaxSizeM))
-      return lib::make_error(ErrorCode::kInvalidArgument,
-                             "known object %zu: pose must be rigid, finite and within %g m of W's origin", k,
-                             kMaxSizeM);
+      return lib::make_error(ErrorCode::kInvalidArgument, "%s: pose must be rigid, finite and within %g m of W's origin",
+                             known_object_label(k, o).c_str(), kMaxSizeM);
   }
   impl_->known.clear();
+  impl_->known_meshes.clear();
+  // Within the reserves made at create(): no allocation.
   for (const KnownObject& o : objects_W) {
-    impl_->known.push_back(detail::KnownObjectF::from(o, config_.known_object_margin_m));  // within the reserve
+    if (o.shape == KnownObject::Shape::kMesh) {
+      const std::uint32_t root = impl_->known_meshes.add(*o.mesh, o.X_WO);
+      impl_->known.push_back(detail::KnownObjectF::mesh(impl_->known_meshes, root, config_.known_object_margin_m));
+    } else {
+      impl_->known.push_back(detail::KnownObjectF::from(o, config_.known_object_margin_m));
+    }
   }
   ++generation_;
   return lib::Status::ok_status();
@@ -463,6 +521,7 @@ lib::Status WorldModel::set_known_objects(std::span<const KnownObject> objects_W
 
 void WorldModel::clear_known_objects() noexcept {
   impl_->known.clear();
+  impl_->known_meshes.clear();
   ++generation_;
 }
 

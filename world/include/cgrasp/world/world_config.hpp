@@ -39,6 +39,7 @@ enum class UnknownPolicy : std::uint8_t {
 inline constexpr std::size_t kMaxPointsPerFrame = std::size_t{1} << 22;  // 13 full 640x480 frames
 inline constexpr std::size_t kMaxRobotShapes = 1024;
 inline constexpr std::size_t kMaxKnownObjects = 1024;
+inline constexpr std::size_t kMaxKnownTriangles = std::size_t{1} << 22;  // 272 MiB of storage and tree
 inline constexpr std::uint64_t kMinMemoryCapBytes = std::uint64_t{1} << 20;   // 1 MiB
 inline constexpr std::uint64_t kMaxMemoryCapBytes = std::uint64_t{64} << 30;  // 64 GiB
 
@@ -65,6 +66,9 @@ struct WorldConfig {
   std::size_t max_robot_shapes = 64;    // self-filter capacity (capsules)
   double self_filter_padding_m = 0.02;  // added to every capsule radius
   std::size_t max_known_objects = 64;   // known-object filter capacity
+  // Triangles of the known objects' meshes, all together (0: no mesh); storage and tree take
+  // 68 bytes a triangle, reserved at create(): 4.25 MiB for the default, a few CAD parts.
+  std::size_t max_known_triangles = 65536;
   // Points this close to a known object's surface (or inside it) are the object's: 1 cm is over
   // 4 sigma of the Xtion's depth noise at 1.3 m (1.425e-3 z^2 m, docs/camera.md).
   double known_object_margin_m = 0.01;
@@ -73,8 +77,8 @@ struct WorldConfig {
 // kInvalidArgument naming the field: resolution in [1 mm, 1 m], workspace min < max and finite,
 // range > 0, probabilities in (0,1) with clamping_min < 0.5 < clamping_max, threads 1 or 2,
 // max_points_per_frame in [1, kMaxPointsPerFrame], max_robot_shapes <= kMaxRobotShapes,
-// max_known_objects <= kMaxKnownObjects, known_object_margin_m in [0, 0.1], shadow_depth_m in
-// [0.01, 2].
+// max_known_objects <= kMaxKnownObjects, max_known_triangles <= kMaxKnownTriangles,
+// known_object_margin_m in [0, 0.1], shadow_depth_m in [0.01, 2].
 [[nodiscard]] lib::Status validate(const WorldConfig& config) noexcept;
 
 // Reads the keys of WorldConfig from a YAML map (names as the fields; workspace_min_W /
@@ -86,7 +90,8 @@ struct WorldConfig {
 // max_points_per_frame [1, kMaxPointsPerFrame], threads [1, 2], prob_hit and clamping_max
 // [0.5, 1], prob_miss and clamping_min [0, 0.5], occupancy_threshold [0, 1], max_robot_shapes
 // [0, kMaxRobotShapes], self_filter_padding_m [0, 1], max_known_objects [0, kMaxKnownObjects],
-// known_object_margin_m [0, 0.1], shadow_depth_m [0.01, 2]; validate() then the open bounds.
+// max_known_triangles [0, kMaxKnownTriangles], known_object_margin_m [0, 0.1], shadow_depth_m
+// [0.01, 2]; validate() then the open bounds.
 [[nodiscard]] lib::Status read_world_config(lib::ConfigReader& reader, WorldConfig& config);
 [[nodiscard]] lib::Result<WorldConfig> load_world_config(const std::filesystem::path& file);
 

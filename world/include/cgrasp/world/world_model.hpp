@@ -30,11 +30,14 @@
 // Not thread-safe: one thread drives a WorldModel (it uses its own worker thread inside).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <span>
+#include <string>
+#include <vector>
 
 #include <octomap/OcTree.h>
 #include <Eigen/Core>
@@ -67,16 +70,26 @@ struct Capsule {
   double radius_m = 0.0;
 };
 
+// A known object's triangle mesh, as shape_msgs/Mesh: vertices in O (metres) and triangles as
+// index triples into them. Shared, immutable, between the objects that use it.
+struct KnownMesh {
+  std::vector<lib::Vector3> vertices_O;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+};
+
 // A known solid of the cell in W (a table, a fixture: what the planner checks exactly as a
 // collision object) for the known-object filter. Box: full edge lengths size_m centred on X_WO;
-// cylinder: radius_m, length_m along O's z, centred on X_WO; sphere: radius_m about X_WO's origin.
+// cylinder: radius_m, length_m along O's z, centred on X_WO; sphere: radius_m about X_WO's origin;
+// mesh: the triangles of *mesh posed by X_WO, a surface (see set_known_objects).
 struct KnownObject {
-  enum class Shape : std::uint8_t { kBox, kCylinder, kSphere };
+  enum class Shape : std::uint8_t { kBox, kCylinder, kSphere, kMesh };
+  std::string name;  // for messages (the index names an unnamed object)
   Shape shape = Shape::kBox;
   lib::Isometry3 X_WO = lib::Isometry3::Identity();
   lib::Vector3 size_m = lib::Vector3::Zero();
   double radius_m = 0.0;
   double length_m = 0.0;
+  std::shared_ptr<const KnownMesh> mesh;  // kMesh
 };
 
 // Voxel counts inside a query box (leaf voxels whose centres lie in the box).
@@ -145,8 +158,17 @@ class WorldModel {
   // planner checks exactly: their rays still clear space, their endpoints are neither occupied
   // nor cast a shadow, so the map holds only what is sensed beside the known objects (an object
   // standing on the table keeps the points higher than the margin above it). What a known
-  // object hides is not marked as a shadow. kCapacityExceeded beyond max_known_objects,
-  // kInvalidArgument for a pose that is not finite and rigid or a size not in (0, 1000] m.
+  // object hides is not marked as a shadow.
+  // A mesh is a surface, as for the planner's checks: its points are those within the margin of
+  // a triangle; a point deeper inside a closed mesh is not filtered (sensed points lie on
+  // surfaces, so the surface and its margin hold every point the camera gives of the object).
+  // Its triangles are copied into storage sized at create() (max_known_triangles, under a tree
+  // of boxes); triangles of area at most 1e-12 m^2 are left out.
+  // kCapacityExceeded beyond max_known_objects, or when the meshes' triangles together exceed
+  // max_known_triangles (naming the object that passes it); kInvalidArgument naming the object
+  // for a pose that is not finite and rigid, a size not in (0, 1000] m, a mesh missing, without
+  // triangles, with a vertex not finite or beyond 1000 m of O, an index out of range or no
+  // triangle of area. On error the previous objects stay. Allocates nothing.
   lib::Status set_known_objects(std::span<const KnownObject> objects_W);
   void clear_known_objects() noexcept;
 
