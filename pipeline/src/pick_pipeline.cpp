@@ -1,7 +1,9 @@
 #include "cgrasp/pipeline/pick_pipeline.hpp"
 
 #include <algorithm>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cgrasp/motion/collision_checker.hpp"
@@ -31,20 +33,25 @@ Status check_stages(const std::vector<PickStageSlot>& stages) {
   return Status::ok_status();
 }
 
-// The collision object as the map's known-object filter takes it (world does not know motion).
-// The filter tests points against primitives only: a mesh is refused (its sensed points would
-// stay in the map and count twice).
-lib::Result<world::KnownObject> known_object(const motion::CollisionObject& o) {
+// The collision object as the map's known-object filter takes it (world does not know motion:
+// a mesh's vertices and triangles are copied into world's own mesh type).
+world::KnownObject known_object(const motion::CollisionObject& o) {
   world::KnownObject k;
+  k.name = o.name;
   switch (o.shape) {
     case motion::CollisionObject::Shape::kBox: k.shape = world::KnownObject::Shape::kBox; break;
     case motion::CollisionObject::Shape::kCylinder: k.shape = world::KnownObject::Shape::kCylinder; break;
     case motion::CollisionObject::Shape::kSphere: k.shape = world::KnownObject::Shape::kSphere; break;
-    case motion::CollisionObject::Shape::kMesh:
-      return lib::make_error(ErrorCode::kInvalidArgument,
-                             "pick: collision object '%s' is a mesh; the map's known-object filter takes boxes, "
-                             "cylinders and spheres",
-                             o.name.c_str());
+    case motion::CollisionObject::Shape::kMesh: {
+      k.shape = world::KnownObject::Shape::kMesh;
+      auto mesh = std::make_shared<world::KnownMesh>();
+      if (o.mesh != nullptr) {
+        mesh->vertices_O = o.mesh->vertices_O;
+        mesh->triangles = o.mesh->triangles;
+      }
+      k.mesh = std::move(mesh);
+      break;
+    }
   }
   k.X_WO = o.X_WO;
   k.size_m = o.size_m;
@@ -111,8 +118,7 @@ lib::Result<std::unique_ptr<PickPipeline>> PickPipeline::create(const PickConfig
   known.reserve(impl->parts.collision_objects.size());
   for (const motion::CollisionObject& object : impl->parts.collision_objects) {
     CGRASP_RETURN_IF_ERROR(bare->add_object(object));
-    CGRASP_ASSIGN_OR_RETURN(world::KnownObject k, known_object(object));
-    known.push_back(k);
+    known.push_back(known_object(object));
   }
   CGRASP_RETURN_IF_ERROR(impl->parts.world->set_known_objects(known));
   // The held target's allowed contacts (hold_target attaches it for every grasp tried).

@@ -1,10 +1,17 @@
 // The cell's known solids (sim_cell.yaml's collision_objects): read with their ranges, and
-// checked exactly by the checkers the plan stage builds, beside the map.
+// checked exactly by the checkers the plan stage builds, beside the map, whose known-object
+// filter takes them too, meshes included (the table as an STL picks as the box does).
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <memory>
 #include <string>
 
+#include "cgrasp/lib/config.hpp"
+#include "cgrasp/motion/collision_object.hpp"
 #include "cgrasp/pipeline/pick_pipeline.hpp"
 #include "cgrasp/pipeline/sim_cell.hpp"
 #include "cgrasp/pipeline/sim_cell_config.hpp"
@@ -88,22 +95,82 @@ TEST(CellObjects, BadObjectsAreErrorsNamingTheKey) {
   }
 }
 
-// The map's known-object filter takes primitives only: a mesh among the cell's objects is
-// refused by name when the pick is built (its sensed points would count twice otherwise).
-TEST(CellObjects, AMeshObjectIsRefusedByTheKnownObjectFilter) {
+namespace fs = std::filesystem;
+
+// A box of edges size_m centred on the origin as a binary STL of its 12 triangles (outward).
+std::string box_stl(const lib::Vector3& size_m) {
+  const auto corner = [&](int i) {
+    return std::array<float, 3>{static_cast<float>((i & 1 ? 0.5 : -0.5) * size_m.x()),
+                                static_cast<float>((i & 2 ? 0.5 : -0.5) * size_m.y()),
+                                static_cast<float>((i & 4 ? 0.5 : -0.5) * size_m.z())};
+  };
+  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  std::string out(80, ' ');
+  const std::uint32_t count = 12;
+  out.append(reinterpret_cast<const char*>(&count), 4);
+  for (const auto& f : faces) {
+    out.append(12, '\0');  // the normal, not read
+    for (const int v : f) out.append(reinterpret_cast<const char*>(corner(v).data()), 12);
+    out.append(2, '\0');
+  }
+  return out;
+}
+
+// The shipped cell with its table read from the YAML form {name: table, mesh: {file: table.stl,
+// xyz_m: the box's}}, the STL (the same box as 12 triangles) written beside it.
+lib::Result<SimCellConfig> cell_with_mesh_table() {
   auto config = load_sim_cell_config(cell_file());
+  if (!config.ok()) return config;
+  const motion::CollisionObject box = config->collision_objects.at(0);
+  const fs::path dir = fs::temp_directory_path() / "cgrasp_cell_objects_test";
+  fs::create_directories(dir);
+  std::ofstream(dir / "table.stl", std::ios::binary) << box_stl(box.size_m);
+  const lib::Vector3 p = box.X_WO.translation();
+  const std::string yaml = "{name: table, mesh: {file: table.stl, xyz_m: [" + std::to_string(p.x()) + ", " +
+                           std::to_string(p.y()) + ", " + std::to_string(p.z()) + "]}}";
+  auto reader = lib::ConfigReader::from_string(yaml, "table.yaml");
+  if (!reader.ok()) return reader.status();
+  motion::CollisionObject table;
+  motion::read_collision_object(*reader, table, dir);
+  CGRASP_RETURN_IF_ERROR(reader->finish());
+  config->collision_objects[0] = table;
+  return config;
+}
+
+// A mesh among the cell's objects is a known object of the map too; its triangles count
+// against world.max_known_triangles, and a cell past the cap is refused naming the object.
+TEST(CellObjects, AMeshObjectIsAKnownObjectOfTheMapWithinTheTriangleCap) {
+  auto config = cell_with_mesh_table();
   ASSERT_TRUE(config.ok()) << config.status().to_string();
+  ASSERT_EQ(config->collision_objects[0].shape, motion::CollisionObject::Shape::kMesh);
+  ASSERT_EQ(config->collision_objects[0].mesh->triangles.size(), 12u);
   auto mesh = std::make_shared<motion::TriangleMesh>();
   mesh->vertices_O = {{0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}};
   mesh->triangles = {{0, 1, 2}};
   lib::Isometry3 X_WO = lib::Isometry3::Identity();
   X_WO.translation() = lib::Vector3(0.3, 0.4, 0.2);
   config->collision_objects.push_back(motion::CollisionObject::triangle_mesh("bracket", X_WO, mesh));
+  config->world.max_known_triangles = 13;
+  {
+    auto cell = SimCell::create(*config, CellInput{});
+    ASSERT_TRUE(cell.ok()) << cell.status().to_string();
+  }
+  config->world.max_known_triangles = 12;
   auto cell = SimCell::create(*config, CellInput{});
   ASSERT_FALSE(cell.ok());
-  EXPECT_EQ(cell.status().code(), lib::ErrorCode::kInvalidArgument);
-  EXPECT_NE(cell.status().message().find("collision object 'bracket' is a mesh"), std::string_view::npos)
+  EXPECT_EQ(cell.status().code(), lib::ErrorCode::kCapacityExceeded);
+  EXPECT_NE(cell.status().message().find("'bracket'"), std::string_view::npos) << cell.status().message();
+  EXPECT_NE(cell.status().message().find("max_known_triangles 12"), std::string_view::npos)
       << cell.status().message();
+}
+
+// Compute budgets and the RTDE timeout relaxed: these tests check behaviour on a shared machine
+// (tests/pipeline/pick_pipeline_test.cpp says why).
+void relax_for_tests(SimCellConfig& config) {
+  StageBudgetsMs& b = config.pick.budgets_ms;
+  for (double* budget : {&b.perceive, &b.integrate, &b.grasp, &b.plan, &b.parameterise}) *budget *= 20.0;
+  config.rtde_timeout_cycles = 25;
 }
 
 // The tool pointing straight down over (x, y), the fingers' x along W's x: the fingers box
@@ -123,9 +190,7 @@ constexpr double kFingersBelowToolM = 0.01;
 TEST(CellObjects, ThePlanStagesCheckersTestTheTableExactly) {
   auto config = load_sim_cell_config(cell_file());
   ASSERT_TRUE(config.ok()) << config.status().to_string();
-  StageBudgetsMs& b = config->pick.budgets_ms;
-  for (double* budget : {&b.perceive, &b.integrate, &b.grasp, &b.plan, &b.parameterise}) *budget *= 20.0;
-  config->rtde_timeout_cycles = 25;
+  relax_for_tests(*config);
   ASSERT_LT(-0.52 + 0.035, config->world.workspace_min_W.y());  // the gripper body stays outside the box
   auto cell = SimCell::create(*config, CellInput{});
   ASSERT_TRUE(cell.ok()) << cell.status().to_string();
@@ -170,6 +235,38 @@ TEST(CellObjects, ThePlanStagesCheckersTestTheTableExactly) {
   // approach checker.
   EXPECT_GE(probes[0], 1);
   EXPECT_GE(probes[1], 1);
+}
+
+
+// The default scene picked with the shipped cell's table as its box and as the same box in 12
+// triangles from an STL file: both picks lift the object, and the map leaves out as many of the
+// table's points (the camera sees the table's top; no point lies deeper in it than the margin).
+TEST(CellObjects, TheShippedCellPicksTheSameWithItsTableAsAMesh) {
+  auto box_cell = load_sim_cell_config(cell_file());
+  ASSERT_TRUE(box_cell.ok()) << box_cell.status().to_string();
+  auto mesh_cell = cell_with_mesh_table();
+  ASSERT_TRUE(mesh_cell.ok()) << mesh_cell.status().to_string();
+  std::uint64_t filtered[2] = {0, 0};
+  std::uint64_t endpoints[2] = {0, 0};
+  int k = 0;
+  for (SimCellConfig* config : {&*box_cell, &*mesh_cell}) {
+    relax_for_tests(*config);
+    auto cell = SimCell::create(*config, CellInput{});
+    ASSERT_TRUE(cell.ok()) << cell.status().to_string();
+    const PickReport r = (*cell)->pipeline().run();
+    const char* table = k == 0 ? "box" : "mesh";
+    EXPECT_TRUE(r.outcome.ok()) << table << ": " << r.outcome.to_string();
+    EXPECT_TRUE(r.gripper.object_detected) << table;
+    EXPECT_NEAR(r.gripper.width_m, (*cell)->simulated_object_width_m(), 0.005) << table;
+    filtered[k] = r.integration.known_object_filtered;
+    endpoints[k] = r.integration.endpoints;
+    ++k;
+  }
+  // Measured: 161972 of the frame's 307200 points left out and 3175 endpoints kept, by both.
+  // Equal but for a point the two float tests could round apart at the margin.
+  EXPECT_GT(filtered[0], 100000u);
+  EXPECT_NEAR(static_cast<double>(filtered[1]), static_cast<double>(filtered[0]), 1e-3 * filtered[0]);
+  EXPECT_NEAR(static_cast<double>(endpoints[1]), static_cast<double>(endpoints[0]), 1e-2 * endpoints[0]);
 }
 
 }  // namespace

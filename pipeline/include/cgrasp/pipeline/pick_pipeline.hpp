@@ -63,7 +63,9 @@ struct PickParts {
   const motion::RobotModel* robot = nullptr;  // X_WB and the tool X_ET included
   const motion::CollisionModel* collision_model = nullptr;
   // The cell's known solids in W (the table, fixtures): every checker the pick builds (transit,
-  // approach, grasp, lift) tests them exactly beside the map (CollisionChecker::add_object).
+  // approach, grasp, lift) tests them exactly beside the map (CollisionChecker::add_object),
+  // and the map leaves out the points sensed on them, meshes too (WorldModel::set_known_objects
+  // at create(): a mesh's triangles count against world.max_known_triangles).
   std::vector<motion::CollisionObject> collision_objects;
   motion::PlannerConfig planner;
   // Configured, its limit guard set to robot's limits (UrRtdeConfig::limits = robot->limits());
