@@ -67,7 +67,7 @@ TEST(KnownMeshFilter, PointToTriangleDistanceMatchesAnIndependentReference) {
     const lib::Vector3 p =
         k % 2 == 0 ? lib::Vector3(a + u * (b - a) + v * (c - a) + 0.2 * unit(rng) * normal)
                    : lib::Vector3((a + b + c) / 3.0 + 0.4 * lib::Vector3(unit(rng), unit(rng), unit(rng)));
-    const detail::TriangleF t{a.cast<float>(), (b - a).cast<float>(), (c - a).cast<float>()};
+    const detail::TriangleF t = detail::TriangleF::from(a, b, c);
     const double ours = std::sqrt(detail::squared_distance_to_triangle(p.cast<float>(), t));
     // The reference on the triangle as stored (float vertices), in double.
     const lib::Vector3 a_f = t.a.cast<double>();
@@ -315,7 +315,7 @@ TEST(KnownMeshFilter, TheTrianglesStorageIsReservedAndCounted) {
   c.max_known_triangles = 100000;
   const std::size_t with = std::move(WorldModel::create(c)).value()->buffer_bytes();
   EXPECT_EQ(with - without, detail::KnownMeshTree::bytes_for(100000));
-  EXPECT_EQ(detail::KnownMeshTree::bytes_for(100000), 100000u * 68u);
+  EXPECT_EQ(detail::KnownMeshTree::bytes_for(100000), 100000u * 80u);
   // A cap whose storage passes the memory cap is refused at create().
   c.memory_cap_bytes = 16u << 20;
   c.max_known_triangles = kMaxKnownTriangles;

@@ -33,9 +33,17 @@ float squared_distance_to_triangle(const Eigen::Vector3f& p, const TriangleF& t)
   }
   // The face: the distance to its plane, which in float keeps more digits on thin triangles
   // than the point given by barycentric coordinates from the products above.
-  const Eigen::Vector3f n = t.ab.cross(t.ac);
-  const float height = n.dot(ap);
-  return height * height / n.squaredNorm();
+  const float height = t.normal.dot(ap);
+  return height * height;
+}
+
+bool within_triangle(const Eigen::Vector3f& p, const TriangleF& t, float margin_sq) noexcept {
+  const float height = t.normal.dot(p - t.a);
+  return height * height <= margin_sq && squared_distance_to_triangle(p, t) <= margin_sq;
+}
+
+TriangleF TriangleF::from(const lib::Vector3& a, const lib::Vector3& b, const lib::Vector3& c) noexcept {
+  return {a.cast<float>(), (b - a).cast<float>(), (c - a).cast<float>(), (b - a).cross(c - a).normalized().cast<float>()};
 }
 
 bool has_area(const KnownMesh& mesh, const std::array<std::uint32_t, 3>& triangle) noexcept {
@@ -45,7 +53,7 @@ bool has_area(const KnownMesh& mesh, const std::array<std::uint32_t, 3>& triangl
 }
 
 std::size_t KnownMeshTree::bytes_for(std::size_t max_triangles) noexcept {
-  static_assert(sizeof(TriangleF) + sizeof(Node) == 68, "world_config.hpp states 68 bytes a triangle");
+  static_assert(sizeof(TriangleF) + sizeof(Node) == 80, "world_config.hpp states 80 bytes a triangle");
   return max_triangles * (sizeof(TriangleF) + sizeof(Node));
 }
 
@@ -67,10 +75,9 @@ std::uint32_t KnownMeshTree::add(const KnownMesh& mesh, const lib::Isometry3& X_
   const auto begin = static_cast<std::uint32_t>(triangles_.size());
   for (const std::array<std::uint32_t, 3>& tri : mesh.triangles) {
     if (!has_area(mesh, tri)) continue;
-    const lib::Vector3& a_O = mesh.vertices_O[tri[0]];
     CGRASP_INVARIANT(triangles_.size() < triangles_.capacity(), "known mesh triangles beyond the reserve");
-    triangles_.push_back({(X_WO * a_O).cast<float>(), (X_WO.linear() * (mesh.vertices_O[tri[1]] - a_O)).cast<float>(),
-                          (X_WO.linear() * (mesh.vertices_O[tri[2]] - a_O)).cast<float>()});
+    triangles_.push_back(
+        TriangleF::from(X_WO * mesh.vertices_O[tri[0]], X_WO * mesh.vertices_O[tri[1]], X_WO * mesh.vertices_O[tri[2]]));
   }
   const auto end = static_cast<std::uint32_t>(triangles_.size());
   CGRASP_INVARIANT(end > begin, "a known mesh without a triangle of area");
@@ -112,20 +119,33 @@ void KnownMeshTree::build(std::uint32_t node, std::uint32_t begin, std::uint32_t
 }
 
 bool KnownMeshTree::within(std::uint32_t root, const Eigen::Vector3f& p_W, float margin_sq) const noexcept {
-  std::array<std::uint32_t, kStackNodes> stack{};
+  if (nodes_[root].box.squaredExteriorDistance(p_W) > margin_sq) return false;
+  // Nodes on the stack are within the margin; filled as pushed, so not initialised.
+  std::array<std::uint32_t, kStackNodes> stack;  // NOLINT(cppcoreguidelines-pro-type-member-init)
   int top = 0;
   stack[top++] = root;
   while (top > 0) {
     const Node& n = nodes_[stack[--top]];
-    if (n.box.squaredExteriorDistance(p_W) > margin_sq) continue;
     if (n.count > 0) {
       for (std::uint32_t i = n.first; i < n.first + n.count; ++i) {
-        if (squared_distance_to_triangle(p_W, triangles_[i]) <= margin_sq) return true;
+        if (within_triangle(p_W, triangles_[i], margin_sq)) return true;
       }
       continue;
     }
-    stack[top++] = n.first;
-    stack[top++] = n.first + 1;
+    const float near_first = nodes_[n.first].box.squaredExteriorDistance(p_W);
+    const float near_second = nodes_[n.first + 1].box.squaredExteriorDistance(p_W);
+    const bool first_within = near_first <= margin_sq;
+    const bool second_within = near_second <= margin_sq;
+    // The nearer child is pushed last, so it is searched first.
+    if (first_within && second_within) {
+      const bool first_nearer = near_first <= near_second;
+      stack[top++] = first_nearer ? n.first + 1 : n.first;
+      stack[top++] = first_nearer ? n.first : n.first + 1;
+    } else if (first_within) {
+      stack[top++] = n.first;
+    } else if (second_within) {
+      stack[top++] = n.first + 1;
+    }
   }
   return false;
 }

@@ -6,10 +6,11 @@
 // A tree's nodes are built by median splits (the triangles ordered by centroid along the
 // longest axis of their box), leaves of at most kLeafTriangles: a mesh of n triangles takes at
 // most n nodes (n >= 1) and a depth of at most log2(n) + 1, so a fixed stack descends it. A
-// query visits only the nodes whose box lies within the margin and stops at the first triangle
-// within it: the squared distance to the triangle's closest point, found by the Voronoi
-// regions of its vertices, edges and face (Ericson, Real-Time Collision Detection, 2005,
-// section 5.1.5), in the face region as the distance to the plane. Triangles of area at most
+// query visits only the nodes whose box lies within the margin, the nearer child first, and
+// stops at the first triangle within it: a triangle whose plane lies farther than the margin
+// is passed with one dot product, else the squared distance to its closest point is found by
+// the Voronoi regions of its vertices, edges and face (Ericson, Real-Time Collision Detection,
+// 2005, section 5.1.5), in the face region as the distance to the plane. Triangles of area at most
 // kMinKnownTriangleAreaM2 have no surface and are left out. add() and within() are real-time
 // safe; reserve() allocates.
 #pragma once
@@ -28,11 +29,15 @@ namespace cgrasp::world::detail {
 
 inline constexpr double kMinKnownTriangleAreaM2 = 1e-12;
 
-// Vertices a, a + ab, a + ac in W.
+// Vertices a, a + ab, a + ac in W and the unit normal of the plane through them.
 struct TriangleF {
   Eigen::Vector3f a;
   Eigen::Vector3f ab;
   Eigen::Vector3f ac;
+  Eigen::Vector3f normal;
+
+  // From vertices in double (the normal computed there).
+  static TriangleF from(const lib::Vector3& a, const lib::Vector3& b, const lib::Vector3& c) noexcept;
 };
 
 // Whether the triangle (indices into mesh.vertices_O, in range) has an area above
@@ -42,6 +47,9 @@ struct TriangleF {
 // The squared distance from p to the triangle's closest point (its surface, edges, vertices).
 // Precondition: the triangle has area (ab x ac != 0).
 [[nodiscard]] float squared_distance_to_triangle(const Eigen::Vector3f& p, const TriangleF& t) noexcept;
+// squared_distance_to_triangle(p, t) <= margin_sq, ruling out a point farther from the
+// triangle's plane than the margin with one dot product first.
+[[nodiscard]] bool within_triangle(const Eigen::Vector3f& p, const TriangleF& t, float margin_sq) noexcept;
 
 class KnownMeshTree {
  public:

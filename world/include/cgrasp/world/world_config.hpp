@@ -39,7 +39,7 @@ enum class UnknownPolicy : std::uint8_t {
 inline constexpr std::size_t kMaxPointsPerFrame = std::size_t{1} << 22;  // 13 full 640x480 frames
 inline constexpr std::size_t kMaxRobotShapes = 1024;
 inline constexpr std::size_t kMaxKnownObjects = 1024;
-inline constexpr std::size_t kMaxKnownTriangles = std::size_t{1} << 22;  // 272 MiB of storage and tree
+inline constexpr std::size_t kMaxKnownTriangles = std::size_t{1} << 22;  // 320 MiB of storage and tree
 inline constexpr std::uint64_t kMinMemoryCapBytes = std::uint64_t{1} << 20;   // 1 MiB
 inline constexpr std::uint64_t kMaxMemoryCapBytes = std::uint64_t{64} << 30;  // 64 GiB
 
@@ -67,7 +67,7 @@ struct WorldConfig {
   double self_filter_padding_m = 0.02;  // added to every capsule radius
   std::size_t max_known_objects = 64;   // known-object filter capacity
   // Triangles of the known objects' meshes, all together (0: no mesh); storage and tree take
-  // 68 bytes a triangle, reserved at create(): 4.25 MiB for the default, a few CAD parts.
+  // 80 bytes a triangle, reserved at create(): 5 MiB for the default, a few CAD parts.
   std::size_t max_known_triangles = 65536;
   // Points this close to a known object's surface (or inside it) are the object's: 1 cm is over
   // 4 sigma of the Xtion's depth noise at 1.3 m (1.425e-3 z^2 m, docs/camera.md).
