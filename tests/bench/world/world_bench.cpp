@@ -1,13 +1,19 @@
 // World model benchmark: WorldModel::integrate vs stock OcTree::insertPointCloud on full
 // 640x480 frames (the simulated Xtion's mug scene and two organized real captures), at 2 cm
 // and 1 cm, with the confusion tables of the maps and memory. Prints tables (docs/world.md).
+// --known-objects instead: integrate() of the simulated Xtion's frames with the scene's table
+// as a known object (world_model.hpp set_known_objects), given as its box, as its 12
+// triangles and as a finely gridded mesh, against no known object, the cases taking turns run
+// by run so that the machine's load falls on all alike.
 //
-//   bench_world [--runs N] [--stock-runs M] [--resolution M]
+//   bench_world [--runs N] [--stock-runs M] [--resolution M] [--known-objects]
 #include <sys/resource.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -16,6 +22,8 @@
 #include "cgrasp/hal/camera/sim_scene.hpp"
 #include "cgrasp/hal/camera/simulated_xtion.hpp"
 #include "cgrasp/world/integration_bench.hpp"
+#include "cgrasp/world/world_model.hpp"
+#include "table_scene.hpp"
 #include "test_data.hpp"
 
 namespace {
@@ -27,10 +35,82 @@ int fail(const lib::Status& st, const char* what) {
   return 1;
 }
 
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// The known-object filter's cost: first frames into a cleared 2 cm map of the simulated Xtion's
+// frames, per known-object case; prints one table with medians and ratios to the box.
+int run_known_object_bench(const world::BenchInput& input, int runs) {
+  const hal::sim::TableSpec spec;  // the simulated scenes' table
+  world::KnownObject box;
+  box.name = "table";
+  box.shape = world::KnownObject::Shape::kBox;
+  box.X_WO.translation() = spec.top_centre_W - lib::Vector3(0.0, 0.0, 0.5 * spec.thickness_m);
+  box.size_m = lib::Vector3(spec.length_x_m, spec.width_y_m, spec.thickness_m);
+  struct Case {
+    std::string name;
+    std::vector<world::KnownObject> objects;
+    std::size_t triangles = 0;
+    std::unique_ptr<world::WorldModel> model;
+    std::vector<double> total_ms, cast_ms;
+    std::uint64_t filtered = 0;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"no known object", {}, 0, nullptr, {}, {}, 0});
+  cases.push_back({"table as a box", {box}, 0, nullptr, {}, {}, 0});
+  for (const int grid : {1, 64}) {
+    world::KnownObject mesh = box;
+    mesh.shape = world::KnownObject::Shape::kMesh;
+    mesh.mesh = test::box_mesh(box.size_m, grid);
+    const std::size_t triangles = mesh.mesh->triangles.size();
+    cases.push_back({"table as a mesh, " + std::to_string(triangles) + " triangles", {mesh}, triangles, nullptr, {},
+                     {}, 0});
+  }
+  world::WorldConfig config = input.config;
+  config.resolution_m = 0.02;
+  for (Case& c : cases) {
+    auto model = world::WorldModel::create(config);
+    if (!model.ok()) return fail(model.status(), "world model");
+    c.model = std::move(model).value();
+    if (const lib::Status st = c.model->set_known_objects(c.objects); !st.ok()) return fail(st, c.name.c_str());
+  }
+  for (int r = 0; r < runs; ++r) {
+    const world::BenchFrame& frame = input.frames[static_cast<std::size_t>(r) % input.frames.size()];
+    for (Case& c : cases) {
+      c.model->clear();
+      if (const lib::Status st = c.model->integrate(frame.points_C, frame.X_WC); !st.ok())
+        return fail(st, c.name.c_str());
+      const world::IntegrationStats& s = c.model->last_stats();
+      c.total_ms.push_back(s.total_ms);
+      c.cast_ms.push_back(s.cast_ms);
+      c.filtered = std::max(c.filtered, s.known_object_filtered);
+    }
+  }
+  const double box_total = median_of(cases[1].total_ms);
+  const double box_cast = median_of(cases[1].cast_ms);
+  std::printf(
+      "\nKnown objects: %s, %zu frames of %zu points, 2 cm, first frame into a cleared map, %d runs per case "
+      "(taking turns), 2 threads, margin %.3f m\n",
+      input.name.c_str(), input.frames.size(), input.frames[0].points_C.size(), runs, config.known_object_margin_m);
+  std::printf("| known objects | filtered points (max of runs) | integrate median ms | cast median ms | integrate / box | cast / box |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  for (const Case& c : cases) {
+    const double total = median_of(c.total_ms);
+    const double cast = median_of(c.cast_ms);
+    std::printf("| %s | %llu | %.2f | %.2f | %.2fx | %.2fx |\n", c.name.c_str(),
+                static_cast<unsigned long long>(c.filtered), total, cast, total / box_total, cast / box_cast);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   world::BenchOptions options;
+  bool known_objects = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) {
       options.runs = std::atoi(argv[++i]);
@@ -38,8 +118,10 @@ int main(int argc, char** argv) {
       options.stock_runs = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--resolution") && i + 1 < argc) {
       options.resolutions_m = {std::atof(argv[++i])};
+    } else if (!std::strcmp(argv[i], "--known-objects")) {
+      known_objects = true;
     } else {
-      std::fprintf(stderr, "usage: bench_world [--runs N] [--stock-runs M] [--resolution M]\n");
+      std::fprintf(stderr, "usage: bench_world [--runs N] [--stock-runs M] [--resolution M] [--known-objects]\n");
       return 2;
     }
   }
@@ -64,6 +146,16 @@ int main(int argc, char** argv) {
       input.frames.push_back({frame.points_C, frame.X_WC.value_or(cam_config.X_WC)});
     }
     inputs.push_back(std::move(input));
+  }
+  if (known_objects) {
+    double load[3] = {0, 0, 0};
+    getloadavg(load, 3);
+    std::printf("machine load average at start: %.2f %.2f %.2f on %u hardware threads (wall times under load)\n",
+                load[0], load[1], load[2], std::thread::hardware_concurrency());
+    const int status = run_known_object_bench(inputs[0], options.runs);
+    getloadavg(load, 3);
+    std::printf("\nmachine load average at end: %.2f %.2f %.2f\n", load[0], load[1], load[2]);
+    return status;
   }
   // Real organized captures, camera at the origin of their frame.
   for (const char* name : {"pcl__table_scene_mug_stereo_textured.pcd", "pcl__milk_cartoon_all_small_clorox.pcd"}) {
