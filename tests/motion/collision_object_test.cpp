@@ -167,7 +167,6 @@ TEST(CollisionObject, BadObjectsAreRefusedByName) {
   EXPECT_EQ(checker->object(0).shape, CollisionObject::Shape::kSphere);
 }
 
-
 namespace fs = std::filesystem;
 
 // A folder of its own for the files of one test.
@@ -262,8 +261,7 @@ TEST(CollisionObjectYaml, BadMeshesAreErrorsNamingTheKeyAndTheFile) {
     std::vector<const char*> expected;  // in the message
   };
   const Case cases[] = {
-      {"{name: a, mesh: {file: missing.stl}}",
-       {"collision_objects[1].mesh.file", "'missing.stl'", "no such file"}},
+      {"{name: a, mesh: {file: missing.stl}}", {"collision_objects[1].mesh.file", "'missing.stl'", "no such file"}},
       {"{name: a, mesh: {file: part.ply}}", {"collision_objects[1].mesh.file", "'part.ply'", "not a mesh file"}},
       {"{name: a, mesh: {file: broken.obj}}", {"collision_objects[1].mesh.file", "'broken.obj'", "broken.obj:4"}},
       {"{name: a, mesh: {file: part.stl, scale: 0}}", {"collision_objects[1].mesh.scale", "must be > 0"}},
@@ -276,8 +274,8 @@ TEST(CollisionObjectYaml, BadMeshesAreErrorsNamingTheKeyAndTheFile) {
       {"{name: a, mesh: {file: part.stl}, box: {size_m: [1, 1, 1]}}", {"exactly one of"}},
   };
   for (const Case& c : cases) {
-    write_file(dir / "cell.yaml", std::string("collision_objects:\n  - {name: ok, sphere: {radius_m: 0.1}}\n  - ") +
-                                      c.object + "\n");
+    write_file(dir / "cell.yaml",
+               std::string("collision_objects:\n  - {name: ok, sphere: {radius_m: 0.1}}\n  - ") + c.object + "\n");
     auto objects = read_objects(dir / "cell.yaml");
     ASSERT_FALSE(objects.ok()) << c.object;
     EXPECT_EQ(objects.status().code(), lib::ErrorCode::kParseError) << c.object;

@@ -161,8 +161,7 @@ TEST(CellObjects, AMeshObjectIsAKnownObjectOfTheMapWithinTheTriangleCap) {
   ASSERT_FALSE(cell.ok());
   EXPECT_EQ(cell.status().code(), lib::ErrorCode::kCapacityExceeded);
   EXPECT_NE(cell.status().message().find("'bracket'"), std::string_view::npos) << cell.status().message();
-  EXPECT_NE(cell.status().message().find("max_known_triangles 12"), std::string_view::npos)
-      << cell.status().message();
+  EXPECT_NE(cell.status().message().find("max_known_triangles 12"), std::string_view::npos) << cell.status().message();
 }
 
 // Compute budgets and the RTDE timeout relaxed: these tests check behaviour on a shared machine
@@ -236,7 +235,6 @@ TEST(CellObjects, ThePlanStagesCheckersTestTheTableExactly) {
   EXPECT_GE(probes[0], 1);
   EXPECT_GE(probes[1], 1);
 }
-
 
 // The default scene picked with the shipped cell's table as its box and as the same box in 12
 // triangles from an STL file: both picks lift the object, and the map leaves out as many of the

@@ -43,8 +43,8 @@ double segment_distance(const lib::Vector3& p, const lib::Vector3& a, const lib:
 double reference_distance(const lib::Vector3& p, const lib::Vector3& a, const lib::Vector3& b, const lib::Vector3& c) {
   const lib::Vector3 n = (b - a).cross(c - a).normalized();
   const lib::Vector3 q = p - n.dot(p - a) * n;
-  const bool inside = (b - a).cross(q - a).dot(n) >= 0.0 && (c - b).cross(q - b).dot(n) >= 0.0 &&
-                      (a - c).cross(q - c).dot(n) >= 0.0;
+  const bool inside =
+      (b - a).cross(q - a).dot(n) >= 0.0 && (c - b).cross(q - b).dot(n) >= 0.0 && (a - c).cross(q - c).dot(n) >= 0.0;
   if (inside) return std::fabs(n.dot(p - a));
   return std::min({segment_distance(p, a, b), segment_distance(p, b, c), segment_distance(p, c, a)});
 }
@@ -64,9 +64,9 @@ TEST(KnownMeshFilter, PointToTriangleDistanceMatchesAnIndependentReference) {
     // Half the points above or below the face, the others anywhere around the triangle.
     const lib::Vector3 normal = (b - a).cross(c - a).normalized();
     const double u = 0.5 + 0.5 * unit(rng), v = (1.0 - u) * (0.5 + 0.5 * unit(rng));
-    const lib::Vector3 p =
-        k % 2 == 0 ? lib::Vector3(a + u * (b - a) + v * (c - a) + 0.2 * unit(rng) * normal)
-                   : lib::Vector3((a + b + c) / 3.0 + 0.4 * lib::Vector3(unit(rng), unit(rng), unit(rng)));
+    const lib::Vector3 p = k % 2 == 0
+                               ? lib::Vector3(a + u * (b - a) + v * (c - a) + 0.2 * unit(rng) * normal)
+                               : lib::Vector3((a + b + c) / 3.0 + 0.4 * lib::Vector3(unit(rng), unit(rng), unit(rng)));
     const detail::TriangleF t = detail::TriangleF::from(a, b, c);
     const double ours = std::sqrt(detail::squared_distance_to_triangle(p.cast<float>(), t));
     // The reference on the triangle as stored (float vertices), in double.
@@ -168,7 +168,8 @@ TEST(KnownMeshFilter, AgreesWithTheBoxFilterExceptInsideTheClosedBox) {
     int near_surface = 0, deep_inside = 0, far_outside = 0;
     for (int k = 0; k < 200000; ++k) {
       // Uniform in the box grown by 3 cm, and half of them within 2 cm of a face.
-      lib::Vector3 p_O = (0.5 * size + lib::Vector3::Constant(0.03)).cwiseProduct(lib::Vector3(unit(rng), unit(rng), unit(rng)));
+      lib::Vector3 p_O =
+          (0.5 * size + lib::Vector3::Constant(0.03)).cwiseProduct(lib::Vector3(unit(rng), unit(rng), unit(rng)));
       if (k % 2 == 0) {
         const auto axis = static_cast<int>(rng() % 3);
         p_O[axis] = std::copysign(0.5 * size[axis] + 0.02 * unit(rng), unit(rng));
@@ -229,7 +230,8 @@ TEST(KnownMeshFilter, ARotatedWallMeshFiltersWhatItsBoxFilters) {
   KnownObject wall_mesh;
   wall_mesh.name = "wall";
   wall_mesh.shape = KnownObject::Shape::kMesh;
-  wall_mesh.X_WO = Eigen::Translation3d(wall_box.X_WO.translation()) * Eigen::AngleAxisd(M_PI / 2, lib::Vector3::UnitZ());
+  wall_mesh.X_WO =
+      Eigen::Translation3d(wall_box.X_WO.translation()) * Eigen::AngleAxisd(M_PI / 2, lib::Vector3::UnitZ());
   wall_mesh.mesh = box_mesh(lib::Vector3(2.0 * scene.wall_half_m, 0.05, 2.0 * scene.wall_half_m), 4);
   auto by_box = std::move(WorldModel::create(c)).value();
   auto by_mesh = std::move(WorldModel::create(c)).value();

@@ -15,11 +15,11 @@
 namespace cgrasp::world {
 namespace {
 
+using test::cell_config;
 using test::collides;
+using test::occupied_beside_box;
 using test::SyntheticScene;
 using test::TableScene;
-using test::cell_config;
-using test::occupied_beside_box;
 
 TEST(KnownObjectFilter, ATableTopLeavesNoOccupiedVoxelAndTheObjectOnItStays) {
   const TableScene scene = TableScene::render(0.004);

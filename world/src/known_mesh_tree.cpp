@@ -43,7 +43,8 @@ bool within_triangle(const Eigen::Vector3f& p, const TriangleF& t, float margin_
 }
 
 TriangleF TriangleF::from(const lib::Vector3& a, const lib::Vector3& b, const lib::Vector3& c) noexcept {
-  return {a.cast<float>(), (b - a).cast<float>(), (c - a).cast<float>(), (b - a).cross(c - a).normalized().cast<float>()};
+  return {a.cast<float>(), (b - a).cast<float>(), (c - a).cast<float>(),
+          (b - a).cross(c - a).normalized().cast<float>()};
 }
 
 bool has_area(const KnownMesh& mesh, const std::array<std::uint32_t, 3>& triangle) noexcept {
@@ -76,8 +77,8 @@ std::uint32_t KnownMeshTree::add(const KnownMesh& mesh, const lib::Isometry3& X_
   for (const std::array<std::uint32_t, 3>& tri : mesh.triangles) {
     if (!has_area(mesh, tri)) continue;
     CGRASP_INVARIANT(triangles_.size() < triangles_.capacity(), "known mesh triangles beyond the reserve");
-    triangles_.push_back(
-        TriangleF::from(X_WO * mesh.vertices_O[tri[0]], X_WO * mesh.vertices_O[tri[1]], X_WO * mesh.vertices_O[tri[2]]));
+    triangles_.push_back(TriangleF::from(X_WO * mesh.vertices_O[tri[0]], X_WO * mesh.vertices_O[tri[1]],
+                                         X_WO * mesh.vertices_O[tri[2]]));
   }
   const auto end = static_cast<std::uint32_t>(triangles_.size());
   CGRASP_INVARIANT(end > begin, "a known mesh without a triangle of area");
@@ -121,7 +122,7 @@ void KnownMeshTree::build(std::uint32_t node, std::uint32_t begin, std::uint32_t
 bool KnownMeshTree::within(std::uint32_t root, const Eigen::Vector3f& p_W, float margin_sq) const noexcept {
   if (nodes_[root].box.squaredExteriorDistance(p_W) > margin_sq) return false;
   // Nodes on the stack are within the margin; filled as pushed, so not initialised.
-  std::array<std::uint32_t, kStackNodes> stack;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  std::array<std::uint32_t, kStackNodes> stack;
   int top = 0;
   stack[top++] = root;
   while (top > 0) {

@@ -269,11 +269,10 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
       config.outside_points_clear || config.max_robot_shapes > 0 || config.max_known_objects > 0
           ? std::size_t(config.threads)
           : 0;
-  std::size_t planned = bitmap_bytes +
-                        end_sets * detail::KeySet::slots_for(config.max_points_per_frame) * sizeof(std::uint64_t) +
-                        config.max_robot_shapes * sizeof(CapsuleF) +
-                        config.max_known_objects * sizeof(detail::KnownObjectF) +
-                        detail::KnownMeshTree::bytes_for(config.max_known_triangles) + detail::octree_bytes(0, 0);
+  std::size_t planned =
+      bitmap_bytes + end_sets * detail::KeySet::slots_for(config.max_points_per_frame) * sizeof(std::uint64_t) +
+      config.max_robot_shapes * sizeof(CapsuleF) + config.max_known_objects * sizeof(detail::KnownObjectF) +
+      detail::KnownMeshTree::bytes_for(config.max_known_triangles) + detail::octree_bytes(0, 0);
   if (planned > config.memory_cap_bytes)
     return lib::make_error(
         ErrorCode::kCapacityExceeded,
@@ -286,10 +285,9 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
   impl.known_meshes.reserve(config.max_known_triangles);
   impl.live_geometry =
       std::make_shared<const fcl::OcTree<double>>(std::static_pointer_cast<const octomap::OcTree>(model->tree_));
-  model->buffer_bytes_ = impl.voxels.bytes() + impl.ends[0].bytes() + impl.ends[1].bytes() +
-                         impl.capsules.capacity() * sizeof(CapsuleF) +
-                         impl.known.capacity() * sizeof(detail::KnownObjectF) + impl.known_meshes.bytes() +
-                         sizeof(Impl);
+  model->buffer_bytes_ =
+      impl.voxels.bytes() + impl.ends[0].bytes() + impl.ends[1].bytes() + impl.capsules.capacity() * sizeof(CapsuleF) +
+      impl.known.capacity() * sizeof(detail::KnownObjectF) + impl.known_meshes.bytes() + sizeof(Impl);
   model->tree_bytes_ = detail::octree_bytes(tree.size(), 0);
   if (model->memory_usage_bytes() > config.memory_cap_bytes)
     return lib::make_error(ErrorCode::kCapacityExceeded, "memory_cap_bytes %zu is below the model's buffers (%zu)",
@@ -439,7 +437,8 @@ namespace {
 
 // "known object 2 ('bracket')", or its index alone when unnamed.
 std::string known_object_label(std::size_t k, const KnownObject& o) {
-  return o.name.empty() ? "known object " + std::to_string(k) : "known object " + std::to_string(k) + " ('" + o.name + "')";
+  return o.name.empty() ? "known object " + std::to_string(k)
+                        : "known object " + std::to_string(k) + " ('" + o.name + "')";
 }
 
 // The limits of set_known_objects() on a mesh (world_model.hpp), the first offender named.
@@ -492,16 +491,18 @@ lib::Status WorldModel::set_known_objects(std::span<const KnownObject> objects_W
         sizes = true;
         triangles += o.mesh->triangles.size();
         if (triangles > config_.max_known_triangles)
-          return lib::make_error(ErrorCode::kCapacityExceeded,
-                                 "%s: its mesh brings the known meshes to %zu triangles, beyond max_known_triangles %zu",
-                                 known_object_label(k, o).c_str(), triangles, config_.max_known_triangles);
+          return lib::make_error(
+              ErrorCode::kCapacityExceeded,
+              "%s: its mesh brings the known meshes to %zu triangles, beyond max_known_triangles %zu",
+              known_object_label(k, o).c_str(), triangles, config_.max_known_triangles);
         break;
     }
     if (!sizes)
       return lib::make_error(ErrorCode::kInvalidArgument, "%s: sizes must lie in (0, %g] m",
                              known_object_label(k, o).c_str(), kMaxSizeM);
     if (!lib::rigid_transform_from_matrix(o.X_WO.matrix()).ok() || !(o.X_WO.translation().norm() <= kMaxSizeM))
-      return lib::make_error(ErrorCode::kInvalidArgument, "%s: pose must be rigid, finite and within %g m of W's origin",
+      return lib::make_error(ErrorCode::kInvalidArgument,
+                             "%s: pose must be rigid, finite and within %g m of W's origin",
                              known_object_label(k, o).c_str(), kMaxSizeM);
   }
   impl_->known.clear();

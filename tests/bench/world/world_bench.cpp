@@ -9,9 +9,9 @@
 //   bench_world [--runs N] [--stock-runs M] [--resolution M] [--known-objects]
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -66,8 +66,8 @@ int run_known_object_bench(const world::BenchInput& input, int runs) {
     mesh.shape = world::KnownObject::Shape::kMesh;
     mesh.mesh = test::box_mesh(box.size_m, grid);
     const std::size_t triangles = mesh.mesh->triangles.size();
-    cases.push_back({"table as a mesh, " + std::to_string(triangles) + " triangles", {mesh}, triangles, nullptr, {},
-                     {}, 0});
+    cases.push_back(
+        {"table as a mesh, " + std::to_string(triangles) + " triangles", {mesh}, triangles, nullptr, {}, {}, 0});
   }
   world::WorldConfig config = input.config;
   config.resolution_m = 0.02;
@@ -95,7 +95,9 @@ int run_known_object_bench(const world::BenchInput& input, int runs) {
       "\nKnown objects: %s, %zu frames of %zu points, 2 cm, first frame into a cleared map, %d runs per case "
       "(taking turns), 2 threads, margin %.3f m\n",
       input.name.c_str(), input.frames.size(), input.frames[0].points_C.size(), runs, config.known_object_margin_m);
-  std::printf("| known objects | filtered points (max of runs) | integrate median ms | cast median ms | integrate / box | cast / box |\n");
+  std::printf(
+      "| known objects | filtered points (max of runs) | integrate median ms | cast median ms | integrate / box | cast "
+      "/ box |\n");
   std::printf("|---|---|---|---|---|---|\n");
   for (const Case& c : cases) {
     const double total = median_of(c.total_ms);

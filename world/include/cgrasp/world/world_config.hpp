@@ -39,7 +39,7 @@ enum class UnknownPolicy : std::uint8_t {
 inline constexpr std::size_t kMaxPointsPerFrame = std::size_t{1} << 22;  // 13 full 640x480 frames
 inline constexpr std::size_t kMaxRobotShapes = 1024;
 inline constexpr std::size_t kMaxKnownObjects = 1024;
-inline constexpr std::size_t kMaxKnownTriangles = std::size_t{1} << 22;  // 320 MiB of storage and tree
+inline constexpr std::size_t kMaxKnownTriangles = std::size_t{1} << 22;       // 320 MiB of storage and tree
 inline constexpr std::uint64_t kMinMemoryCapBytes = std::uint64_t{1} << 20;   // 1 MiB
 inline constexpr std::uint64_t kMaxMemoryCapBytes = std::uint64_t{64} << 30;  // 64 GiB
 
