@@ -269,10 +269,11 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
       config.outside_points_clear || config.max_robot_shapes > 0 || config.max_known_objects > 0
           ? std::size_t(config.threads)
           : 0;
-  std::size_t planned =
-      bitmap_bytes + end_sets * detail::KeySet::slots_for(config.max_points_per_frame) * sizeof(std::uint64_t) +
-      config.max_robot_shapes * sizeof(CapsuleF) + config.max_known_objects * sizeof(detail::KnownObjectF) +
-      detail::KnownMeshTree::bytes_for(config.max_known_triangles) + detail::octree_bytes(0, 0);
+  std::size_t planned = bitmap_bytes +
+                        end_sets * detail::KeySet::slots_for(config.max_points_per_frame) * sizeof(std::uint64_t) +
+                        config.max_robot_shapes * sizeof(CapsuleF) +
+                        config.max_known_objects * sizeof(detail::KnownObjectF) + detail::octree_bytes(0, 0);
+  planned += detail::KnownMeshTree::bytes_for(config.max_known_triangles);
   if (planned > config.memory_cap_bytes)
     return lib::make_error(
         ErrorCode::kCapacityExceeded,
@@ -285,9 +286,10 @@ lib::Result<std::unique_ptr<WorldModel>> WorldModel::create(const WorldConfig& c
   impl.known_meshes.reserve(config.max_known_triangles);
   impl.live_geometry =
       std::make_shared<const fcl::OcTree<double>>(std::static_pointer_cast<const octomap::OcTree>(model->tree_));
-  model->buffer_bytes_ =
-      impl.voxels.bytes() + impl.ends[0].bytes() + impl.ends[1].bytes() + impl.capsules.capacity() * sizeof(CapsuleF) +
-      impl.known.capacity() * sizeof(detail::KnownObjectF) + impl.known_meshes.bytes() + sizeof(Impl);
+  model->buffer_bytes_ = impl.voxels.bytes() + impl.ends[0].bytes() + impl.ends[1].bytes() +
+                         impl.capsules.capacity() * sizeof(CapsuleF) +
+                         impl.known.capacity() * sizeof(detail::KnownObjectF) + sizeof(Impl);
+  model->buffer_bytes_ += impl.known_meshes.bytes();
   model->tree_bytes_ = detail::octree_bytes(tree.size(), 0);
   if (model->memory_usage_bytes() > config.memory_cap_bytes)
     return lib::make_error(ErrorCode::kCapacityExceeded, "memory_cap_bytes %zu is below the model's buffers (%zu)",
