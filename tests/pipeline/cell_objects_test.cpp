@@ -138,6 +138,34 @@ lib::Result<SimCellConfig> cell_with_mesh_table() {
   return config;
 }
 
+// A cell file names a mesh file relative to its own folder; a missing one is an error naming
+// the key and the file.
+TEST(CellObjects, AMeshFileIsReadRelativeToTheCellFile) {
+  const fs::path dir = fs::temp_directory_path() / "cgrasp_cell_objects_test" / "cell";
+  fs::create_directories(dir / "meshes");
+  std::ofstream(dir / "meshes" / "crate.stl", std::ios::binary) << box_stl({300.0, 200.0, 150.0});
+  const std::string head =
+      "robot_file: r.yaml\ngrasp_config_file: g.yaml\ngripper_file: h.yaml\n"
+      "home_q_rad: [0, -1.5, 1.5, -1.5, -1.5, 0]\nworld: {}\npick: {}\ncollision_objects:\n";
+  std::ofstream(dir / "cell.yaml")
+      << head << "  - {name: crate, mesh: {file: meshes/crate.stl, scale: 0.001, xyz_m: [0.6, 0.2, 0.075]}}\n";
+  auto config = load_sim_cell_config(dir / "cell.yaml");
+  ASSERT_TRUE(config.ok()) << config.status().to_string();
+  ASSERT_EQ(config->collision_objects.size(), 1u);
+  const motion::CollisionObject& crate = config->collision_objects[0];
+  EXPECT_EQ(crate.shape, motion::CollisionObject::Shape::kMesh);
+  const Eigen::AlignedBox3d box_W = crate.world_bounds_W();
+  EXPECT_NEAR((box_W.min() - lib::Vector3(0.45, 0.1, 0.0)).norm(), 0.0, 1e-6);
+  EXPECT_NEAR((box_W.max() - lib::Vector3(0.75, 0.3, 0.15)).norm(), 0.0, 1e-6);
+
+  std::ofstream(dir / "cell.yaml") << head << "  - {name: crate, mesh: {file: crate.stl}}\n";
+  const auto missing = load_sim_cell_config(dir / "cell.yaml");
+  ASSERT_FALSE(missing.ok());
+  const std::string message = missing.status().to_string();
+  EXPECT_NE(message.find("collision_objects[0].mesh.file"), std::string::npos) << message;
+  EXPECT_NE(message.find((dir / "crate.stl").string()), std::string::npos) << message;
+}
+
 // A mesh among the cell's objects is a known object of the map too; its triangles count
 // against world.max_known_triangles, and a cell past the cap is refused naming the object.
 TEST(CellObjects, AMeshObjectIsAKnownObjectOfTheMapWithinTheTriangleCap) {
