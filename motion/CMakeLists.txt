@@ -11,6 +11,8 @@ foreach(stem IN LISTS motion_bench_stems)
   list(APPEND motion_bench_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/${stem}.cpp)
   list(APPEND motion_bench_headers cgrasp/motion/${stem}.hpp)
 endforeach()
+# Internal to motion_bench (no public header): the YAML reading both MBM readers share.
+list(APPEND motion_bench_sources ${CMAKE_CURRENT_SOURCE_DIR}/src/mbm_yaml.cpp)
 list(REMOVE_ITEM motion_sources ${motion_bench_sources})
 cgrasp_add_module(motion
   SOURCES ${motion_sources}

@@ -17,9 +17,15 @@
 #include "cgrasp/lib/config.hpp"
 #include "cgrasp/lib/input_file.hpp"
 #include "cgrasp/motion/mbm_benchmark.hpp"
+#include "mbm_yaml.hpp"
 
 namespace cgrasp::motion {
 namespace {
+
+using detail::guarded;
+using detail::MbmSolidPrimitive;
+using detail::MbmYamlDoc;
+using detail::read_solid_primitive;
 
 using lib::ErrorCode;
 using lib::make_error;
@@ -31,153 +37,15 @@ constexpr double kPi = std::numbers::pi;
 // MBM's configs write quaternions with three digits ([0, 0.707, 0, 0.707] has norm 0.99985).
 constexpr double kQuaternionNormTolerance = 1e-3;
 
-// One YAML file of a config, with errors "file:line:col: key 'a.b[2]': reason".
-class ConfigDoc {
- public:
-  ConfigDoc(std::string file, const YAML::Node& root) : file_(std::move(file)), root_(root) {}
-
-  [[nodiscard]] const YAML::Node& root() const { return root_; }
-  [[nodiscard]] const std::string& file() const { return file_; }
-
-  [[nodiscard]] Status error(const YAML::Node& at, const std::string& key, std::string_view reason,
-                             ErrorCode code = ErrorCode::kParseError) const {
-    const YAML::Mark mark = at.Mark();
-    if (mark.line >= 0) {
-      return make_error(code, "%s:%d:%d: key '%s': %.*s", file_.c_str(), mark.line + 1, mark.column + 1, key.c_str(),
-                        static_cast<int>(reason.size()), reason.data());
-    }
-    return make_error(code, "%s: key '%s': %.*s", file_.c_str(), key.c_str(), static_cast<int>(reason.size()),
-                      reason.data());
-  }
-
-  static std::string join(const std::string& path, std::string_view key) {
-    return path.empty() ? std::string(key) : path + "." + std::string(key);
-  }
-  static std::string at(const std::string& path, std::size_t index) { return path + "[" + std::to_string(index) + "]"; }
-
-  // Every key of map is one of known; map must be a map.
-  [[nodiscard]] Status known_keys(const YAML::Node& map, const std::string& path,
-                                  std::initializer_list<std::string_view> known) const {
-    if (!map.IsMap()) return error(map, path.empty() ? "(top level)" : path, "expected a map of keys");
-    for (const auto& entry : map) {
-      const std::string& key = entry.first.Scalar();
-      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-      std::string names;
-      for (const std::string_view k : known) names += (names.empty() ? "" : ", ") + std::string(k);
-      return error(entry.first, join(path, key), "unknown key (known here: " + names + ")");
-    }
-    return {};
-  }
-
-  [[nodiscard]] lib::Result<YAML::Node> child(const YAML::Node& map, const std::string& path,
-                                              std::string_view key) const {
-    if (!map.IsMap()) return error(map, path.empty() ? "(top level)" : path, "expected a map of keys");
-    YAML::Node c = map[std::string(key)];
-    if (!c.IsDefined() || c.IsNull()) return error(map, join(path, key), "required key is missing");
-    return c;
-  }
-
-  [[nodiscard]] lib::Result<std::string> text(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar()) return error(node, path, "expected a string");
-    return node.Scalar();
-  }
-
-  // A non-empty list of strings.
-  [[nodiscard]] lib::Result<std::vector<std::string>> texts(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsSequence() || node.size() == 0) return error(node, path, "expected a non-empty list of names");
-    std::vector<std::string> out;
-    for (std::size_t i = 0; i < node.size(); ++i) {
-      CGRASP_ASSIGN_OR_RETURN(std::string name, text(node[i], at(path, i)));
-      out.push_back(std::move(name));
-    }
-    return out;
-  }
-
-  [[nodiscard]] lib::Result<double> number(const YAML::Node& node, const std::string& path, double lo,
-                                           double hi) const {
-    if (!node.IsScalar()) return error(node, path, "expected a number");
-    double v = 0.0;
-    try {
-      v = node.as<double>();
-    } catch (const YAML::Exception&) {
-      return error(node, path, "expected a number, got '" + node.Scalar() + "'");
-    }
-    if (!std::isfinite(v) || v < lo || v > hi) {
-      char range[96];
-      std::snprintf(range, sizeof range, " is outside [%g, %g]", lo, hi);
-      return error(node, path, node.Scalar() + range);
-    }
-    return v;
-  }
-
-  [[nodiscard]] lib::Result<std::vector<double>> numbers(const YAML::Node& node, const std::string& path,
-                                                         std::size_t count, double lo, double hi) const {
-    if (!node.IsSequence() || node.size() != count) {
-      return error(node, path, "expected a list of " + std::to_string(count) + " numbers");
-    }
-    std::vector<double> out;
-    for (std::size_t i = 0; i < count; ++i) {
-      CGRASP_ASSIGN_OR_RETURN(const double v, number(node[i], at(path, i), lo, hi));
-      out.push_back(v);
-    }
-    return out;
-  }
-
-  [[nodiscard]] lib::Result<lib::Vector3> vector3(const YAML::Node& node, const std::string& path, double lo,
-                                                  double hi) const {
-    CGRASP_ASSIGN_OR_RETURN(const std::vector<double> v, numbers(node, path, 3, lo, hi));
-    return lib::Vector3(v[0], v[1], v[2]);
-  }
-
-  // position [x, y, z] and orientation [x, y, z, w] (a unit quaternion, then normalised) of
-  // map; other keys of map are the caller's to check.
-  [[nodiscard]] lib::Result<lib::Isometry3> pose(const YAML::Node& map, const std::string& path) const {
-    CGRASP_ASSIGN_OR_RETURN(const YAML::Node p, child(map, path, "position"));
-    CGRASP_ASSIGN_OR_RETURN(const YAML::Node o, child(map, path, "orientation"));
-    CGRASP_ASSIGN_OR_RETURN(const lib::Vector3 xyz,
-                            vector3(p, join(path, "position"), -kMaxScenePositionM, kMaxScenePositionM));
-    CGRASP_ASSIGN_OR_RETURN(const std::vector<double> q, numbers(o, join(path, "orientation"), 4, -2.0, 2.0));
-    auto X = lib::pose_from_position_quaternion(xyz, q[0], q[1], q[2], q[3], kQuaternionNormTolerance);
-    if (!X.ok()) return error(o, join(path, "orientation"), X.status().message());
-    return *X;
-  }
-
- private:
-  std::string file_;
-  YAML::Node root_;
-};
-
-lib::Result<ConfigDoc> load_doc(const fs::path& file) {
+lib::Result<MbmYamlDoc> load_doc(const fs::path& file) {
   CGRASP_ASSIGN_OR_RETURN(const std::string text,
                           lib::read_input_file(file, lib::kMaxYamlBytes, "MotionBenchMaker config"));
-  const std::string source = file.string();
-  try {
-    CGRASP_ASSIGN_OR_RETURN(const YAML::Node root, lib::load_one_yaml_document(text, source));
-    CGRASP_RETURN_IF_ERROR(lib::check_unique_keys(root, source));
-    return ConfigDoc(source, root);
-  } catch (const YAML::ParserException& e) {
-    return make_error(ErrorCode::kParseError, "%s:%d:%d: %s", source.c_str(), e.mark.line + 1, e.mark.column + 1,
-                      e.msg.c_str());
-  } catch (const YAML::Exception& e) {
-    return make_error(ErrorCode::kParseError, "%s: %s", source.c_str(), e.what());
-  }
-}
-
-// yaml-cpp throws where a lookup meets a node of another kind than it expects; such a file is
-// malformed, and the throw becomes its parse error.
-template <typename Read>
-auto guarded(const std::string& file, Read read) -> decltype(read()) {
-  try {
-    return read();
-  } catch (const YAML::Exception& e) {
-    return make_error(ErrorCode::kParseError, "%s:%d:%d: %s", file.c_str(), e.mark.line + 1, e.mark.column + 1,
-                      e.msg.c_str());
-  }
+  return MbmYamlDoc::parse(text, file.string());
 }
 
 // A file a config names: package://motion_bench_maker/configs/<p> and relative <p> are
 // config_dir/<p>; other packages are refused.
-lib::Result<fs::path> resolve(const ConfigDoc& doc, const YAML::Node& node, const std::string& key,
+lib::Result<fs::path> resolve(const MbmYamlDoc& doc, const YAML::Node& node, const std::string& key,
                               const fs::path& config_dir) {
   CGRASP_ASSIGN_OR_RETURN(const std::string reference, doc.text(node, key));
   if (reference.starts_with(kPackagePrefix)) return config_dir / reference.substr(kPackagePrefix.size());
@@ -191,7 +59,7 @@ lib::Result<fs::path> resolve(const ConfigDoc& doc, const YAML::Node& node, cons
 }
 
 // The header frame of a scene object in W.
-lib::Result<lib::Isometry3> header_frame(const ConfigDoc& doc, const YAML::Node& object, const std::string& path,
+lib::Result<lib::Isometry3> header_frame(const MbmYamlDoc& doc, const YAML::Node& object, const std::string& path,
                                          const lib::Isometry3& X_WB) {
   const YAML::Node header = object["header"];
   if (!header.IsDefined() || header.IsNull()) return lib::Isometry3::Identity();
@@ -203,7 +71,7 @@ lib::Result<lib::Isometry3> header_frame(const ConfigDoc& doc, const YAML::Node&
   return doc.error(frame_node, path + ".header.frame_id", "unknown frame '" + frame + "' (base_link, world)");
 }
 
-lib::Result<std::vector<MbmObject>> read_scene(const ConfigDoc& doc, const lib::Isometry3& X_WB) {
+lib::Result<std::vector<MbmObject>> read_scene(const MbmYamlDoc& doc, const lib::Isometry3& X_WB) {
   const YAML::Node& root = doc.root();
   CGRASP_RETURN_IF_ERROR(doc.known_keys(root, "", {"world"}));
   CGRASP_ASSIGN_OR_RETURN(const YAML::Node world, doc.child(root, "", "world"));
@@ -217,7 +85,7 @@ lib::Result<std::vector<MbmObject>> read_scene(const ConfigDoc& doc, const lib::
   std::set<std::string, std::less<>> ids;
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const YAML::Node obj = objects[i];
-    const std::string path = ConfigDoc::at(list_path, i);
+    const std::string path = MbmYamlDoc::at(list_path, i);
     if (obj.IsMap() && obj["meshes"].IsDefined()) {
       return doc.error(obj["meshes"], path + ".meshes", "meshes are not supported (primitives only)",
                        ErrorCode::kInvalidArgument);
@@ -232,7 +100,7 @@ lib::Result<std::vector<MbmObject>> read_scene(const ConfigDoc& doc, const lib::
     lib::Isometry3 X_FO = lib::Isometry3::Identity();
     if (obj["pose"].IsDefined()) {
       CGRASP_RETURN_IF_ERROR(doc.known_keys(obj["pose"], path + ".pose", {"position", "orientation"}));
-      CGRASP_ASSIGN_OR_RETURN(X_FO, doc.pose(obj["pose"], path + ".pose"));
+      CGRASP_ASSIGN_OR_RETURN(X_FO, doc.pose(obj["pose"], path + ".pose", kQuaternionNormTolerance));
     }
     o.X_WO = X_WF * X_FO;
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node prims, doc.child(obj, path, "primitives"));
@@ -244,31 +112,15 @@ lib::Result<std::vector<MbmObject>> read_scene(const ConfigDoc& doc, const lib::
                            std::to_string(kMaxMbmPrimitivesPerObject));
     }
     for (std::size_t j = 0; j < prims.size(); ++j) {
-      const std::string prim_path = ConfigDoc::at(path + ".primitives", j);
-      const std::string pose_path = ConfigDoc::at(path + ".primitive_poses", j);
+      const std::string prim_path = MbmYamlDoc::at(path + ".primitives", j);
+      const std::string pose_path = MbmYamlDoc::at(path + ".primitive_poses", j);
       CGRASP_RETURN_IF_ERROR(doc.known_keys(prims[j], prim_path, {"type", "dimensions"}));
       CGRASP_RETURN_IF_ERROR(doc.known_keys(poses[j], pose_path, {"position", "orientation"}));
-      CGRASP_ASSIGN_OR_RETURN(const YAML::Node type_node, doc.child(prims[j], prim_path, "type"));
-      CGRASP_ASSIGN_OR_RETURN(const std::string type, doc.text(type_node, prim_path + ".type"));
+      CGRASP_ASSIGN_OR_RETURN(const MbmSolidPrimitive solid, read_solid_primitive(doc, prims[j], prim_path));
       MbmObjectPrimitive p;
-      std::size_t n = 0;
-      if (type == "box") {
-        p.shape = PrimitiveShape::kBox;
-        n = 3;
-      } else if (type == "cylinder") {
-        p.shape = PrimitiveShape::kCylinder;
-        n = 2;
-      } else if (type == "sphere") {
-        p.shape = PrimitiveShape::kSphere;
-        n = 1;
-      } else {
-        return doc.error(type_node, prim_path + ".type", "unknown primitive '" + type + "' (box, cylinder, sphere)");
-      }
-      CGRASP_ASSIGN_OR_RETURN(const YAML::Node dims_node, doc.child(prims[j], prim_path, "dimensions"));
-      CGRASP_ASSIGN_OR_RETURN(const std::vector<double> dims,
-                              doc.numbers(dims_node, prim_path + ".dimensions", n, 1e-9, kMaxPrimitiveSizeM));
-      for (std::size_t k = 0; k < n; ++k) p.size_m[static_cast<int>(k)] = dims[k];
-      CGRASP_ASSIGN_OR_RETURN(p.X_OP, doc.pose(poses[j], pose_path));
+      p.shape = solid.shape;
+      p.size_m = solid.size_m;
+      CGRASP_ASSIGN_OR_RETURN(p.X_OP, doc.pose(poses[j], pose_path, kQuaternionNormTolerance));
       o.primitives.push_back(p);
     }
     out.push_back(std::move(o));
@@ -276,13 +128,13 @@ lib::Result<std::vector<MbmObject>> read_scene(const ConfigDoc& doc, const lib::
   return out;
 }
 
-lib::Result<std::vector<MbmVariation>> read_variations(const ConfigDoc& doc, const std::vector<MbmObject>& objects) {
+lib::Result<std::vector<MbmVariation>> read_variations(const MbmYamlDoc& doc, const std::vector<MbmObject>& objects) {
   const YAML::Node& root = doc.root();
   if (!root.IsSequence()) return doc.error(root, "(top level)", "expected a list of variations");
   std::vector<MbmVariation> out;
   bool world_seen = false;
   for (std::size_t i = 0; i < root.size(); ++i) {
-    const std::string path = ConfigDoc::at("", i);
+    const std::string path = MbmYamlDoc::at("", i);
     const YAML::Node v = root[i];
     CGRASP_RETURN_IF_ERROR(doc.known_keys(v, path, {"names", "position", "orientation", "type"}));
     MbmVariation var;
@@ -295,7 +147,7 @@ lib::Result<std::vector<MbmVariation>> read_variations(const ConfigDoc& doc, con
     for (std::size_t k = 0; k < var.names.size() && !world; ++k) {
       const std::string& name = var.names[k];
       if (std::none_of(objects.begin(), objects.end(), [&name](const MbmObject& o) { return o.id == name; })) {
-        return doc.error(names[k], ConfigDoc::at(path + ".names", k), "the scene has no object '" + name + "'");
+        return doc.error(names[k], MbmYamlDoc::at(path + ".names", k), "the scene has no object '" + name + "'");
       }
     }
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node position, doc.child(v, path, "position"));
@@ -316,12 +168,12 @@ lib::Result<std::vector<MbmVariation>> read_variations(const ConfigDoc& doc, con
   return out;
 }
 
-lib::Result<std::vector<MbmQuery>> read_queries(const ConfigDoc& doc, const YAML::Node& list, const std::string& path,
+lib::Result<std::vector<MbmQuery>> read_queries(const MbmYamlDoc& doc, const YAML::Node& list, const std::string& path,
                                                 const std::vector<MbmObject>& objects) {
   if (!list.IsSequence() || list.size() == 0) return doc.error(list, path, "expected a non-empty list of queries");
   std::vector<MbmQuery> out;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string qpath = ConfigDoc::at(path, i);
+    const std::string qpath = MbmYamlDoc::at(path, i);
     const YAML::Node q = list[i];
     CGRASP_RETURN_IF_ERROR(doc.known_keys(q, qpath, {"objects", "tag", "offset", "attached"}));
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node attached_node, doc.child(q, qpath, "attached"));
@@ -340,7 +192,7 @@ lib::Result<std::vector<MbmQuery>> read_queries(const ConfigDoc& doc, const YAML
     const std::string opath = qpath + ".offset";
     CGRASP_RETURN_IF_ERROR(
         doc.known_keys(offset, opath, {"position", "orientation", "position_tol", "orientation_tol"}));
-    CGRASP_ASSIGN_OR_RETURN(query.X_SQ, doc.pose(offset, opath));
+    CGRASP_ASSIGN_OR_RETURN(query.X_SQ, doc.pose(offset, opath, kQuaternionNormTolerance));
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node ptol, doc.child(offset, opath, "position_tol"));
     CGRASP_ASSIGN_OR_RETURN(query.position_tolerance_m,
                             doc.vector3(ptol, opath + ".position_tol", 0.0, kMaxMbmToleranceM));
@@ -353,11 +205,11 @@ lib::Result<std::vector<MbmQuery>> read_queries(const ConfigDoc& doc, const YAML
       query.object = object_names[k];
       const std::string& name = query.object;
       if (std::none_of(objects.begin(), objects.end(), [&name](const MbmObject& o) { return o.id == name; })) {
-        return doc.error(names[k], ConfigDoc::at(qpath + ".objects", k), "the scene has no object '" + name + "'");
+        return doc.error(names[k], MbmYamlDoc::at(qpath + ".objects", k), "the scene has no object '" + name + "'");
       }
       for (const MbmQuery& other : out) {
         if (other.name() == query.name()) {
-          return doc.error(names[k], ConfigDoc::at(qpath + ".objects", k), "query '" + query.name() + "' given twice");
+          return doc.error(names[k], MbmYamlDoc::at(qpath + ".objects", k), "query '" + query.name() + "' given twice");
         }
       }
       out.push_back(query);
@@ -366,7 +218,7 @@ lib::Result<std::vector<MbmQuery>> read_queries(const ConfigDoc& doc, const YAML
   return out;
 }
 
-Status read_robot_state(const ConfigDoc& doc, MbmFamilyConfig& family) {
+Status read_robot_state(const MbmYamlDoc& doc, MbmFamilyConfig& family) {
   const YAML::Node& root = doc.root();
   // The other keys name robowflex resources (xacro files) that the caller's URDF stands for.
   CGRASP_RETURN_IF_ERROR(doc.known_keys(root, "", {"urdf", "srdf", "kinematics", "limits", "robot_state"}));
@@ -392,7 +244,7 @@ Status read_robot_state(const ConfigDoc& doc, MbmFamilyConfig& family) {
 }
 
 // The goal_queries and optional start_queries of a queries file.
-Status read_query_file(const ConfigDoc& doc, MbmFamilyConfig& family) {
+Status read_query_file(const MbmYamlDoc& doc, MbmFamilyConfig& family) {
   const YAML::Node& q = doc.root();
   CGRASP_RETURN_IF_ERROR(doc.known_keys(q, "", {"start_queries", "goal_queries"}));
   CGRASP_ASSIGN_OR_RETURN(const YAML::Node goals, doc.child(q, "", "goal_queries"));
@@ -415,11 +267,11 @@ lib::Result<MbmFamilyConfig> read_family(const fs::path& config_dir, std::string
                       static_cast<int>(family_name.size()), family_name.data());
   }
   const fs::path problems_file = config_dir / "problems" / (std::string(family_name) + ".yaml");
-  CGRASP_ASSIGN_OR_RETURN(const ConfigDoc doc, load_doc(problems_file));
+  CGRASP_ASSIGN_OR_RETURN(const MbmYamlDoc doc, load_doc(problems_file));
   MbmFamilyConfig family;
   family.name = std::string(family_name);
   const YAML::Node& root = doc.root();
-  return guarded(doc.file(), [&]() -> lib::Result<MbmFamilyConfig> {
+  return guarded(doc, [&]() -> lib::Result<MbmFamilyConfig> {
     CGRASP_RETURN_IF_ERROR(doc.known_keys(root, "",
                                           {"robot_description", "ompl_config", "scene", "queries", "variation",
                                            "sensors", "planning_group", "samples", "base_offset", "ee_offset"}));
@@ -431,14 +283,14 @@ lib::Result<MbmFamilyConfig> read_family(const fs::path& config_dir, std::string
     CGRASP_ASSIGN_OR_RETURN(family.planning_group, doc.text(group, "planning_group"));
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node base, doc.child(root, "", "base_offset"));
     CGRASP_RETURN_IF_ERROR(doc.known_keys(base, "base_offset", {"position", "orientation"}));
-    CGRASP_ASSIGN_OR_RETURN(family.X_off, doc.pose(base, "base_offset"));
+    CGRASP_ASSIGN_OR_RETURN(family.X_off, doc.pose(base, "base_offset", kQuaternionNormTolerance));
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node ee, doc.child(root, "", "ee_offset"));
     if (ee.IsSequence()) {
       return doc.error(ee, "ee_offset", "a list of ee_offsets (several tips) is not supported",
                        ErrorCode::kInvalidArgument);
     }
     CGRASP_RETURN_IF_ERROR(doc.known_keys(ee, "ee_offset", {"position", "orientation"}));
-    CGRASP_ASSIGN_OR_RETURN(family.X_TE, doc.pose(ee, "ee_offset"));
+    CGRASP_ASSIGN_OR_RETURN(family.X_TE, doc.pose(ee, "ee_offset", kQuaternionNormTolerance));
 
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node scene_node, doc.child(root, "", "scene"));
     CGRASP_ASSIGN_OR_RETURN(const fs::path scene_file, resolve(doc, scene_node, "scene", config_dir));
@@ -459,15 +311,15 @@ lib::Result<MbmFamilyConfig> read_family(const fs::path& config_dir, std::string
       CGRASP_RETURN_IF_ERROR(doc.text(node, informative).status());
     }
 
-    CGRASP_ASSIGN_OR_RETURN(const ConfigDoc robot_doc, load_doc(robot_file));
-    CGRASP_RETURN_IF_ERROR(guarded(robot_doc.file(), [&] { return read_robot_state(robot_doc, family); }));
-    CGRASP_ASSIGN_OR_RETURN(const ConfigDoc scene_doc, load_doc(scene_file));
-    CGRASP_ASSIGN_OR_RETURN(family.objects, guarded(scene_doc.file(), [&] { return read_scene(scene_doc, X_WB); }));
-    CGRASP_ASSIGN_OR_RETURN(const ConfigDoc variation_doc, load_doc(variation_file));
-    CGRASP_ASSIGN_OR_RETURN(family.variations, guarded(variation_doc.file(),
-                                                       [&] { return read_variations(variation_doc, family.objects); }));
-    CGRASP_ASSIGN_OR_RETURN(const ConfigDoc queries_doc, load_doc(queries_file));
-    CGRASP_RETURN_IF_ERROR(guarded(queries_doc.file(), [&] { return read_query_file(queries_doc, family); }));
+    CGRASP_ASSIGN_OR_RETURN(const MbmYamlDoc robot_doc, load_doc(robot_file));
+    CGRASP_RETURN_IF_ERROR(guarded(robot_doc, [&] { return read_robot_state(robot_doc, family); }));
+    CGRASP_ASSIGN_OR_RETURN(const MbmYamlDoc scene_doc, load_doc(scene_file));
+    CGRASP_ASSIGN_OR_RETURN(family.objects, guarded(scene_doc, [&] { return read_scene(scene_doc, X_WB); }));
+    CGRASP_ASSIGN_OR_RETURN(const MbmYamlDoc variation_doc, load_doc(variation_file));
+    CGRASP_ASSIGN_OR_RETURN(family.variations,
+                            guarded(variation_doc, [&] { return read_variations(variation_doc, family.objects); }));
+    CGRASP_ASSIGN_OR_RETURN(const MbmYamlDoc queries_doc, load_doc(queries_file));
+    CGRASP_RETURN_IF_ERROR(guarded(queries_doc, [&] { return read_query_file(queries_doc, family); }));
     return family;
   });
 }

@@ -12,156 +12,33 @@
 
 #include "cgrasp/lib/config.hpp"
 #include "cgrasp/lib/input_file.hpp"
+#include "mbm_yaml.hpp"
 
 namespace cgrasp::motion {
 namespace {
 
+using detail::guarded;
+using detail::MbmSolidPrimitive;
+using detail::MbmYamlDoc;
+using detail::read_solid_primitive;
 using lib::ErrorCode;
 using lib::make_error;
 using lib::Status;
 
-// Reads one MBM YAML file and says where a problem is: "file:line:col: key 'a.b[2]': reason".
-class YamlDoc {
- public:
-  explicit YamlDoc(std::string file_name) : file_(std::move(file_name)) {}
+// MoveIt writes quaternions with a few digits; a norm off by 1e-4 is accepted, then normalised.
+constexpr double kQuaternionNormTolerance = 1e-4;
 
-  Status error(const YAML::Node& at, const std::string& key, std::string_view reason) const {
-    const YAML::Mark mark = at.Mark();
-    if (mark.line >= 0) {
-      return make_error(ErrorCode::kParseError, "%s:%d:%d: key '%s': %.*s", file_.c_str(), mark.line + 1,
-                        mark.column + 1, key.c_str(), static_cast<int>(reason.size()), reason.data());
-    }
-    return make_error(ErrorCode::kParseError, "%s: key '%s': %.*s", file_.c_str(), key.c_str(),
-                      static_cast<int>(reason.size()), reason.data());
-  }
-
-  // node[name] when it is defined; an error naming the key otherwise.
-  lib::Result<YAML::Node> child(const YAML::Node& node, const std::string& path, const char* name) const {
-    if (!node.IsMap()) return error(node, path, "expected a map");
-    YAML::Node c = node[name];
-    if (!c.IsDefined() || c.IsNull()) return error(node, join(path, name), "required key is missing");
-    return c;
-  }
-
-  lib::Result<double> number(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar()) return error(node, path, "expected a number");
-    try {
-      const double v = node.as<double>();
-      if (!std::isfinite(v)) return error(node, path, "not a finite number");
-      return v;
-    } catch (const YAML::Exception&) {
-      return error(node, path, "expected a number, got '" + node.Scalar() + "'");
-    }
-  }
-
-  lib::Result<std::vector<double>> numbers(const YAML::Node& node, const std::string& path,
-                                           std::size_t expected) const {
-    if (!node.IsSequence()) return error(node, path, "expected a list of numbers");
-    if (expected != 0 && node.size() != expected) {
-      return error(node, path, "expected " + std::to_string(expected) + " numbers, got " + std::to_string(node.size()));
-    }
-    std::vector<double> out;
-    for (std::size_t i = 0; i < node.size(); ++i) {
-      CGRASP_ASSIGN_OR_RETURN(const double v, number(node[i], path + "[" + std::to_string(i) + "]"));
-      out.push_back(v);
-    }
-    return out;
-  }
-
-  lib::Result<std::string> text(const YAML::Node& node, const std::string& path) const {
-    if (!node.IsScalar()) return error(node, path, "expected a string");
-    return node.Scalar();
-  }
-
-  // {position: [x y z], orientation: [x y z w]} (lists, or maps with x, y, z[, w] keys).
-  lib::Result<lib::Isometry3> pose(const YAML::Node& node, const std::string& path) const {
-    CGRASP_ASSIGN_OR_RETURN(const YAML::Node p, child(node, path, "position"));
-    CGRASP_ASSIGN_OR_RETURN(const YAML::Node o, child(node, path, "orientation"));
-    CGRASP_ASSIGN_OR_RETURN(const std::vector<double> xyz, vector_of(p, join(path, "position"), {"x", "y", "z"}));
-    for (double v : xyz) {
-      if (std::abs(v) > kMaxScenePositionM) return error(p, join(path, "position"), "beyond 1000 m of the origin");
-    }
-    CGRASP_ASSIGN_OR_RETURN(const std::vector<double> q, vector_of(o, join(path, "orientation"), {"x", "y", "z", "w"}));
-    // MoveIt writes quaternions with a few digits; accept a norm off by 1e-4, then normalise.
-    auto X = lib::pose_from_position_quaternion(lib::Vector3(xyz[0], xyz[1], xyz[2]), q[0], q[1], q[2], q[3], 1e-4);
-    if (!X.ok()) return error(o, join(path, "orientation"), X.status().message());
-    return *X;
-  }
-
-  const std::string& name() const { return file_; }
-
-  static std::string join(const std::string& path, const char* name) {
-    return path.empty() ? std::string(name) : path + "." + name;
-  }
-
- private:
-  lib::Result<std::vector<double>> vector_of(const YAML::Node& node, const std::string& path,
-                                             std::initializer_list<const char*> names) const {
-    if (node.IsSequence()) return numbers(node, path, names.size());
-    std::vector<double> out;
-    for (const char* n : names) {
-      CGRASP_ASSIGN_OR_RETURN(const YAML::Node c, child(node, path, n));
-      CGRASP_ASSIGN_OR_RETURN(const double v, number(c, join(path, n)));
-      out.push_back(v);
-    }
-    return out;
-  }
-
-  std::string file_;
-};
-
-lib::Result<YAML::Node> parse_yaml(std::string_view text, const std::string& source) {
-  try {
-    CGRASP_ASSIGN_OR_RETURN(YAML::Node root, lib::load_one_yaml_document(text, source));
-    CGRASP_RETURN_IF_ERROR(lib::check_unique_keys(root, source));
-    return root;
-  } catch (const YAML::ParserException& e) {
-    return make_error(ErrorCode::kParseError, "%s:%d:%d: %s", source.c_str(), e.mark.line + 1, e.mark.column + 1,
-                      e.msg.c_str());
-  } catch (const YAML::Exception& e) {
-    return make_error(ErrorCode::kIoError, "%s: %s", source.c_str(), e.what());
-  }
-}
-
-lib::Result<ScenePrimitive> parse_primitive(const YamlDoc& doc, const YAML::Node& prim, const std::string& path,
+lib::Result<ScenePrimitive> parse_primitive(const MbmYamlDoc& doc, const YAML::Node& prim, const std::string& path,
                                             const YAML::Node& prim_pose, const std::string& pose_path) {
+  CGRASP_ASSIGN_OR_RETURN(const MbmSolidPrimitive solid, read_solid_primitive(doc, prim, path));
   ScenePrimitive out;
-  CGRASP_ASSIGN_OR_RETURN(const YAML::Node type_node, doc.child(prim, path, "type"));
-  CGRASP_ASSIGN_OR_RETURN(const std::string type, doc.text(type_node, path + ".type"));
-  CGRASP_ASSIGN_OR_RETURN(const YAML::Node dims_node, doc.child(prim, path, "dimensions"));
-  std::size_t n = 0;
-  if (type == "box") {
-    out.shape = PrimitiveShape::kBox;
-    n = 3;
-  } else if (type == "cylinder") {
-    out.shape = PrimitiveShape::kCylinder;
-    n = 2;
-  } else if (type == "sphere") {
-    out.shape = PrimitiveShape::kSphere;
-    n = 1;
-  } else {
-    return doc.error(type_node, path + ".type", "unknown primitive '" + type + "' (box, cylinder, sphere)");
-  }
-  CGRASP_ASSIGN_OR_RETURN(const std::vector<double> dims, doc.numbers(dims_node, path + ".dimensions", n));
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!(dims[i] > 0.0 && dims[i] <= kMaxPrimitiveSizeM)) {
-      return doc.error(dims_node, path + ".dimensions", "dimensions must lie in (0, 100] m");
-    }
-    out.size_m[static_cast<int>(i)] = dims[i];
-  }
-  CGRASP_ASSIGN_OR_RETURN(out.X_WP, doc.pose(prim_pose, pose_path));
+  out.shape = solid.shape;
+  out.size_m = solid.size_m;
+  CGRASP_ASSIGN_OR_RETURN(out.X_WP, doc.pose(prim_pose, pose_path, kQuaternionNormTolerance));
   return out;
 }
 
-// "list_path[index]", appended: GCC 12 (aarch64, -O3) flags "[" + to_string(index) with -Wrestrict.
-std::string indexed(std::string list_path, std::size_t index) {
-  list_path += '[';
-  list_path += std::to_string(index);
-  list_path += ']';
-  return list_path;
-}
-
-// before, count and after appended (see indexed()).
+// before, count and after appended (see MbmYamlDoc::at).
 std::string count_range(const char* before, std::size_t count, const char* after) {
   std::string text = before;
   text += std::to_string(count);
@@ -171,7 +48,7 @@ std::string count_range(const char* before, std::size_t count, const char* after
 
 // shape_msgs/Mesh: vertices ({x, y, z} maps or [x, y, z] lists) and triangles
 // ({vertex_indices: [a, b, c]}), checked as read (counts before anything is stored).
-lib::Result<std::shared_ptr<const TriangleMesh>> parse_mesh(const YamlDoc& doc, const YAML::Node& node,
+lib::Result<std::shared_ptr<const TriangleMesh>> parse_mesh(const MbmYamlDoc& doc, const YAML::Node& node,
                                                             const std::string& path) {
   CGRASP_ASSIGN_OR_RETURN(const YAML::Node vertices, doc.child(node, path, "vertices"));
   CGRASP_ASSIGN_OR_RETURN(const YAML::Node triangles, doc.child(node, path, "triangles"));
@@ -186,7 +63,7 @@ lib::Result<std::shared_ptr<const TriangleMesh>> parse_mesh(const YamlDoc& doc, 
   auto mesh = std::make_shared<TriangleMesh>();
   mesh->vertices_O.reserve(vertices.size());
   for (std::size_t i = 0; i < vertices.size(); ++i) {
-    const std::string at = indexed(vpath, i);
+    const std::string at = MbmYamlDoc::at(vpath, i);
     const YAML::Node v = vertices[i];
     lib::Vector3 p;
     if (v.IsSequence()) {
@@ -196,7 +73,7 @@ lib::Result<std::shared_ptr<const TriangleMesh>> parse_mesh(const YamlDoc& doc, 
       int k = 0;
       for (const char* axis : {"x", "y", "z"}) {
         CGRASP_ASSIGN_OR_RETURN(const YAML::Node c, doc.child(v, at, axis));
-        CGRASP_ASSIGN_OR_RETURN(p[k++], doc.number(c, YamlDoc::join(at, axis)));
+        CGRASP_ASSIGN_OR_RETURN(p[k++], doc.number(c, MbmYamlDoc::join(at, axis)));
       }
     }
     if (!(p.cwiseAbs().maxCoeff() <= kMaxScenePositionM)) return doc.error(v, at, "beyond 1000 m of the mesh's origin");
@@ -204,7 +81,7 @@ lib::Result<std::shared_ptr<const TriangleMesh>> parse_mesh(const YamlDoc& doc, 
   }
   mesh->triangles.reserve(triangles.size());
   for (std::size_t t = 0; t < triangles.size(); ++t) {
-    const std::string triangle = indexed(tpath, t);
+    const std::string triangle = MbmYamlDoc::at(tpath, t);
     const std::string at = triangle + ".vertex_indices";
     CGRASP_ASSIGN_OR_RETURN(const YAML::Node indices, doc.child(triangles[t], triangle, "vertex_indices"));
     CGRASP_ASSIGN_OR_RETURN(const std::vector<double> abc, doc.numbers(indices, at, 3));
@@ -229,19 +106,7 @@ std::string joint_outside(double value_rad) {
   return text;
 }
 
-// yaml-cpp throws where a lookup meets a node of another kind than it expects (a key of a
-// scalar); such a document is malformed, and the throw becomes its parse error.
-template <typename Read>
-auto guarded(const YamlDoc& doc, Read read) -> decltype(read()) {
-  try {
-    return read();
-  } catch (const YAML::Exception& e) {
-    return make_error(ErrorCode::kParseError, "%s:%d:%d: %s", doc.name().c_str(), e.mark.line + 1, e.mark.column + 1,
-                      e.msg.c_str());
-  }
-}
-
-lib::Result<MbmScene> read_scene(const YamlDoc& doc, const YAML::Node& root) {
+lib::Result<MbmScene> read_scene(const MbmYamlDoc& doc, const YAML::Node& root) {
   CGRASP_ASSIGN_OR_RETURN(const YAML::Node world, doc.child(root, "", "world"));
   // Objects are read in the planning frame; a fixed frame other than it (a non-identity
   // transform) would move them, and is refused rather than ignored.
@@ -279,7 +144,7 @@ lib::Result<MbmScene> read_scene(const YamlDoc& doc, const YAML::Node& root) {
     }
     lib::Isometry3 X_WO = lib::Isometry3::Identity();
     if (obj.IsMap() && obj["pose"].IsDefined()) {
-      CGRASP_ASSIGN_OR_RETURN(X_WO, doc.pose(obj["pose"], path + ".pose"));
+      CGRASP_ASSIGN_OR_RETURN(X_WO, doc.pose(obj["pose"], path + ".pose", kQuaternionNormTolerance));
     }
     if (!obj.IsMap()) return doc.error(obj, path, "expected a map");
     const auto present = [&obj](const char* key) { return obj[key].IsDefined() && !obj[key].IsNull(); };
@@ -293,12 +158,14 @@ lib::Result<MbmScene> read_scene(const YamlDoc& doc, const YAML::Node& root) {
         return doc.error(obj, path, "meshes and mesh_poses must be lists of the same length");
       }
       for (std::size_t j = 0; j < meshes.size(); ++j) {
-        const std::string mesh_path = indexed(path + ".meshes", j);
+        const std::string mesh_path = MbmYamlDoc::at(path + ".meshes", j);
         ScenePrimitive p;
         p.object_id = id;
         p.shape = PrimitiveShape::kMesh;
         CGRASP_ASSIGN_OR_RETURN(p.mesh, parse_mesh(doc, meshes[j], mesh_path));
-        CGRASP_ASSIGN_OR_RETURN(const lib::Isometry3 X_OP, doc.pose(mesh_poses[j], indexed(path + ".mesh_poses", j)));
+        CGRASP_ASSIGN_OR_RETURN(
+            const lib::Isometry3 X_OP,
+            doc.pose(mesh_poses[j], MbmYamlDoc::at(path + ".mesh_poses", j), kQuaternionNormTolerance));
         p.X_WP = X_WO * X_OP;
         const lib::Status valid = to_collision_object(p).validate();
         if (!valid.ok()) return doc.error(meshes[j], mesh_path, valid.message());
@@ -312,8 +179,9 @@ lib::Result<MbmScene> read_scene(const YamlDoc& doc, const YAML::Node& root) {
       return doc.error(obj, path, "primitives and primitive_poses must be lists of the same length");
     }
     for (std::size_t j = 0; j < prims.size(); ++j) {
-      CGRASP_ASSIGN_OR_RETURN(ScenePrimitive p, parse_primitive(doc, prims[j], indexed(path + ".primitives", j),
-                                                                poses[j], indexed(path + ".primitive_poses", j)));
+      CGRASP_ASSIGN_OR_RETURN(ScenePrimitive p,
+                              parse_primitive(doc, prims[j], MbmYamlDoc::at(path + ".primitives", j), poses[j],
+                                              MbmYamlDoc::at(path + ".primitive_poses", j)));
       p.object_id = id;
       p.X_WP = X_WO * p.X_WP;
       scene.primitives.push_back(std::move(p));
@@ -322,7 +190,7 @@ lib::Result<MbmScene> read_scene(const YamlDoc& doc, const YAML::Node& root) {
   return scene;
 }
 
-lib::Result<MbmRequest> read_request(const YamlDoc& doc, const YAML::Node& root,
+lib::Result<MbmRequest> read_request(const MbmYamlDoc& doc, const YAML::Node& root,
                                      const std::array<std::string, kNumJoints>& arm_joints) {
   MbmRequest out;
   CGRASP_ASSIGN_OR_RETURN(const YAML::Node start, doc.child(root, "", "start_state"));
@@ -362,12 +230,12 @@ lib::Result<MbmRequest> read_request(const YamlDoc& doc, const YAML::Node& root,
   for (int j = 0; j < kNumJoints; ++j) {
     const auto s = start_by_name.find(arm_joints[static_cast<std::size_t>(j)]);
     if (s == start_by_name.end()) {
-      return make_error(ErrorCode::kInvalidArgument, "%s: start state has no joint '%s'", doc.name().c_str(),
+      return make_error(ErrorCode::kInvalidArgument, "%s: start state has no joint '%s'", doc.file().c_str(),
                         arm_joints[static_cast<std::size_t>(j)].c_str());
     }
     const auto g = goal_by_name.find(arm_joints[static_cast<std::size_t>(j)]);
     if (g == goal_by_name.end()) {
-      return make_error(ErrorCode::kInvalidArgument, "%s: goal has no constraint on joint '%s'", doc.name().c_str(),
+      return make_error(ErrorCode::kInvalidArgument, "%s: goal has no constraint on joint '%s'", doc.file().c_str(),
                         arm_joints[static_cast<std::size_t>(j)].c_str());
     }
     out.start_rad[j] = s->second;
@@ -391,9 +259,8 @@ lib::Result<MbmScene> load_mbm_scene(const std::filesystem::path& file) {
 
 lib::Result<MbmScene> parse_mbm_scene(std::string_view yaml, std::string_view source_name) {
   const std::string source(source_name);
-  CGRASP_ASSIGN_OR_RETURN(const YAML::Node root, parse_yaml(yaml, source));
-  const YamlDoc doc(source);
-  return guarded(doc, [&] { return read_scene(doc, root); });
+  CGRASP_ASSIGN_OR_RETURN(const MbmYamlDoc doc, MbmYamlDoc::parse(yaml, source));
+  return guarded(doc, [&] { return read_scene(doc, doc.root()); });
 }
 
 lib::Result<MbmRequest> load_mbm_request(const std::filesystem::path& file,
@@ -406,9 +273,8 @@ lib::Result<MbmRequest> load_mbm_request(const std::filesystem::path& file,
 lib::Result<MbmRequest> parse_mbm_request(std::string_view yaml, std::string_view source_name,
                                           const std::array<std::string, kNumJoints>& arm_joints) {
   const std::string source(source_name);
-  CGRASP_ASSIGN_OR_RETURN(const YAML::Node root, parse_yaml(yaml, source));
-  const YamlDoc doc(source);
-  return guarded(doc, [&] { return read_request(doc, root, arm_joints); });
+  CGRASP_ASSIGN_OR_RETURN(const MbmYamlDoc doc, MbmYamlDoc::parse(yaml, source));
+  return guarded(doc, [&] { return read_request(doc, doc.root(), arm_joints); });
 }
 
 lib::Result<std::vector<MbmProblem>> load_mbm_family(const std::filesystem::path& folder,

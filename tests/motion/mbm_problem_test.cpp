@@ -163,7 +163,7 @@ TEST(MbmProblem, HugePrimitiveIsRefusedAndSamplingIsCapped) {
       "scene0001.yaml");
   ASSERT_EQ(huge.status().code(), lib::ErrorCode::kParseError);
   EXPECT_EQ(huge.status().message(),
-            "scene0001.yaml:6:23: key 'world.collision_objects[0].primitives[0].dimensions': dimensions must lie in "
+            "scene0001.yaml:6:24: key 'world.collision_objects[0].primitives[0].dimensions[0]': 1e300 m is outside "
             "(0, 100] m");
   auto far = parse_mbm_scene(
       "world:\n  collision_objects:\n    - id: a\n      primitives:\n        - type: sphere\n"

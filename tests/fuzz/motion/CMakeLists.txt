@@ -10,7 +10,8 @@
 # The robot description, URDF, collision object, mesh file and lib sources come with
 # tests/fuzz/lib's cgrasp_fuzz_config.
 add_library(cgrasp_fuzz_motion STATIC ${PROJECT_SOURCE_DIR}/motion/src/benchmark_log.cpp
-            ${PROJECT_SOURCE_DIR}/motion/src/mbm_problem.cpp ${PROJECT_SOURCE_DIR}/motion/src/mesh_tree.cpp
+            ${PROJECT_SOURCE_DIR}/motion/src/mbm_problem.cpp ${PROJECT_SOURCE_DIR}/motion/src/mbm_yaml.cpp
+            ${PROJECT_SOURCE_DIR}/motion/src/mesh_tree.cpp
             ${PROJECT_SOURCE_DIR}/motion/src/exact_geometry.cpp)
 target_link_libraries(cgrasp_fuzz_motion PUBLIC cgrasp_fuzz_config fcl octomap)
 
