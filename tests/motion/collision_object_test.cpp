@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "box_stl.hpp"
 #include "cgrasp/lib/alloc_probe.hpp"
 #include "cgrasp/motion/collision_checker.hpp"
 #include "cgrasp/motion/collision_object.hpp"
@@ -182,25 +183,6 @@ void write_file(const fs::path& file, const std::string& bytes) {
   std::ofstream(file, std::ios::binary) << bytes;
 }
 
-// A box of edges size centred on the origin as a binary STL of its 12 triangles (outward).
-std::string box_stl(const std::array<float, 3>& size) {
-  const auto corner = [&](int i) {
-    return std::array<float, 3>{(i & 1 ? 0.5f : -0.5f) * size[0], (i & 2 ? 0.5f : -0.5f) * size[1],
-                                (i & 4 ? 0.5f : -0.5f) * size[2]};
-  };
-  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  std::string out(80, ' ');
-  const std::uint32_t count = 12;
-  out.append(reinterpret_cast<const char*>(&count), 4);
-  for (const auto& f : faces) {
-    out.append(12, '\0');  // the normal, not read
-    for (const int v : f) out.append(reinterpret_cast<const char*>(corner(v).data()), 12);
-    out.append(2, '\0');
-  }
-  return out;
-}
-
 // Reads the file's collision_objects list as a cell file does, meshes relative to its folder.
 lib::Result<std::vector<CollisionObject>> read_objects(const fs::path& yaml_file) {
   auto reader = lib::ConfigReader::from_file(yaml_file);
@@ -217,7 +199,7 @@ lib::Result<std::vector<CollisionObject>> read_objects(const fs::path& yaml_file
 
 TEST(CollisionObjectYaml, MeshesAreReadFromStlAndObjBesideTheFile) {
   const fs::path dir = temp_dir("meshes");
-  write_file(dir / "table.stl", box_stl({1000.0f, 1200.0f, 40.0f}));  // millimetres
+  write_file(dir / "table.stl", cgrasp::test::box_stl(1000.0, 1200.0, 40.0));  // millimetres
   write_file(dir / "parts" / "bracket.OBJ",
              "# an L of two quads\nv 0 0 0\nv 0.1 0 0\nv 0.1 0.05 0\nv 0 0.05 0\nv 0 0 0.08\nv 0 0.05 0.08\n"
              "f 1 2 3 4\nf 1 4 6 5\n");
@@ -252,7 +234,7 @@ TEST(CollisionObjectYaml, MeshesAreReadFromStlAndObjBesideTheFile) {
 
 TEST(CollisionObjectYaml, BadMeshesAreErrorsNamingTheKeyAndTheFile) {
   const fs::path dir = temp_dir("bad");
-  write_file(dir / "part.stl", box_stl({0.1f, 0.1f, 0.1f}));
+  write_file(dir / "part.stl", cgrasp::test::box_stl(0.1, 0.1, 0.1));
   write_file(dir / "part.ply", "ply\nformat ascii 1.0\n");
   write_file(dir / "broken.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
   write_file(dir / "flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");

@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "box_stl.hpp"
 #include "cgrasp/lib/config.hpp"
 #include "cgrasp/motion/collision_object.hpp"
 #include "cgrasp/pipeline/pick_pipeline.hpp"
@@ -97,26 +98,6 @@ TEST(CellObjects, BadObjectsAreErrorsNamingTheKey) {
 
 namespace fs = std::filesystem;
 
-// A box of edges size_m centred on the origin as a binary STL of its 12 triangles (outward).
-std::string box_stl(const lib::Vector3& size_m) {
-  const auto corner = [&](int i) {
-    return std::array<float, 3>{static_cast<float>((i & 1 ? 0.5 : -0.5) * size_m.x()),
-                                static_cast<float>((i & 2 ? 0.5 : -0.5) * size_m.y()),
-                                static_cast<float>((i & 4 ? 0.5 : -0.5) * size_m.z())};
-  };
-  const int faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                            {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  std::string out(80, ' ');
-  const std::uint32_t count = 12;
-  out.append(reinterpret_cast<const char*>(&count), 4);
-  for (const auto& f : faces) {
-    out.append(12, '\0');  // the normal, not read
-    for (const int v : f) out.append(reinterpret_cast<const char*>(corner(v).data()), 12);
-    out.append(2, '\0');
-  }
-  return out;
-}
-
 // The shipped cell with its table read from the YAML form {name: table, mesh: {file: table.stl,
 // xyz_m: the box's}}, the STL (the same box as 12 triangles) written beside it.
 lib::Result<SimCellConfig> cell_with_mesh_table() {
@@ -125,7 +106,7 @@ lib::Result<SimCellConfig> cell_with_mesh_table() {
   const motion::CollisionObject box = config->collision_objects.at(0);
   const fs::path dir = fs::temp_directory_path() / "cgrasp_cell_objects_test";
   fs::create_directories(dir);
-  std::ofstream(dir / "table.stl", std::ios::binary) << box_stl(box.size_m);
+  std::ofstream(dir / "table.stl", std::ios::binary) << test::box_stl(box.size_m.x(), box.size_m.y(), box.size_m.z());
   const lib::Vector3 p = box.X_WO.translation();
   const std::string yaml = "{name: table, mesh: {file: table.stl, xyz_m: [" + std::to_string(p.x()) + ", " +
                            std::to_string(p.y()) + ", " + std::to_string(p.z()) + "]}}";
@@ -143,7 +124,7 @@ lib::Result<SimCellConfig> cell_with_mesh_table() {
 TEST(CellObjects, AMeshFileIsReadRelativeToTheCellFile) {
   const fs::path dir = fs::temp_directory_path() / "cgrasp_cell_objects_test" / "cell";
   fs::create_directories(dir / "meshes");
-  std::ofstream(dir / "meshes" / "crate.stl", std::ios::binary) << box_stl({300.0, 200.0, 150.0});
+  std::ofstream(dir / "meshes" / "crate.stl", std::ios::binary) << test::box_stl(300.0, 200.0, 150.0);
   const std::string head =
       "robot_file: r.yaml\ngrasp_config_file: g.yaml\ngripper_file: h.yaml\n"
       "home_q_rad: [0, -1.5, 1.5, -1.5, -1.5, 0]\nworld: {}\npick: {}\ncollision_objects:\n";
