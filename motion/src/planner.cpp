@@ -15,9 +15,11 @@
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/tools/multiplan/ParallelPlan.h>
 
 #include "cgrasp/lib/time.hpp"
+#include "cgrasp/motion/flat_nearest_neighbors.hpp"
 #include "cgrasp/motion/planner_registry.hpp"
 
 namespace cgrasp::motion {
@@ -347,6 +349,25 @@ lib::Status configure_planner(ob::Planner& planner, const std::string& name, con
   return lib::Status::ok_status();
 }
 
+// The planner's nearest-neighbour structure by name (PlannerConfig::nearest_neighbors).
+template <class PlannerType>
+lib::Status set_nearest_neighbors(PlannerType& planner, const std::string& kind) {
+  if (kind != "Flat") {
+    return make_error(ErrorCode::kInvalidArgument, "planner: nearest neighbours '%s' is neither GNAT nor Flat",
+                      kind.c_str());
+  }
+  planner.template setNearestNeighbors<FlatNearestNeighbors>();
+  return lib::Status::ok_status();
+}
+
+lib::Status configure_nearest_neighbors(ob::Planner& planner, const std::string& name, const std::string& kind) {
+  if (kind == "GNAT") return lib::Status::ok_status();
+  if (name == "BiTRRT") return set_nearest_neighbors(static_cast<og::BiTRRT&>(planner), kind);
+  if (name == "RRTConnect") return set_nearest_neighbors(static_cast<og::RRTConnect&>(planner), kind);
+  return make_error(ErrorCode::kInvalidArgument, "planner: %s takes no nearest-neighbour choice (only GNAT)",
+                    name.c_str());
+}
+
 }  // namespace
 
 struct Planner::Impl {
@@ -432,6 +453,7 @@ lib::Status Planner::set_planner(const std::string& name, const BiTrrtParams& bi
   for (int k = 0; k < impl_->config.parallel_searches; ++k) {
     CGRASP_ASSIGN_OR_RETURN(ob::PlannerPtr planner, make_planner(name, impl_->setup->getSpaceInformation()));
     CGRASP_RETURN_IF_ERROR(configure_planner(*planner, name, bitrrt, params));
+    CGRASP_RETURN_IF_ERROR(configure_nearest_neighbors(*planner, name, impl_->config.nearest_neighbors));
     instances.push_back(std::move(planner));
   }
   impl_->setup->setPlanner(instances.front());

@@ -1,7 +1,7 @@
 // Planner: OMPL setup, BiTRRT parameters that really take, paths whose every segment is free,
 // typed errors for bad queries, the state cap, reuse across queries, every registered planner
 // on an easy query, the straight segment first, margin checks and certified free stretches of
-// motion validation, racing searches.
+// motion validation, racing searches, flat nearest-neighbour trees.
 // The UR5 against an octree (grasp motions, bad input) is in grasp_motion_test.cpp.
 #include "cgrasp/motion/planner.hpp"
 
@@ -149,6 +149,33 @@ TEST_F(PlannerTest, NarrowPassagePathIsFreeAndSimplified) {
   auto traj = time_parameterize(result->path, box_limits());
   ASSERT_TRUE(traj.ok());
   for (const JointVector& q : traj->positions) ASSERT_TRUE(wall_with_hole(q));
+}
+
+TEST_F(PlannerTest, FlatNearestNeighborTreesFindFreePaths) {
+  for (const char* name : {"BiTRRT", "RRTConnect"}) {
+    PlannerConfig config;
+    config.planner = name;
+    config.nearest_neighbors = "Flat";
+    auto planner = Planner::create(box_limits(), grown_wall_with_hole, config);
+    ASSERT_TRUE(planner.ok()) << name << ": " << planner.status().to_string();
+    for (int i = 0; i < 3; ++i) {  // reused: each query starts from empty trees
+      auto result = (*planner)->plan(at(-1.0, 0.1 * i), at(1.0), {.time_limit_s = 5.0});
+      ASSERT_TRUE(result.ok()) << name << ": " << result.status().to_string();
+      EXPECT_FALSE(result->direct);
+      expect_path_free(result->raw_path, wall_with_hole, 0.001);
+      expect_path_free(result->path, wall_with_hole, 0.001);
+    }
+  }
+  // A planner whose trees cannot be replaced, and a name that is no structure, are errors.
+  PlannerConfig kpiece;
+  kpiece.planner = "KPIECE1";
+  kpiece.nearest_neighbors = "Flat";
+  EXPECT_EQ(Planner::create(box_limits(), wall_with_hole, kpiece).status().code(), lib::ErrorCode::kInvalidArgument);
+  PlannerConfig unknown;
+  unknown.nearest_neighbors = "KDTree";
+  auto bad = Planner::create(box_limits(), wall_with_hole, unknown);
+  ASSERT_EQ(bad.status().code(), lib::ErrorCode::kInvalidArgument);
+  EXPECT_NE(bad.status().message().find("KDTree"), std::string_view::npos);
 }
 
 TEST_F(PlannerTest, ReusedAcrossQueriesWithoutGrowingMemory) {

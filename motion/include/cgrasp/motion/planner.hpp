@@ -140,6 +140,9 @@ struct PlannerConfig {
   FreeStretchFn free_stretch;  // off when empty; not together with margin
   SegmentFreeFn segment_free;  // off when empty; not together with margin or free_stretch
   BiTrrtParams bitrrt;         // applied when planner == "BiTRRT"
+  // The trees' nearest-neighbour structure (BiTRRT and RRTConnect): "GNAT" (OMPL's) or "Flat"
+  // (flat_nearest_neighbors.hpp: an exact scan of packed coordinates).
+  std::string nearest_neighbors = "GNAT";
   // Further parameters by OMPL name ("range", "goal_bias", ...), applied after the above; an
   // unknown name or a value that does not read back is an error at create().
   std::vector<std::pair<std::string, std::string>> params;
