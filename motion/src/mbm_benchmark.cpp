@@ -79,6 +79,10 @@ lib::Result<std::unique_ptr<MbmRunner>> MbmRunner::create(const RobotModel& robo
     std::snprintf(text, sizeof text, "%.17g", config.rrtconnect_range_rad);
     planner_config.params.emplace_back("range", text);
   }
+  const bool takes_flat = planner_config.planner == "BiTRRT" || planner_config.planner == "RRTConnect";
+  if (takes_flat && config.flat_nearest_neighbors && planner_config.nearest_neighbors == "GNAT") {
+    planner_config.nearest_neighbors = "Flat";
+  }
   if (config.sweep_steps || config.margin_checks) {
     // The sweep radii depend on the robot and its bodies only, not on the scene.
     CGRASP_ASSIGN_OR_RETURN(CollisionChecker bare, CollisionChecker::create(robot, runner->model_, OctreeObstacles{}));
@@ -182,6 +186,7 @@ lib::Result<MbmOutcome> MbmRunner::run_with(const MbmProblem& problem, bool plai
   out.length_rad = result->length_rad;
   out.checks = result->validity_checks;
   out.simplify_checks = result->simplify_checks;
+  out.peak_states = result->peak_states;
   out.waypoints = result->path.size();
   out.path = std::move(result->path);
   out.direct = result->direct;

@@ -219,6 +219,9 @@ struct MbmOptions {
   double time_limit_s = 2.0;
   double restart_after_s = 0.0;
   int searches = 1;
+  double range_rad = 0.0;                // 0: MbmRunConfig's choice for the planner
+  std::vector<std::string> params;       // NAME=VALUE, OMPL parameters by name
+  bool gnat = false;  // --gnat: OMPL's GNAT trees instead of FlatNearestNeighbors
   bool json = false;
 };
 
@@ -255,6 +258,19 @@ int plan_mbm(const MbmOptions& o) {
   config.planner.parallel_searches = o.searches;
   config.plan.time_limit_s = o.time_limit_s;
   config.plan.restart_after_s = o.restart_after_s;
+  if (o.range_rad > 0.0) {
+    config.planner.bitrrt.range = o.range_rad;
+    config.rrtconnect_range_rad = o.range_rad;
+  }
+  for (const std::string& p : o.params) {
+    const std::size_t eq = p.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == p.size()) {
+      return app::report_error(
+          cmd, lib::make_error(lib::ErrorCode::kInvalidArgument, "--param %s: expected NAME=VALUE", p.c_str()), o.json);
+    }
+    config.planner.params.emplace_back(p.substr(0, eq), p.substr(eq + 1));
+  }
+  config.flat_nearest_neighbors = !o.gnat;
   config.voxel = o.voxel;
   config.scene.voxel_m = o.voxel_m;
   auto runner = MbmRunner::create(*robot, *model, config);
@@ -277,7 +293,10 @@ int plan_mbm(const MbmOptions& o) {
                   {"plan_ms", r->plan_time_s * 1e3},
                   {"simplify_ms", r->simplify_time_s * 1e3},
                   {"length_rad", r->length_rad},
-                  {"waypoints", r->waypoints}});
+                  {"waypoints", r->waypoints},
+                  {"checks", r->checks},
+                  {"simplify_checks", r->simplify_checks},
+                  {"peak_states", r->peak_states}});
       if (!o.json) {
         std::printf("%s: plan %.2f ms + simplify %.2f ms, %.3f rad, %zu waypoints\n", r->name.c_str(),
                     r->plan_time_s * 1e3, r->simplify_time_s * 1e3, r->length_rad, r->waypoints);
@@ -565,6 +584,12 @@ const cgrasp::app::CommandRegistration kPlan{
       mbm->add_option("--restart-after", mo->restart_after_s,
                       "Start a search that found nothing again after this long (s), doubling each time (0 = never)")
           ->check(app::number_in(0.0, 3600.0));
+      mbm->add_option("--range", mo->range_rad,
+                      "Longest extension step (rad) of BiTRRT or RRTConnect (default: BiTRRT's own, RRTConnect 0.5)")
+          ->check(app::number_in(0.001, 10.0));
+      mbm->add_option("--param", mo->params, "OMPL planner parameter NAME=VALUE (repeatable), e.g. goal_bias=0.1");
+      mbm->add_flag("--gnat", mo->gnat,
+                    "BiTRRT / RRTConnect trees in OMPL's GNAT instead of a flat scan of their coordinates");
       mbm->add_flag("--json", mo->json, "Print as JSON on stdout");
       mbm->callback([mo, voxel] {
         mo->voxel = voxel->count() > 0;

@@ -43,6 +43,11 @@ struct MbmRunConfig {
   // table_pick (docs/motion-planning.md, "RRTConnect's range"). BiTRRT's automatic range here
   // is 0.539 rad.
   double rrtconnect_range_rad = 0.5;
+  // BiTRRT's and RRTConnect's trees in FlatNearestNeighbors (PlannerConfig::nearest_neighbors
+  // "Flat") instead of OMPL's GNAT, unless planner.nearest_neighbors names another: on the
+  // cage family, where trees reach about 1300 nodes, the nearest-neighbour queries take about
+  // 40% of planning under GNAT (docs/motion-planning.md, "Nearest neighbours").
+  bool flat_nearest_neighbors = true;
   PlanOptions plan;  // time limit, simplification
   // The scene's primitives as collision objects, checked exactly (the default); true: as an
   // octree of scene.voxel_m voxels (PlanningScene), which grows every obstacle by up to a voxel.
@@ -81,6 +86,7 @@ struct MbmOutcome {
   double call_cpu_s = 0.0;          // its CPU time, every thread (racing searches included)
   std::size_t checks = 0;           // exact state checks of the query (PlanResult::validity_checks)
   std::size_t simplify_checks = 0;  // of which the simplification's
+  std::size_t peak_states = 0;      // live OMPL states at the end of the search (its trees)
   double length_rad = 0.0;
   std::size_t waypoints = 0;
   JointPath path;              // the simplified plan when solved
