@@ -44,9 +44,9 @@ struct MbmRunConfig {
   // is 0.539 rad.
   double rrtconnect_range_rad = 0.5;
   // BiTRRT's and RRTConnect's trees in FlatNearestNeighbors (PlannerConfig::nearest_neighbors
-  // "Flat") instead of OMPL's GNAT, unless planner.nearest_neighbors names another: on the
-  // cage family, where trees reach about 1300 nodes, the nearest-neighbour queries take about
-  // 40% of planning under GNAT (docs/motion-planning.md, "Nearest neighbours").
+  // "Flat") instead of OMPL's GNAT, unless planner.nearest_neighbors names another: the
+  // nearest-neighbour queries are the largest part of a slow cage plan, and the flat scan costs
+  // less per tree node (docs/motion-planning.md, "Nearest neighbours").
   bool flat_nearest_neighbors = true;
   PlanOptions plan;  // time limit, simplification
   // The scene's primitives as collision objects, checked exactly (the default); true: as an
