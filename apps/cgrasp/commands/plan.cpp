@@ -219,9 +219,9 @@ struct MbmOptions {
   double time_limit_s = 2.0;
   double restart_after_s = 0.0;
   int searches = 1;
-  double range_rad = 0.0;                // 0: MbmRunConfig's choice for the planner
-  std::vector<std::string> params;       // NAME=VALUE, OMPL parameters by name
-  bool gnat = false;  // --gnat: OMPL's GNAT trees instead of FlatNearestNeighbors
+  double range_rad = 0.0;           // 0: MbmRunConfig's choice for the planner
+  std::vector<std::string> params;  // NAME=VALUE, OMPL parameters by name
+  bool gnat = false;                // --gnat: OMPL's GNAT trees instead of FlatNearestNeighbors
   bool json = false;
 };
 
