@@ -3,6 +3,14 @@
 #include <algorithm>
 #include <limits>
 
+// On x86-64 the scans are also built for AVX2 and the loader picks the CPU's (the default is
+// SSE2); elsewhere (aarch64: NEON is the baseline) once.
+#if defined(__x86_64__)
+#define CGRASP_SCAN_CLONES [[gnu::target_clones("avx2", "default")]]
+#else
+#define CGRASP_SCAN_CLONES
+#endif
+
 namespace cgrasp::motion {
 namespace {
 
@@ -21,7 +29,7 @@ constexpr std::size_t kBlock = 64;
 
 }  // namespace
 
-[[gnu::target_clones("avx2", "default")]] std::size_t nearest_packed(const PackedAxes& axes, std::size_t n,
+CGRASP_SCAN_CLONES std::size_t nearest_packed(const PackedAxes& axes, std::size_t n,
                                                                      const double* q) noexcept {
   double block[kBlock];
   double best = std::numeric_limits<double>::infinity();
@@ -39,7 +47,7 @@ constexpr std::size_t kBlock = 64;
   return best_i;
 }
 
-[[gnu::target_clones("avx2", "default")]] void squared_distances_packed(const PackedAxes& axes, const double* q,
+CGRASP_SCAN_CLONES void squared_distances_packed(const PackedAxes& axes, const double* q,
                                                                         std::span<double> sums) noexcept {
   for (std::size_t first = 0; first < sums.size(); first += kBlock) {
     block_distances(axes, q, first, std::min(kBlock, sums.size() - first), sums.data() + first);

@@ -80,8 +80,8 @@ lib::Result<std::unique_ptr<MbmRunner>> MbmRunner::create(const RobotModel& robo
     planner_config.params.emplace_back("range", text);
   }
   const bool takes_flat = planner_config.planner == "BiTRRT" || planner_config.planner == "RRTConnect";
-  if (takes_flat && config.flat_nearest_neighbors && planner_config.nearest_neighbors == "GNAT") {
-    planner_config.nearest_neighbors = "Flat";
+  if (takes_flat && config.flat_nearest_neighbors && planner_config.nearest_neighbors == NearestNeighbors::kGnat) {
+    planner_config.nearest_neighbors = NearestNeighbors::kFlat;
   }
   if (config.sweep_steps || config.margin_checks) {
     // The sweep radii depend on the robot and its bodies only, not on the scene.

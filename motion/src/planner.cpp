@@ -349,21 +349,17 @@ lib::Status configure_planner(ob::Planner& planner, const std::string& name, con
   return lib::Status::ok_status();
 }
 
-// The planner's nearest-neighbour structure by name (PlannerConfig::nearest_neighbors).
-template <class PlannerType>
-lib::Status set_nearest_neighbors(PlannerType& planner, const std::string& kind) {
-  if (kind != "Flat") {
-    return make_error(ErrorCode::kInvalidArgument, "planner: nearest neighbours '%s' is neither GNAT nor Flat",
-                      kind.c_str());
+// The planner's nearest-neighbour structure (PlannerConfig::nearest_neighbors).
+lib::Status configure_nearest_neighbors(ob::Planner& planner, const std::string& name, NearestNeighbors kind) {
+  if (kind == NearestNeighbors::kGnat) return lib::Status::ok_status();
+  if (name == "BiTRRT") {
+    static_cast<og::BiTRRT&>(planner).setNearestNeighbors<FlatNearestNeighbors>();
+    return lib::Status::ok_status();
   }
-  planner.template setNearestNeighbors<FlatNearestNeighbors>();
-  return lib::Status::ok_status();
-}
-
-lib::Status configure_nearest_neighbors(ob::Planner& planner, const std::string& name, const std::string& kind) {
-  if (kind == "GNAT") return lib::Status::ok_status();
-  if (name == "BiTRRT") return set_nearest_neighbors(static_cast<og::BiTRRT&>(planner), kind);
-  if (name == "RRTConnect") return set_nearest_neighbors(static_cast<og::RRTConnect&>(planner), kind);
+  if (name == "RRTConnect") {
+    static_cast<og::RRTConnect&>(planner).setNearestNeighbors<FlatNearestNeighbors>();
+    return lib::Status::ok_status();
+  }
   return make_error(ErrorCode::kInvalidArgument, "planner: %s takes no nearest-neighbour choice (only GNAT)",
                     name.c_str());
 }

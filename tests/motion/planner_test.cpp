@@ -155,7 +155,7 @@ TEST_F(PlannerTest, FlatNearestNeighborTreesFindFreePaths) {
   for (const char* name : {"BiTRRT", "RRTConnect"}) {
     PlannerConfig config;
     config.planner = name;
-    config.nearest_neighbors = "Flat";
+    config.nearest_neighbors = NearestNeighbors::kFlat;
     auto planner = Planner::create(box_limits(), grown_wall_with_hole, config);
     ASSERT_TRUE(planner.ok()) << name << ": " << planner.status().to_string();
     for (int i = 0; i < 3; ++i) {  // reused: each query starts from empty trees
@@ -166,16 +166,13 @@ TEST_F(PlannerTest, FlatNearestNeighborTreesFindFreePaths) {
       expect_path_free(result->path, wall_with_hole, 0.001);
     }
   }
-  // A planner whose trees cannot be replaced, and a name that is no structure, are errors.
+  // A planner whose trees cannot be replaced is an error naming it.
   PlannerConfig kpiece;
   kpiece.planner = "KPIECE1";
-  kpiece.nearest_neighbors = "Flat";
-  EXPECT_EQ(Planner::create(box_limits(), wall_with_hole, kpiece).status().code(), lib::ErrorCode::kInvalidArgument);
-  PlannerConfig unknown;
-  unknown.nearest_neighbors = "KDTree";
-  auto bad = Planner::create(box_limits(), wall_with_hole, unknown);
+  kpiece.nearest_neighbors = NearestNeighbors::kFlat;
+  auto bad = Planner::create(box_limits(), wall_with_hole, kpiece);
   ASSERT_EQ(bad.status().code(), lib::ErrorCode::kInvalidArgument);
-  EXPECT_NE(bad.status().message().find("KDTree"), std::string_view::npos);
+  EXPECT_NE(bad.status().message().find("KPIECE1"), std::string_view::npos) << bad.status().message();
 }
 
 TEST_F(PlannerTest, ReusedAcrossQueriesWithoutGrowingMemory) {

@@ -1,6 +1,6 @@
 // FlatNearestNeighbors: exact nearest neighbours of a tree's motions in joint space, by a scan
 // of their coordinates packed one array a joint, compared by squared Euclidean distance. It replaces OMPL's GNAT in
-// BiTRRT and RRTConnect (PlannerConfig:: nearest_neighbors): with the trees of a few thousand nodes these planners
+// BiTRRT and RRTConnect (PlannerConfig::nearest_neighbors): with the trees of a few thousand nodes these planners
 // grow, GNAT's per-node calls of the state space's virtual distance cost more than a scan the compiler vectorises. The
 // metric must be RealVectorStateSpace's Euclidean distance (the planner's space); T is a planner's Motion* whose public
 // `state` holds a RealVectorStateSpace state. Not thread-safe (as GNATNoThreadSafety). Per-request code: allocates as

@@ -44,7 +44,7 @@ struct MbmRunConfig {
   // is 0.539 rad.
   double rrtconnect_range_rad = 0.5;
   // BiTRRT's and RRTConnect's trees in FlatNearestNeighbors (PlannerConfig::nearest_neighbors
-  // "Flat") instead of OMPL's GNAT, unless planner.nearest_neighbors names another: the
+  // kFlat) instead of OMPL's GNAT, unless planner.nearest_neighbors is already kFlat: the
   // nearest-neighbour queries are the largest part of a slow cage plan, and the flat scan costs
   // less per tree node (docs/motion-planning.md, "Nearest neighbours").
   bool flat_nearest_neighbors = true;

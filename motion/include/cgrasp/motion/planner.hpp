@@ -44,6 +44,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -116,6 +117,8 @@ using SegmentFreeFn =
 
 inline constexpr int kMaxParallelSearches = 8;
 
+enum class NearestNeighbors : std::uint8_t { kGnat, kFlat };
+
 struct PlannerConfig {
   std::string planner = "BiTRRT";       // any name of planner_registry.hpp
   double motion_resolution_rad = 0.01;  // longest unchecked step along a segment (rad)
@@ -140,9 +143,9 @@ struct PlannerConfig {
   FreeStretchFn free_stretch;  // off when empty; not together with margin
   SegmentFreeFn segment_free;  // off when empty; not together with margin or free_stretch
   BiTrrtParams bitrrt;         // applied when planner == "BiTRRT"
-  // The trees' nearest-neighbour structure (BiTRRT and RRTConnect): "GNAT" (OMPL's) or "Flat"
-  // (flat_nearest_neighbors.hpp: an exact scan of packed coordinates).
-  std::string nearest_neighbors = "GNAT";
+  // The trees' nearest-neighbour structure: OMPL's GNAT, or (BiTRRT and RRTConnect only)
+  // flat_nearest_neighbors.hpp's exact scan of packed coordinates.
+  NearestNeighbors nearest_neighbors = NearestNeighbors::kGnat;
   // Further parameters by OMPL name ("range", "goal_bias", ...), applied after the above; an
   // unknown name or a value that does not read back is an error at create().
   std::vector<std::pair<std::string, std::string>> params;
