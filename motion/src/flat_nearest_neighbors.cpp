@@ -29,8 +29,7 @@ constexpr std::size_t kBlock = 64;
 
 }  // namespace
 
-CGRASP_SCAN_CLONES std::size_t nearest_packed(const PackedAxes& axes, std::size_t n,
-                                                                     const double* q) noexcept {
+CGRASP_SCAN_CLONES std::size_t nearest_packed(const PackedAxes& axes, std::size_t n, const double* q) noexcept {
   double block[kBlock];
   double best = std::numeric_limits<double>::infinity();
   std::size_t best_i = 0;
@@ -48,7 +47,7 @@ CGRASP_SCAN_CLONES std::size_t nearest_packed(const PackedAxes& axes, std::size_
 }
 
 CGRASP_SCAN_CLONES void squared_distances_packed(const PackedAxes& axes, const double* q,
-                                                                        std::span<double> sums) noexcept {
+                                                 std::span<double> sums) noexcept {
   for (std::size_t first = 0; first < sums.size(); first += kBlock) {
     block_distances(axes, q, first, std::min(kBlock, sums.size() - first), sums.data() + first);
   }
