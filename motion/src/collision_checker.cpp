@@ -511,8 +511,8 @@ struct CollisionChecker::Impl {
   // Attached bodies (attached_body.hpp) with what the checks need of them.
   struct Attached {
     AttachedBody body;
-    std::array<bool, kMaxBodies> allowed{};     // per arm body: contact allowed
-    JointVector sweep_m = JointVector::Zero();  // as body_sweep_m, for the attached shape
+    std::array<bool, kMaxBodies> allowed{};                    // per arm body: contact allowed
+    JointVector sweep_m = JointVector::Zero();                 // as body_sweep_m, for the attached shape
     std::shared_ptr<fcl::CollisionGeometry<double>> geometry;  // padded, for the plain FCL baseline
   };
   std::vector<Attached> attached;

@@ -23,7 +23,7 @@ struct KnownObjectF {
   Eigen::Vector3f half_m;  // box: half edges; cylinder: (radius, radius, half length)
   float radius_m = 0.0f;   // cylinder, sphere
   float margin_m = 0.0f;
-  Eigen::AlignedBox3f bounds;  // the solid grown by margin_m, axis-aligned in W
+  Eigen::AlignedBox3f bounds;             // the solid grown by margin_m, axis-aligned in W
   const KnownMeshTree* meshes = nullptr;  // mesh: the storage of its tree, rooted at mesh_root
   std::uint32_t mesh_root = 0;
 
