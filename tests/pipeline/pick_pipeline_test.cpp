@@ -134,13 +134,19 @@ TEST(PickPipeline, OtherSyntheticScenesArePicked) {
 // loses the odd RTDE sample); docs/pipeline.md lists the failures.
 constexpr double kMinPickedFraction = 0.8;
 
-TEST(PickPipeline, RealCapturesArePlacedByTheirTableAndPicked) {
+// The shared real captures (clouds/*.pcd of the data folder), in name order.
+std::vector<std::filesystem::path> shared_captures() {
   std::vector<std::filesystem::path> files;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(test::data_dir() / "clouds", ec)) {
     if (e.path().extension() == ".pcd") files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST(PickPipeline, RealCapturesArePlacedByTheirTableAndPicked) {
+  const std::vector<std::filesystem::path> files = shared_captures();
   if (files.empty()) GTEST_SKIP() << "no clouds/*.pcd under " << test::data_dir() << " (set CGRASP_DATA_DIR)";
   auto config = test_config();
   ASSERT_TRUE(config.ok()) << config.status().to_string();
@@ -168,12 +174,7 @@ TEST(PickPipeline, RealCapturesArePlacedByTheirTableAndPicked) {
 // points near the table the map leaves out) or stood by its lowest point on the cell's table
 // (pcl__milk_color has no table in view). Dry runs: the lift's check is in the plan stage.
 TEST(PickPipeline, TheHeldBoxOfEveryCaptureStartsAboveTheCellTable) {
-  std::vector<std::filesystem::path> files;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(test::data_dir() / "clouds", ec)) {
-    if (e.path().extension() == ".pcd") files.push_back(e.path());
-  }
-  std::sort(files.begin(), files.end());
+  const std::vector<std::filesystem::path> files = shared_captures();
   if (files.empty()) GTEST_SKIP() << "no clouds/*.pcd under " << test::data_dir() << " (set CGRASP_DATA_DIR)";
   auto config = test_config();
   ASSERT_TRUE(config.ok()) << config.status().to_string();
