@@ -642,9 +642,10 @@ CollisionChecker::~CollisionChecker() = default;
 
 namespace {
 
-// An attached body's shape grown by pad_m as FCL holds it (AttachedBody::validate refuses a
-// mesh), as pose_shape grows it.
-std::shared_ptr<fcl::CollisionGeometry<double>> padded_geometry(const CollisionObject& o, double pad_m) {
+// A primitive's shape grown by pad_m as FCL holds it, as pose_shape grows it: a collision
+// object's own (pad 0) or an attached body's padded one. Meshes are not primitives (add_object
+// builds their BVH; AttachedBody::validate refuses them).
+std::shared_ptr<fcl::CollisionGeometry<double>> primitive_geometry(const CollisionObject& o, double pad_m) {
   switch (o.shape) {
     case CollisionObject::Shape::kCylinder:
       return std::make_shared<fcl::Cylinder<double>>(o.radius_m + pad_m, o.length_m + 2.0 * pad_m);
@@ -701,16 +702,16 @@ lib::Status CollisionChecker::add_object(const CollisionObject& object) {
   switch (object.shape) {
     case CollisionObject::Shape::kBox:
       o.obb = {X_WO.translation(), X_WO.linear(), 0.5 * object.size_m};
-      o.geometry = std::make_shared<fcl::Box<double>>(object.size_m);
+      o.geometry = primitive_geometry(object, 0.0);
       break;
     case CollisionObject::Shape::kCylinder:
       o.obb = {X_WO.translation(), X_WO.linear(),
                lib::Vector3(object.radius_m, object.radius_m, 0.5 * object.length_m)};
-      o.geometry = std::make_shared<fcl::Cylinder<double>>(object.radius_m, object.length_m);
+      o.geometry = primitive_geometry(object, 0.0);
       break;
     case CollisionObject::Shape::kSphere:
       o.obb = {X_WO.translation(), lib::Matrix3::Identity(), lib::Vector3::Constant(object.radius_m)};
-      o.geometry = std::make_shared<fcl::Sphere<double>>(object.radius_m);
+      o.geometry = primitive_geometry(object, 0.0);
       break;
     case CollisionObject::Shape::kMesh: {
       const Eigen::AlignedBox3d local = object.local_bounds_O();
@@ -797,7 +798,7 @@ lib::Status CollisionChecker::attach(const AttachedBody& body) {
   LinkPoses X_BL;
   m.robot.link_poses(JointVector::Zero(), X_BL);
   a.sweep_m = m.axis_distance_bounds(X_BL, body.link, corners, 0.0);
-  a.geometry = padded_geometry(body.object, m.model.padding_m);
+  a.geometry = primitive_geometry(body.object, m.model.padding_m);
   if (existing != m.attached.end()) {
     *existing = std::move(a);
   } else {
